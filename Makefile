@@ -1,0 +1,29 @@
+# The two commands of the README: `make demo` and `make test`. Each installs what it
+# needs on first use (scripts/setup.sh: .venv with ROS 2 Jazzy wheels, colcon build of
+# ros_ws/) and nothing on later runs.
+SHELL := /bin/bash
+ENV := source scripts/env.sh &&
+DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
+PYTEST_ARGS ?=
+
+.PHONY: all setup demo test lint bench clean distclean
+
+all: test
+
+setup:
+	@bash scripts/setup.sh
+
+demo: setup
+	@$(ENV) fixture-cell show $(DEMO_CONFIG)
+
+test: setup
+	@$(ENV) python -m pytest $(PYTEST_ARGS)
+
+lint: setup
+	@$(ENV) ruff check .
+
+clean:
+	rm -rf ros_ws/build ros_ws/install ros_ws/log .pytest_cache
+
+distclean: clean
+	rm -rf .venv

@@ -1,0 +1,11 @@
+# Mass properties of the workpiece as material is removed (thesis Sections 3.5, 5.3).
+std_msgs/Header header                   # frame_id: fixture
+float64 mass                             # [kg]
+geometry_msgs/Point center_of_mass       # [m]
+float64[9] inertia                       # [kg m^2] about the CG, fixture axes, row-major
+geometry_msgs/Quaternion principal_axes  # rotation from fixture axes to principal axes
+float64 mass_rate                        # [kg/s] dm/dt, forward difference along the path
+float64[9] inertia_rate                  # [kg m^2/s] dI/dt, row-major
+float64 volume                           # [m^3]
+float64 removed_fraction                 # [1] removed volume / initial volume
+uint32 pass_index                        # tool pass the values belong to

@@ -1,0 +1,566 @@
+"""Fixture configuration: the YAML schema of the interface contract as typed objects.
+
+:func:`load_config` reads a file, checks every key and value, and returns a frozen
+:class:`FixtureConfig`. Anything wrong raises :class:`ConfigError` with one line that names
+the file, the key path and the reason, e.g.
+``fx.yaml: elements[2].normal: not a unit vector (|n| = 1.41)``.
+
+Units are SI throughout (m, kg, N, Pa, rad, rad/s). Positions and normals are in the
+``fixture`` frame; ``normal`` is the inward normal of the workpiece surface (thesis z_i).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+import re
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+import yaml
+
+from fixture_nodes.model.kinematics import configuration_matrix
+
+ROLES = ('locator', 'clamp')
+MILLING_MODES = ('up', 'down')
+
+# An element counts as on the surface within this distance [m] (table values are in mm).
+SURFACE_TOLERANCE = 1.0e-5
+# Largest angle [rad] between a given normal and the surface's inward normal.
+NORMAL_TOLERANCE = math.radians(1.0)
+UNIT_TOLERANCE = 1.0e-6
+
+
+class ConfigError(ValueError):
+    """An invalid fixture configuration; the message names the key and the reason."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Material:
+    name: str
+    youngs_modulus: float            # [Pa]
+    poisson_ratio: float             # [1]
+    density: float | None = None     # [kg/m^3]
+    yield_strength: float | None = None  # [Pa]
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + nu)) [Pa]."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+
+@dataclasses.dataclass(frozen=True)
+class ElementBody:
+    shape: str                       # 'cylinder'
+    diameter: float                  # [m]
+    length: float                    # [m]
+
+
+@dataclasses.dataclass(frozen=True)
+class ElementType:
+    name: str
+    material: Material
+    tip_radius: float                # [m] spherical tip
+    body: ElementBody
+
+
+@dataclasses.dataclass(frozen=True)
+class Element:
+    """One locator or clamp; ``index`` is its 0-based contact index (config order)."""
+
+    index: int
+    name: str
+    role: str
+    type: ElementType
+    position: np.ndarray             # [m] contact point, fixture frame
+    normal: np.ndarray               # inward unit normal of the workpiece (z_i)
+    surface_radius: float = math.inf  # [m] workpiece surface radius at the contact
+    force: float | None = None       # [N] nominal clamp force (clamps only)
+    force_range: tuple[float, float] | None = None  # [N] (min, rated max) (clamps only)
+
+    @property
+    def is_clamp(self) -> bool:
+        return self.role == 'clamp'
+
+
+@dataclasses.dataclass(frozen=True)
+class BoxShape:
+    size: np.ndarray                 # [m] edge lengths along fixture x, y, z
+    center: np.ndarray               # [m]
+
+    @property
+    def volume(self) -> float:
+        return float(np.prod(self.size))
+
+    def surface_check(self, point: np.ndarray) -> tuple[float, list[np.ndarray]]:
+        """Distance [m] from ``point`` to the box surface and the inward normals there."""
+        local = np.asarray(point, dtype=float) - self.center
+        half = self.size / 2.0
+        outside = np.maximum(np.abs(local) - half, 0.0)
+        if np.any(outside > 0):
+            distance = float(np.linalg.norm(outside))
+        else:
+            distance = float(np.min(half - np.abs(local)))
+        normals = []
+        for axis in range(3):
+            if abs(abs(local[axis]) - half[axis]) <= SURFACE_TOLERANCE:
+                n = np.zeros(3)
+                n[axis] = -math.copysign(1.0, local[axis])
+                normals.append(n)
+        return distance, normals
+
+
+@dataclasses.dataclass(frozen=True)
+class MeshShape:
+    path: pathlib.Path
+    mesh: Any = dataclasses.field(repr=False, compare=False)   # trimesh.Trimesh
+
+    @property
+    def volume(self) -> float:
+        return float(self.mesh.volume)
+
+    def surface_check(self, point: np.ndarray) -> tuple[float, list[np.ndarray]]:
+        from trimesh.proximity import closest_point
+        _, distance, face = closest_point(self.mesh, np.asarray([point], dtype=float))
+        return float(distance[0]), [-np.asarray(self.mesh.face_normals[face[0]])]
+
+
+@dataclasses.dataclass(frozen=True)
+class Workpiece:
+    material: Material
+    shape: BoxShape | MeshShape
+
+    @property
+    def volume(self) -> float:
+        """[m^3]"""
+        return self.shape.volume
+
+    @property
+    def mass(self) -> float:
+        """[kg]"""
+        return float(self.material.density) * self.volume
+
+
+@dataclasses.dataclass(frozen=True)
+class SensorMount:
+    frame_id: str
+    rotation_rpy: np.ndarray         # [rad] roll, pitch, yaw of the sensor frame in fixture
+    position: np.ndarray | None = None  # [m] mounting point (accelerometer)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """3x3 rotation taking sensor-frame vectors to the fixture frame (REP 103 RPY)."""
+        return Rotation.from_euler('xyz', self.rotation_rpy).as_matrix()
+
+
+@dataclasses.dataclass(frozen=True)
+class Tool:
+    id: str
+    diameter: float                  # [m]
+    flute_length: float              # [m]
+    corner_radius: float             # [m] 0 flat, diameter/2 ball
+    flutes: int
+    helix_angle: float               # [rad]
+
+
+@dataclasses.dataclass(frozen=True)
+class Operation:
+    tool: Tool | None = None
+    spindle_speed: float | None = None       # [rad/s]
+    feed_per_tooth: float | None = None      # [m]
+    radial_depth: float | None = None        # [m]
+    axial_depth: float | None = None         # [m]
+    milling_mode: str | None = None          # 'up' or 'down'
+    feed_direction: np.ndarray | None = None  # unit vector, fixture frame
+    passes: int | None = None
+    clamp_forces_by_pass: dict[int, tuple[float, ...]] = dataclasses.field(default_factory=dict)
+
+
+@dataclasses.dataclass(frozen=True)
+class FixtureConfig:
+    name: str
+    description: str
+    gravity: np.ndarray              # [m/s^2]
+    materials: dict[str, Material]
+    workpiece: Workpiece
+    friction_static: float           # mu_s
+    element_types: dict[str, ElementType]
+    elements: tuple[Element, ...]
+    sensors: dict[str, SensorMount]
+    operation: Operation | None = None
+    source: pathlib.Path | None = None
+
+    @property
+    def locators(self) -> tuple[Element, ...]:
+        return tuple(e for e in self.elements if e.role == 'locator')
+
+    @property
+    def clamps(self) -> tuple[Element, ...]:
+        return tuple(e for e in self.elements if e.role == 'clamp')
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(L+C) x 3 contact points [m]."""
+        return np.array([e.position for e in self.elements])
+
+    @property
+    def normals(self) -> np.ndarray:
+        """(L+C) x 3 inward normals."""
+        return np.array([e.normal for e in self.elements])
+
+    def configuration_matrix(self, center_of_mass: np.ndarray | None = None) -> np.ndarray:
+        """[S] (eq. 3.21) about ``center_of_mass`` [m] (default: the initial CG)."""
+        cg = self.workpiece_center_of_mass() if center_of_mass is None else center_of_mass
+        return configuration_matrix(self.positions, self.normals, cg)
+
+    def workpiece_center_of_mass(self) -> np.ndarray:
+        """CG of the initial (homogeneous) workpiece [m]."""
+        shape = self.workpiece.shape
+        if isinstance(shape, BoxShape):
+            return shape.center.copy()
+        return np.asarray(shape.mesh.center_mass, dtype=float)
+
+
+# --- loading ---------------------------------------------------------------------------
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that refuses duplicate keys instead of keeping the last one."""
+
+
+def _construct_mapping(loader: _Loader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(f'line {key_node.start_mark.line + 1}: duplicate key {key!r}')
+        seen.add(key)
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+# PyYAML follows YAML 1.1, where `70.3e9` (no exponent sign) is a string; accept the
+# YAML 1.2 float forms that people write for moduli, as the contract's own example does.
+_Loader.yaml_implicit_resolvers = {k: list(v) for k, v in
+                                   yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    'tag:yaml.org,2002:float',
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                   |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                   |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                   |[-+]?\.(?:inf|Inf|INF)
+                   |\.(?:nan|NaN|NAN))$""", re.X),
+    list('-+0123456789.'))
+
+
+class _Reader:
+    """Walks the parsed YAML and raises ConfigError naming the key path."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, path: str, reason: str) -> None:
+        raise ConfigError(f'{self.source}: {path}: {reason}')
+
+    def mapping(self, node: Any, path: str, required: tuple[str, ...],
+                optional: tuple[str, ...] = ()) -> dict:
+        if not isinstance(node, dict):
+            self.fail(path, f'expected a mapping, got {type(node).__name__}')
+        for key in node:
+            if key not in required and key not in optional:
+                allowed = ', '.join(required + optional)
+                self.fail(_join(path, key), f'unknown key (allowed here: {allowed})')
+        for key in required:
+            if key not in node or node[key] is None:
+                self.fail(_join(path, key), 'missing value')
+        return node
+
+    def table(self, node: Any, path: str) -> dict:
+        """A mapping whose keys are user-chosen names (materials, element types)."""
+        if not isinstance(node, dict) or not node:
+            self.fail(path, 'expected a non-empty mapping of names to entries')
+        return node
+
+    def number(self, node: Any, path: str, low: float | None = None,
+               high: float | None = None, low_open: bool = False) -> float:
+        if isinstance(node, bool) or not isinstance(node, (int, float)):
+            self.fail(path, f'expected a number, got {node!r}')
+        value = float(node)
+        if not math.isfinite(value):
+            self.fail(path, f'not a finite number ({value})')
+        if low is not None and (value < low or (low_open and value == low)):
+            self.fail(path, f'must be {">" if low_open else ">="} {low:g}, got {value:g}')
+        if high is not None and value > high:
+            self.fail(path, f'must be <= {high:g}, got {value:g}')
+        return value
+
+    def positive(self, node: Any, path: str) -> float:
+        return self.number(node, path, low=0.0, low_open=True)
+
+    def integer(self, node: Any, path: str, low: int = 0) -> int:
+        if isinstance(node, bool) or not isinstance(node, int):
+            self.fail(path, f'expected an integer, got {node!r}')
+        if node < low:
+            self.fail(path, f'must be >= {low}, got {node}')
+        return int(node)
+
+    def string(self, node: Any, path: str) -> str:
+        if not isinstance(node, str) or not node:
+            self.fail(path, f'expected a non-empty string, got {node!r}')
+        return node
+
+    def vector(self, node: Any, path: str, length: int = 3) -> np.ndarray:
+        if not isinstance(node, (list, tuple)) or len(node) != length:
+            self.fail(path, f'expected a list of {length} numbers, got {node!r}')
+        return np.array([self.number(v, f'{path}[{i}]') for i, v in enumerate(node)])
+
+    def unit_vector(self, node: Any, path: str) -> np.ndarray:
+        v = self.vector(node, path)
+        norm = float(np.linalg.norm(v))
+        if abs(norm - 1.0) > UNIT_TOLERANCE:
+            self.fail(path, f'not a unit vector (|n| = {norm:.6g})')
+        return v
+
+    def choice(self, node: Any, path: str, choices: tuple[str, ...]) -> str:
+        if node not in choices:
+            self.fail(path, f'must be one of {", ".join(choices)}, got {node!r}')
+        return node
+
+
+def _join(path: str, key: Any) -> str:
+    return f'{path}.{key}' if path else str(key)
+
+
+def load_config(path: str | pathlib.Path) -> FixtureConfig:
+    """Load and validate a fixture configuration file (YAML, SI units)."""
+    path = pathlib.Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f'{path}: cannot read: {exc.strerror}') from None
+    try:
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+    except ConfigError as exc:
+        raise ConfigError(f'{path}: {exc}') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f'line {mark.line + 1}: ' if mark is not None else ''
+        problem = getattr(exc, 'problem', None) or str(exc)
+        raise ConfigError(f'{path}: {where}invalid YAML: {problem}') from None
+    return parse_config(data, source=path)
+
+
+def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureConfig:
+    """Validate an already parsed YAML document (see :func:`load_config`)."""
+    r = _Reader(str(source))
+    top = r.mapping(data, '', required=(
+        'name', 'gravity', 'materials', 'workpiece', 'friction', 'element_types', 'elements',
+        'sensors'), optional=('description', 'operation'))
+
+    materials = {}
+    r.table(top['materials'], 'materials')
+    for name, props in top['materials'].items():
+        p = f'materials.{name}'
+        props = r.mapping(props, p, required=('youngs_modulus', 'poisson_ratio'),
+                          optional=('density', 'yield_strength'))
+        materials[name] = Material(
+            name=str(name),
+            youngs_modulus=r.positive(props['youngs_modulus'], f'{p}.youngs_modulus'),
+            poisson_ratio=r.number(props['poisson_ratio'], f'{p}.poisson_ratio', -1.0, 0.5),
+            density=(r.positive(props['density'], f'{p}.density')
+                     if props.get('density') is not None else None),
+            yield_strength=(r.positive(props['yield_strength'], f'{p}.yield_strength')
+                            if props.get('yield_strength') is not None else None))
+
+    def material(node: Any, path: str) -> Material:
+        name = r.string(node, path)
+        if name not in materials:
+            r.fail(path, f'unknown material {name!r} (defined: {", ".join(materials)})')
+        return materials[name]
+
+    base = pathlib.Path(source).parent if source != '<config>' else pathlib.Path('.')
+    wp = r.mapping(top['workpiece'], 'workpiece', required=('material', 'shape'))
+    wp_material = material(wp['material'], 'workpiece.material')
+    if wp_material.density is None:
+        r.fail(f'materials.{wp_material.name}.density', 'missing value (needed for the workpiece)')
+    shape_node = r.mapping(wp['shape'], 'workpiece.shape', required=(), optional=('box', 'mesh'))
+    if len(shape_node) != 1:
+        r.fail('workpiece.shape', 'give exactly one of box, mesh')
+    if 'box' in shape_node:
+        box = r.mapping(shape_node['box'], 'workpiece.shape.box', required=('size',),
+                        optional=('center',))
+        size = r.vector(box['size'], 'workpiece.shape.box.size')
+        if np.any(size <= 0):
+            r.fail('workpiece.shape.box.size', f'edge lengths must be > 0, got {size.tolist()}')
+        center = (r.vector(box['center'], 'workpiece.shape.box.center')
+                  if box.get('center') is not None else np.zeros(3))
+        shape: BoxShape | MeshShape = BoxShape(size=size, center=center)
+    else:
+        shape = _load_mesh(r, base / r.string(shape_node['mesh'], 'workpiece.shape.mesh'))
+    workpiece = Workpiece(material=wp_material, shape=shape)
+
+    friction = r.mapping(top['friction'], 'friction', required=('static',))
+    mu = r.number(friction['static'], 'friction.static', low=0.0, low_open=True)
+
+    types = {}
+    r.table(top['element_types'], 'element_types')
+    for name, node in top['element_types'].items():
+        p = f'element_types.{name}'
+        node = r.mapping(node, p, required=('material', 'tip_radius', 'body'))
+        body = r.mapping(node['body'], f'{p}.body', required=('shape', 'diameter', 'length'))
+        types[name] = ElementType(
+            name=str(name), material=material(node['material'], f'{p}.material'),
+            tip_radius=r.positive(node['tip_radius'], f'{p}.tip_radius'),
+            body=ElementBody(
+                shape=r.choice(body['shape'], f'{p}.body.shape', ('cylinder',)),
+                diameter=r.positive(body['diameter'], f'{p}.body.diameter'),
+                length=r.positive(body['length'], f'{p}.body.length')))
+
+    if not isinstance(top['elements'], list) or not top['elements']:
+        r.fail('elements', 'expected a non-empty list of locators and clamps')
+    elements = []
+    names: set[str] = set()
+    for i, node in enumerate(top['elements']):
+        p = f'elements[{i}]'
+        if isinstance(node, dict) and isinstance(node.get('name'), str):
+            p = f'{p} ({node["name"]})'
+        node = r.mapping(node, p, required=('name', 'role', 'type', 'position', 'normal'),
+                         optional=('surface_radius', 'force', 'force_range'))
+        name = r.string(node['name'], f'{p}.name')
+        if name in names:
+            r.fail(f'{p}.name', f'duplicate element name {name!r}')
+        names.add(name)
+        role = r.choice(node['role'], f'{p}.role', ROLES)
+        type_name = r.string(node['type'], f'{p}.type')
+        if type_name not in types:
+            r.fail(f'{p}.type', f'unknown element type {type_name!r} (defined: '
+                   f'{", ".join(types) or "none"})')
+        position = r.vector(node['position'], f'{p}.position')
+        normal = r.unit_vector(node['normal'], f'{p}.normal')
+        radius = (r.positive(node['surface_radius'], f'{p}.surface_radius')
+                  if node.get('surface_radius') is not None else math.inf)
+        force = force_range = None
+        if role == 'clamp':
+            for key in ('force', 'force_range'):
+                if node.get(key) is None:
+                    r.fail(f'{p}.{key}', 'missing value (required for a clamp)')
+            force = r.number(node['force'], f'{p}.force', low=0.0)
+            lo, hi = r.vector(node['force_range'], f'{p}.force_range', length=2)
+            if not 0.0 <= lo < hi:
+                r.fail(f'{p}.force_range', f'expected 0 <= min < max, got [{lo:g}, {hi:g}]')
+            if not lo <= force <= hi:
+                r.fail(f'{p}.force', f'{force:g} N is outside force_range [{lo:g}, {hi:g}] N')
+            force_range = (float(lo), float(hi))
+        else:
+            for key in ('force', 'force_range'):
+                if key in node:
+                    r.fail(f'{p}.{key}', 'only clamps take a force (this is a locator)')
+        distance, surface_normals = shape.surface_check(position)
+        if distance > SURFACE_TOLERANCE:
+            r.fail(f'{p}.position', f'not on the workpiece surface ({distance * 1e3:.3f} mm '
+                   f'away, tolerance {SURFACE_TOLERANCE * 1e3:g} mm)')
+        if not any(float(np.dot(normal, n)) >= math.cos(NORMAL_TOLERANCE)
+                   for n in surface_normals):
+            inward = ' or '.join(_fmt(n) for n in surface_normals)
+            r.fail(f'{p}.normal', f'{_fmt(normal)} is not the inward normal of the workpiece '
+                   f'surface at the contact ({inward})')
+        elements.append(Element(index=i, name=name, role=role, type=types[type_name],
+                                position=position, normal=normal, surface_radius=radius,
+                                force=force, force_range=force_range))
+
+    sensors_node = r.mapping(top['sensors'], 'sensors', required=('dynamometer',),
+                             optional=('accelerometer',))
+    sensors = {}
+    for kind, node in sensors_node.items():
+        p = f'sensors.{kind}'
+        needs_position = kind == 'accelerometer'
+        node = r.mapping(node, p, required=('frame_id',) + (('position',) if needs_position
+                                                            else ()),
+                         optional=('rotation_rpy',))
+        sensors[kind] = SensorMount(
+            frame_id=r.string(node['frame_id'], f'{p}.frame_id'),
+            rotation_rpy=(r.vector(node['rotation_rpy'], f'{p}.rotation_rpy')
+                          if node.get('rotation_rpy') is not None else np.zeros(3)),
+            position=r.vector(node['position'], f'{p}.position') if needs_position else None)
+
+    operation = (_parse_operation(r, top['operation'], len([e for e in elements
+                                                             if e.is_clamp]))
+                 if top.get('operation') is not None else None)
+
+    config = FixtureConfig(
+        name=r.string(top['name'], 'name'),
+        description=str(top.get('description') or ''),
+        gravity=r.vector(top['gravity'], 'gravity'), materials=materials, workpiece=workpiece,
+        friction_static=mu, element_types=types, elements=tuple(elements), sensors=sensors,
+        operation=operation, source=pathlib.Path(source) if source != '<config>' else None)
+
+    rank = int(np.linalg.matrix_rank(config.configuration_matrix()))
+    if rank < 6:
+        r.fail('elements', f'the layout cannot restrain the workpiece: the configuration '
+               f'matrix [S] (6 x {3 * len(elements)}) has rank {rank}, needs 6')
+    return config
+
+
+def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
+    p = 'operation'
+    node = r.mapping(node, p, required=(), optional=(
+        'tool', 'spindle_speed', 'feed_per_tooth', 'radial_depth', 'axial_depth',
+        'milling_mode', 'feed_direction', 'passes', 'clamp_forces_by_pass'))
+    tool = None
+    if node.get('tool') is not None:
+        t = r.mapping(node['tool'], f'{p}.tool', required=(
+            'diameter', 'flutes'), optional=('id', 'flute_length', 'corner_radius',
+                                             'helix_angle'))
+        diameter = r.positive(t['diameter'], f'{p}.tool.diameter')
+        tool = Tool(
+            id=str(t.get('id', '')), diameter=diameter,
+            flute_length=(r.positive(t['flute_length'], f'{p}.tool.flute_length')
+                          if t.get('flute_length') is not None else 2.0 * diameter),
+            corner_radius=r.number(t.get('corner_radius', 0.0), f'{p}.tool.corner_radius',
+                                   0.0, diameter / 2.0),
+            flutes=r.integer(t['flutes'], f'{p}.tool.flutes', low=1),
+            helix_angle=r.number(t.get('helix_angle', 0.0), f'{p}.tool.helix_angle',
+                                 0.0, math.pi / 2.0))
+
+    def opt_positive(key: str) -> float | None:
+        return r.positive(node[key], f'{p}.{key}') if node.get(key) is not None else None
+
+    by_pass = {}
+    if node.get('clamp_forces_by_pass') is not None:
+        table = r.table(node['clamp_forces_by_pass'], f'{p}.clamp_forces_by_pass')
+        for key, forces in table.items():
+            kp = f'{p}.clamp_forces_by_pass.{key}'
+            index = r.integer(key, kp, low=1)
+            by_pass[index] = tuple(float(f) for f in r.vector(forces, kp, length=n_clamps))
+    direction = None
+    if node.get('feed_direction') is not None:
+        direction = r.unit_vector(node['feed_direction'], f'{p}.feed_direction')
+    return Operation(
+        tool=tool, spindle_speed=opt_positive('spindle_speed'),
+        feed_per_tooth=opt_positive('feed_per_tooth'), radial_depth=opt_positive('radial_depth'),
+        axial_depth=opt_positive('axial_depth'),
+        milling_mode=(r.choice(node['milling_mode'], f'{p}.milling_mode', MILLING_MODES)
+                      if node.get('milling_mode') is not None else None),
+        feed_direction=direction,
+        passes=r.integer(node['passes'], f'{p}.passes', 1) if node.get('passes') else None,
+        clamp_forces_by_pass=by_pass)
+
+
+def _load_mesh(r: _Reader, path: pathlib.Path) -> MeshShape:
+    import trimesh
+    if not path.is_file():
+        r.fail('workpiece.shape.mesh', f'file not found: {path}')
+    try:
+        mesh = trimesh.load_mesh(path)
+    except Exception as exc:  # trimesh raises many kinds for bad files
+        r.fail('workpiece.shape.mesh', f'cannot read {path.name}: {exc}')
+    if not mesh.is_watertight or mesh.volume <= 0:
+        r.fail('workpiece.shape.mesh', f'{path.name} is not a closed solid (watertight mesh '
+               'with positive volume)')
+    return MeshShape(path=path, mesh=mesh)
+
+
+def _fmt(v: np.ndarray) -> str:
+    return '[' + ', '.join(f'{x:.4g}' for x in v) + ']'

@@ -1,0 +1,29 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'fixture_nodes'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+    ],
+    package_data={package_name: ['py.typed']},
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='fixture-cell developers',
+    maintainer_email='fixture-cell@example.org',
+    description='Fixture-workpiece dynamics (Deng 2006) as live ROS 2 nodes, and the CLI.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'fixture-cell = fixture_nodes.cli:main',
+        ],
+    },
+)

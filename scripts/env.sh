@@ -1,0 +1,16 @@
+# Source me (bash or sh): the environment of the suite, the venv plus the built ros_ws.
+# `--no-workspace` sets up the venv and ROS only (used by setup before the first build).
+_fc_root=$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")/.." && pwd)
+export VIRTUAL_ENV="$_fc_root/.venv"
+case ":$PATH:" in *":$VIRTUAL_ENV/bin:"*) ;; *) export PATH="$VIRTUAL_ENV/bin:$PATH" ;; esac
+if [ "${ROS_DISTRO:-}" != jazzy ]; then
+  # ROS 2 from the wheels: the venv is the ROS prefix.
+  export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+  export CMAKE_PREFIX_PATH="$VIRTUAL_ENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
+fi
+export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+export ROS_LOG_DIR="${ROS_LOG_DIR:-$_fc_root/ros_ws/log/ros}"
+if [ "${1:-}" != --no-workspace ] && [ -f "$_fc_root/ros_ws/install/local_setup.sh" ]; then
+  COLCON_CURRENT_PREFIX="$_fc_root/ros_ws/install" . "$_fc_root/ros_ws/install/local_setup.sh"
+fi
+unset _fc_root

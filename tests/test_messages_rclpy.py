@@ -1,0 +1,57 @@
+"""Every contract message crosses rclpy (publish -> DDS -> subscribe) intact."""
+
+import time
+
+import pytest
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message, serialize_message
+
+from msgsamples import CONTRACT_TYPES, fill, message_class, plain, sample, SERVICE_TYPES
+
+QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def test_every_contract_message_round_trips_through_rclpy(ros_node):
+    node, executor = ros_node
+    received = {}
+    subscriptions = []
+    publishers = {}
+    for i, name in enumerate(CONTRACT_TYPES):
+        cls = message_class(name)
+        topic = f'/test/msg{i}'
+        subscriptions.append(node.create_subscription(
+            cls, topic, lambda msg, name=name: received.setdefault(name, msg), QOS))
+        publishers[name] = node.create_publisher(cls, topic, QOS)
+    sent = {name: sample(name, seed=17 * i) for i, name in enumerate(CONTRACT_TYPES)}
+    for name, pub in publishers.items():
+        pub.publish(sent[name])
+    deadline = time.monotonic() + 20.0
+    while len(received) < len(sent) and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    missing = sorted(set(sent) - set(received))
+    assert not missing, f'not received within 20 s: {missing}'
+    for name in sent:
+        assert plain(received[name]) == plain(sent[name]), name
+
+
+@pytest.mark.parametrize('name', CONTRACT_TYPES)
+def test_sample_fills_every_field(name):
+    # Guard for the test above: a sample with default (empty) fields would pass trivially.
+    msg = sample(name)
+    empty = message_class(name)()
+    for field in msg.get_fields_and_field_types():
+        assert plain(getattr(msg, field)) != plain(getattr(empty, field)), (name, field)
+
+
+def test_service_types_serialise():
+    for name in SERVICE_TYPES:
+        srv = message_class(name)
+        for part in (srv.Request, srv.Response):
+            msg = fill(part)
+            assert plain(deserialize_message(serialize_message(msg), part)) == plain(msg)
+
+
+def test_contact_margins_constants():
+    cls = message_class('fixture_msgs/msg/ContactMargins')
+    assert (cls.STICK, cls.SLIP, cls.LIFTOFF) == (0, 1, 2)
