@@ -86,17 +86,34 @@ operation:
   axial_depth: 0.005                  # [m] Table 3.4: 5 mm
   # Assumption: down (climb) milling with feed +Y. The thesis does not state the
   # mode or sign; with a standard clockwise spindle, the first pass at the right
-  # (+X) edge and feed +Y is climb milling, and it gives a dominant +Y cutting
-  # force on the workpiece pushing it against L3 (y = +150), as described in
-  # Section 3.6.5.
+  # (+X) edge and feed +Y is climb milling with the material on the +X side of the
+  # tool. Note: with these assumptions the mechanistic model gives the largest
+  # force along +X (tangential force at tooth entry) and a smaller -Y feed force;
+  # the thesis' Fig. 3.11 (lost) had +Y dominant, so its tool path differed.
   milling_mode: down
   feed_direction: [0.0, 1.0, 0.0]     # Section 3.6.1: passes along the Y axis (sign assumed)
   # Section 3.6.1: 30 depth levels x 20 passes per level = 600 passes in total;
   # "first pass" = pass 1, "last pass" = pass 600.
   passes: 600
+  # Machining point M of the first pass (Fig. 3.5), assumption: tool axis at
+  # x = 150 - 12.7 mm (radial depth = tool radius), mid-length y = 0, tip at
+  # z = 150 - 5 mm; M = centre of the engaged arc (45 deg from the feed, at
+  # r = 12.7 mm) at mid axial depth: (137.3 + 9.0, 0 + 9.0, 147.5) mm.
+  machining_point: [0.1463, 0.009, 0.1475]   # [m]
+  material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
   # Section 3.6.5: stable clamp forces [C1, C2] in N.
   # (Unstable example, Fig. 3.14: first pass with [1646, 6082] N -> lift-off at L6,
   # macro-slip at L1, L2, C1.)
   clamp_forces_by_pass: {1: [7861.0, 5527.0], 600: [5546.0, 5055.0]}
   # Cutting force model: "ideal milling force model derived from [75]", helix
   # effect neglected (zero Z force); no cutting coefficients are given.
+
+model:
+  # Eq. 3.18 (P <= S_y pi a^2) with S_y = 500 MPa and a 20 mm steel tip on aluminium
+  # allows only about 250 N per contact (mean Hertz pressure = S_y at P = 246 N), while the
+  # thesis' own clamp forces are 1-8 kN (7,861 N gives 1.6 GPa mean pressure). The thesis
+  # therefore cannot have enforced (3.18) as printed; it is off here and `fixture-cell
+  # analyze` prints each contact's P / (S_y pi a^2) instead. Set true to enforce it.
+  yield_limit: false
+  criterion: thesis            # eq. 3.1 as written ('force': actual contact forces)
+  damping_ratio: 0.0           # the thesis neglects damping (measured 3-9 %, Ch. 4-5)

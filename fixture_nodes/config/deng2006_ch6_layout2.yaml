@@ -103,9 +103,24 @@ operation:
   # the +X end of the slot and stepping along -X; with a clockwise spindle and
   # the uncut material on the -X side of the tool, feed +Y is climb milling
   # (the first pass of a slot is full immersion).
+  # Machining point M, assumption: tool axis on the workpiece centre line
+  # (x = 0, y = 0), tip 5 mm below the top face z = 40 mm; M = centre of the
+  # engaged arc at mid axial depth.
+  machining_point: [0.009, 0.009, 0.0375]    # [m]
+  material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
   milling_mode: down
   feed_direction: [0.0, 1.0, 0.0]     # Section 6.3.1: passes along Y (sign assumed)
   # passes: not given in the thesis (omitted). Clamp forces are constant over
   # the operation (Table 6.3), so clamp_forces_by_pass is omitted.
   # Cutting force model: the Ch. 3 model derived from [75]; spindle speed does
   # not enter it (Sec. 6.3.1); no cutting coefficients are given.
+
+model:
+  # Eq. 3.18 (P <= S_y pi a^2) with S_y = 500 MPa and a 20 mm steel tip on aluminium
+  # allows only about 250 N per contact (mean Hertz pressure = S_y at P = 246 N), while the
+  # thesis' own clamp forces are 1-8 kN (7,861 N gives 1.6 GPa mean pressure). The thesis
+  # therefore cannot have enforced (3.18) as printed; it is off here and `fixture-cell
+  # analyze` prints each contact's P / (S_y pi a^2) instead. Set true to enforce it.
+  yield_limit: false
+  criterion: thesis            # eq. 3.1 as written ('force': actual contact forces)
+  damping_ratio: 0.0           # the thesis neglects damping (measured 3-9 %, Ch. 4-5)

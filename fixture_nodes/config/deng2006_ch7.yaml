@@ -99,6 +99,10 @@ operation:
   milling_mode: down
   feed_direction: [0.0, 1.0, 0.0]     # Section 7.4.1: tool travels along the Y axis (sign assumed)
   # passes: not given (step dimensions were in the lost Fig. 7.3b), omitted.
+  # Machining point M of the first pass, assumption as in Ch. 3: tool axis at
+  # x = 150 - 12.7 mm, y = 0, tip 5 mm below the top face z = 150 mm.
+  machining_point: [0.1463, 0.009, 0.1475]   # [m]
+  material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
   # PSO-optimal clamp forces [C1, C2, C3] in N (Sec. 7.4.3, Fig. 7.6):
   #   first pass: [4144.0, 3860.1, 3143.5]  (lowest natural frequency 454.90 Hz)
   #   last pass (after ~30 % removal): [1523.7, 1837.5, 1191.4]  (502.39 Hz)
@@ -110,3 +114,13 @@ operation:
   # (first pass) and 16 (last pass) iterations.
   # Cutting force model: the Ch. 3 model derived from [75]; no cutting
   # coefficients are given.
+
+model:
+  # Eq. 3.18 (P <= S_y pi a^2) with S_y = 500 MPa and a 20 mm steel tip on aluminium
+  # allows only about 250 N per contact (mean Hertz pressure = S_y at P = 246 N), while the
+  # thesis' own clamp forces are 1-8 kN (7,861 N gives 1.6 GPa mean pressure). The thesis
+  # therefore cannot have enforced (3.18) as printed; it is off here and `fixture-cell
+  # analyze` prints each contact's P / (S_y pi a^2) instead. Set true to enforce it.
+  yield_limit: false
+  criterion: thesis            # eq. 3.1 as written ('force': actual contact forces)
+  damping_ratio: 0.0           # the thesis neglects damping (measured 3-9 %, Ch. 4-5)

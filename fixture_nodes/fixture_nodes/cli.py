@@ -5,12 +5,27 @@ needs a running ROS graph unless it says so.
 """
 
 import argparse
+import json
+import math
 import sys
 
 import numpy as np
 
 from fixture_nodes import __version__
 from fixture_nodes.model.config import ConfigError, FixtureConfig, load_config
+from fixture_nodes.model.milling import MillingCondition, PRESETS
+from fixture_nodes.model.stability import LIFTOFF, SLIP
+from fixture_nodes.model.statics import StaticModelError
+from fixture_nodes.model.system import FixtureModel, harmonic_sweep, simulate_operation
+
+ANALYZE_SCHEMA = 'fixture-cell/analyze/1'
+HARMONIC_SCHEMA = 'fixture-cell/harmonic/1'
+STATUS_NAMES = {0: 'stick', SLIP: 'slip', LIFTOFF: 'liftoff'}
+DOF_NAMES = ['dx', 'dy', 'dz', 'rx', 'ry', 'rz']
+
+
+class UsageError(ValueError):
+    """A command-line value that cannot be used; exit 2 with the reason."""
 
 
 def _vec(v: np.ndarray, scale: float = 1.0, fmt: str = '{:8.2f}') -> str:
@@ -74,6 +89,262 @@ def cmd_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _floats(text: str, count: int | None, what: str) -> np.ndarray:
+    try:
+        values = np.array([float(v) for v in text.split(',')])
+    except ValueError:
+        raise UsageError(f'{what}: expected comma-separated numbers, got {text!r}') from None
+    if count is not None and values.size != count:
+        raise UsageError(f'{what}: expected {count} values, got {values.size}')
+    if not np.all(np.isfinite(values)):
+        raise UsageError(f'{what}: values must be finite')
+    return values
+
+
+def _model(args: argparse.Namespace, config: FixtureConfig) -> FixtureModel:
+    clamps = None
+    if args.clamp_forces:
+        clamps = _floats(args.clamp_forces, len(config.clamps), '--clamp-forces')
+    return FixtureModel(config, clamp_forces=clamps, friction=args.mu,
+                        criterion=args.criterion, damping_ratio=args.damping_ratio,
+                        yield_limit=False if args.no_yield_limit else None)
+
+
+def _condition(args: argparse.Namespace, config: FixtureConfig) -> MillingCondition | None:
+    op = config.operation
+    if op is None and args.rpm is None:
+        return None
+    if op is None:
+        raise UsageError('the config has no operation section; give one in the config')
+    overrides = dict(
+        spindle_speed=args.rpm * 2 * math.pi / 60 if args.rpm else None,
+        feed_per_tooth=args.feed_per_tooth, radial_depth=args.radial_depth,
+        axial_depth=args.axial_depth, milling_mode=args.mode,
+        feed_direction=_floats(args.feed_direction, 3, '--feed-direction')
+        if args.feed_direction else None,
+        coefficients=PRESETS[args.preset] if args.preset else None)
+    try:
+        return MillingCondition.from_operation(op, **overrides)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _machining_point(args: argparse.Namespace, config: FixtureConfig) -> np.ndarray:
+    if args.machining_point:
+        return _floats(args.machining_point, 3, '--machining-point')
+    if config.operation is not None and config.operation.machining_point is not None:
+        return config.operation.machining_point
+    raise UsageError('no machining point: give --machining-point X,Y,Z [m] or '
+                     'operation.machining_point in the config')
+
+
+def _static_json(model: FixtureModel) -> dict:
+    st = model.static
+    contacts = []
+    for e, p, q, d, k, fu, yu in zip(model.config.elements, st.normal_force,
+                                     st.tangential_force, st.contact_deformation,
+                                     model.local_stiffness, st.friction_utilisation,
+                                     st.yield_utilisation, strict=True):
+        contacts.append({
+            'name': e.name, 'role': e.role, 'normal_force_N': float(p),
+            'tangential_force_N': q.tolist(), 'deformation_m': d.tolist(),
+            'stiffness_N_per_m': k.tolist(), 'friction_utilisation': float(fu),
+            'yield_utilisation': float(yu)})
+    return {'residual_N': st.residual, 'relative_residual': st.relative_residual,
+            'applied_load_N': st.applied_load, 'iterations': st.iterations,
+            'complementary_energy_J': st.complementary_energy, 'contacts': contacts}
+
+
+def _format_static(model: FixtureModel) -> list[str]:
+    st = model.static
+    lines = [
+        f'static solution (eq. 3.19): residual {st.residual:.2e} N '
+        f'({st.relative_residual:.1e} of {st.applied_load:.0f} N applied), '
+        f'{st.iterations} iterations, complementary energy '
+        f'{st.complementary_energy * 1e3:.3f} mJ',
+        '  clamp forces [N]: ' + ', '.join(
+            f'{e.name} {f:.1f}' for e, f in zip(model.config.clamps, model.clamp_forces,
+                                                strict=True)) + f'; mu_s = {model.friction:g}',
+        '  contact frame: z = inward normal; deformations from eq. 3.10, stiffness eq. 3.27',
+        f'  {"name":<6} {"P [N]":>9} {"Qx [N]":>9} {"Qy [N]":>9} {"|Q|/muP":>8} '
+        f'{"dx [um]":>8} {"dy [um]":>8} {"dz [um]":>8} {"kx":>7} {"ky":>7} {"kz [N/um]":>9}'
+        f' {"p/S_y":>6}']
+    for e, p, q, d, k, fu, yu in zip(model.config.elements, st.normal_force,
+                                     st.tangential_force, st.contact_deformation,
+                                     model.local_stiffness, st.friction_utilisation,
+                                     st.yield_utilisation, strict=True):
+        lines.append(f'  {e.name:<6} {p:9.1f} {q[0]:9.1f} {q[1]:9.1f} {fu:8.3f} '
+                     f'{d[0] * 1e6:8.2f} {d[1] * 1e6:8.2f} {d[2] * 1e6:8.2f} '
+                     f'{k[0] / 1e6:7.1f} {k[1] / 1e6:7.1f} {k[2] / 1e6:9.1f} {yu:6.2f}')
+    if not model.yield_limit:
+        worst = int(np.argmax(st.yield_utilisation))
+        lines.append(f'  note: yield limit (eq. 3.18) not enforced (model.yield_limit: false); '
+                     f'worst mean contact pressure P/(pi a^2) = '
+                     f'{st.yield_utilisation[worst]:.2f} S_y at {model.names[worst]}')
+    freqs = ', '.join(f'{f:.1f}' for f in model.natural_frequencies)
+    lines.append(f'natural frequencies [Hz]: {freqs}')
+    return lines
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    config = load_config(args.config)
+    model = _model(args, config)
+    condition = None if args.static_only else _condition(args, config)
+    out: dict = {'schema': ANALYZE_SCHEMA, 'config': config.name,
+                 'clamp_forces_N': dict(zip([e.name for e in config.clamps],
+                                            model.clamp_forces.tolist(), strict=True)),
+                 'friction': model.friction, 'criterion': model.criterion,
+                 'damping_ratio': model.damping_ratio, 'yield_limit': model.yield_limit,
+                 'static': _static_json(model),
+                 'natural_frequencies_Hz': model.natural_frequencies.tolist()}
+    lines = [f'fixture: {config.name}', *_format_static(model)]
+    if condition is not None:
+        point = _machining_point(args, config)
+        result = simulate_operation(model, condition, point, revolutions=args.revolutions)
+        m = result.margins
+        out['operation'] = {
+            'spindle_speed_rad_s': condition.spindle_speed,
+            'tooth_passing_frequency_Hz': condition.tooth_passing_frequency,
+            'feed_per_tooth_m': condition.feed_per_tooth,
+            'radial_depth_m': condition.radial_depth, 'axial_depth_m': condition.axial_depth,
+            'milling_mode': condition.milling_mode,
+            'feed_direction': list(map(float, condition.feed_direction)),
+            'machining_point_m': list(map(float, point)),
+            'coefficients': condition.coefficients.source,
+            'duration_s': float(result.time[-1]), 'samples': int(result.time.size),
+            'peak_force_N': np.abs(result.force).max(axis=0).tolist()}
+        out['margins'] = {'stable': m.stable, 'contacts': [
+            {'name': name, 'liftoff_m': float(lv), 'slip_N': float(sv),
+             'status': STATUS_NAMES[int(stt)], 'liftoff_time_s': float(result.time[li]),
+             'slip_time_s': float(result.time[si])}
+            for name, lv, sv, stt, li, si in zip(model.names, m.liftoff, m.slip, m.status,
+                                                 m.liftoff_index, m.slip_index, strict=True)]}
+        rpm = condition.spindle_speed * 60 / (2 * math.pi)
+        lines += ['', f'operation: {rpm:.0f} rpm ({condition.tooth_passing_frequency:.2f} Hz '
+                  f'tooth passing), f_t {condition.feed_per_tooth * 1e3:.4g} mm, a_e '
+                  f'{condition.radial_depth * 1e3:g} mm, a_p {condition.axial_depth * 1e3:g} mm, '
+                  f'{condition.milling_mode} milling, M = [{_vec(point, 1e3, "{:.1f}")}] mm',
+                  f'  {args.revolutions:g} revolutions from rest '
+                  f'({result.time[-1] * 1e3:.1f} ms), '
+                  f'peak force [N] {_vec(np.abs(result.force).max(axis=0), 1.0, "{:.0f}")}',
+                  f'stability (eq. 3.1, {model.criterion} form; > 0 is unstable; Fig. 3.14):',
+                  f'  {"#":>2} {"name":<6} {"lift-off [um]":>14} {"slip [N]":>10}  status']
+        for i, (name, lv, sv, stt) in enumerate(zip(model.names, m.liftoff, m.slip, m.status,
+                                                    strict=True)):
+            lines.append(f'  {i + 1:>2} {name:<6} {lv * 1e6:14.2f} {sv:10.1f}  '
+                         f'{STATUS_NAMES[int(stt)].upper() if stt else "stick"}')
+        lines.append(f'  {"STABLE" if m.stable else "UNSTABLE"}: worst lift-off '
+                     f'{m.liftoff.max() * 1e6:.2f} um, worst slip {m.slip.max():.1f} N')
+        if args.plot:
+            _stem_plot(args.plot, model.names, m, config.name)
+            lines.append(f'wrote {args.plot}')
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        print('\n'.join(lines))
+    return 0
+
+
+def _stem_plot(path: str, names: list[str], margins, title: str) -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    idx = np.arange(1, len(names) + 1)
+    ax1.stem(idx, margins.liftoff * 1e6)
+    ax1.axhline(0, color='k', lw=0.8)
+    ax1.set_ylabel('lift-off max $\\Delta_z$ [µm]')
+    ax2.stem(idx, margins.slip)
+    ax2.axhline(0, color='k', lw=0.8)
+    ax2.set_ylabel('macro-slip [N]')
+    ax2.set_xticks(idx, names)
+    ax2.set_xlabel('contact')
+    fig.suptitle(f'{title}: fixturing dynamic stability (> 0 unstable)')
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def cmd_harmonic(args: argparse.Namespace) -> int:
+    config = load_config(args.config)
+    model = _model(args, config)
+    condition = _condition(args, config)
+    if condition is None:
+        raise UsageError('harmonic analysis needs an operation (config operation section)')
+    point = _machining_point(args, config)
+    lo, hi, step = _floats(args.rpm_range, 3, '--rpm-range')
+    if not 0 < lo < hi or step <= 0:
+        raise UsageError('--rpm-range: expected 0 < start < stop and step > 0')
+    rpm = np.arange(lo, hi + step / 2, step)
+    amp = harmonic_sweep(model, condition, point, rpm * 2 * math.pi / 60)
+    if args.json:
+        print(json.dumps({'schema': HARMONIC_SCHEMA, 'config': config.name,
+                          'natural_frequencies_Hz': model.natural_frequencies.tolist(),
+                          'flutes': condition.tool.flutes, 'rpm': rpm.tolist(),
+                          'amplitude': {n: amp[:, j].tolist() for j, n in enumerate(DOF_NAMES)},
+                          'units': {'dx': 'm', 'dy': 'm', 'dz': 'm', 'rx': 'rad', 'ry': 'rad',
+                                    'rz': 'rad'}}, indent=2))
+    else:
+        print(f'fixture: {config.name}; natural frequencies [Hz]: '
+              + ', '.join(f'{f:.1f}' for f in model.natural_frequencies))
+        print(f'steady-state vibration amplitude (peak, mean force removed) vs spindle speed; '
+              f'{condition.tool.flutes} flutes')
+        print(f'  {"rpm":>7} {"tooth Hz":>9} ' + ' '.join(f'{n + " [um]":>10}' for n in
+                                                          DOF_NAMES[:3])
+              + ' ' + ' '.join(f'{n + " [urad]":>11}' for n in DOF_NAMES[3:]))
+        every = max(1, len(rpm) // 25)
+        for j in range(0, len(rpm), every):
+            print(f'  {rpm[j]:7.0f} {rpm[j] / 60 * condition.tool.flutes:9.1f} '
+                  + ' '.join(f'{a * 1e6:10.3f}' for a in amp[j, :3]) + ' '
+                  + ' '.join(f'{a * 1e6:11.3f}' for a in amp[j, 3:]))
+        peak = int(np.argmax(np.linalg.norm(amp[:, :3], axis=1)))
+        print(f'largest translation amplitude at {rpm[peak]:.0f} rpm')
+    if args.plot:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        for j, n in enumerate(DOF_NAMES[:3]):
+            ax1.semilogy(rpm, amp[:, j] * 1e6, label=n)
+        for j, n in enumerate(DOF_NAMES[3:]):
+            ax2.semilogy(rpm, amp[:, j + 3] * 1e6, label=n)
+        ax1.set_ylabel('translation [µm]')
+        ax2.set_ylabel('rotation [µrad]')
+        ax2.set_xlabel('spindle speed [rpm]')
+        ax1.legend()
+        ax2.legend()
+        fig.suptitle(f'{config.name}: vibration amplitude vs spindle speed (Fig. 3.10)')
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
+        plt.close(fig)
+        if not args.json:
+            print(f'wrote {args.plot}')
+    return 0
+
+
+def _add_model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
+    p.add_argument('--clamp-forces', metavar='F1,F2,...',
+                   help='clamp forces [N] in config order (default: the config values)')
+    p.add_argument('--mu', type=float, help='static friction coefficient (default: config)')
+    p.add_argument('--criterion', choices=['thesis', 'force'],
+                   help='stability criterion form (default: config model.criterion)')
+    p.add_argument('--damping-ratio', type=float, help='modal damping ratio (default: config)')
+    p.add_argument('--no-yield-limit', action='store_true',
+                   help='do not enforce the contact yield limit (eq. 3.18)')
+    g = p.add_argument_group('operation (defaults from the config operation section)')
+    g.add_argument('--rpm', type=float, help='spindle speed [rev/min]')
+    g.add_argument('--feed-per-tooth', type=float, metavar='M', help='[m]')
+    g.add_argument('--radial-depth', type=float, metavar='M', help='a_e [m]')
+    g.add_argument('--axial-depth', type=float, metavar='M', help='a_p [m]')
+    g.add_argument('--mode', choices=['up', 'down'], help='up or down milling')
+    g.add_argument('--feed-direction', metavar='X,Y,Z', help='unit vector, fixture frame')
+    g.add_argument('--machining-point', metavar='X,Y,Z', help='point M [m], fixture frame')
+    g.add_argument('--preset', choices=sorted(PRESETS), help='cutting coefficient preset')
+    p.add_argument('--json', action='store_true', help='machine-readable output (see README)')
+    p.add_argument('--plot', metavar='FILE.png', help='write the plot')
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog='fixture-cell',
@@ -87,6 +358,26 @@ def build_parser() -> argparse.ArgumentParser:
                                       'its elements, workpiece mass and the rank of [S].')
     show.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
     show.set_defaults(func=cmd_show)
+
+    analyze = sub.add_parser(
+        'analyze', help='static solution, natural frequencies and stability of an operation',
+        description='Solve the static model (eq. 3.19), print contact forces, deformations, '
+                    'stiffnesses and natural frequencies; with an operation, simulate it from '
+                    "rest and print each contact's lift-off and slip values (eq. 3.1).")
+    _add_model_options(analyze)
+    analyze.add_argument('--revolutions', type=float, default=2.0,
+                         help='tool revolutions to simulate (default 2, as thesis Fig. 3.14)')
+    analyze.add_argument('--static-only', action='store_true', help='skip the operation')
+    analyze.set_defaults(func=cmd_analyze)
+
+    harmonic = sub.add_parser(
+        'harmonic', help='vibration amplitude versus spindle speed (thesis Fig. 3.10)',
+        description='Steady-state amplitude of each DOF for the periodic milling force, '
+                    'over a range of spindle speeds.')
+    _add_model_options(harmonic)
+    harmonic.add_argument('--rpm-range', default='500,15000,50', metavar='START,STOP,STEP',
+                          help='spindle speeds [rev/min] (default 500,15000,50)')
+    harmonic.set_defaults(func=cmd_harmonic)
     return parser
 
 
@@ -94,9 +385,12 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except ConfigError as exc:
+    except (ConfigError, StaticModelError) as exc:
         print(f'fixture-cell: error: {exc}', file=sys.stderr)
         return 1
+    except UsageError as exc:
+        print(f'fixture-cell: error: {exc}', file=sys.stderr)
+        return 2
 
 
 if __name__ == '__main__':

@@ -175,7 +175,21 @@ class Operation:
     milling_mode: str | None = None          # 'up' or 'down'
     feed_direction: np.ndarray | None = None  # unit vector, fixture frame
     passes: int | None = None
+    machining_point: np.ndarray | None = None   # [m] point M of the first pass (Fig. 3.5)
+    material_preset: str | None = None          # cutting coefficient preset (milling.PRESETS)
     clamp_forces_by_pass: dict[int, tuple[float, ...]] = dataclasses.field(default_factory=dict)
+
+
+CRITERIA = ('thesis', 'force')
+
+
+@dataclasses.dataclass(frozen=True)
+class ModelOptions:
+    """Choices of the physics model (optional ``model`` section of the config)."""
+
+    yield_limit: bool = True         # enforce eq. 3.18 in the static model
+    criterion: str = 'thesis'        # stability criterion form: 'thesis' (3.1) or 'force'
+    damping_ratio: float = 0.0       # modal damping ratio zeta (the thesis neglects damping)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -190,6 +204,7 @@ class FixtureConfig:
     elements: tuple[Element, ...]
     sensors: dict[str, SensorMount]
     operation: Operation | None = None
+    model: ModelOptions = ModelOptions()
     source: pathlib.Path | None = None
 
     @property
@@ -357,7 +372,7 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
     r = _Reader(str(source))
     top = r.mapping(data, '', required=(
         'name', 'gravity', 'materials', 'workpiece', 'friction', 'element_types', 'elements',
-        'sensors'), optional=('description', 'operation'))
+        'sensors'), optional=('description', 'operation', 'model'))
 
     materials = {}
     r.table(top['materials'], 'materials')
@@ -489,12 +504,25 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
                                                              if e.is_clamp]))
                  if top.get('operation') is not None else None)
 
+    model = ModelOptions()
+    if top.get('model') is not None:
+        node = r.mapping(top['model'], 'model', required=(),
+                         optional=('yield_limit', 'criterion', 'damping_ratio'))
+        if 'yield_limit' in node and not isinstance(node['yield_limit'], bool):
+            r.fail('model.yield_limit', f'expected true or false, got {node["yield_limit"]!r}')
+        model = ModelOptions(
+            yield_limit=node.get('yield_limit', True),
+            criterion=r.choice(node.get('criterion', 'thesis'), 'model.criterion', CRITERIA),
+            damping_ratio=r.number(node.get('damping_ratio', 0.0), 'model.damping_ratio',
+                                   0.0, 1.0))
+
     config = FixtureConfig(
         name=r.string(top['name'], 'name'),
         description=str(top.get('description') or ''),
         gravity=r.vector(top['gravity'], 'gravity'), materials=materials, workpiece=workpiece,
         friction_static=mu, element_types=types, elements=tuple(elements), sensors=sensors,
-        operation=operation, source=pathlib.Path(source) if source != '<config>' else None)
+        operation=operation, model=model,
+        source=pathlib.Path(source) if source != '<config>' else None)
 
     rank = int(np.linalg.matrix_rank(config.configuration_matrix()))
     if rank < 6:
@@ -507,7 +535,8 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
     p = 'operation'
     node = r.mapping(node, p, required=(), optional=(
         'tool', 'spindle_speed', 'feed_per_tooth', 'radial_depth', 'axial_depth',
-        'milling_mode', 'feed_direction', 'passes', 'clamp_forces_by_pass'))
+        'milling_mode', 'feed_direction', 'passes', 'clamp_forces_by_pass',
+        'machining_point', 'material_preset'))
     tool = None
     if node.get('tool') is not None:
         t = r.mapping(node['tool'], f'{p}.tool', required=(
@@ -545,6 +574,10 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
                       if node.get('milling_mode') is not None else None),
         feed_direction=direction,
         passes=r.integer(node['passes'], f'{p}.passes', 1) if node.get('passes') else None,
+        machining_point=(r.vector(node['machining_point'], f'{p}.machining_point')
+                         if node.get('machining_point') is not None else None),
+        material_preset=(r.string(node['material_preset'], f'{p}.material_preset')
+                         if node.get('material_preset') is not None else None),
         clamp_forces_by_pass=by_pass)
 
 

@@ -1,0 +1,254 @@
+"""The dynamic model (thesis Section 3.3, eq. 3.3-3.9) and its solution.
+
+[M] q'' + ([dM/dt] + [C]) q' + [K] q = Q(t), q = (dx, dy, dz, rx, ry, rz) the rigid-body
+motion of the workpiece at its CG in fixture axes [m, rad]. [C] is optional modal damping
+(the thesis neglects damping; measured ratios were 3-9 %).
+
+Two integrators:
+
+- :func:`newmark`: Newmark-beta (average acceleration), as the thesis used in Chapters 4
+  and 5; the reference.
+- :class:`StreamingIntegrator`: exact discretisation of the state equation for
+  piecewise-constant matrices and an input that is linear between samples (first-order
+  hold), in complex modal coordinates, batch by batch with the state carried across
+  batches. Each mode is a first-order recursion z_k = e^(lambda h) z_(k-1) + c_k, which is
+  evaluated for a whole batch with a parallel prefix scan (log2 N vector operations).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from scipy import linalg
+
+
+def mass_matrix(mass: float, inertia: np.ndarray) -> np.ndarray:
+    """[M] = diag(m U3, [I]) (eq. 3.3); ``inertia`` [kg m^2] about the CG, fixture axes."""
+    m = np.zeros((6, 6))
+    m[:3, :3] = mass * np.eye(3)
+    m[3:, 3:] = inertia
+    return m
+
+
+def mass_rate_matrix(mass_rate: float, inertia_rate: np.ndarray) -> np.ndarray:
+    """[dM/dt] = diag(dm/dt U3, d[I]/dt) (eq. 3.6) [kg/s, kg m^2/s]."""
+    return mass_matrix(mass_rate, np.asarray(inertia_rate, dtype=float).reshape(3, 3))
+
+
+def box_inertia(mass: float, size: np.ndarray) -> np.ndarray:
+    """Centroidal inertia tensor [kg m^2] of a homogeneous box with edges ``size`` [m]."""
+    a, b, c = np.asarray(size, dtype=float) ** 2
+    return mass / 12.0 * np.diag([b + c, a + c, a + b])
+
+
+def system_stiffness(configuration: np.ndarray, local_stiffness: np.ndarray) -> np.ndarray:
+    """[K] = [S][K_C][S]^T (eq. 3.26); ``local_stiffness`` is (n, 3) k_x, k_y, k_z [N/m]."""
+    kc = np.asarray(local_stiffness, dtype=float).ravel()
+    k = (configuration * kc) @ configuration.T
+    return 0.5 * (k + k.T)
+
+
+@dataclasses.dataclass(frozen=True)
+class Modes:
+    """Undamped modes of (K, M): frequencies [Hz] ascending and M-normalised shapes."""
+
+    frequencies: np.ndarray     # (6,) [Hz]
+    shapes: np.ndarray          # (6, 6) columns: mode shapes with Phi^T M Phi = I
+
+    @property
+    def angular(self) -> np.ndarray:
+        """(6,) natural angular frequencies [rad/s]."""
+        return 2.0 * np.pi * self.frequencies
+
+
+def modal_analysis(stiffness: np.ndarray, mass: np.ndarray) -> Modes:
+    """Solve K phi = omega^2 M phi (generalised symmetric eigenproblem)."""
+    eigenvalues, shapes = linalg.eigh(stiffness, mass)
+    if eigenvalues[0] <= 0:
+        raise ValueError(f'[K] is not positive definite (smallest eigenvalue '
+                         f'{eigenvalues[0]:.3g}): the fixture does not restrain every DOF')
+    return Modes(np.sqrt(eigenvalues) / (2.0 * np.pi), shapes)
+
+
+def modal_damping(stiffness: np.ndarray, mass: np.ndarray, ratio) -> np.ndarray:
+    """[C] with modal damping ratio(s) ``ratio`` (scalar or per mode): M Phi diag(2 zeta w)
+    Phi^T M."""
+    modes = modal_analysis(stiffness, mass)
+    zeta = np.broadcast_to(np.asarray(ratio, dtype=float), (6,))
+    mp = mass @ modes.shapes
+    return (mp * (2.0 * zeta * modes.angular)) @ mp.T
+
+
+def generalized_force(force: np.ndarray, torque: np.ndarray | None,
+                      machining_point: np.ndarray, center_of_mass: np.ndarray) -> np.ndarray:
+    """Q(t) = (F, Gamma + r_m x F) (eq. 3.9), (N, 6) from (N, 3) force [N], torque [N m]
+    about the machining point and the machining point M [m] ((3,) or (N, 3))."""
+    force = np.atleast_2d(force)
+    r_m = np.asarray(machining_point, dtype=float) - np.asarray(center_of_mass, dtype=float)
+    moment = np.cross(np.broadcast_to(r_m, force.shape), force)
+    if torque is not None and np.size(torque):
+        moment = moment + np.atleast_2d(torque)
+    return np.hstack((force, moment))
+
+
+def harmonic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarray,
+                      omega: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """Complex steady-state amplitude (len(omega), 6) of q for Q(t) = Re(load e^(i w t))."""
+    omega = np.atleast_1d(omega)
+    out = np.empty((omega.size, 6), dtype=complex)
+    for j, w in enumerate(omega):
+        dyn = stiffness - w * w * mass + 1j * w * damping
+        out[j] = np.linalg.solve(dyn, load[j] if np.ndim(load) == 2 else load)
+    return out
+
+
+def periodic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarray,
+                      period: float, load: np.ndarray) -> np.ndarray:
+    """Steady-state response q (N, 6) to a periodic generalised force sampled uniformly
+    over one ``period`` [s] ((N, 6), N samples), by superposing its Fourier harmonics."""
+    n = load.shape[0]
+    spectrum = np.fft.rfft(load, axis=0)
+    omega = 2.0 * np.pi * np.arange(spectrum.shape[0]) / period
+    response = np.empty_like(spectrum)
+    for k, w in enumerate(omega):
+        response[k] = np.linalg.solve(stiffness - w * w * mass + 1j * w * damping, spectrum[k])
+    return np.fft.irfft(response, n=n, axis=0)
+
+
+def newmark(mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, load: np.ndarray,
+            dt: float, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
+            substeps: int = 1, beta: float = 0.25, gamma: float = 0.5):
+    """Newmark-beta integration (average acceleration by default) of eq. 3.8.
+
+    ``load`` (N, 6) is sampled every ``dt`` [s] and interpolated linearly for the
+    ``substeps`` inner steps. Returns (q, v, a), each (N, 6), at the sample times.
+    """
+    load = np.asarray(load, dtype=float)
+    h = dt / substeps
+    q = np.zeros(6) if q0 is None else np.array(q0, dtype=float)
+    v = np.zeros(6) if v0 is None else np.array(v0, dtype=float)
+    a = np.linalg.solve(mass, load[0] - damping @ v - stiffness @ q)
+    eff = mass + gamma * h * damping + beta * h * h * stiffness
+    lu = linalg.lu_factor(eff)
+    out_q, out_v, out_a = [np.empty_like(load) for _ in range(3)]
+    out_q[0], out_v[0], out_a[0] = q, v, a
+    for k in range(1, load.shape[0]):
+        for s in range(1, substeps + 1):
+            f = load[k - 1] + (load[k] - load[k - 1]) * (s / substeps)
+            q_pred = q + h * v + (0.5 - beta) * h * h * a
+            v_pred = v + (1.0 - gamma) * h * a
+            a = linalg.lu_solve(lu, f - damping @ v_pred - stiffness @ q_pred)
+            q = q_pred + beta * h * h * a
+            v = v_pred + gamma * h * a
+        out_q[k], out_v[k], out_a[k] = q, v, a
+    return out_q, out_v, out_a
+
+
+def _phi(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """phi1 = (e^x - 1)/x and phi2 = (e^x - 1 - x)/x^2, with series where |x| is small."""
+    small = np.abs(x) < 1e-2
+    xs = np.where(small, 1.0, x)
+    phi1 = np.where(small, 1 + x / 2 + x ** 2 / 6 + x ** 3 / 24 + x ** 4 / 120,
+                    np.expm1(xs) / xs)
+    phi2 = np.where(small, 0.5 + x / 6 + x ** 2 / 24 + x ** 3 / 120 + x ** 4 / 720,
+                    (np.expm1(xs) - xs) / (xs * xs))
+    return phi1, phi2
+
+
+def _prefix_scan(c: np.ndarray, decay: np.ndarray) -> np.ndarray:
+    """y_k = sum_(j<=k) decay^(k-j) c_j along axis 0, all columns at once (Hillis-Steele)."""
+    y = c.copy()
+    power = decay.copy()
+    shift = 1
+    n = y.shape[0]
+    while shift < n:
+        y[shift:] += power * y[:-shift]
+        power = power * power
+        shift *= 2
+    return y
+
+
+class StreamingIntegrator:
+    """Exact streaming solution of eq. 3.8 for batches of samples.
+
+    Set the matrices with :meth:`set_system` (again whenever [M], [dM/dt], [K] or [C]
+    change; the state carries over), then feed :meth:`step` consecutive batches of the
+    generalised force Q (N, 6) sampled every ``dt``. Between two samples Q is taken as
+    linear; the result is exact for that input and constant matrices.
+    """
+
+    def __init__(self, dt: float):
+        if not dt > 0:
+            raise ValueError(f'sample period must be > 0 s, got {dt}')
+        self.dt = float(dt)
+        self._system = None
+        self.reset()
+
+    def reset(self, state: np.ndarray | None = None) -> None:
+        """Start again: the first sample of the next batch has the given (q, q') state."""
+        self.state = np.zeros(12) if state is None else np.asarray(state, dtype=float).copy()
+        self.last_load: np.ndarray | None = None   # Q at the last processed sample
+
+    def set_system(self, mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray) -> None:
+        """Use new matrices from now on: [M], [dM/dt] + [C] (velocity term), [K]."""
+        m_inv = np.linalg.inv(mass)
+        a = np.zeros((12, 12))
+        a[:6, 6:] = np.eye(6)
+        a[6:, :6] = -m_inv @ stiffness
+        a[6:, 6:] = -m_inv @ damping
+        lam, w = np.linalg.eig(a)
+        w_inv = np.linalg.inv(w)
+        if np.linalg.cond(w) > 1e8:
+            raise ValueError('the state matrix is (nearly) defective; modal integration would '
+                             'lose accuracy')
+        h = self.dt
+        decay = np.exp(lam * h)
+        phi1, phi2 = _phi(lam * h)
+        gamma1 = h * phi2
+        gamma0 = h * (phi1 - phi2)
+        self._system = dict(
+            mass=mass, damping=damping, stiffness=stiffness, m_inv=m_inv, eigenvalues=lam,
+            w=w, w_inv=w_inv, decay=decay, gamma0=gamma0, gamma1=gamma1,
+            input=w_inv[:, 6:] @ m_inv)     # modal input matrix: b = input @ Q
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        return self._system['eigenvalues']
+
+    def step(self, load: np.ndarray):
+        """Integrate one batch; returns (q, v, a), each (N, 6), at the batch's samples."""
+        sys_ = self._system
+        if sys_ is None:
+            raise RuntimeError('set_system() first')
+        load = np.asarray(load, dtype=float)
+        b = load @ sys_['input'].T                                   # (N, 12) complex
+        c = np.empty_like(b)
+        c[1:] = sys_['gamma0'] * b[:-1] + sys_['gamma1'] * b[1:]
+        z_state = sys_['w_inv'] @ self.state
+        if self.last_load is None:      # first sample ever: it carries the initial state
+            c[0] = z_state
+        else:
+            c[0] = (sys_['decay'] * z_state + sys_['gamma0'] * (sys_['input'] @ self.last_load)
+                    + sys_['gamma1'] * b[0])
+        z = _prefix_scan(c, sys_['decay'])
+        x = (z @ sys_['w'].T).real
+        q, v = x[:, :6], x[:, 6:]
+        acc = (load - v @ sys_['damping'].T - q @ sys_['stiffness'].T) @ sys_['m_inv'].T
+        self.state = x[-1].copy()
+        self.last_load = load[-1].copy()
+        return q, v, acc
+
+
+def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,
+                               velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
+    """a_A = a_G + alpha x r + omega x (omega x r) (eq. 5.1), (N, 3) [m/s^2] in fixture axes.
+
+    ``velocity`` and ``acceleration`` are (N, 6) q' and q'' (small rotations, so the angular
+    velocity and acceleration are their last three components); r = accelerometer position
+    minus CG [m].
+    """
+    r = np.asarray(position, dtype=float) - np.asarray(center_of_mass, dtype=float)
+    omega, alpha = velocity[:, 3:], acceleration[:, 3:]
+    r_b = np.broadcast_to(r, omega.shape)
+    return acceleration[:, :3] + np.cross(alpha, r_b) + np.cross(omega, np.cross(omega, r_b))

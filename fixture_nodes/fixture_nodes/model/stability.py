@@ -1,0 +1,90 @@
+"""Fixturing dynamic stability criteria (thesis Section 3.2, eq. 3.1 and 3.2).
+
+Per contact i over a window of samples, with d(t) = [S]^T q(t) the dynamic displacement
+in the contact frame and delta the static deformation (eq. 3.10):
+
+    Delta(t) = d(t) - delta                                             (3.2)
+    lift-off value = max_t Delta_z(t)  [m],   > 0 is lift-off
+    slip value     = max_t sqrt((k_x Delta_x)^2 + (k_y Delta_y)^2) - mu k_z |Delta_z|  [N]
+
+That is the ``'thesis'`` form, exactly as written. With Hertz contacts k_z delta_z = 1.5 P,
+so k_z |Delta_z| is not the normal force even at rest. The ``'force'`` form uses the
+actual contact forces, linearised about the static solution: N(t) = P - k_z d_z(t),
+T(t) = Q - k_t d_t(t); lift-off value = -N/k_z (the normal approach left [m], > 0 when
+the contact force would be tensile) and slip value = |T| - mu N. At rest it gives
+|Q| - mu P, the friction reserve the static model computed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from fixture_nodes.model.statics import StaticSolution
+
+STICK, SLIP, LIFTOFF = 0, 1, 2
+CRITERIA = ('thesis', 'force')
+
+
+@dataclasses.dataclass(frozen=True)
+class Margins:
+    """Worst values over one window, per contact (config order)."""
+
+    liftoff: np.ndarray     # (n,) [m] > 0: lift-off
+    slip: np.ndarray        # (n,) [N] > 0: macro-slip
+    status: np.ndarray      # (n,) worst state: STICK, SLIP or LIFTOFF
+    liftoff_index: np.ndarray  # (n,) sample index of the worst lift-off value
+    slip_index: np.ndarray     # (n,) sample index of the worst slip value
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.status == STICK))
+
+
+class StabilityCriteria:
+    """Evaluates eq. 3.1 for windows of workpiece motion, for one static solution."""
+
+    def __init__(self, configuration: np.ndarray, static: StaticSolution,
+                 stiffness: np.ndarray, friction, criterion: str = 'thesis'):
+        if criterion not in CRITERIA:
+            raise ValueError(f'criterion must be one of {", ".join(CRITERIA)}, got {criterion!r}')
+        n = configuration.shape[1] // 3
+        self.criterion = criterion
+        self.configuration = configuration          # [S] 6 x 3n, about the current CG
+        self.stiffness = np.asarray(stiffness, dtype=float)   # (n, 3) composite
+        self.mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,)).copy()
+        self.static = static
+
+    def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
+        """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
+        return (np.asarray(motion) @ self.configuration).reshape(len(motion), -1, 3)
+
+    def values(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Lift-off [m] and slip [N] expressions at every sample: two (N, n) arrays."""
+        d = self.contact_displacement(motion)
+        k = self.stiffness
+        if self.criterion == 'thesis':
+            delta = d - self.static.contact_deformation
+            liftoff = delta[..., 2]
+            tangential = np.hypot(k[:, 0] * delta[..., 0], k[:, 1] * delta[..., 1])
+            slip = tangential - self.mu * k[:, 2] * np.abs(delta[..., 2])
+        else:
+            normal = self.static.normal_force - k[:, 2] * d[..., 2]
+            tx = self.static.tangential_force[:, 0] - k[:, 0] * d[..., 0]
+            ty = self.static.tangential_force[:, 1] - k[:, 1] * d[..., 1]
+            liftoff = -normal / k[:, 2]
+            slip = np.hypot(tx, ty) - self.mu * normal
+        return liftoff, slip
+
+    def evaluate(self, motion: np.ndarray) -> Margins:
+        """Worst lift-off and slip over the window of samples ``motion`` (N, 6) [m, rad]."""
+        motion = np.atleast_2d(motion)
+        if motion.shape[0] == 0:
+            raise ValueError('empty window')
+        liftoff, slip = self.values(motion)
+        li, si = np.argmax(liftoff, axis=0), np.argmax(slip, axis=0)
+        cols = np.arange(liftoff.shape[1])
+        worst_l, worst_s = liftoff[li, cols], slip[si, cols]
+        status = np.where(worst_l > 0, LIFTOFF, np.where(worst_s > 0, SLIP, STICK))
+        return Margins(worst_l, worst_s, status.astype(np.uint8), li, si)

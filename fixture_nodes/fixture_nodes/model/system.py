@@ -1,0 +1,161 @@
+"""The fixture-workpiece system assembled from a config: the thesis Fig. 3.2 procedure.
+
+:class:`FixtureModel` takes a :class:`FixtureConfig`, clamp forces and the workpiece's
+current mass properties, and holds everything derived from them: the static solution
+(eq. 3.19), local and system stiffness (3.27, 3.26), [M] and [dM/dt] (3.3, 3.6), the
+modes, and the stability criteria (3.1). Nodes and the CLI use it; nothing here
+imports rclpy.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from fixture_nodes.model import dynamics
+from fixture_nodes.model.config import BoxShape, FixtureConfig
+from fixture_nodes.model.contact import ContactLaw
+from fixture_nodes.model.milling import milling_forces, MillingCondition
+from fixture_nodes.model.stability import Margins, StabilityCriteria
+from fixture_nodes.model.statics import solve_static, StaticSolution
+
+
+@dataclasses.dataclass(frozen=True)
+class MassState:
+    """Mass properties of the workpiece at one instant (fixture frame, SI)."""
+
+    mass: float                    # [kg]
+    center_of_mass: np.ndarray     # [m]
+    inertia: np.ndarray            # (3, 3) [kg m^2] about the CG, fixture axes
+    mass_rate: float = 0.0         # [kg/s]
+    inertia_rate: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((3, 3)))
+
+    @classmethod
+    def initial(cls, config: FixtureConfig) -> MassState:
+        """The uncut workpiece: homogeneous box or mesh of the config's material."""
+        wp = config.workpiece
+        shape = wp.shape
+        if isinstance(shape, BoxShape):
+            return cls(wp.mass, shape.center.copy(), dynamics.box_inertia(wp.mass, shape.size))
+        mesh = shape.mesh.copy()
+        mesh.density = float(wp.material.density)
+        return cls(float(mesh.mass), np.asarray(mesh.center_mass, dtype=float),
+                   np.asarray(mesh.moment_inertia, dtype=float))
+
+
+class FixtureModel:
+    """Static solution, stiffness, inertia and modes of one fixture state."""
+
+    def __init__(self, config: FixtureConfig, clamp_forces=None,
+                 mass_state: MassState | None = None, workpiece_stiffness=math.inf,
+                 friction: float | None = None, criterion: str | None = None,
+                 damping_ratio: float | None = None, yield_limit: bool | None = None,
+                 warm_start: StaticSolution | None = None):
+        self.config = config
+        self.names = [e.name for e in config.elements]
+        self.clamp_mask = np.array([e.is_clamp for e in config.elements])
+        self.clamp_forces = (np.array([e.force for e in config.clamps], dtype=float)
+                             if clamp_forces is None else np.asarray(clamp_forces, dtype=float))
+        self.mass_state = mass_state or MassState.initial(config)
+        self.friction = config.friction_static if friction is None else float(friction)
+        options = config.model
+        self.criterion = criterion or options.criterion
+        self.damping_ratio = options.damping_ratio if damping_ratio is None else damping_ratio
+        self.yield_limit = options.yield_limit if yield_limit is None else yield_limit
+        self.law = ContactLaw.from_config(config)
+        cg = self.mass_state.center_of_mass
+        self.configuration = config.configuration_matrix(cg)
+        weight = self.mass_state.mass * config.gravity
+        self.static = solve_static(
+            self.configuration, self.law, self.clamp_mask, self.clamp_forces, weight,
+            self.friction, self.names, x0=None if warm_start is None else warm_start.forces,
+            yield_limit=self.yield_limit)
+        self.local_stiffness = self.law.stiffness(self.static.normal_force, workpiece_stiffness)
+        self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
+                                                          self.local_stiffness)
+        ms = self.mass_state
+        self.mass_matrix = dynamics.mass_matrix(ms.mass, ms.inertia)
+        self.mass_rate_matrix = dynamics.mass_rate_matrix(ms.mass_rate, ms.inertia_rate)
+        self.modes = dynamics.modal_analysis(self.stiffness_matrix, self.mass_matrix)
+        self.damping_matrix = (dynamics.modal_damping(self.stiffness_matrix, self.mass_matrix,
+                                                      self.damping_ratio)
+                               if self.damping_ratio > 0 else np.zeros((6, 6)))
+
+    @property
+    def natural_frequencies(self) -> np.ndarray:
+        """[Hz] ascending."""
+        return self.modes.frequencies
+
+    @property
+    def velocity_matrix(self) -> np.ndarray:
+        """[dM/dt] + [C], the coefficient of q' in eq. 3.8."""
+        return self.mass_rate_matrix + self.damping_matrix
+
+    def criteria(self, criterion: str | None = None) -> StabilityCriteria:
+        return StabilityCriteria(self.configuration, self.static, self.local_stiffness,
+                                 self.friction, criterion or self.criterion)
+
+    def integrator(self, dt: float) -> dynamics.StreamingIntegrator:
+        integ = dynamics.StreamingIntegrator(dt)
+        integ.set_system(self.mass_matrix, self.velocity_matrix, self.stiffness_matrix)
+        return integ
+
+    def generalized_force(self, force, torque, machining_point) -> np.ndarray:
+        return dynamics.generalized_force(force, torque, machining_point,
+                                          self.mass_state.center_of_mass)
+
+
+@dataclasses.dataclass(frozen=True)
+class OperationResult:
+    """Simulated response to a milling operation over a time window."""
+
+    time: np.ndarray           # (N,) [s]
+    force: np.ndarray          # (N, 3) [N] tool on workpiece
+    torque: np.ndarray         # (N, 3) [N m] about M
+    motion: np.ndarray         # (N, 6) q [m, rad]
+    velocity: np.ndarray       # (N, 6)
+    acceleration: np.ndarray   # (N, 6)
+    margins: Margins
+
+
+def simulate_operation(model: FixtureModel, condition: MillingCondition,
+                       machining_point: np.ndarray, revolutions: float = 2.0,
+                       samples_per_tooth: int = 64, criterion: str | None = None,
+                       ) -> OperationResult:
+    """Response of the workpiece from rest over ``revolutions`` of the tool with the
+    mechanistic milling force applied at ``machining_point`` M [m] (thesis Fig. 3.14)."""
+    dt = condition.tooth_period / samples_per_tooth
+    n = int(round(revolutions * condition.tool.flutes * samples_per_tooth)) + 1
+    t = np.arange(n) * dt
+    force, torque = milling_forces(condition, t)
+    load = model.generalized_force(force, torque, machining_point)
+    q, v, a = model.integrator(dt).step(load)
+    margins = model.criteria(criterion).evaluate(q)
+    return OperationResult(t, force, torque, q, v, a, margins)
+
+
+def harmonic_sweep(model: FixtureModel, condition: MillingCondition,
+                   machining_point: np.ndarray, spindle_speeds: np.ndarray,
+                   samples_per_tooth: int = 32) -> np.ndarray:
+    """Steady-state vibration amplitude (peak |q_j| over a revolution) of each DOF versus
+    spindle speed [rad/s]: (len(spindle_speeds), 6) [m, rad] (thesis Fig. 3.10).
+
+    The periodic milling force of one revolution (runout makes the revolution the period)
+    is decomposed into harmonics and each one is applied to (K - w^2 M + i w C)^-1.
+    """
+    out = np.empty((len(spindle_speeds), 6))
+    damping = model.velocity_matrix
+    for j, speed in enumerate(spindle_speeds):
+        cond = dataclasses.replace(condition, spindle_speed=float(speed))
+        period = 2.0 * math.pi / speed
+        samples = samples_per_tooth * cond.tool.flutes
+        t = np.arange(samples) * period / samples
+        force, torque = milling_forces(cond, t)
+        load = model.generalized_force(force, torque, machining_point)
+        load = load - load.mean(axis=0)          # the static part is not vibration
+        q = dynamics.periodic_response(model.stiffness_matrix, model.mass_matrix, damping,
+                                       period, load)
+        out[j] = np.abs(q).max(axis=0)
+    return out
