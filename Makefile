@@ -19,6 +19,9 @@ demo: setup
 test: setup
 	@$(ENV) python -m pytest $(PYTEST_ARGS)
 
+bench: setup
+	@$(ENV) python bench/bench_dynamics.py
+
 lint: setup
 	@$(ENV) ruff check .
 

@@ -84,9 +84,14 @@ def generalized_force(force: np.ndarray, torque: np.ndarray | None,
                       machining_point: np.ndarray, center_of_mass: np.ndarray) -> np.ndarray:
     """Q(t) = (F, Gamma + r_m x F) (eq. 3.9), (N, 6) from (N, 3) force [N], torque [N m]
     about the machining point and the machining point M [m] ((3,) or (N, 3))."""
-    force = np.atleast_2d(force)
+    force = np.atleast_2d(np.asarray(force, dtype=float))
     r_m = np.asarray(machining_point, dtype=float) - np.asarray(center_of_mass, dtype=float)
-    moment = np.cross(np.broadcast_to(r_m, force.shape), force)
+    if r_m.ndim == 1:       # one point for the batch: r x F = F @ skew(r)^T, one BLAS call
+        skew = np.array([[0.0, -r_m[2], r_m[1]], [r_m[2], 0.0, -r_m[0]],
+                         [-r_m[1], r_m[0], 0.0]])
+        moment = force @ skew.T
+    else:
+        moment = np.cross(r_m, force)
     if torque is not None and np.size(torque):
         moment = moment + np.atleast_2d(torque)
     return np.hstack((force, moment))
@@ -156,13 +161,36 @@ def _phi(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return phi1, phi2
 
 
-def _prefix_scan(c: np.ndarray, decay: np.ndarray) -> np.ndarray:
-    """y_k = sum_(j<=k) decay^(k-j) c_j along axis 0, all columns at once (Hillis-Steele)."""
-    y = c.copy()
+def _prefix_scan(c: np.ndarray, decay: np.ndarray, block: int = 32) -> np.ndarray:
+    """y_k = sum_(j<=k) decay^(k-j) c_j along axis 0, for all columns at once.
+
+    Two levels: a Hillis-Steele scan inside blocks of ``block`` samples (log2(block)
+    vector operations on the whole batch), the same scan over the block totals, and one
+    operation that adds each block's carry-in. |decay| <= 1, so every power is bounded.
+    """
+    n, m = c.shape
+    if n <= block:
+        return _hillis_steele(c.copy(), decay)
+    nb = -(-n // block)
+    y = np.zeros((nb * block, m), dtype=c.dtype)
+    y[:n] = c
+    y = y.reshape(nb, block, m)
     power = decay.copy()
     shift = 1
-    n = y.shape[0]
-    while shift < n:
+    while shift < block:
+        y[:, shift:] += power * y[:, :-shift]
+        power = power * power
+        shift *= 2
+    totals = _hillis_steele(y[:, -1].copy(), power)      # power = decay^block
+    carry_in = decay ** np.arange(1, block + 1)[:, None]  # (block, m)
+    y[1:] += carry_in[None] * totals[:-1, None, :]
+    return y.reshape(-1, m)[:n]
+
+
+def _hillis_steele(y: np.ndarray, decay: np.ndarray) -> np.ndarray:
+    power = decay.copy()
+    shift = 1
+    while shift < y.shape[0]:
         y[shift:] += power * y[:-shift]
         power = power * power
         shift *= 2
@@ -191,29 +219,53 @@ class StreamingIntegrator:
         self.last_load: np.ndarray | None = None   # Q at the last processed sample
 
     def set_system(self, mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray) -> None:
-        """Use new matrices from now on: [M], [dM/dt] + [C] (velocity term), [K]."""
+        """Use new matrices from now on: [M], [dM/dt] + [C] (velocity term), [K].
+
+        They apply from the last processed sample on (the interval to the next batch's
+        first sample already uses them).
+        """
         m_inv = np.linalg.inv(mass)
         a = np.zeros((12, 12))
         a[:6, 6:] = np.eye(6)
         a[6:, :6] = -m_inv @ stiffness
         a[6:, 6:] = -m_inv @ damping
         lam, w = np.linalg.eig(a)
-        w_inv = np.linalg.inv(w)
         if np.linalg.cond(w) > 1e8:
             raise ValueError('the state matrix is (nearly) defective; modal integration would '
                              'lose accuracy')
+        w_inv = np.linalg.inv(w)
+        upper = lam.imag > 0
+        if np.count_nonzero(upper) == 6:
+            # Oscillatory modes come in conjugate pairs: integrate one of each and take
+            # x = 2 Re(W z); half the work.
+            keep, factor = np.flatnonzero(upper), 2.0
+        else:                                    # overdamped modes: keep all twelve
+            keep, factor = np.arange(12), 1.0
+        lam, w, w_inv = lam[keep], w[:, keep], w_inv[keep]
         h = self.dt
         decay = np.exp(lam * h)
         phi1, phi2 = _phi(lam * h)
-        gamma1 = h * phi2
-        gamma0 = h * (phi1 - phi2)
+        modal_input = w_inv[:, 6:] @ m_inv                 # b = modal_input @ Q
+        # Real matrices acting on interleaved (re, im) columns, so that every product of
+        # the batch loop is a real BLAS call: b = Q @ input_ri viewed as complex, and
+        # x = z.view(float) @ output_ri.
+        input_ri = np.empty((6, 2 * keep.size))
+        input_ri[:, 0::2] = modal_input.real.T
+        input_ri[:, 1::2] = modal_input.imag.T
+        output_ri = np.empty((2 * keep.size, 12))
+        output_ri[0::2] = factor * w.real.T
+        output_ri[1::2] = -factor * w.imag.T
+        # q'' = M^-1 (Q - D q' - K q) = Q @ acc_load + x @ acc_state
+        acc_load = m_inv.T
+        acc_state = -np.vstack((stiffness.T, damping.T)) @ m_inv.T
         self._system = dict(
-            mass=mass, damping=damping, stiffness=stiffness, m_inv=m_inv, eigenvalues=lam,
-            w=w, w_inv=w_inv, decay=decay, gamma0=gamma0, gamma1=gamma1,
-            input=w_inv[:, 6:] @ m_inv)     # modal input matrix: b = input @ Q
+            mass=mass, damping=damping, stiffness=stiffness, eigenvalues=lam, w_inv=w_inv,
+            decay=decay, gamma0=h * (phi1 - phi2), gamma1=h * phi2, modal_input=modal_input,
+            input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state)
 
     @property
     def eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of the state matrix that are integrated (one per conjugate pair)."""
         return self._system['eigenvalues']
 
     def step(self, load: np.ndarray):
@@ -221,23 +273,24 @@ class StreamingIntegrator:
         sys_ = self._system
         if sys_ is None:
             raise RuntimeError('set_system() first')
-        load = np.asarray(load, dtype=float)
-        b = load @ sys_['input'].T                                   # (N, 12) complex
+        load = np.ascontiguousarray(load, dtype=float)
+        b = (load @ sys_['input_ri']).view(complex)                 # (N, modes)
         c = np.empty_like(b)
-        c[1:] = sys_['gamma0'] * b[:-1] + sys_['gamma1'] * b[1:]
+        c[1:] = sys_['gamma0'] * b[:-1]
+        c[1:] += sys_['gamma1'] * b[1:]
         z_state = sys_['w_inv'] @ self.state
         if self.last_load is None:      # first sample ever: it carries the initial state
             c[0] = z_state
         else:
-            c[0] = (sys_['decay'] * z_state + sys_['gamma0'] * (sys_['input'] @ self.last_load)
+            c[0] = (sys_['decay'] * z_state + sys_['gamma0'] * (sys_['modal_input']
+                                                                @ self.last_load)
                     + sys_['gamma1'] * b[0])
         z = _prefix_scan(c, sys_['decay'])
-        x = (z @ sys_['w'].T).real
-        q, v = x[:, :6], x[:, 6:]
-        acc = (load - v @ sys_['damping'].T - q @ sys_['stiffness'].T) @ sys_['m_inv'].T
+        x = z.view(float) @ sys_['output_ri']
+        acc = load @ sys_['acc_load'] + x @ sys_['acc_state']
         self.state = x[-1].copy()
         self.last_load = load[-1].copy()
-        return q, v, acc
+        return x[:, :6], x[:, 6:], acc
 
 
 def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,

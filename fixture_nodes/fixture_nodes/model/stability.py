@@ -55,6 +55,19 @@ class StabilityCriteria:
         self.stiffness = np.asarray(stiffness, dtype=float)   # (n, 3) composite
         self.mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,)).copy()
         self.static = static
+        k = self.stiffness
+        s = configuration
+        # Per-component columns of [S], pre-scaled by the stiffness where the criterion
+        # multiplies by it, so that evaluating a window is three matrix products.
+        self._sz = np.ascontiguousarray(s[:, 2::3])
+        self._kx_sx = np.ascontiguousarray(s[:, 0::3] * k[:, 0])
+        self._ky_sy = np.ascontiguousarray(s[:, 1::3] * k[:, 1])
+        if criterion == 'thesis':
+            delta = static.contact_deformation
+            self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
+        else:   # T = Q - k d: -(k d - Q)
+            self._offset = (-static.tangential_force[:, 0], -static.tangential_force[:, 1],
+                            static.normal_force / k[:, 2])
 
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
@@ -62,19 +75,17 @@ class StabilityCriteria:
 
     def values(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lift-off [m] and slip [N] expressions at every sample: two (N, n) arrays."""
-        d = self.contact_displacement(motion)
-        k = self.stiffness
+        q = np.asarray(motion, dtype=float)
+        ox, oy, oz = self._offset
+        tx = q @ self._kx_sx - ox            # thesis: k_x Delta_x; force: -(T_x)
+        ty = q @ self._ky_sy - oy
+        dz = q @ self._sz - oz               # thesis: Delta_z; force: -N / k_z
+        liftoff = dz
+        kz_mu = self.mu * self.stiffness[:, 2]
         if self.criterion == 'thesis':
-            delta = d - self.static.contact_deformation
-            liftoff = delta[..., 2]
-            tangential = np.hypot(k[:, 0] * delta[..., 0], k[:, 1] * delta[..., 1])
-            slip = tangential - self.mu * k[:, 2] * np.abs(delta[..., 2])
+            slip = np.sqrt(tx * tx + ty * ty) - kz_mu * np.abs(dz)
         else:
-            normal = self.static.normal_force - k[:, 2] * d[..., 2]
-            tx = self.static.tangential_force[:, 0] - k[:, 0] * d[..., 0]
-            ty = self.static.tangential_force[:, 1] - k[:, 1] * d[..., 1]
-            liftoff = -normal / k[:, 2]
-            slip = np.hypot(tx, ty) - self.mu * normal
+            slip = np.sqrt(tx * tx + ty * ty) + kz_mu * dz      # |T| - mu N, N = -k_z dz
         return liftoff, slip
 
     def evaluate(self, motion: np.ndarray) -> Margins:
