@@ -182,7 +182,7 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         objective, z0, jac=True, method='SLSQP', bounds=bounds,
         constraints=[{'type': 'eq', 'fun': lambda z: a_free @ z + b, 'jac': lambda z: a_free},
                      {'type': 'ineq', 'fun': cone, 'jac': cone_jac}],
-        options={'ftol': 1e-9, 'maxiter': 500})
+        options={'ftol': 1e-12, 'maxiter': 500})
     forces = unpack(result.x).copy() * s
     applied = float(np.linalg.norm(weight) + clamp_forces.sum())
     residual = float(np.linalg.norm(configuration @ forces + wrench))
