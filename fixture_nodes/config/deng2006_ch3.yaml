@@ -84,22 +84,23 @@ operation:
   feed_per_tooth: 6.0e-4              # [m] derived from Table 3.4 feed rate 100 mm/s
   radial_depth: 0.0127                # [m] Table 3.4: 12.7 mm
   axial_depth: 0.005                  # [m] Table 3.4: 5 mm
-  # Assumption: down (climb) milling with feed +Y. The thesis does not state the
-  # mode or sign; with a standard clockwise spindle, the first pass at the right
-  # (+X) edge and feed +Y is climb milling with the material on the +X side of the
-  # tool. Note: with these assumptions the mechanistic model gives the largest
-  # force along +X (tangential force at tooth entry) and a smaller -Y feed force;
-  # the thesis' Fig. 3.11 (lost) had +Y dominant, so its tool path differed.
+  # Assumption: down (climb) milling with feed -Y. The thesis does not state the
+  # mode or sign. With a 12.7 mm step-over and a 25.4 mm tool, pass i has its tool
+  # axis at x = 150 - 12.7 (i - 1) mm, half outside the remaining material, which lies
+  # on its -X side; with a clockwise spindle that is down milling when the feed is -Y.
+  # The mechanistic force on the part is then largest along -X (into L1, L2) with a +Y
+  # feed component pushing it against L3, as Section 3.6.5 describes.
   milling_mode: down
-  feed_direction: [0.0, 1.0, 0.0]     # Section 3.6.1: passes along the Y axis (sign assumed)
+  feed_direction: [0.0, -1.0, 0.0]     # Section 3.6.1: passes along the Y axis (sign assumed)
   # Section 3.6.1: 30 depth levels x 20 passes per level = 600 passes in total;
   # "first pass" = pass 1, "last pass" = pass 600.
   passes: 600
-  # Machining point M of the first pass (Fig. 3.5), assumption: tool axis at
-  # x = 150 - 12.7 mm (radial depth = tool radius), mid-length y = 0, tip at
-  # z = 150 - 5 mm; M = centre of the engaged arc (45 deg from the feed, at
-  # r = 12.7 mm) at mid axial depth: (137.3 + 9.0, 0 + 9.0, 147.5) mm.
-  machining_point: [0.1463, 0.009, 0.1475]   # [m]
+  # Machining point M of the first pass (Fig. 3.5), assumption: tool axis on the
+  # edge x = 150 mm (12.7 mm radial depth = tool radius), mid-length y = 0, tip at
+  # z = 150 - 5 mm; M = centre of the engaged arc (immersion 90-180 deg, its middle
+  # 45 deg between +feed (-Y) and -X, at r = 12.7 mm) at mid axial depth:
+  # (150 - 9.0, 0 - 9.0, 147.5) mm.
+  machining_point: [0.141, -0.009, 0.1475]   # [m]
   material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
   # Section 3.6.5: stable clamp forces [C1, C2] in N.
   # (Unstable example, Fig. 3.14: first pass with [1646, 6082] N -> lift-off at L6,

@@ -93,15 +93,18 @@ operation:
   feed_per_tooth: 2.3076923e-4        # [m] derived from Table 7.3 feed rate 100 mm/s
   radial_depth: 0.0127                # [m] Table 7.3: 12.7 mm
   axial_depth: 0.005                  # [m] Table 7.3: 5 mm
-  # Assumption: down (climb) milling with feed +Y, as in Ch. 3 (same layout
-  # type, first pass at the right (+X) end, passes along Y); the thesis states
-  # neither the mode nor the sign.
+  # Assumption: down (climb) milling with feed -Y, as in Ch. 3 (same layout
+  # type, first pass at the right (+X) end, passes along Y, material on the -X side
+  # of the tool); the thesis states neither the mode nor the sign.
   milling_mode: down
-  feed_direction: [0.0, 1.0, 0.0]     # Section 7.4.1: tool travels along the Y axis (sign assumed)
+  feed_direction: [0.0, -1.0, 0.0]     # Section 7.4.1: tool travels along the Y axis (sign assumed)
   # passes: not given (step dimensions were in the lost Fig. 7.3b), omitted.
-  # Machining point M of the first pass, assumption as in Ch. 3: tool axis at
-  # x = 150 - 12.7 mm, y = 0, tip 5 mm below the top face z = 150 mm.
-  machining_point: [0.1463, 0.009, 0.1475]   # [m]
+  # Machining point M of the first pass (Fig. 3.5), assumption: tool axis on the
+  # edge x = 150 mm (12.7 mm radial depth = tool radius), mid-length y = 0, tip at
+  # z = 150 - 5 mm; M = centre of the engaged arc (immersion 90-180 deg, its middle
+  # 45 deg between +feed (-Y) and -X, at r = 12.7 mm) at mid axial depth:
+  # (150 - 9.0, 0 - 9.0, 147.5) mm.
+  machining_point: [0.141, -0.009, 0.1475]   # [m]
   material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
   # PSO-optimal clamp forces [C1, C2, C3] in N (Sec. 7.4.3, Fig. 7.6):
   #   first pass: [4144.0, 3860.1, 3143.5]  (lowest natural frequency 454.90 Hz)
