@@ -24,6 +24,7 @@ setup(
     entry_points={
         'console_scripts': [
             'fixture-cell = fixture_nodes.cli:main',
+            'bag_player = fixture_nodes.bag_player:play_main',
         ],
     },
 )

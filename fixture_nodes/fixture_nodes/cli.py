@@ -322,6 +322,93 @@ def cmd_harmonic(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_toolpath(args: argparse.Namespace) -> int:
+    from fixture_nodes.model import toolpath as tp
+    config = load_config(args.config)
+    try:
+        if args.kind == 'step':
+            path = tp.step_milling(config, args.width, args.depth, args.stepover,
+                                   args.level_depth, args.feed_rate, args.direction)
+        elif args.kind == 'slot':
+            path = tp.slot_milling(config, args.x, args.depth, args.level_depth,
+                                   args.feed_rate)
+        else:
+            path = tp.pocketing(config, _floats(args.center, 2, '--center'),
+                                _floats(args.size, 2, '--size'), args.depth, args.level_depth,
+                                args.stepover, args.feed_rate)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    path.save(args.out)
+    cut = np.linalg.norm(np.diff(path.points, axis=0), axis=1)[path.cutting[1:]].sum()
+    print(f'wrote {args.out}: {path.operation_id}, {len(path.x)} waypoints, '
+          f'{int(path.pass_index.max())} passes, {cut:.3f} m cutting at '
+          f'{path.feed_rate * 1e3:.1f} mm/s, {path.time_from_start[-1]:.1f} s')
+    return 0
+
+
+def cmd_geometry(args: argparse.Namespace) -> int:
+    from fixture_nodes.model import geometry as geo
+    from fixture_nodes.model.toolpath import ToolPath
+    config = load_config(args.config)
+    try:
+        path = ToolPath.load(args.path)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    solid = None
+    try:
+        if args.stl or args.no_cache:
+            schedule, solid = geo.build_schedule(config, path, args.increment, keep_solid=True)
+            cached = False
+        else:
+            schedule, cached = geo.cached_schedule(config, path, args.increment,
+                                                   cache_dir=args.cache_dir)
+    except geo.GeometryError as exc:
+        print(f'fixture-cell: error: {exc}', file=sys.stderr)
+        return 1
+    rows = schedule.pass_rows()
+    passes = [p for p in sorted(rows) if p > 0]
+    every = args.every or max(1, len(passes) // 30)
+    shown = [p for i, p in enumerate(passes) if i % every == 0 or p == passes[-1]]
+    if args.json:
+        print(json.dumps({'schema': 'fixture-cell/geometry/1', 'config': config.name,
+                          'operation_id': path.operation_id, 'rows': len(schedule),
+                          'passes': [{'pass_index': p, **_row_json(schedule, rows[p])}
+                                     for p in passes],
+                          'warnings': list(schedule.warnings)}, indent=2))
+    else:
+        print(f'{config.name}: {path.operation_id}, {len(schedule)} increments '
+              f'({"from cache" if cached else "computed"}); initial mass '
+              f'{schedule.mass[0]:.3f} kg')
+        print(f'  {"pass":>5} {"t [s]":>9} {"mass [kg]":>10} {"removed":>8} '
+              f'{"CG x,y,z [mm]":>26} {"Ixx,Iyy,Izz [kg m^2]":>27}')
+        for p in shown:
+            i = rows[p]
+            cg = schedule.center_of_mass[i] * 1e3
+            ii = np.diag(schedule.inertia[i])
+            print(f'  {p:>5} {schedule.time[i]:9.2f} {schedule.mass[i]:10.3f} '
+                  f'{schedule.removed_fraction[i] * 100:7.2f}% '
+                  f'{cg[0]:8.2f} {cg[1]:8.2f} {cg[2]:8.2f} '
+                  f'{ii[0]:9.4f} {ii[1]:8.4f} {ii[2]:8.4f}')
+        print(f'removed {schedule.removed_fraction[-1] * 100:.2f} % of the volume '
+              f'({(schedule.volume[0] - schedule.volume[-1]) * 1e6:.1f} cm^3)')
+        for w in schedule.warnings:
+            print(f'warning: {w}')
+    if args.stl:
+        geo.to_trimesh(solid).export(args.stl)
+        if not args.json:
+            print(f'wrote {args.stl}')
+    return 0
+
+
+def _row_json(schedule, i: int) -> dict:
+    return {'time_s': float(schedule.time[i]), 'mass_kg': float(schedule.mass[i]),
+            'volume_m3': float(schedule.volume[i]),
+            'removed_fraction': float(schedule.removed_fraction[i]),
+            'center_of_mass_m': schedule.center_of_mass[i].tolist(),
+            'inertia_kg_m2': schedule.inertia[i].ravel().tolist(),
+            'principal_axes_xyzw': schedule.principal_axes[i].tolist()}
+
+
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
     p.add_argument('--clamp-forces', metavar='F1,F2,...',
@@ -378,10 +465,62 @@ def build_parser() -> argparse.ArgumentParser:
     harmonic.add_argument('--rpm-range', default='500,15000,50', metavar='START,STOP,STEP',
                           help='spindle speeds [rev/min] (default 500,15000,50)')
     harmonic.set_defaults(func=cmd_harmonic)
+
+    toolpath = sub.add_parser(
+        'toolpath', help='write the tool path of a thesis operation (YAML or JSON)',
+        description='Generate step milling (Ch. 3, 7), slot milling (Ch. 6) or pocketing '
+                    "(Ch. 5) on the config's box workpiece with its operation tool. "
+                    'Lengths in m.')
+    toolpath.add_argument('kind', choices=['step', 'slot', 'pocket'])
+    toolpath.add_argument('--config', required=True, help='fixture configuration YAML')
+    toolpath.add_argument('--out', required=True, help='output file (.yaml/.yml or .json)')
+    toolpath.add_argument('--feed-rate', type=float, help='[m/s] (default: from the config '
+                          'operation feed per tooth and spindle speed)')
+    toolpath.add_argument('--depth', type=float, default=0.150, help='total depth [m]')
+    toolpath.add_argument('--level-depth', type=float, default=0.005,
+                          help='depth per level [m]')
+    toolpath.add_argument('--width', type=float, default=0.254, help='step: width [m]')
+    toolpath.add_argument('--stepover', type=float, default=0.0127,
+                          help='step/pocket: distance between passes [m]')
+    toolpath.add_argument('--direction', type=float, choices=[-1.0, 1.0], default=-1.0,
+                          help='step: feed along -Y (-1, down milling) or +Y (1)')
+    toolpath.add_argument('--x', type=float, default=0.0, help='slot: position [m]')
+    toolpath.add_argument('--center', default='0,0', help='pocket: centre X,Y [m]')
+    toolpath.add_argument('--size', default='0.1,0.1', help='pocket: size X,Y [m]')
+    toolpath.set_defaults(func=cmd_toolpath)
+
+    geometry = sub.add_parser(
+        'geometry', help='material removal along a tool path: mass properties per pass',
+        description='Cut the tool path out of the workpiece (manifold3d) and print mass, '
+                    'removed fraction, CG and inertia per pass; cached by path and config.')
+    geometry.add_argument('config', metavar='CONFIG')
+    geometry.add_argument('path', metavar='PATH', help='tool path file (fixture-cell toolpath)')
+    geometry.add_argument('--increment', type=float,
+                          help='longest cut removed at once [m] (default: tool diameter)')
+    geometry.add_argument('--every', type=int, help='print every Nth pass (default: ~30 rows)')
+    geometry.add_argument('--stl', metavar='FILE.stl', help='export the final part')
+    geometry.add_argument('--json', action='store_true', help='every pass, machine-readable')
+    geometry.add_argument('--no-cache', action='store_true', help='recompute, do not cache')
+    geometry.add_argument('--cache-dir', help='schedule cache directory (default '
+                          '$FIXTURE_CELL_CACHE or ~/.cache/fixture-cell)')
+    geometry.set_defaults(func=cmd_geometry)
+
+    # Listed here for --help; main() hands their arguments to the player and recorder.
+    sub.add_parser('play', help='replay a bag (MCAP or sqlite3) as raw CDR, with /clock '
+                   '(fixture-cell play --help)', add_help=False)
+    sub.add_parser('record', help='record topics to an MCAP bag (fixture-cell record --help)',
+                   add_help=False)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == 'play':
+        from fixture_nodes.bag_player import play_main
+        return play_main(argv[1:], prog='fixture-cell play')
+    if argv and argv[0] == 'record':
+        from fixture_nodes.recorder import record_main
+        return record_main(argv[1:], prog='fixture-cell record')
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

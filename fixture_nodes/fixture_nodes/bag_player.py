@@ -1,0 +1,540 @@
+"""Replay a rosbag2 bag (MCAP or sqlite3, directory or single file) onto the ROS graph.
+
+Messages are read with rosbags as raw CDR and published unchanged through rclpy
+publishers of the recorded types; ``/clock`` (rosgraph_msgs/Clock) follows the bag time.
+Modes: real time (default), ``--rate FACTOR``, ``--as-fast-as-possible`` (reliable, deep
+history, paced by subscriber acknowledgements so reliable subscribers lose nothing).
+
+Usable in-process (:class:`BagPlayer`) and as the ``bag_player`` / ``fixture-cell play``
+command (:func:`play_main`).
+"""
+
+import argparse
+from collections.abc import Callable, Iterator, Sequence
+import dataclasses
+import importlib
+import pathlib
+import signal
+import sys
+import threading
+import time
+from typing import Any, TextIO
+
+import rclpy
+from rclpy.context import Context
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.interfaces import Connection, Qos, QosDurability, QosReliability
+from rosbags.rosbag2 import Reader
+from rosbags.rosbag2.metadata import parse_qos
+
+PROG = 'bag_player'
+CLOCK_TOPIC = '/clock'
+DEFAULT_DEPTH = 100
+FAST_DEPTH = 1000
+# Contract topics with transient-local durability, used when a bag recorded no QoS for them.
+LATCHED_TOPICS = frozenset({'/cell/tool/path', '/cell/workpiece/mass_properties'})
+FINAL_ACK_TIMEOUT = 5.0   # [s] per publisher, at the end of playback
+
+
+class BagError(Exception):
+    """A bag that cannot be played; the message is one line naming the file."""
+
+
+def message_class(msgtype: str) -> type:
+    """The rclpy message class of 'pkg/msg/Name' (also accepts 'pkg/Name').
+
+    Raises ``LookupError`` when the type is not importable.
+    """
+    try:
+        from rosidl_runtime_py.utilities import get_message
+    except ImportError:
+        get_message = None
+    if get_message is not None:
+        try:
+            return get_message(msgtype)
+        except (AttributeError, ModuleNotFoundError, ValueError) as exc:
+            raise LookupError(msgtype) from exc
+    parts = msgtype.split('/')
+    if len(parts) == 2:
+        parts = [parts[0], 'msg', parts[1]]
+    if len(parts) != 3 or not all(parts):
+        raise LookupError(msgtype)
+    package, kind, name = parts
+    try:
+        cls = getattr(importlib.import_module(f'{package}.{kind}'), name)
+    except (ImportError, AttributeError) as exc:
+        raise LookupError(msgtype) from exc
+    if not hasattr(cls, '_TYPE_SUPPORT') and not hasattr(cls, 'get_fields_and_field_types'):
+        raise LookupError(msgtype)
+    return cls
+
+
+def offered_profiles(offers: Any) -> list[Qos]:
+    """Recorded offered QoS profiles as rosbags ``Qos`` objects.
+
+    ``offers`` may be YAML text (rosbag2 metadata before version 9), a list of dicts or a
+    list of ``Qos`` objects (what rosbags' readers give); unreadable entries are dropped.
+    """
+    if not offers:
+        return []
+    if isinstance(offers, str):
+        try:
+            return parse_qos(offers)
+        except Exception:   # noqa: BLE001 - bad YAML or missing keys: no usable profile
+            return []
+    result = []
+    for item in offers:
+        if isinstance(item, Qos):
+            result.append(item)
+        elif isinstance(item, dict):
+            try:
+                result.extend(parse_qos([item]))
+            except Exception:   # noqa: BLE001
+                continue
+    return result
+
+
+def player_qos(topic: str, offers: Any, *, fast: bool = False) -> QoSProfile:
+    """Publisher QoS for a bag topic from the offers recorded in the bag.
+
+    Reliable unless every offer was best effort, transient local if any offer was (or, with
+    no offers, for the contract's latched topics), depth the recorded one (at least
+    100 for volatile topics). Fast playback is always reliable, volatile topics with depth
+    >= 1000.
+    """
+    profiles = offered_profiles(offers)
+    reliability = ReliabilityPolicy.RELIABLE
+    if profiles and all(p.reliability == QosReliability.BEST_EFFORT for p in profiles):
+        reliability = ReliabilityPolicy.BEST_EFFORT
+    if profiles:
+        latched = any(p.durability == QosDurability.TRANSIENT_LOCAL for p in profiles)
+    else:
+        latched = topic in LATCHED_TOPICS
+    depths = [p.depth for p in profiles if p.depth > 0]
+    depth = max(depths) if depths else DEFAULT_DEPTH
+    if not latched:
+        depth = max(depth, DEFAULT_DEPTH)
+    if fast:
+        # Late joiners of a latched topic still get only the recorded depth; fast playback
+        # waits for acknowledgements every depth/2 messages, so a shallow queue loses nothing.
+        reliability = ReliabilityPolicy.RELIABLE
+        if not latched:
+            depth = max(depth, FAST_DEPTH)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=reliability,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def open_bag(path: str | pathlib.Path) -> Reader:
+    """An open rosbags Reader on a bag directory or a single .mcap/.db3 file."""
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise BagError(f'{path}: no such file or directory')
+    if path.is_dir() and not (path / 'metadata.yaml').exists():
+        # A directory without rosbag2 metadata: play its single storage file if it has one.
+        files = sorted(p for p in path.iterdir() if p.suffix in ('.mcap', '.db3'))
+        if len(files) != 1:
+            raise BagError(f'{path}: not a rosbag2 bag (no metadata.yaml and '
+                           f'{len(files)} .mcap/.db3 files)')
+        path = files[0]
+    try:
+        reader = Reader(path)
+        reader.open()
+    except Exception as exc:   # noqa: BLE001 - any failure of the reader is a bad bag
+        raise BagError(_bad_bag(path, exc)) from None
+    return reader
+
+
+def _bad_bag(path: pathlib.Path, exc: BaseException) -> str:
+    """'PATH: cannot read STORAGE_FILE: reason', on one line."""
+    what = 'bag'
+    if path.is_dir():
+        files = sorted(p.name for p in path.iterdir() if p.suffix in ('.mcap', '.db3'))
+        if len(files) == 1:
+            what = files[0]
+    reason = ' '.join(str(exc).split()) or type(exc).__name__
+    return f'{path}: cannot read {what}: {reason}'
+
+
+@dataclasses.dataclass
+class PlayStats:
+    """What a playback did: messages per topic, bag time covered [s], wall time [s]."""
+
+    published: dict[str, int] = dataclasses.field(default_factory=dict)
+    bag_time: float = 0.0
+    elapsed: float = 0.0
+    loops: int = 0
+    interrupted: bool = False
+
+    @property
+    def total(self) -> int:
+        """Messages published on bag topics (without /clock ticks)."""
+        return sum(self.published.values())
+
+
+class BagPlayer(Node):
+    """Publish the messages of a bag as raw CDR, timed by bag time, with /clock."""
+
+    def __init__(self, bag: str | pathlib.Path, *, topics: Sequence[str] | None = None,
+                 rate: float = 1.0, fast: bool = False, wait_for_subscribers: int = 0,
+                 wait_timeout: float | None = None, start_offset: float = 0.0,
+                 duration: float | None = None, loop: bool = False, clock: bool = True,
+                 clock_rate: float = 100.0, progress: TextIO | None = None,
+                 context: Context | None = None) -> None:
+        """Open ``bag`` (raises :class:`BagError`) and create one publisher per topic.
+
+        ``rate`` is the playback speed factor, ``start_offset``/``duration`` [s] select a
+        window of bag time, ``clock_rate`` [Hz] the wall rate of /clock ticks between
+        messages, ``progress`` a stream for the one-line progress display (None: quiet).
+        """
+        if rate <= 0.0:
+            raise ValueError('rate must be > 0')
+        self.bag_path = pathlib.Path(bag)
+        self._reader = open_bag(self.bag_path)
+        try:
+            super().__init__('bag_player', context=context)
+        except BaseException:
+            self._reader.close()
+            raise
+        self.rate = 1.0 if fast else rate
+        self.fast = fast
+        self.wait_for_subscribers = wait_for_subscribers
+        self.wait_timeout = wait_timeout
+        self.loop = loop
+        self.progress = progress
+        self.warnings: list[str] = []
+        self._stop = threading.Event()
+        self._clock_step_ns = int(1e9 * self.rate / clock_rate) if clock_rate > 0 else None
+        self._last_clock: int | None = None
+        self._pending: dict[str, int] = {}
+        self._last_progress = 0.0
+
+        reader = self._reader
+        self.start_ns = reader.start_time + int(round(start_offset * 1e9))
+        self.end_ns = reader.end_time
+        if duration is not None:
+            self.end_ns = min(self.end_ns, self.start_ns + int(round(duration * 1e9)))
+        self._publishers_by_topic: dict[str, Publisher] = {}
+        self._depth: dict[str, int] = {}
+        self.connections: list[Connection] = []
+        wanted = set(topics) if topics else None
+        if wanted:
+            missing = sorted(wanted - {c.topic for c in reader.connections})
+            for topic in missing:
+                self._warn(f'topic {topic} is not in {self.bag_path}')
+        by_topic: dict[str, list[Connection]] = {}
+        for conn in reader.connections:
+            if wanted is None or conn.topic in wanted:
+                by_topic.setdefault(conn.topic, []).append(conn)
+        for topic, conns in by_topic.items():
+            msgtype = conns[0].msgtype
+            others = sorted({c.msgtype for c in conns} - {msgtype})
+            if others:
+                self._warn(f'topic {topic} has several types; playing {msgtype}, '
+                           f'skipping {", ".join(others)}')
+            try:
+                cls = message_class(msgtype)
+            except LookupError:
+                self._warn(f'skipping topic {topic}: unknown message type {msgtype}')
+                continue
+            offers: list[Qos] = []
+            for c in conns:
+                if c.msgtype == msgtype:
+                    offers.extend(offered_profiles(getattr(c.ext, 'offered_qos_profiles', [])))
+            qos = player_qos(topic, offers, fast=fast)
+            self._publishers_by_topic[topic] = self.create_publisher(cls, topic, qos)
+            self._depth[topic] = qos.depth
+            self.connections.extend(c for c in conns if c.msgtype == msgtype)
+        self._clock_pub: Publisher | None = None
+        if clock and CLOCK_TOPIC not in self._publishers_by_topic:
+            from rosgraph_msgs.msg import Clock
+            self._clock_cls = Clock
+            self._clock_pub = self.create_publisher(
+                Clock, CLOCK_TOPIC, QoSProfile(depth=DEFAULT_DEPTH,
+                                               reliability=ReliabilityPolicy.RELIABLE))
+
+    @property
+    def topics(self) -> list[str]:
+        """The bag topics being played."""
+        return list(self._publishers_by_topic)
+
+    def stop(self) -> None:
+        """Ask :meth:`play` to stop after the current message (thread and signal safe)."""
+        self._stop.set()
+
+    @property
+    def stopped(self) -> bool:
+        """True once :meth:`stop` has been called."""
+        return self._stop.is_set()
+
+    def _warn(self, text: str) -> None:
+        self.warnings.append(text)
+        self.get_logger().warning(text)
+
+    def _all_publishers(self) -> list[Publisher]:
+        pubs = list(self._publishers_by_topic.values())
+        return pubs + ([self._clock_pub] if self._clock_pub is not None else [])
+
+    def wait_for_matches(self) -> bool:
+        """Wait until every publisher has ``wait_for_subscribers`` matched subscriptions.
+
+        Returns False on timeout or stop.
+        """
+        n = self.wait_for_subscribers
+        if n <= 0:
+            return True
+        deadline = None if self.wait_timeout is None else time.monotonic() + self.wait_timeout
+        shown = False
+        while not self._stop.is_set():
+            short = [p.topic_name for p in self._all_publishers()
+                     if p.get_subscription_count() < n]
+            if not short:
+                if shown:
+                    self._write('\n')
+                return True
+            if deadline is not None and time.monotonic() > deadline:
+                if shown:
+                    self._write('\n')
+                return False
+            if not shown:
+                self._write(f'\rwaiting for {n} subscriber(s) on: {", ".join(short)}')
+                shown = True
+            self._stop.wait(0.02)
+        return False
+
+    def _write(self, text: str) -> None:
+        if self.progress is not None:
+            self.progress.write(text)
+            self.progress.flush()
+
+    def _show_progress(self, stats: PlayStats, t_ns: int, t0: float, force: bool = False) -> None:
+        if self.progress is None:
+            return
+        now = time.monotonic()
+        if not force and now - self._last_progress < 0.1:
+            return
+        self._last_progress = now
+        span = max(self.end_ns - self.start_ns, 1)
+        pct = 100.0 * min(max(t_ns - self.start_ns, 0) / span, 1.0)
+        self._write(f'\r[{PROG}] bag time {(t_ns - self.start_ns) * 1e-9:9.3f} / '
+                    f'{span * 1e-9:.3f} s  elapsed {now - t0:7.2f} s  '
+                    f'{stats.total:8d} msgs  {pct:5.1f} %  ')
+
+    def _publish_clock(self, t_ns: int, force: bool = False) -> None:
+        if self._clock_pub is None:
+            return
+        last = self._last_clock
+        if not force and last is not None and (
+                t_ns <= last or (self._clock_step_ns is not None
+                                 and t_ns - last < self._clock_step_ns)):
+            return
+        msg = self._clock_cls()
+        msg.clock.sec, msg.clock.nanosec = divmod(t_ns, 1_000_000_000)
+        self._clock_pub.publish(msg)
+        self._last_clock = t_ns
+
+    def _wait_acked(self, pub: Publisher, timeout: float | None) -> None:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while not self._stop.is_set():
+            if pub.wait_for_all_acked(Duration(seconds=0.05)):
+                return
+            if deadline is not None and time.monotonic() > deadline:
+                return
+
+    def _messages(self) -> Iterator[tuple[Connection, int, bytes]]:
+        stream = self._reader.messages(self.connections, start=self.start_ns, stop=self.end_ns)
+        while True:
+            try:
+                item = next(stream)
+            except StopIteration:
+                return
+            except Exception as exc:   # noqa: BLE001 - a corrupt bag, reported in one line
+                raise BagError(_bad_bag(self.bag_path, exc)) from None
+            yield item
+
+    def _sleep_until(self, target: float, t0: float, stats: PlayStats) -> None:
+        """Wait until monotonic ``target`` [s], ticking /clock with the bag time."""
+        tick = (self._clock_step_ns / self.rate * 1e-9) if self._clock_step_ns else 0.1
+        while not self._stop.is_set():
+            now = time.monotonic()
+            if now >= target:
+                return
+            bag_now = self.start_ns + int((now - t0) * self.rate * 1e9)
+            self._publish_clock(bag_now)
+            self._show_progress(stats, bag_now, t0)
+            self._stop.wait(min(target - now, tick))
+
+    def play(self) -> PlayStats:
+        """Play the bag (blocking) until its end, :meth:`stop` or, with ``loop``, stop only.
+
+        Raises :class:`BagError` when the bag turns out to be corrupt while reading.
+        """
+        stats = PlayStats(published={t: 0 for t in self._publishers_by_topic})
+        t_start = time.monotonic()
+        if not self.wait_for_matches():
+            stats.interrupted = self._stop.is_set()
+            if not stats.interrupted:
+                raise BagError(f'{self.bag_path}: timed out after {self.wait_timeout:g} s '
+                               f'waiting for {self.wait_for_subscribers} subscriber(s)')
+            return stats
+        t_play = time.monotonic()
+        try:
+            while not self._stop.is_set():
+                t0 = time.monotonic()
+                self._last_clock = None
+                self._pending = {t: 0 for t in self._publishers_by_topic}
+                last_t = self.start_ns
+                for conn, t_ns, raw in self._messages():
+                    if not self.fast:
+                        self._sleep_until(t0 + (t_ns - self.start_ns) * 1e-9 / self.rate,
+                                          t0, stats)
+                    if self._stop.is_set():
+                        break
+                    topic = conn.topic
+                    pub = self._publishers_by_topic[topic]
+                    self._publish_clock(t_ns, force=self._last_clock is None)
+                    pub.publish(bytes(raw))
+                    stats.published[topic] += 1
+                    last_t = t_ns
+                    stats.bag_time = max(stats.bag_time, (t_ns - self.start_ns) * 1e-9)
+                    if self.fast:
+                        self._pending[topic] += 1
+                        if self._pending[topic] >= max(self._depth[topic] // 2, 1):
+                            self._wait_acked(pub, None)
+                            self._pending[topic] = 0
+                    self._show_progress(stats, t_ns, t_play)
+                self._publish_clock(last_t)
+                stats.loops += 1
+                if not self.loop:
+                    break
+        finally:
+            stats.interrupted = self._stop.is_set()
+            if stats.total:
+                # Let reliable subscribers receive the tail before the publishers go away.
+                for pub in self._all_publishers():
+                    self._wait_acked(pub, FINAL_ACK_TIMEOUT)
+            stats.elapsed = time.monotonic() - t_start
+            if stats.total or stats.loops:
+                self._show_progress(stats, self.start_ns + int(stats.bag_time * 1e9), t_play,
+                                    force=True)
+                self._write('\n')
+        return stats
+
+    def close(self) -> None:
+        """Close the bag and destroy the node."""
+        try:
+            self._reader.close()
+        finally:
+            self.destroy_node()
+
+
+def _stopper(player: BagPlayer) -> Callable[[int, Any], None]:
+    def handler(signum: int, frame: Any) -> None:
+        player.stop()
+    return handler
+
+
+def summary(stats: PlayStats) -> str:
+    """One line: messages, topics, bag time [s], wall time [s]."""
+    state = ', interrupted' if stats.interrupted else ''
+    loops = f', {stats.loops} loops' if stats.loops > 1 else ''
+    topics = f'{len(stats.published)} topic' + ('' if len(stats.published) == 1 else 's')
+    return (f'{PROG}: played {stats.total} messages on {topics}, '
+            f'{stats.bag_time:.3f} s of bag time in {stats.elapsed:.3f} s{loops}{state}')
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The player's options (shared by ``bag_player`` and ``fixture-cell play``)."""
+    parser.add_argument('bag', help='rosbag2 bag: directory, .mcap or .db3 file')
+    speed = parser.add_mutually_exclusive_group()
+    speed.add_argument('--rate', type=float, default=1.0, metavar='FACTOR',
+                       help='playback speed factor (default 1: real time)')
+    speed.add_argument('--as-fast-as-possible', action='store_true',
+                       help='no timing: publish as fast as reliable subscribers acknowledge')
+    parser.add_argument('--topics', nargs='+', metavar='TOPIC',
+                        help='play only these topics (default: all)')
+    parser.add_argument('--start-offset', type=float, default=0.0, metavar='SEC',
+                        help='skip this much bag time at the start [s]')
+    parser.add_argument('--duration', type=float, metavar='SEC',
+                        help='play only this much bag time [s]')
+    parser.add_argument('--loop', action='store_true', help='play again and again')
+    parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
+                        help='before playing, wait until every publisher (with /clock) has '
+                             'N matched subscriptions (default 0)')
+    parser.add_argument('--wait-timeout', type=float, metavar='SEC',
+                        help='give up (exit 1) after waiting this long for subscribers')
+    parser.add_argument('--clock-rate', type=float, default=100.0, metavar='HZ',
+                        help='/clock ticks per wall second between messages (default 100)')
+    parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
+    parser.add_argument('--quiet', action='store_true', help='no progress line, no summary')
+
+
+def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    if not args.rate > 0.0:
+        parser.error('--rate must be > 0')
+    if args.start_offset < 0.0:
+        parser.error('--start-offset must be >= 0')
+    if args.duration is not None and not args.duration > 0.0:
+        parser.error('--duration must be > 0')
+    if args.wait_for_subscribers < 0:
+        parser.error('--wait-for-subscribers must be >= 0')
+    if args.clock_rate < 0.0:
+        parser.error('--clock-rate must be >= 0')
+
+
+def run(args: argparse.Namespace, *, out: TextIO | None = None,
+        err: TextIO | None = None) -> int:
+    """Play with parsed options; 0 on success or interruption, 1 on a bad bag."""
+    out = out or sys.stdout
+    err = err or sys.stderr
+    context = Context()
+    rclpy.init(args=[PROG], context=context)
+    player = None
+    handlers: dict[int, Any] = {}
+    try:
+        try:
+            player = BagPlayer(
+                args.bag, topics=args.topics, rate=args.rate, fast=args.as_fast_as_possible,
+                wait_for_subscribers=args.wait_for_subscribers, wait_timeout=args.wait_timeout,
+                start_offset=args.start_offset, duration=args.duration, loop=args.loop,
+                clock=not args.no_clock, clock_rate=args.clock_rate,
+                progress=None if args.quiet else err, context=context)
+            if not player.topics:
+                raise BagError(f'{args.bag}: no playable topics')
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                handlers[signum] = signal.signal(signum, _stopper(player))
+            stats = player.play()
+        except BagError as exc:
+            err.write(f'{PROG}: error: {exc}\n')
+            return 1
+        if not args.quiet:
+            out.write(summary(stats) + '\n')
+            out.flush()
+        return 0
+    except KeyboardInterrupt:   # before the handlers were installed
+        return 0
+    finally:
+        for signum, handler in handlers.items():
+            signal.signal(signum, handler)
+        if player is not None:
+            player.close()
+        rclpy.shutdown(context=context)
+
+
+def play_main(argv: list[str] | None = None, *, prog: str = PROG) -> int:
+    """Entry point of ``bag_player`` (and ``fixture-cell play``); returns the exit code."""
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
+    add_arguments(parser)
+    try:
+        args = parser.parse_args(argv)
+        _check(parser, args)
+    except SystemExit as exc:   # --help (0) or a usage error (2)
+        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
+    return run(args)
+
+
+if __name__ == '__main__':
+    sys.exit(play_main())

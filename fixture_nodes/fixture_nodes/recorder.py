@@ -1,0 +1,366 @@
+"""Record ROS topics into an MCAP rosbag2 bag (version 9) as raw CDR.
+
+Subscriptions are raw (no deserialisation) and match the publishers' QoS (reliability and
+transient-local durability); every connection carries the full message definition from
+:func:`fixture_nodes.bagio.fixture_typestore` and the publishers' offered QoS profiles.
+The log time of a message is its receive time [ns since the epoch].
+
+Usable in-process (:class:`Recorder`) and as ``fixture-cell record`` (:func:`record_main`).
+"""
+
+import argparse
+from collections.abc import Sequence
+import datetime
+import pathlib
+import signal
+import sys
+import threading
+import time
+from typing import Any, TextIO
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosbags.interfaces import (
+    Connection,
+    Qos,
+    QosDurability,
+    QosHistory,
+    QosLiveliness,
+    QosReliability,
+    QosTime,
+)
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from fixture_nodes.bag_player import message_class
+from fixture_nodes.bagio import fixture_typestore
+
+PROG = 'recorder'
+DEFAULT_DEPTH = 1000
+# Topics every node publishes; ``--all`` leaves them out.
+NOISE_TOPICS = frozenset({'/rosout', '/parameter_events'})
+
+
+class RecorderError(Exception):
+    """A recording that cannot be made; the message is one line naming the file."""
+
+
+def _qos_time(duration: Any) -> QosTime:
+    ns = int(getattr(duration, 'nanoseconds', 0))
+    sec, nsec = divmod(max(ns, 0), 1_000_000_000)
+    return QosTime(sec, nsec)
+
+
+def _member(enum: Any, policy: Any, unknown: Any) -> Any:
+    name = getattr(policy, 'name', str(policy)).upper()
+    return enum.__members__.get(name, unknown)
+
+
+def bag_qos(profile: QoSProfile) -> Qos:
+    """An rclpy QoS profile as the rosbags ``Qos`` written to the bag's metadata."""
+    return Qos(
+        history=_member(QosHistory, profile.history, QosHistory.UNKNOWN),
+        depth=int(profile.depth),
+        reliability=_member(QosReliability, profile.reliability, QosReliability.UNKNOWN),
+        durability=_member(QosDurability, profile.durability, QosDurability.UNKNOWN),
+        deadline=_qos_time(profile.deadline),
+        lifespan=_qos_time(profile.lifespan),
+        liveliness=_member(QosLiveliness, profile.liveliness, QosLiveliness.UNKNOWN),
+        liveliness_lease_duration=_qos_time(profile.liveliness_lease_duration),
+        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions),
+    )
+
+
+def subscription_qos(offers: Sequence[QoSProfile], depth: int = DEFAULT_DEPTH) -> QoSProfile:
+    """A subscription QoS compatible with every offered one and as strong as they allow.
+
+    Reliable if every publisher is reliable, transient local if every publisher is.
+    """
+    reliable = bool(offers) and all(
+        p.reliability == ReliabilityPolicy.RELIABLE for p in offers)
+    latched = bool(offers) and all(
+        p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in offers)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class Recorder:
+    """Record topics to an MCAP bag; :meth:`start` begins, :meth:`stop` closes the bag.
+
+    With ``node`` the subscriptions and the discovery timer live on that node and the caller
+    spins it; otherwise a node 'recorder' is created on ``context`` and spun on a thread of
+    its own. ``topics`` are recorded once they have a publisher; ``all_topics`` records
+    every topic discovered (except /rosout and /parameter_events), checked every
+    ``discovery_period`` [s].
+    """
+
+    def __init__(self, output: str | pathlib.Path, topics: Sequence[str] | None = None, *,
+                 all_topics: bool = False, node: Node | None = None,
+                 context: Context | None = None, discovery_period: float = 0.5,
+                 depth: int = DEFAULT_DEPTH, log: TextIO | None = None) -> None:
+        if not topics and not all_topics:
+            raise ValueError('give topics or all_topics=True')
+        self.output = pathlib.Path(output)
+        self.topics = list(topics or [])
+        self.all_topics = all_topics
+        self.discovery_period = discovery_period
+        self.depth = depth
+        self.log = log
+        self.counts: dict[str, int] = {}
+        self.types: dict[str, str] = {}
+        self.warnings: list[str] = []
+        self._node = node
+        self._context = context
+        self._own_node = node is None
+        self._executor: SingleThreadedExecutor | None = None
+        self._thread: threading.Thread | None = None
+        self._writer: Writer | None = None
+        self._connections: dict[str, Connection] = {}
+        self._subscriptions: dict[str, Any] = {}
+        self._skipped: set[str] = set()
+        self._timer = None
+        self._lock = threading.RLock()
+        self._started_at = 0.0
+        self.elapsed = 0.0
+
+    @property
+    def node(self) -> Node:
+        """The node that holds the subscriptions (after :meth:`start`)."""
+        assert self._node is not None, 'start() first'
+        return self._node
+
+    @property
+    def bag_file(self) -> pathlib.Path:
+        """The MCAP file inside the output directory."""
+        return self.output / f'{self.output.name}.mcap'
+
+    def start(self) -> 'Recorder':
+        """Open the bag (refusing an existing path) and subscribe what is already there."""
+        if self.output.exists():
+            raise RecorderError(f'{self.output}: exists already, not overwriting')
+        writer = Writer(self.output, version=9, storage_plugin=StoragePlugin.MCAP)
+        try:
+            writer.open()
+        except Exception as exc:   # noqa: BLE001 - permissions, missing parent, ...
+            raise RecorderError(f'{self.output}: cannot create bag: {exc}') from None
+        self._writer = writer
+        self._started_at = time.monotonic()
+        if self._own_node:
+            self._node = Node('recorder', context=self._context)
+            self._executor = SingleThreadedExecutor(context=self._context)
+            self._executor.add_node(self._node)
+        self._timer = self.node.create_timer(self.discovery_period, self.discover)
+        self.discover()
+        if self._executor is not None:
+            self._thread = threading.Thread(target=self._spin, name='recorder', daemon=True)
+            self._thread.start()
+        return self
+
+    def _spin(self) -> None:
+        executor = self._executor
+        assert executor is not None
+        while self._writer is not None and executor.context.ok():
+            try:
+                executor.spin_once(timeout_sec=0.05)
+            except Exception:   # noqa: BLE001 - shutting down underneath the executor
+                if self._writer is not None and executor.context.ok():
+                    raise
+                return
+
+    def _warn(self, text: str) -> None:
+        self.warnings.append(text)
+        if self.log is not None:
+            self.log.write(f'{PROG}: warning: {text}\n')
+            self.log.flush()
+
+    def discover(self) -> None:
+        """Subscribe every wanted topic that has appeared since the last call."""
+        with self._lock:
+            if self._writer is None or self._node is None:
+                return
+            node = self._node
+            wanted = None if self.all_topics else set(self.topics)
+            for topic, types in node.get_topic_names_and_types():
+                if topic in self._subscriptions or topic in self._skipped:
+                    continue
+                if wanted is not None and topic not in wanted:
+                    continue
+                if wanted is None and topic in NOISE_TOPICS:
+                    continue
+                offers = [i.qos_profile for i in node.get_publishers_info_by_topic(topic)]
+                if not offers:
+                    continue   # only subscribers so far: the QoS to match is unknown
+                self._subscribe(topic, types, offers)
+
+    def _subscribe(self, topic: str, types: Sequence[str], offers: Sequence[QoSProfile]) -> None:
+        msgtype = types[0]
+        if len(types) > 1:
+            self._warn(f'topic {topic} has several types {", ".join(types)}; '
+                       f'recording {msgtype}')
+        store = fixture_typestore()
+        try:
+            cls = message_class(msgtype)
+        except LookupError:
+            cls = None
+        if cls is None or msgtype not in store.fielddefs:
+            self._warn(f'skipping topic {topic}: unknown message type {msgtype}')
+            self._skipped.add(topic)
+            return
+        assert self._writer is not None
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, typestore=store,
+            offered_qos_profiles=[bag_qos(p) for p in offers])
+        self.counts[topic] = 0
+        self.types[topic] = msgtype
+
+        def callback(raw: bytes, info: Any, topic: str = topic) -> None:
+            self._write(topic, raw, info)
+
+        self._subscriptions[topic] = self.node.create_subscription(
+            cls, topic, callback, subscription_qos(offers, self.depth), raw=True)
+
+    def _write(self, topic: str, raw: bytes, info: Any) -> None:
+        stamp = 0
+        if isinstance(info, dict):
+            stamp = int(info.get('received_timestamp') or 0)
+        if stamp <= 0:
+            stamp = time.time_ns()
+        with self._lock:
+            if self._writer is None:
+                return
+            self._writer.write(self._connections[topic], stamp, raw)
+            self.counts[topic] += 1
+
+    def stop(self) -> dict[str, int]:
+        """Stop recording and close the bag (idempotent); returns messages per topic."""
+        with self._lock:
+            writer, self._writer = self._writer, None
+            if writer is None:
+                return dict(self.counts)
+            self.elapsed = time.monotonic() - self._started_at
+            node = self._node
+            if node is not None:
+                if self._timer is not None:
+                    node.destroy_timer(self._timer)
+                    self._timer = None
+                for sub in self._subscriptions.values():
+                    node.destroy_subscription(sub)
+                self._subscriptions.clear()
+            writer.close()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+            self._thread = None
+        if self._executor is not None:
+            self._executor.shutdown()
+            self._executor = None
+        if self._own_node and self._node is not None:
+            self._node.destroy_node()
+            self._node = None
+        return dict(self.counts)
+
+    def __enter__(self) -> 'Recorder':
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+    def summary(self) -> str:
+        """Messages per topic, several lines."""
+        total = sum(self.counts.values())
+        lines = [f'{PROG}: recorded {total} messages on {len(self.counts)} topics '
+                 f'in {self.elapsed:.1f} s to {self.output}']
+        width = max((len(t) for t in self.counts), default=0)
+        for topic in sorted(self.counts):
+            lines.append(f'  {topic:<{width}}  {self.counts[topic]:8d}  {self.types[topic]}')
+        return '\n'.join(lines)
+
+
+def default_output() -> str:
+    """rosbag2's default bag name: rosbag2_YYYY_MM_DD-HH_MM_SS."""
+    return datetime.datetime.now().strftime('rosbag2_%Y_%m_%d-%H_%M_%S')
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The recorder's options (shared by ``fixture-cell record``)."""
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument('--topics', nargs='+', metavar='TOPIC', help='topics to record')
+    which.add_argument('--all', action='store_true',
+                       help='every topic discovered (except /rosout, /parameter_events)')
+    parser.add_argument('-o', '--output', metavar='DIR',
+                        help='bag directory to create (default rosbag2_<date>-<time>)')
+    parser.add_argument('--duration', type=float, metavar='SEC',
+                        help='stop after this many seconds (default: at SIGINT/SIGTERM)')
+    parser.add_argument('--discovery-period', type=float, default=0.5, metavar='SEC',
+                        help='how often new topics are looked for [s] (default 0.5)')
+    parser.add_argument('--quiet', action='store_true', help='no summary')
+
+
+def run(args: argparse.Namespace, *, out: TextIO | None = None,
+        err: TextIO | None = None) -> int:
+    """Record with parsed options until SIGINT/SIGTERM or ``--duration``; exit code."""
+    out = out or sys.stdout
+    err = err or sys.stderr
+    output = pathlib.Path(args.output or default_output())
+    if output.exists():
+        err.write(f'{PROG}: error: {output}: exists already, not overwriting\n')
+        return 1
+    stop = threading.Event()
+
+    def handler(signum: int, frame: Any) -> None:
+        stop.set()
+
+    handlers = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    context = Context()
+    rclpy.init(args=[PROG], context=context)
+    node = Node('recorder', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    recorder = Recorder(output, args.topics, all_topics=args.all, node=node,
+                        discovery_period=args.discovery_period, log=err)
+    try:
+        try:
+            recorder.start()
+        except RecorderError as exc:
+            err.write(f'{PROG}: error: {exc}\n')
+            return 1
+        if not args.quiet:
+            what = 'all topics' if args.all else ' '.join(args.topics)
+            err.write(f'{PROG}: recording {what} to {output} (Ctrl-C to stop)\n')
+            err.flush()
+        deadline = None if args.duration is None else time.monotonic() + args.duration
+        while not stop.is_set() and (deadline is None or time.monotonic() < deadline):
+            executor.spin_once(timeout_sec=0.05)
+    finally:
+        recorder.stop()
+        for signum, previous in handlers.items():
+            signal.signal(signum, previous)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    if not args.quiet:
+        out.write(recorder.summary() + '\n')
+        out.flush()
+    return 0
+
+
+def record_main(argv: list[str] | None = None, *, prog: str = PROG) -> int:
+    """Entry point of ``fixture-cell record``; returns the exit code."""
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
+    add_arguments(parser)
+    try:
+        args = parser.parse_args(argv)
+        if args.duration is not None and not args.duration > 0.0:
+            parser.error('--duration must be > 0')
+        if not args.discovery_period > 0.0:
+            parser.error('--discovery-period must be > 0')
+    except SystemExit as exc:   # --help (0) or a usage error (2)
+        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
+    return run(args)
+
+
+if __name__ == '__main__':
+    sys.exit(record_main())
