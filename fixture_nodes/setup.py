@@ -25,6 +25,7 @@ setup(
         'console_scripts': [
             'fixture-cell = fixture_nodes.cli:main',
             'bag_player = fixture_nodes.bag_player:play_main',
+            'geometry_node = fixture_nodes.geometry_node:main',
         ],
     },
 )

@@ -9,3 +9,7 @@ float64[9] inertia_rate                  # [kg m^2/s] dI/dt, row-major
 float64 volume                           # [m^3]
 float64 removed_fraction                 # [1] removed volume / initial volume
 uint32 pass_index                        # tool pass the values belong to
+# Added beyond the contract:
+geometry_msgs/Point machining_point      # [m] centre of the material the last increment removed (NaN: air move)
+float64 time_from_start                  # [s] planned path time of these values
+uint32 increment                         # row of the geometry schedule

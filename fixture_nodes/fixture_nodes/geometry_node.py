@@ -1,0 +1,259 @@
+"""geometry_node: material removal tracked along the tool path (thesis Sections 3.5, 5.3).
+
+Subscribes ``/cell/tool/path`` (fixture_msgs/ToolPath, transient local) and
+``/cell/tool/position`` (geometry_msgs/PointStamped, tool tip in ``fixture``); publishes
+``/cell/workpiece/mass_properties`` (fixture_msgs/MassProperties, transient local, when the
+schedule row changes), a throttled ``/cell/workpiece/mesh`` (visualization_msgs/Marker,
+TRIANGLE_LIST) and ``/diagnostics``. The schedule of mass properties is computed once per
+path in a worker thread (cached on disk, so a restarted node resumes without recomputing);
+all geometry is :mod:`fixture_nodes.model.geometry`.
+"""
+
+from __future__ import annotations
+
+import threading
+
+from geometry_msgs.msg import Point, PointStamped
+import numpy as np
+import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from visualization_msgs.msg import Marker
+
+from fixture_msgs.msg import MassProperties
+from fixture_msgs.msg import ToolPath as ToolPathMsg
+from fixture_nodes.model import geometry as geo
+from fixture_nodes.model.config import ConfigError, load_config
+from fixture_nodes.ros_util import (
+    declare,
+    Diagnostics,
+    ERROR,
+    FIXTURE_FRAME,
+    LATCHED,
+    LOSSLESS,
+    mass_properties_msg,
+    OK,
+    on_set,
+    toolpath_from_msg,
+    WARN,
+)
+
+
+def _positive(value) -> str | None:
+    return None if isinstance(value, float) and value > 0 else 'must be > 0'
+
+
+def _non_negative(value) -> str | None:
+    return None if isinstance(value, float) and value >= 0 else 'must be >= 0'
+
+
+class GeometryNode(Node):
+
+    def __init__(self, **kwargs):
+        super().__init__('geometry_node', **kwargs)
+        self.config_path = declare(self, 'fixture_config', '',
+                                   'fixture configuration YAML (shared/spec schema)',
+                                   read_only=True)
+        self.increment = declare(self, 'increment', 0.0,
+                                 'longest cut removed at once [m]; 0: the tool diameter',
+                                 low=0.0, high=1.0)
+        self.facet_tolerance = declare(self, 'facet_tolerance', 5e-5,
+                                       'chord error of the tool polygons [m]',
+                                       low=1e-7, high=1e-3)
+        self.max_distance = declare(self, 'max_distance', 0.005,
+                                    'tool positions farther from the path are not used [m]',
+                                    low=1e-5, high=1.0)
+        self.mesh_period = declare(self, 'mesh_period', 2.0,
+                                   'seconds between mesh markers; 0: no mesh', low=0.0,
+                                   high=3600.0)
+        self.cache_dir = declare(self, 'cache_dir', '',
+                                 'schedule cache directory (empty: $FIXTURE_CELL_CACHE or '
+                                 '~/.cache/fixture-cell)')
+        on_set(self, {'increment': _non_negative, 'facet_tolerance': _positive,
+                      'max_distance': _positive, 'mesh_period': _non_negative})
+        self.add_on_set_parameters_callback(self._apply_parameters)
+        self.diagnostics = Diagnostics(self, 'material removal')
+
+        self.config = None
+        try:
+            if not self.config_path:
+                raise ConfigError('parameter fixture_config is not set')
+            self.config = load_config(self.config_path)
+        except ConfigError as exc:
+            self.diagnostics.set(ERROR, f'no fixture config: {exc}')
+
+        self._lock = threading.Lock()
+        self.path = None
+        self.schedule = None
+        self.tracker = None
+        self.pending_position = None
+        self.last_row = None
+        self._solid = None
+        self._solid_row = 0
+        self._mesh_row = None
+        self._build_thread = None
+        self._path_digest = None
+
+        self.mass_pub = self.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
+                                              LATCHED)
+        self.mesh_pub = self.create_publisher(Marker, '/cell/workpiece/mesh', LATCHED)
+        self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
+        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
+                                 LOSSLESS)
+        self._mesh_group = MutuallyExclusiveCallbackGroup()
+        self._mesh_timer = None
+        self._reset_mesh_timer()
+        if self.config is not None:
+            self.diagnostics.set(OK, 'waiting for /cell/tool/path', config=self.config.name)
+
+    # --- parameters --------------------------------------------------------------------
+
+    def _apply_parameters(self, params):
+        from rcl_interfaces.msg import SetParametersResult
+        for p in params:
+            if p.name == 'max_distance':
+                self.max_distance = p.value
+                if self.tracker is not None:
+                    self.tracker.max_distance = p.value
+            elif p.name == 'mesh_period':
+                self.mesh_period = p.value
+                self._reset_mesh_timer()
+        return SetParametersResult(successful=True)
+
+    def _reset_mesh_timer(self) -> None:
+        if self._mesh_timer is not None:
+            self.destroy_timer(self._mesh_timer)
+            self._mesh_timer = None
+        if self.mesh_period > 0:
+            self._mesh_timer = self.create_timer(self.mesh_period, self.publish_mesh,
+                                                 callback_group=self._mesh_group)
+
+    # --- tool path -> schedule ---------------------------------------------------------
+
+    def on_path(self, msg: ToolPathMsg) -> None:
+        if self.config is None:
+            return
+        try:
+            path = toolpath_from_msg(msg)
+        except ValueError as exc:
+            self.diagnostics.set(ERROR, f'tool path refused: {exc}')
+            return
+        if path.digest() == self._path_digest:
+            return                                   # the same path again (latched resend)
+        self._path_digest = path.digest()
+        self.diagnostics.set(OK, f'computing the material removal schedule of '
+                             f'{path.operation_id!r} ({len(path.x)} waypoints)')
+        self._build_thread = threading.Thread(target=self._build, args=(path,), daemon=True)
+        self._build_thread.start()
+
+    def _build(self, path) -> None:
+        try:
+            schedule, cached = geo.cached_schedule(
+                self.config, path, self.increment or None, self.facet_tolerance,
+                self.cache_dir or None)
+        except geo.GeometryError as exc:
+            self.diagnostics.set(ERROR, f'tool path refused before cutting: {exc}')
+            return
+        except Exception as exc:      # keep the node alive; the reason goes to diagnostics
+            self.diagnostics.set(ERROR, f'material removal failed: {exc!r}')
+            return
+        level = WARN if schedule.warnings else OK
+        note = f'; {"; ".join(schedule.warnings)}' if schedule.warnings else ''
+        self.diagnostics.set(level, f'schedule of {len(schedule)} increments '
+                             f'{"loaded from cache" if cached else "computed"}{note}',
+                             increments=len(schedule), from_cache=cached,
+                             operation=path.operation_id)
+        with self._lock:
+            self.path = path
+            self.schedule = schedule
+            self.tracker = geo.ScheduleTracker(schedule, self.max_distance)
+            self._solid = geo.initial_solid(self.config)
+            self._solid_row = 0
+            self._tool_points = geo.tool_points(path.tool, self.facet_tolerance)
+            self.last_row = 0
+            self._publish_row(0, self.get_clock().now().to_msg())
+            pending, self.pending_position = self.pending_position, None
+        if pending is not None:
+            self.on_position(pending)
+
+    # --- tool position -> row ----------------------------------------------------------
+
+    def on_position(self, msg: PointStamped) -> None:
+        p = np.array([msg.point.x, msg.point.y, msg.point.z])
+        if msg.header.frame_id not in ('', FIXTURE_FRAME):
+            self.diagnostics.set(WARN, f'tool position in frame {msg.header.frame_id!r} '
+                                 f'ignored (expected {FIXTURE_FRAME!r})')
+            return
+        if not np.all(np.isfinite(p)):
+            self.diagnostics.set(WARN, 'tool position with NaN/inf ignored')
+            return
+        with self._lock:        # one writer at a time: rows are published in order
+            if self.tracker is None:
+                self.pending_position = msg
+                return
+            row, distance = self.tracker.update(p)
+            if distance <= self.max_distance and row != self.last_row:
+                self.last_row = row
+                self._publish_row(row, msg.header.stamp)
+        if distance > self.max_distance:
+            self.diagnostics.set(WARN, f'tool position {np.round(p * 1e3, 2).tolist()} mm is '
+                                 f'{distance * 1e3:.1f} mm from the path: not used',
+                                 distance_m=f'{distance:.4g}')
+        elif self.diagnostics.level == WARN and 'from the path' in self.diagnostics.message:
+            self.diagnostics.set(OK, 'tool back on the path')
+
+    def _publish_row(self, row: int, stamp) -> None:
+        s = self.schedule
+        self.mass_pub.publish(mass_properties_msg(s, row, stamp))
+        self.diagnostics.values.update(row=str(row), pass_index=str(int(s.pass_index[row])),
+                                       removed_fraction=f'{s.removed_fraction[row]:.5f}',
+                                       mass_kg=f'{s.mass[row]:.4f}')
+
+    # --- mesh --------------------------------------------------------------------------
+
+    def publish_mesh(self) -> None:
+        with self._lock:
+            row, schedule = self.last_row, self.schedule
+        if schedule is None or row is None or row == self._mesh_row:
+            return
+        if row < self._solid_row:           # a new path: start from the blank
+            self._solid = geo.initial_solid(self.config)
+            self._solid_row = 0
+        for r in range(self._solid_row + 1, row + 1):
+            if schedule.removed_volume[r] > 0:
+                self._solid = self._solid - geo.tool_sweep(
+                    self._tool_points, schedule.position[r - 1], schedule.position[r])
+        self._solid_row = row
+        self._mesh_row = row
+        mesh = self._solid.to_mesh()
+        verts = np.asarray(mesh.vert_properties)[:, :3]
+        tris = np.asarray(mesh.tri_verts)
+        marker = Marker(ns='workpiece', id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
+        marker.header.frame_id = FIXTURE_FRAME
+        marker.header.stamp = self.get_clock().now().to_msg()
+        marker.pose.orientation.w = 1.0
+        marker.scale.x = marker.scale.y = marker.scale.z = 1.0
+        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.7, 0.75, 0.8, 1.0
+        marker.points = [Point(x=float(v[0]), y=float(v[1]), z=float(v[2]))
+                         for v in verts[tris.ravel()]]
+        self.mesh_pub.publish(marker)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = GeometryNode()
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
+

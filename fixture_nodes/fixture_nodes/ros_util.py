@@ -1,0 +1,177 @@
+"""What every node of the suite shares: QoS profiles, parameters, diagnostics, and the
+translation between fixture_msgs and the model's plain data. Nothing physical here."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import math
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, Quaternion
+import numpy as np
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    SetParametersResult,
+)
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from fixture_msgs.msg import MassProperties
+from fixture_msgs.msg import Tool as ToolMsg
+from fixture_msgs.msg import ToolPath as ToolPathMsg
+from fixture_nodes.model.config import Tool
+from fixture_nodes.model.toolpath import ToolPath
+
+FIXTURE_FRAME = 'fixture'
+
+# Latched topics (tool path, mass properties): late joiners get the last message.
+LATCHED = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Sensor streams and predictions: reliable, deep enough for a burst of batches.
+STREAM = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
+                    reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+
+# Inputs that a replay must not lose: reliable and keep-all, so that a publisher faster than
+# the node waits (DDS flow control) instead of overwriting unread samples.
+LOSSLESS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_ALL,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
+
+
+def declare(node: Node, name: str, default, description: str, *, low=None, high=None,
+            read_only: bool = False):
+    """Declare a parameter with a descriptor (and a range for numbers); return its value."""
+    descriptor = ParameterDescriptor(description=description, read_only=read_only)
+    if isinstance(default, bool):
+        pass
+    elif isinstance(default, float) and (low is not None or high is not None):
+        descriptor.floating_point_range = [FloatingPointRange(
+            from_value=float(-math.inf if low is None else low),
+            to_value=float(math.inf if high is None else high), step=0.0)]
+    elif isinstance(default, int) and (low is not None or high is not None):
+        descriptor.integer_range = [IntegerRange(
+            from_value=int(-2 ** 31 if low is None else low),
+            to_value=int(2 ** 31 - 1 if high is None else high), step=1)]
+    return node.declare_parameter(name, default, descriptor).value
+
+
+def on_set(node: Node, checks: dict[str, Callable[[object], str | None]]) -> None:
+    """Install a validation callback: ``checks[name](value)`` returns a reason to refuse."""
+    def callback(params: list[Parameter]) -> SetParametersResult:
+        for p in params:
+            check = checks.get(p.name)
+            reason = check(p.value) if check else None
+            if reason:
+                return SetParametersResult(successful=False, reason=f'{p.name}: {reason}')
+        return SetParametersResult(successful=True)
+    node.add_on_set_parameters_callback(callback)
+
+
+class Diagnostics:
+    """Publishes one DiagnosticStatus per node on /diagnostics (on change and at 1 Hz)."""
+
+    def __init__(self, node: Node, name: str, hardware_id: str = 'fixture-cell'):
+        self.node = node
+        self.name = f'{node.get_name()}: {name}'
+        self.hardware_id = hardware_id
+        self.pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.level, self.message, self.values = OK, 'starting', {}
+        node.create_timer(1.0, self.publish)
+
+    def set(self, level: int, message: str, log: bool = True, **values) -> None:
+        changed = (level, message) != (self.level, self.message)
+        self.level, self.message = level, message
+        self.values.update({k: str(v) for k, v in values.items()})
+        if changed:
+            if log:     # one call site per severity: rclpy refuses to mix them
+                logger = self.node.get_logger()
+                if level == OK:
+                    logger.info(message)
+                elif level == WARN:
+                    logger.warning(message)
+                else:
+                    logger.error(message)
+            self.publish()
+
+    def publish(self) -> None:
+        status = DiagnosticStatus(level=self.level, name=self.name, message=self.message,
+                                  hardware_id=self.hardware_id,
+                                  values=[KeyValue(key=k, value=v)
+                                          for k, v in sorted(self.values.items())])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        self.pub.publish(msg)
+
+
+def stamp_to_seconds(stamp: Time) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def seconds_to_stamp(seconds: float) -> Time:
+    sec = math.floor(seconds)
+    return Time(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
+
+
+def toolpath_from_msg(msg: ToolPathMsg) -> ToolPath:
+    """The model's ToolPath from the message (validated; ValueError names the problem)."""
+    if msg.header.frame_id not in ('', FIXTURE_FRAME):
+        raise ValueError(f'tool path frame {msg.header.frame_id!r} is not {FIXTURE_FRAME!r}')
+    t = msg.tool
+    path = ToolPath(
+        operation_id=msg.operation_id,
+        tool=Tool(t.id, t.diameter, t.flute_length, t.corner_radius, t.flutes, t.helix_angle),
+        spindle_speed=msg.spindle_speed, feed_rate=msg.feed_rate,
+        x=np.asarray(msg.x, dtype=float), y=np.asarray(msg.y, dtype=float),
+        z=np.asarray(msg.z, dtype=float),
+        time_from_start=np.asarray(msg.time_from_start, dtype=float),
+        pass_index=np.asarray(msg.pass_index, dtype=np.uint32),
+        cutting=np.asarray(msg.cutting, dtype=bool))
+    path.validate()
+    return path
+
+
+def toolpath_to_msg(path: ToolPath) -> ToolPathMsg:
+    t = path.tool
+    msg = ToolPathMsg(operation_id=path.operation_id,
+                      tool=ToolMsg(id=t.id, diameter=t.diameter, flute_length=t.flute_length,
+                                   corner_radius=t.corner_radius, flutes=t.flutes,
+                                   helix_angle=t.helix_angle),
+                      spindle_speed=path.spindle_speed, feed_rate=path.feed_rate,
+                      x=path.x.tolist(), y=path.y.tolist(), z=path.z.tolist(),
+                      time_from_start=path.time_from_start.tolist(),
+                      pass_index=[int(p) for p in path.pass_index],
+                      cutting=[bool(c) for c in path.cutting])
+    msg.header.frame_id = FIXTURE_FRAME
+    return msg
+
+
+def mass_properties_msg(schedule, row: int, stamp: Time) -> MassProperties:
+    """MassProperties of one geometry schedule row."""
+    msg = MassProperties()
+    msg.header.stamp = stamp
+    msg.header.frame_id = FIXTURE_FRAME
+    msg.mass = float(schedule.mass[row])
+    c = schedule.center_of_mass[row]
+    msg.center_of_mass = Point(x=float(c[0]), y=float(c[1]), z=float(c[2]))
+    msg.inertia = schedule.inertia[row].ravel().tolist()
+    q = schedule.principal_axes[row]
+    msg.principal_axes = Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]),
+                                    w=float(q[3]))
+    msg.mass_rate = float(schedule.mass_rate[row])
+    msg.inertia_rate = schedule.inertia_rate[row].ravel().tolist()
+    msg.volume = float(schedule.volume[row])
+    msg.removed_fraction = float(schedule.removed_fraction[row])
+    msg.pass_index = int(schedule.pass_index[row])
+    m = schedule.machining_point[row]
+    msg.machining_point = Point(x=float(m[0]), y=float(m[1]), z=float(m[2]))
+    msg.time_from_start = float(schedule.time[row])
+    msg.increment = int(row)
+    return msg
