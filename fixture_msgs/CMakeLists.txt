@@ -9,6 +9,7 @@ find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AccelBatch.msg"
+  "msg/AccelComparison.msg"
   "msg/ClampSetpoints.msg"
   "msg/ClampState.msg"
   "msg/ContactMargins.msg"

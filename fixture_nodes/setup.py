@@ -26,6 +26,9 @@ setup(
             'fixture-cell = fixture_nodes.cli:main',
             'bag_player = fixture_nodes.bag_player:play_main',
             'geometry_node = fixture_nodes.geometry_node:main',
+            'dynamics_node = fixture_nodes.dynamics_node:main',
+            'stability_node = fixture_nodes.stability_node:main',
+            'accel_monitor_node = fixture_nodes.accel_monitor_node:main',
         ],
     },
 )

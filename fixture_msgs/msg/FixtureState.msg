@@ -16,3 +16,9 @@ float64[36] stiffness_matrix        # [K] 6x6 about the CG, fixture axes, row-ma
 float64[36] mass_matrix             # [M] 6x6, row-major [kg, kg m^2]
 float64[] natural_frequencies       # [Hz] ascending
 float64 equilibrium_residual        # [N] norm of the static force-moment residual
+# Added beyond the contract:
+float64[] clamp_force               # [N] clamp forces the solution is for (clamps in config order)
+geometry_msgs/Point center_of_mass  # [m] CG about which [K], [M] and the motion are taken
+float64 mass                        # [kg] workpiece mass of the solution
+float64 friction                    # mu_s used
+float64[36] mass_rate_matrix        # [dM/dt] 6x6 row-major [kg/s, kg m^2/s]

@@ -510,6 +510,8 @@ def build_parser() -> argparse.ArgumentParser:
                    '(fixture-cell play --help)', add_help=False)
     sub.add_parser('record', help='record topics to an MCAP bag (fixture-cell record --help)',
                    add_help=False)
+    sub.add_parser('run', help='start the node suite (fixture-cell run --help)',
+                   add_help=False)
     return parser
 
 
@@ -518,6 +520,9 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] == 'play':
         from fixture_nodes.bag_player import play_main
         return play_main(argv[1:], prog='fixture-cell play')
+    if argv and argv[0] == 'run':
+        from fixture_nodes.cell import run_main
+        return run_main(argv[1:])
     if argv and argv[0] == 'record':
         from fixture_nodes.recorder import record_main
         return record_main(argv[1:], prog='fixture-cell record')

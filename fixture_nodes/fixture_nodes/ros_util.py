@@ -175,3 +175,56 @@ def mass_properties_msg(schedule, row: int, stamp: Time) -> MassProperties:
     msg.time_from_start = float(schedule.time[row])
     msg.increment = int(row)
     return msg
+
+
+def fixture_state_msg(model, stamp: Time):
+    """FixtureState of a :class:`fixture_nodes.model.system.FixtureModel`."""
+    from fixture_msgs.msg import FixtureState
+    st = model.static
+    msg = FixtureState()
+    msg.header.stamp = stamp
+    msg.header.frame_id = FIXTURE_FRAME
+    msg.contact_name = list(model.names)
+    msg.contact_role = [e.role for e in model.config.elements]
+    msg.normal_force = st.normal_force.tolist()
+    msg.tangential_force_x = st.tangential_force[:, 0].tolist()
+    msg.tangential_force_y = st.tangential_force[:, 1].tolist()
+    d, k = st.contact_deformation, model.local_stiffness
+    msg.deformation_x, msg.deformation_y, msg.deformation_z = (d[:, j].tolist() for j in range(3))
+    msg.stiffness_x, msg.stiffness_y, msg.stiffness_z = (k[:, j].tolist() for j in range(3))
+    msg.stiffness_matrix = model.stiffness_matrix.ravel().tolist()
+    msg.mass_matrix = model.mass_matrix.ravel().tolist()
+    msg.mass_rate_matrix = model.mass_rate_matrix.ravel().tolist()
+    msg.natural_frequencies = model.natural_frequencies.tolist()
+    msg.equilibrium_residual = float(st.residual)
+    msg.clamp_force = model.clamp_forces.tolist()
+    c = model.mass_state.center_of_mass
+    msg.center_of_mass = Point(x=float(c[0]), y=float(c[1]), z=float(c[2]))
+    msg.mass = float(model.mass_state.mass)
+    msg.friction = float(model.friction)
+    return msg
+
+
+def static_from_fixture_state(msg):
+    """(StaticSolution, local stiffness (n, 3), CG (3,), mu) from a FixtureState message:
+    what the stability criteria need, without re-solving the static model."""
+    from fixture_nodes.model.statics import StaticSolution
+    n = len(msg.contact_name)
+    fields = ('normal_force', 'tangential_force_x', 'tangential_force_y', 'deformation_x',
+              'deformation_y', 'deformation_z', 'stiffness_x', 'stiffness_y', 'stiffness_z')
+    for name in fields:
+        if len(getattr(msg, name)) != n:
+            raise ValueError(f'FixtureState.{name} has {len(getattr(msg, name))} entries for '
+                             f'{n} contacts')
+    p = np.asarray(msg.normal_force, dtype=float)
+    q = np.column_stack((msg.tangential_force_x, msg.tangential_force_y)).astype(float)
+    d = np.column_stack((msg.deformation_x, msg.deformation_y, msg.deformation_z)).astype(float)
+    k = np.column_stack((msg.stiffness_x, msg.stiffness_y, msg.stiffness_z)).astype(float)
+    nan = np.full(n, np.nan)
+    static = StaticSolution(
+        normal_force=p, tangential_force=q, contact_deformation=d,
+        element_deformation=np.full((n, 3), np.nan), residual=float(msg.equilibrium_residual),
+        relative_residual=np.nan, applied_load=np.nan, complementary_energy=np.nan,
+        iterations=0, friction_utilisation=nan, yield_utilisation=nan)
+    c = msg.center_of_mass
+    return static, k, np.array([c.x, c.y, c.z]), float(msg.friction)

@@ -268,8 +268,13 @@ class StreamingIntegrator:
         """Eigenvalues of the state matrix that are integrated (one per conjugate pair)."""
         return self._system['eigenvalues']
 
-    def step(self, load: np.ndarray):
-        """Integrate one batch; returns (q, v, a), each (N, 6), at the batch's samples."""
+    def step(self, load: np.ndarray, first_interval: float | None = None):
+        """Integrate one batch; returns (q, v, a), each (N, 6), at the batch's samples.
+
+        ``first_interval`` [s] is the time from the previous batch's last sample to this
+        batch's first one when it is not ``dt`` (a gap); the load is taken as linear across
+        it too.
+        """
         sys_ = self._system
         if sys_ is None:
             raise RuntimeError('set_system() first')
@@ -282,9 +287,18 @@ class StreamingIntegrator:
         if self.last_load is None:      # first sample ever: it carries the initial state
             c[0] = z_state
         else:
-            c[0] = (sys_['decay'] * z_state + sys_['gamma0'] * (sys_['modal_input']
-                                                                @ self.last_load)
-                    + sys_['gamma1'] * b[0])
+            decay0, gamma0, gamma1 = sys_['decay'], sys_['gamma0'], sys_['gamma1']
+            if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
+                if not first_interval > 0:
+                    raise ValueError(f'interval to the batch must be > 0 s, got '
+                                     f'{first_interval}')
+                lam_h = sys_['eigenvalues'] * first_interval
+                phi1, phi2 = _phi(lam_h)
+                decay0 = np.exp(lam_h)
+                gamma1 = first_interval * phi2
+                gamma0 = first_interval * (phi1 - phi2)
+            c[0] = (decay0 * z_state + gamma0 * (sys_['modal_input'] @ self.last_load)
+                    + gamma1 * b[0])
         z = _prefix_scan(c, sys_['decay'])
         x = z.view(float) @ sys_['output_ri']
         acc = load @ sys_['acc_load'] + x @ sys_['acc_state']

@@ -1,0 +1,158 @@
+"""accel_monitor_node: measured against predicted accelerometer signal.
+
+Subscribes ``/cell/accelerometer/accel_batch`` (measured) and
+``/cell/accelerometer/predicted_batch`` (dynamics_node); pairs their samples by stamp
+(within half a sample period), keeps a running window of ``window`` seconds, and publishes
+``/cell/accelerometer/comparison`` (fixture_msgs/AccelComparison): RMS of each axis,
+measured and predicted, the RMS of the difference and the relative error. WARN on
+``/diagnostics`` when the relative error of an axis exceeds ``warn_relative_error``.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+from fixture_msgs.msg import AccelBatch, AccelComparison
+from fixture_nodes.model.config import ConfigError, load_config
+from fixture_nodes.ros_util import (
+    declare,
+    Diagnostics,
+    ERROR,
+    LOSSLESS,
+    OK,
+    on_set,
+    seconds_to_stamp,
+    stamp_to_seconds,
+    STREAM,
+    WARN,
+)
+
+AXES = 'xyz'
+
+
+class AccelMonitorNode(Node):
+
+    def __init__(self, **kwargs):
+        super().__init__('accel_monitor_node', **kwargs)
+        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
+                                   read_only=True)
+        self.window = declare(self, 'window', 0.5, 'running RMS window [s]', low=1e-3,
+                              high=3600.0)
+        self.warn_relative_error = declare(self, 'warn_relative_error', 0.5,
+                                           'WARN above this relative RMS error', low=0.0,
+                                           high=100.0)
+        on_set(self, {'window': lambda v: None if v > 0 else 'must be > 0'})
+        self.add_on_set_parameters_callback(self._apply)
+        self.diagnostics = Diagnostics(self, 'accelerometer comparison')
+        self.frame = None
+        try:
+            if not self.config_path:
+                raise ConfigError('parameter fixture_config is not set')
+            acc = load_config(self.config_path).sensors.get('accelerometer')
+            if acc is None:
+                raise ConfigError('the config declares no accelerometer')
+            self.frame = acc.frame_id
+        except ConfigError as exc:
+            self.diagnostics.set(ERROR, f'no accelerometer: {exc}')
+            return
+        self.measured: deque = deque()      # (t [s], dt, (N, 3)) not yet paired
+        self.predicted: deque = deque()
+        self.pairs: deque = deque()         # (t, measured (3,), predicted (3,))
+        self.pub = self.create_publisher(AccelComparison, '/cell/accelerometer/comparison',
+                                         STREAM)
+        self.create_subscription(AccelBatch, '/cell/accelerometer/accel_batch',
+                                 lambda m: self.on_batch(m, self.measured), LOSSLESS)
+        self.create_subscription(AccelBatch, '/cell/accelerometer/predicted_batch',
+                                 lambda m: self.on_batch(m, self.predicted), LOSSLESS)
+        self.diagnostics.set(OK, 'waiting for accelerometer batches')
+
+    def _apply(self, params):
+        from rcl_interfaces.msg import SetParametersResult
+        for p in params:
+            if p.name in ('window', 'warn_relative_error'):
+                setattr(self, p.name, p.value)
+        return SetParametersResult(successful=True)
+
+    def on_batch(self, msg: AccelBatch, queue: deque) -> None:
+        a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
+        if msg.header.frame_id != self.frame:
+            self.diagnostics.set(WARN, f'accelerometer batch in frame {msg.header.frame_id!r} '
+                                 f'ignored (config: {self.frame!r})')
+            return
+        if a.size == 0 or not np.all(np.isfinite(a)) or not msg.sample_period > 0:
+            self.diagnostics.set(WARN, 'accelerometer batch with no samples, NaN or a bad '
+                                 'sample period ignored')
+            return
+        t = stamp_to_seconds(msg.header.stamp) + msg.sample_period * np.arange(len(a))
+        queue.append((t, float(msg.sample_period), a))
+        self._pair()
+
+    def _pair(self) -> None:
+        """Match samples of the two streams by time; drop unmatched older ones."""
+        paired = False
+        while self.measured and self.predicted:
+            tm, dtm, am = self.measured[0]
+            tp, _, ap = self.predicted[0]
+            im = np.round((tp - tm[0]) / dtm).astype(int)
+            ok = (im >= 0) & (im < len(tm))
+            ok[ok] &= np.abs(tm[im[ok]] - tp[ok]) <= 0.5 * dtm
+            for j in np.flatnonzero(ok):
+                self.pairs.append((tp[j], am[im[j]], ap[j]))
+                paired = True
+            # Whichever batch ends first is done.
+            if tm[-1] <= tp[-1]:
+                self.measured.popleft()
+            else:
+                self.predicted.popleft()
+        if paired:
+            self._publish()
+
+    def _publish(self) -> None:
+        t_end = self.pairs[-1][0]
+        while self.pairs and self.pairs[0][0] < t_end - self.window:
+            self.pairs.popleft()
+        m = np.array([p[1] for p in self.pairs])
+        p = np.array([p[2] for p in self.pairs])
+        rms_m = np.sqrt(np.mean(m * m, axis=0))
+        rms_p = np.sqrt(np.mean(p * p, axis=0))
+        rms_e = np.sqrt(np.mean((m - p) ** 2, axis=0))
+        with np.errstate(divide='ignore', invalid='ignore'):
+            rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
+        out = AccelComparison(window=float(self.window), samples=len(self.pairs),
+                              rms_measured=rms_m.tolist(), rms_predicted=rms_p.tolist(),
+                              rms_error=rms_e.tolist(), relative_error=rel.tolist())
+        out.header.stamp = seconds_to_stamp(float(t_end))
+        out.header.frame_id = self.frame
+        self.pub.publish(out)
+        worst = int(np.argmax(rel))
+        values = {f'relative_error_{a}': f'{r:.3f}' for a, r in zip(AXES, rel, strict=True)}
+        if rel[worst] > self.warn_relative_error:
+            self.diagnostics.set(WARN, f'predicted acceleration differs from the measured one: '
+                                 f'relative RMS error {rel[worst]:.2f} on {AXES[worst]} '
+                                 f'(threshold {self.warn_relative_error:g})', **values)
+        else:
+            self.diagnostics.set(OK, 'prediction matches the accelerometer', log=False,
+                                 **values)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = AccelMonitorNode()
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,311 @@
+"""dynamics_node: measured cutting wrench -> predicted workpiece motion (thesis eq. 3.8).
+
+Subscribes ``/cell/dynamometer/wrench_batch`` (fixture_msgs/WrenchBatch) and
+``/cell/dynamometer/wrench`` (geometry_msgs/WrenchStamped), ``/cell/workpiece/mass_properties``
+(latched) and ``/cell/clamps/state``. Publishes one ``/cell/workpiece/motion_batch`` and one
+``/cell/accelerometer/predicted_batch`` per input batch, and ``/cell/fixture/state``
+(latched) whenever the static solution changes. The static model and [K] are re-solved in
+a worker thread when clamp forces or mass properties change; the stream keeps flowing with
+the previous matrices until the new ones are ready, and the integrator's state carries
+over. All physics is :mod:`fixture_nodes.model`.
+"""
+
+from __future__ import annotations
+
+import threading
+
+from geometry_msgs.msg import WrenchStamped
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+
+from fixture_msgs.msg import (
+    AccelBatch,
+    ClampState,
+    FixtureState,
+    MassProperties,
+    WorkpieceMotionBatch,
+    WrenchBatch,
+)
+from fixture_nodes.model import dynamics
+from fixture_nodes.model.config import ConfigError, load_config
+from fixture_nodes.model.statics import StaticModelError
+from fixture_nodes.model.system import FixtureModel, MassState
+from fixture_nodes.ros_util import (
+    declare,
+    Diagnostics,
+    ERROR,
+    FIXTURE_FRAME,
+    fixture_state_msg,
+    LATCHED,
+    LOSSLESS,
+    OK,
+    on_set,
+    seconds_to_stamp,
+    stamp_to_seconds,
+    STREAM,
+    WARN,
+)
+
+GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
+
+
+class DynamicsNode(Node):
+
+    def __init__(self, **kwargs):
+        super().__init__('dynamics_node', **kwargs)
+        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
+                                   read_only=True)
+        self.damping_ratio = declare(self, 'damping_ratio', -1.0,
+                                     'modal damping ratio; < 0: the config value',
+                                     low=-1.0, high=1.0)
+        self.single_sample_period = declare(
+            self, 'single_sample_period', 0.0,
+            'sample period [s] of /cell/dynamometer/wrench; 0: from the stamps', low=0.0,
+            high=1.0)
+        self.max_gap = declare(self, 'max_gap', 0.05,
+                               'longest gap [s] bridged by interpolation; longer: restart '
+                               'from rest', low=0.0, high=10.0)
+        on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
+        self.diagnostics = Diagnostics(self, 'workpiece dynamics')
+        self._lock = threading.Lock()
+        self.model = None
+        self.config = None
+        self.integrators: dict[float, dynamics.StreamingIntegrator] = {}
+        self.next_stamp = None          # expected stamp of the next sample [s]
+        self.machining_point = None
+        self._pending = None            # (clamp forces, mass state) waiting to be solved
+        self._solving = False
+        self._single = []               # buffered single WrenchStamped samples
+        try:
+            if not self.config_path:
+                raise ConfigError('parameter fixture_config is not set')
+            self.config = load_config(self.config_path)
+        except ConfigError as exc:
+            self.diagnostics.set(ERROR, f'no fixture config: {exc}')
+            return
+        cfg = self.config
+        self.dyn_frame = cfg.sensors['dynamometer'].frame_id
+        self.dyn_rotation = cfg.sensors['dynamometer'].rotation
+        acc = cfg.sensors.get('accelerometer')
+        self.acc_frame = acc.frame_id if acc else None
+        self.acc_rotation = acc.rotation if acc else None
+        self.acc_position = acc.position if acc else None
+        if cfg.operation is not None and cfg.operation.machining_point is not None:
+            self.machining_point = cfg.operation.machining_point
+        self.clamp_names = [e.name for e in cfg.clamps]
+        self.clamp_forces = np.array([e.force for e in cfg.clamps], dtype=float)
+        self.mass_state = MassState.initial(cfg)
+
+        self.motion_pub = self.create_publisher(WorkpieceMotionBatch,
+                                                '/cell/workpiece/motion_batch', STREAM)
+        self.accel_pub = self.create_publisher(AccelBatch, '/cell/accelerometer/predicted_batch',
+                                               STREAM)
+        self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', LATCHED)
+        self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
+                                 LOSSLESS)
+        self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
+                                 LOSSLESS)
+        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
+                                 self.on_mass_properties, LATCHED)
+        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
+        # The first solution is needed before anything else: solve it here.
+        self._solve(self.clamp_forces, self.mass_state)
+
+    # --- re-solving the static model ----------------------------------------------------
+
+    def request_solve(self, clamp_forces=None, mass_state=None) -> None:
+        """Re-solve with new clamp forces and/or mass properties in the worker thread."""
+        with self._lock:
+            forces = self.clamp_forces if clamp_forces is None else clamp_forces
+            mass = self.mass_state if mass_state is None else mass_state
+            self.clamp_forces, self.mass_state = forces, mass
+            self._pending = (forces, mass)
+            if self._solving:
+                return                   # the worker picks up the latest request
+            self._solving = True
+        threading.Thread(target=self._worker, daemon=True).start()
+
+    def _worker(self) -> None:
+        while True:
+            with self._lock:
+                job, self._pending = self._pending, None
+                if job is None:
+                    self._solving = False
+                    return
+            self._solve(*job)
+
+    def _solve(self, clamp_forces, mass_state) -> None:
+        damping = None if self.damping_ratio < 0 else self.damping_ratio
+        try:
+            previous = self.model.static if self.model is not None else None
+            model = FixtureModel(self.config, clamp_forces=clamp_forces, mass_state=mass_state,
+                                 damping_ratio=damping, warm_start=previous)
+        except (StaticModelError, ValueError) as exc:
+            self.diagnostics.set(ERROR, f'static model failed, keeping the previous solution: '
+                                 f'{exc}')
+            return
+        with self._lock:
+            self.model = model
+            for integ in self.integrators.values():
+                integ.set_system(model.mass_matrix, model.velocity_matrix,
+                                 model.stiffness_matrix)
+        self.state_pub.publish(fixture_state_msg(model, self.get_clock().now().to_msg()))
+        f = model.natural_frequencies
+        self.diagnostics.set(OK, f'static solution: residual {model.static.residual:.1e} N, '
+                             f'lowest natural frequency {f[0]:.1f} Hz',
+                             natural_frequencies_Hz=np.round(f, 2).tolist(),
+                             clamp_forces_N=np.round(model.clamp_forces, 1).tolist(),
+                             mass_kg=round(model.mass_state.mass, 4))
+
+    def on_clamps(self, msg: ClampState) -> None:
+        if self.model is None:
+            return
+        forces = dict(zip(msg.name, msg.force, strict=False))
+        missing = [n for n in self.clamp_names if n not in forces]
+        unknown = [n for n in msg.name if n not in self.clamp_names]
+        if missing or unknown or len(msg.name) != len(msg.force):
+            self.diagnostics.set(WARN, f'clamp state ignored: missing {missing}, unknown '
+                                 f'{unknown}')
+            return
+        new = np.array([forces[n] for n in self.clamp_names], dtype=float)
+        if not np.all(np.isfinite(new)) or np.any(new < 0):
+            self.diagnostics.set(WARN, f'clamp state ignored: forces must be finite and >= 0 N, '
+                                 f'got {new.tolist()}')
+            return
+        if np.allclose(new, self.clamp_forces, rtol=1e-4, atol=0.5):
+            return
+        self.request_solve(clamp_forces=new)
+
+    def on_mass_properties(self, msg: MassProperties) -> None:
+        if self.model is None:
+            return
+        values = np.array([msg.mass, *msg.inertia, msg.mass_rate, *msg.inertia_rate])
+        if msg.header.frame_id not in ('', FIXTURE_FRAME) or not np.all(np.isfinite(values)) \
+                or msg.mass <= 0:
+            self.diagnostics.set(WARN, f'mass properties ignored (frame '
+                                 f'{msg.header.frame_id!r}, mass {msg.mass})')
+            return
+        c = msg.center_of_mass
+        state = MassState(float(msg.mass), np.array([c.x, c.y, c.z]),
+                          np.asarray(msg.inertia, dtype=float).reshape(3, 3),
+                          float(msg.mass_rate),
+                          np.asarray(msg.inertia_rate, dtype=float).reshape(3, 3))
+        m = np.array([msg.machining_point.x, msg.machining_point.y, msg.machining_point.z])
+        if np.all(np.isfinite(m)):
+            self.machining_point = m
+        self.request_solve(mass_state=state)
+
+    # --- the stream ---------------------------------------------------------------------
+
+    def on_single(self, msg: WrenchStamped) -> None:
+        f, t = msg.wrench.force, msg.wrench.torque
+        self._single.append((stamp_to_seconds(msg.header.stamp), [f.x, f.y, f.z],
+                             [t.x, t.y, t.z], msg.header.frame_id))
+        if len(self._single) < 2:
+            return
+        # Process the previous sample now that its period is known.
+        (t0, force, torque, frame), (t1, *_rest) = self._single[0], self._single[1]
+        self._single = self._single[1:]
+        dt = self.single_sample_period or (t1 - t0)
+        batch = WrenchBatch(sample_period=float(dt), force_x=[force[0]], force_y=[force[1]],
+                            force_z=[force[2]], torque_x=[torque[0]], torque_y=[torque[1]],
+                            torque_z=[torque[2]])
+        batch.header.frame_id = frame
+        batch.header.stamp = seconds_to_stamp(t0)
+        self.on_batch(batch)
+
+    def on_batch(self, msg: WrenchBatch) -> None:
+        if self.model is None:
+            return
+        n = len(msg.force_x)
+        dt = float(msg.sample_period)
+        reason = None
+        if msg.header.frame_id not in (self.dyn_frame, FIXTURE_FRAME):
+            reason = (f'wrench batch from undeclared frame {msg.header.frame_id!r} rejected '
+                      f'(config: {self.dyn_frame!r} or {FIXTURE_FRAME!r})')
+        elif n == 0 or len(msg.force_y) != n or len(msg.force_z) != n:
+            reason = 'wrench batch with empty or unequal force arrays rejected'
+        elif not dt > 0:
+            reason = f'wrench batch with sample_period {dt} rejected'
+        if reason is None:
+            force = np.column_stack((msg.force_x, msg.force_y, msg.force_z))
+            torque = None
+            if len(msg.torque_x):
+                if not len(msg.torque_x) == len(msg.torque_y) == len(msg.torque_z) == n:
+                    reason = 'wrench batch with torque arrays of the wrong length rejected'
+                else:
+                    torque = np.column_stack((msg.torque_x, msg.torque_y, msg.torque_z))
+            if reason is None and (not np.all(np.isfinite(force))
+                                   or (torque is not None and not np.all(np.isfinite(torque)))):
+                reason = 'wrench batch with NaN/inf samples rejected'
+        stamp = stamp_to_seconds(msg.header.stamp)
+        first_interval = None
+        if reason is None and self.next_stamp is not None:
+            gap = stamp - self.next_stamp
+            if gap < -GAP_TOLERANCE * dt:
+                reason = (f'out-of-order wrench batch rejected: stamp {stamp:.6f} s is before '
+                          f'the expected {self.next_stamp:.6f} s')
+            elif gap > GAP_TOLERANCE * dt:
+                if gap > self.max_gap:
+                    self.diagnostics.set(WARN, f'gap of {gap:.3f} s in the wrench stream: '
+                                         f'prediction restarted from rest')
+                    for integ in self.integrators.values():
+                        integ.reset()
+                else:
+                    first_interval = gap + dt
+        if reason is not None:
+            self.diagnostics.set(WARN, reason)
+            return
+        if self.dyn_frame != FIXTURE_FRAME and msg.header.frame_id == self.dyn_frame:
+            force = force @ self.dyn_rotation.T
+            if torque is not None:
+                torque = torque @ self.dyn_rotation.T
+        with self._lock:
+            model = self.model
+            integ = self.integrators.get(dt)
+            if integ is None:
+                integ = dynamics.StreamingIntegrator(dt)
+                integ.set_system(model.mass_matrix, model.velocity_matrix,
+                                 model.stiffness_matrix)
+                self.integrators[dt] = integ
+            point = self.machining_point if self.machining_point is not None \
+                else model.mass_state.center_of_mass
+            load = model.generalized_force(force, torque, point)
+            q, v, a = integ.step(load, first_interval)
+        self.next_stamp = stamp + n * dt
+        out = WorkpieceMotionBatch(sample_period=dt)
+        out.header.stamp = msg.header.stamp
+        out.header.frame_id = FIXTURE_FRAME
+        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (q[:, j].tolist() for j in range(6))
+        self.motion_pub.publish(out)
+        if self.acc_position is not None:
+            acc = dynamics.accelerometer_acceleration(self.acc_position,
+                                                      model.mass_state.center_of_mass, v, a)
+            acc = acc @ self.acc_rotation               # fixture -> accelerometer frame
+            pred = AccelBatch(sample_period=dt)
+            pred.header.stamp = msg.header.stamp
+            pred.header.frame_id = self.acc_frame
+            pred.accel_x, pred.accel_y, pred.accel_z = (acc[:, j].tolist() for j in range(3))
+            self.accel_pub.publish(pred)
+        if self.diagnostics.level == WARN and 'rejected' in self.diagnostics.message:
+            self.diagnostics.set(OK, 'wrench stream accepted again', log=False)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = DynamicsNode()
+    executor = MultiThreadedExecutor(num_threads=2)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

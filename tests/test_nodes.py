@@ -1,0 +1,243 @@
+"""The live node suite in-process: dynamics, stability and accelerometer monitor nodes
+against the model library, and their handling of bad input."""
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+import rclpy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from fixture_msgs.msg import (
+    AccelBatch,
+    AccelComparison,
+    ClampState,
+    ContactMargins,
+    FixtureState,
+    WorkpieceMotionBatch,
+    WrenchBatch,
+)
+from fixture_nodes.cell import Cell
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.milling import milling_forces, MillingCondition
+from fixture_nodes.model.system import FixtureModel
+from fixture_nodes.ros_util import LATCHED, seconds_to_stamp
+
+from conftest import CONFIG_DIR
+
+CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
+DT = 1e-4
+BATCH = 100
+T0 = 1000.0
+DEEP = QoSProfile(depth=10000, history=HistoryPolicy.KEEP_LAST,
+                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+DEEP_LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Probe:
+    """Publishes inputs and collects every output of the suite."""
+
+    def __init__(self, context):
+        self.node = rclpy.create_node('probe', context=context)
+        self.motion, self.accel, self.margins, self.states, self.diag, self.compare = \
+            [], [], [], [], [], []
+        n = self.node
+        n.create_subscription(WorkpieceMotionBatch, '/cell/workpiece/motion_batch',
+                              self.motion.append, DEEP)
+        n.create_subscription(AccelBatch, '/cell/accelerometer/predicted_batch',
+                              self.accel.append, DEEP)
+        n.create_subscription(ContactMargins, '/cell/contacts/margins', self.margins.append,
+                              DEEP)
+        n.create_subscription(FixtureState, '/cell/fixture/state', self.states.append,
+                              DEEP_LATCHED)
+        n.create_subscription(DiagnosticArray, '/diagnostics',
+                              lambda m: self.diag.extend(m.status), DEEP)
+        n.create_subscription(AccelComparison, '/cell/accelerometer/comparison',
+                              self.compare.append, DEEP)
+        self.wrench = n.create_publisher(WrenchBatch, '/cell/dynamometer/wrench_batch', DEEP)
+        self.clamps = n.create_publisher(ClampState, '/cell/clamps/state', DEEP)
+        self.measured = n.create_publisher(AccelBatch, '/cell/accelerometer/accel_batch', DEEP)
+
+    def messages(self, level=None):
+        return [s.message for s in self.diag if level is None or s.level == level]
+
+
+def wait(predicate, timeout=20.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    return False
+
+
+def wrench_batches(config, n_batches, scale=1.0, frame='dynamometer'):
+    cond = MillingCondition.from_operation(config.operation)
+    t = np.arange(n_batches * BATCH) * DT
+    force, _ = milling_forces(cond, t)
+    force = force * scale
+    out = []
+    for k in range(n_batches):
+        msg = WrenchBatch(sample_period=DT)
+        msg.header.frame_id = frame
+        msg.header.stamp = seconds_to_stamp(T0 + k * BATCH * DT)
+        f = force[k * BATCH:(k + 1) * BATCH]
+        msg.force_x, msg.force_y, msg.force_z = (f[:, j].tolist() for j in range(3))
+        out.append(msg)
+    return out, force
+
+
+@pytest.fixture
+def suite(ros_context):
+    cell = Cell(str(CH3), ('dynamics', 'stability', 'accel_monitor'), context=ros_context)
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    assert wait(lambda: probe.states), 'no FixtureState'
+    dyn = cell.node('dynamics_node')
+    # Every link of the graph matched before anything is sent (volatile topics).
+    assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                and dyn.motion_pub.get_subscription_count() >= 2
+                and dyn.accel_pub.get_subscription_count() >= 2
+                and cell.node('stability_node').pub.get_subscription_count() >= 1
+                and probe.measured.get_subscription_count() >= 1)
+    yield cell, probe
+    cell.stop()
+    probe.node.destroy_node()
+
+
+def test_motion_and_margins_equal_the_library(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, force = wrench_batches(config, 12)
+    for msg in batches:
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.motion) == 12 and len(probe.margins) == 12)
+    q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                        for m in probe.motion])
+    model = FixtureModel(config)
+    load = model.generalized_force(force, None, config.operation.machining_point)
+    q_lib, _, _ = model.integrator(DT).step(load)
+    assert_allclose(q_node, q_lib, rtol=0, atol=1e-12 * np.abs(q_lib).max())
+    # Margins of the third window (one batch each) from the library's criteria.
+    m = probe.margins[2]
+    lib = model.criteria().evaluate(q_lib[2 * BATCH:3 * BATCH])
+    assert list(m.contact_name) == [e.name for e in config.elements]
+    assert_allclose(m.liftoff, lib.liftoff, rtol=1e-9)
+    assert_allclose(m.slip, lib.slip, rtol=1e-9)
+    assert list(m.status) == lib.status.tolist()
+    assert m.header.stamp.sec == 1000 and m.window_start.nanosec == int(round(0.02 * 1e9))
+    # Stamps and frames of the outputs follow the inputs.
+    assert probe.motion[5].header.stamp == batches[5].header.stamp
+    assert probe.accel[5].header.frame_id == 'accelerometer'
+    assert len(probe.accel[5].accel_x) == BATCH
+
+
+def test_instability_is_an_error_naming_contact_and_time(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, _ = wrench_batches(config, 6, scale=8.0)
+    for msg in batches:
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.margins) == 6)
+    assert not all(m.stable for m in probe.margins)
+    errors = probe.messages(DiagnosticStatus.ERROR)
+    assert wait(lambda: any(m.startswith('UNSTABLE: ') for m in
+                            probe.messages(DiagnosticStatus.ERROR)))
+    text = next(m for m in probe.messages(DiagnosticStatus.ERROR) if m.startswith('UNSTABLE'))
+    assert (' at L' in text or ' at C' in text) and 't = 1000.' in text
+    assert ('lift-off' in text) or ('macro-slip' in text)
+    del errors
+
+
+def test_bad_batches_are_rejected_and_the_stream_goes_on(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, _ = wrench_batches(config, 4)
+    bad_frame, _ = wrench_batches(config, 1, frame='bogus')
+    nan = wrench_batches(config, 2)[0][1]
+    nan.force_x = [float('nan')] * BATCH
+    probe.wrench.publish(batches[0])
+    probe.wrench.publish(bad_frame[0])                 # undeclared frame
+    probe.wrench.publish(batches[1])
+    probe.wrench.publish(nan)                          # NaN samples
+    probe.wrench.publish(batches[0])                   # out of order (earlier stamp)
+    probe.wrench.publish(batches[2])
+    probe.wrench.publish(batches[3])
+    assert wait(lambda: len(probe.motion) == 4)
+    time.sleep(0.2)
+    assert len(probe.motion) == 4
+    assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
+    warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
+    assert "undeclared frame 'bogus'" in warns
+    assert 'NaN' in warns
+    assert 'out-of-order' in warns
+
+
+def test_clamp_change_resolves_without_stalling(suite):
+    cell, probe = suite
+    first = probe.states[-1]
+    msg = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
+    probe.clamps.publish(msg)
+    assert wait(lambda: len(probe.states) >= 2 and probe.states[-1].clamp_force[0] == 9000.0)
+    new = probe.states[-1]
+    assert np.all(np.array(new.natural_frequencies) > np.array(first.natural_frequencies))
+    assert_allclose(new.normal_force[6:], [9000.0, 8000.0])
+    probe.clamps.publish(ClampState(name=['C1', 'C9'], force=[1.0, 2.0]))
+    assert wait(lambda: any('clamp state ignored' in m for m in probe.messages()))
+
+
+def test_accel_monitor_pairs_by_stamp(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, _ = wrench_batches(config, 8)
+    for msg in batches:
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.accel) == 8)
+    # The "measured" signal is the prediction itself, sent in batches of a different
+    # size and offset: the comparison must pair samples by time and find no error.
+    pred = np.vstack([np.column_stack((a.accel_x, a.accel_y, a.accel_z))
+                      for a in probe.accel])
+    for start in range(30, len(pred) - 70, 70):
+        m = AccelBatch(sample_period=DT)
+        m.header.frame_id = 'accelerometer'
+        m.header.stamp = seconds_to_stamp(T0 + start * DT)
+        m.accel_x, m.accel_y, m.accel_z = (pred[start:start + 70, j].tolist() for j in range(3))
+        probe.measured.publish(m)
+    assert wait(lambda: probe.compare and probe.compare[-1].samples >= 600)
+    last = probe.compare[-1]
+    assert max(last.relative_error) < 1e-12
+    assert_allclose(last.rms_measured, last.rms_predicted, rtol=1e-12)
+    # A wrong measured signal raises a WARN.
+    m = AccelBatch(sample_period=DT)
+    m.header.frame_id = 'accelerometer'
+    m.header.stamp = seconds_to_stamp(T0 + 800 * DT)       # the time of the next batch
+    m.accel_x = m.accel_y = m.accel_z = [-(10.0 ** 4)] * 100
+    probe.measured.publish(m)
+    probe.wrench.publish(wrench_batches(config, 9)[0][8])
+    assert wait(lambda: any('differs from the measured' in s
+                            for s in probe.messages(DiagnosticStatus.WARN))), (
+        probe.compare[-1], len(probe.accel))
+
+
+def test_latched_state_reaches_late_joiners(ros_context):
+    cell = Cell(str(CH3), ('dynamics',), context=ros_context).start()
+    try:
+        late = rclpy.create_node('late', context=ros_context)
+        got = []
+        late.create_subscription(FixtureState, '/cell/fixture/state', got.append, LATCHED)
+        from rclpy.executors import SingleThreadedExecutor
+        ex = SingleThreadedExecutor(context=ros_context)
+        ex.add_node(late)
+        deadline = time.monotonic() + 20
+        while not got and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.05)
+        assert got and len(got[0].natural_frequencies) == 6
+        assert got[0].equilibrium_residual < 1e-6
+        ex.shutdown()
+        late.destroy_node()
+    finally:
+        cell.stop()
