@@ -21,6 +21,7 @@ test: setup
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py
+	@$(ENV) python bench/bench_geometry.py
 
 lint: setup
 	@$(ENV) ruff check .

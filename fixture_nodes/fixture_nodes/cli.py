@@ -535,6 +535,9 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as exc:
         print(f'fixture-cell: error: {exc}', file=sys.stderr)
         return 2
+    except BrokenPipeError:         # output piped into head & co.
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == '__main__':

@@ -124,13 +124,16 @@ class Moments:
 
 def principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Principal moments (ascending) and the quaternion (x, y, z, w) of the rotation from
-    fixture axes to principal axes (columns of the rotation = principal directions)."""
+    fixture axes to principal axes (columns of the rotation = principal directions).
+    Works on one (3, 3) tensor or a stack (n, 3, 3)."""
     values, vectors = np.linalg.eigh(inertia)
-    for j in range(3):                                  # deterministic signs
-        if vectors[np.argmax(np.abs(vectors[:, j])), j] < 0:
-            vectors[:, j] *= -1
-    if np.linalg.det(vectors) < 0:
-        vectors[:, 2] *= -1
+    vectors = np.array(vectors)
+    # Deterministic signs: the largest component of each axis positive, right-handed.
+    idx = np.argmax(np.abs(vectors), axis=-2)[..., None, :]
+    sign = np.sign(np.take_along_axis(vectors, idx, axis=-2))
+    vectors = vectors * np.where(sign == 0, 1.0, sign)
+    flip = np.linalg.det(vectors) < 0
+    vectors[..., 2] *= np.where(flip, -1.0, 1.0)[..., None]
     return values, Rotation.from_matrix(vectors).as_quat()
 
 
@@ -219,54 +222,66 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
     reach = float(np.max(np.linalg.norm(pts, axis=1)))
     current = Moments.of(solid)
     initial_volume = current.volume
-    rows = {f: [] for f in FIELDS if f not in ('mass_rate', 'inertia_rate')}
-    arc = 0.0
+    n_rows = 1 + sum(max(1, int(math.ceil(np.linalg.norm(waypoints[i] - waypoints[i - 1])
+                                          / step))) if path.cutting[i] else 1
+                     for i in range(1, len(waypoints)))
+    time_, arc = np.empty(n_rows), np.empty(n_rows)
+    segment, pass_index = np.empty(n_rows, dtype=np.int64), np.empty(n_rows, dtype=np.int64)
+    position, first = np.empty((n_rows, 3)), np.empty((n_rows, 3))
+    volume, removed = np.empty(n_rows), np.zeros(n_rows)
+    inertia_o, machining = np.empty((n_rows, 3, 3)), np.full((n_rows, 3), np.nan)
 
-    def record(t, seg, pos, pass_index, removed, point):
-        i_cm = current.inertia_about_center(density)
-        _, quat = principal_axes(i_cm)
-        rows['time'].append(t)
-        rows['segment'].append(seg)
-        rows['position'].append(pos)
-        rows['pass_index'].append(pass_index)
-        rows['volume'].append(current.volume)
-        rows['mass'].append(density * current.volume)
-        rows['center_of_mass'].append(current.center)
-        rows['inertia'].append(i_cm)
-        rows['principal_axes'].append(quat)
-        rows['removed_fraction'].append(1.0 - current.volume / initial_volume)
-        rows['removed_volume'].append(removed)
-        rows['machining_point'].append(point)
-        rows['arc_length'].append(arc)
+    def record(i, t, seg, pos, moments, s):
+        time_[i], segment[i], position[i], pass_index[i] = t, seg, pos, path.pass_index[seg]
+        volume[i], first[i], inertia_o[i], arc[i] = (moments.volume, moments.first,
+                                                     moments.inertia_origin, s)
 
-    record(float(path.time_from_start[0]), 0, waypoints[0], int(path.pass_index[0]), 0.0,
-           np.full(3, np.nan))
+    record(0, float(path.time_from_start[0]), 0, waypoints[0], current, 0.0)
+    row, s_total = 1, 0.0
     for seg in range(1, len(waypoints)):
         a, b = waypoints[seg - 1], waypoints[seg]
         t0, t1 = path.time_from_start[seg - 1], path.time_from_start[seg]
         length = float(np.linalg.norm(b - a))
+        cuts = bool(path.cutting[seg]) and _overlaps(solid_box, a, b, reach)
         pieces = max(1, int(math.ceil(length / step))) if path.cutting[seg] else 1
+        # Increment k of the segment removes solid ∩ sweep(a -> p_k) in total: one boolean
+        # of the segment-start solid with a convex hull, so the main solid only changes once
+        # per segment and never accumulates the seams of the increments.
+        start, chip_before = current, Moments(0.0, np.zeros(3), np.zeros((3, 3)))
         for k in range(1, pieces + 1):
-            p0 = a + (b - a) * (k - 1) / pieces
             p1 = a + (b - a) * k / pieces
-            removed, point = 0.0, np.full(3, np.nan)
-            if path.cutting[seg] and _overlaps(solid_box, p0, p1, reach):
-                sweep = tool_sweep(pts, p0, p1)
-                chip = solid ^ sweep
-                if not chip.is_empty() and chip.volume() > EMPTY_VOLUME:
-                    piece = Moments.of(chip)
-                    solid = solid - sweep
-                    current = current - piece
-                    removed, point = piece.volume, piece.center
-            arc += length / pieces
-            record(float(t0 + (t1 - t0) * k / pieces), seg, p1, int(path.pass_index[seg]),
-                   removed, point)
-    data = {f: np.array(v) for f, v in rows.items()}
-    dt = np.diff(data['time'])
-    rate = np.zeros(len(dt) + 1)
+            if cuts:
+                chip = solid ^ tool_sweep(pts, a, p1)
+                chip_total = (Moments.of(chip) if not chip.is_empty()
+                              and chip.volume() > EMPTY_VOLUME else chip_before)
+                piece = chip_total - chip_before
+                if piece.volume > EMPTY_VOLUME:
+                    removed[row] = piece.volume
+                    machining[row] = piece.center
+                current = start - chip_total
+                chip_before = chip_total
+            s_total += length / pieces
+            record(row, float(t0 + (t1 - t0) * k / pieces), seg, p1, current, s_total)
+            row += 1
+        if cuts and chip_before.volume > EMPTY_VOLUME:
+            solid = solid - tool_sweep(pts, a, b)
+    # Derived columns for all rows at once.
+    center = first / volume[:, None]
+    c2 = np.einsum('ij,ij->i', center, center)
+    shift = volume[:, None, None] * (c2[:, None, None] * np.eye(3)
+                                     - np.einsum('ij,ik->ijk', center, center))
+    inertia = inertia_o - shift
+    inertia = 0.5 * density * (inertia + np.swapaxes(inertia, 1, 2))
+    quats = principal_axes(inertia)[1]
+    data = dict(time=time_, segment=segment, position=position, pass_index=pass_index,
+                volume=volume, mass=density * volume, center_of_mass=center, inertia=inertia,
+                principal_axes=quats, removed_fraction=1.0 - volume / initial_volume,
+                removed_volume=removed, machining_point=machining, arc_length=arc)
+    dt = np.diff(time_)
+    rate = np.zeros(n_rows)
     rate[:-1] = np.diff(data['mass']) / dt
-    irate = np.zeros_like(data['inertia'])
-    irate[:-1] = np.diff(data['inertia'], axis=0) / dt[:, None, None]
+    irate = np.zeros_like(inertia)
+    irate[:-1] = np.diff(inertia, axis=0) / dt[:, None, None]
     schedule = Schedule(**data, mass_rate=rate, inertia_rate=irate)
     if schedule.removed_fraction[-1] <= 0.0:
         schedule.warnings.append('the tool path removes no material: it lies entirely '
