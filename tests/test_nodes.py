@@ -148,7 +148,7 @@ def test_instability_is_an_error_naming_contact_and_time(suite):
     assert wait(lambda: any(m.startswith('UNSTABLE: ') for m in
                             probe.messages(DiagnosticStatus.ERROR)))
     text = next(m for m in probe.messages(DiagnosticStatus.ERROR) if m.startswith('UNSTABLE'))
-    assert (' at L' in text or ' at C' in text) and 't = 1000.' in text
+    assert (' at L' in text or ' at C' in text) and '(since t = 1000.' in text
     assert ('lift-off' in text) or ('macro-slip' in text)
     del errors
 

@@ -62,7 +62,9 @@ class AccelMonitorNode(Node):
             return
         self.measured: deque = deque()      # (t [s], dt, (N, 3)) not yet paired
         self.predicted: deque = deque()
-        self.pairs: deque = deque()         # (t, measured (3,), predicted (3,))
+        # Paired samples in chunks (one per matched batch pair) with their sums of squares:
+        # (t (k,), sum m^2 (3,), sum p^2 (3,), sum (m - p)^2 (3,)).
+        self.chunks: deque = deque()
         self.pub = self.create_publisher(AccelComparison, '/cell/accelerometer/comparison',
                                          STREAM)
         self.create_subscription(AccelBatch, '/cell/accelerometer/accel_batch',
@@ -101,8 +103,9 @@ class AccelMonitorNode(Node):
             im = np.round((tp - tm[0]) / dtm).astype(int)
             ok = (im >= 0) & (im < len(tm))
             ok[ok] &= np.abs(tm[im[ok]] - tp[ok]) <= 0.5 * dtm
-            for j in np.flatnonzero(ok):
-                self.pairs.append((tp[j], am[im[j]], ap[j]))
+            if np.any(ok):
+                m, p = am[im[ok]], ap[ok]
+                self.chunks.append((tp[ok], m * m, p * p, (m - p) ** 2))
                 paired = True
             # Whichever batch ends first is done.
             if tm[-1] <= tp[-1]:
@@ -113,17 +116,20 @@ class AccelMonitorNode(Node):
             self._publish()
 
     def _publish(self) -> None:
-        t_end = self.pairs[-1][0]
-        while self.pairs and self.pairs[0][0] < t_end - self.window:
-            self.pairs.popleft()
-        m = np.array([p[1] for p in self.pairs])
-        p = np.array([p[2] for p in self.pairs])
-        rms_m = np.sqrt(np.mean(m * m, axis=0))
-        rms_p = np.sqrt(np.mean(p * p, axis=0))
-        rms_e = np.sqrt(np.mean((m - p) ** 2, axis=0))
+        t_end = self.chunks[-1][0][-1]
+        start = t_end - self.window
+        while self.chunks and self.chunks[0][0][-1] < start:
+            self.chunks.popleft()
+        first = self.chunks[0]
+        if first[0][0] < start:                 # trim the oldest chunk to the window
+            keep = first[0] >= start
+            self.chunks[0] = tuple(a[keep] for a in first)
+        count = sum(len(c[0]) for c in self.chunks)
+        sums = [sum(c[k].sum(axis=0) for c in self.chunks) for k in (1, 2, 3)]
+        rms_m, rms_p, rms_e = (np.sqrt(v / count) for v in sums)
         with np.errstate(divide='ignore', invalid='ignore'):
             rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
-        out = AccelComparison(window=float(self.window), samples=len(self.pairs),
+        out = AccelComparison(window=float(self.window), samples=count,
                               rms_measured=rms_m.tolist(), rms_predicted=rms_p.tolist(),
                               rms_error=rms_e.tolist(), relative_error=rel.tolist())
         out.header.stamp = seconds_to_stamp(float(t_end))

@@ -16,7 +16,7 @@ import threading
 
 import rclpy
 from rclpy.context import Context
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
 NODES = {
@@ -61,7 +61,11 @@ class Cell:
             extra = [Parameter(k, value=v) for k, v in (overrides or {}).get(key, {}).items()]
             node_cls = getattr(importlib.import_module(module), cls)
             self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra))
-        self.executor = MultiThreadedExecutor(num_threads=4, context=self.context)
+        # One thread: rclpy's multi-threaded executor costs tens of ms per callback under
+        # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
+        # build crashes; the slow work (static re-solve, geometry schedule) already runs in
+        # the nodes' own worker threads.
+        self.executor = SingleThreadedExecutor(context=self.context)
         for node in self.nodes:
             self.executor.add_node(node)
         self.thread = None
@@ -135,3 +139,4 @@ def run_main(argv: list[str] | None = None) -> int:
     finally:
         cell.stop()
     return 0
+

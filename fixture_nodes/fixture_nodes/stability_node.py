@@ -56,6 +56,8 @@ class StabilityNode(Node):
         self._state_msg = None
         self._window = []
         self.unstable_windows = 0
+        self._last_unstable = ()
+        self._since = 0.0
         self.config = None
         try:
             if not self.config_path:
@@ -125,19 +127,26 @@ class StabilityNode(Node):
         if margins.stable:
             if self.diagnostics.level == ERROR and self.unstable_windows:
                 self.diagnostics.set(OK, 'stable again', log=False)
+            self._last_unstable = ()
             return
         self.unstable_windows += 1
-        events = []
-        for i in np.flatnonzero(margins.status):
-            kind = int(margins.status[i])
+        # The message names the unstable contacts, the kind and when this set of contacts
+        # became unstable, so it changes (and is published and logged) only when the set
+        # does; the latest values are in the key-values (published at 1 Hz).
+        unstable = tuple((int(i), int(margins.status[i])) for i in np.flatnonzero(margins.status))
+        values = {}
+        for i, kind in unstable:
             index = margins.liftoff_index[i] if kind == LIFTOFF else margins.slip_index[i]
-            value = (f'{margins.liftoff[i] * 1e6:.2f} um' if kind == LIFTOFF
-                     else f'{margins.slip[i]:.1f} N')
-            events.append(f'{KIND[kind]} at {self.names[i]} ({value}) at t = '
-                          f'{times[index]:.4f} s')
-        self.diagnostics.set(ERROR, 'UNSTABLE: ' + '; '.join(events),
-                             unstable_windows=self.unstable_windows)
-
+            values[f'{self.names[i]}'] = (
+                f'{KIND[kind]} {margins.liftoff[i] * 1e6:.2f} um' if kind == LIFTOFF
+                else f'{KIND[kind]} {margins.slip[i]:.1f} N') + f' at t = {times[index]:.4f} s'
+        if unstable != self._last_unstable:
+            self._last_unstable = unstable
+            self._since = times[min(margins.liftoff_index[i] if k == LIFTOFF
+                                    else margins.slip_index[i] for i, k in unstable)]
+        events = '; '.join(f'{KIND[k]} at {self.names[i]}' for i, k in unstable)
+        self.diagnostics.set(ERROR, f'UNSTABLE: {events} (since t = {self._since:.4f} s)',
+                             unstable_windows=self.unstable_windows, **values)
 
 def main(args=None) -> None:
     rclpy.init(args=args)

@@ -1,0 +1,399 @@
+"""Bag replay validation: a bag through the real node suite, a report, and a verdict.
+
+``fixture-cell demo`` and ``fixture-cell validate BAG`` use :func:`replay`: the nodes
+(geometry, dynamics, stability, accelerometer monitor) run on one private ROS context, the
+bag player publishes the bag as fast as the nodes consume it without loss, the recorder
+writes every output topic to MCAP, and the outputs are summarised: worst lift-off and slip
+per contact, every instability event (contact, kind, first time), predicted against
+measured RMS acceleration, samples in against samples out. With a sidecar
+(``<bag>.yaml``, written by ``fixture-cell synth``) the result is checked against its
+ground truth.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import pathlib
+import shutil
+import sys
+import tempfile
+import time
+
+import numpy as np
+import rclpy
+from rclpy.context import Context
+from rosbags.rosbag2 import Reader
+import yaml
+
+from fixture_msgs.msg import AccelBatch, ContactMargins, WorkpieceMotionBatch
+from fixture_nodes.bag_player import BagPlayer
+from fixture_nodes.cell import Cell
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.stability import LIFTOFF, SLIP
+from fixture_nodes.recorder import Recorder
+from fixture_nodes.ros_util import ERROR, stamp_to_seconds
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
+           '/cell/contacts/margins', '/cell/fixture/state', '/cell/workpiece/mass_properties',
+           '/cell/accelerometer/comparison', '/diagnostics']
+KIND_NAMES = {LIFTOFF: 'liftoff', SLIP: 'slip'}
+
+
+@dataclasses.dataclass
+class Event:
+    contact: str
+    kind: str                 # 'liftoff' or 'slip'
+    time: float               # [s] since the first sample of the bag
+    value: float              # [m] or [N], the worst value of the first unstable window
+
+
+@dataclasses.dataclass
+class ReplayResult:
+    bag: pathlib.Path
+    config_name: str
+    contacts: list[str]
+    worst_liftoff: np.ndarray     # [m] per contact over the run
+    worst_slip: np.ndarray        # [N]
+    events: list[Event]
+    samples_in: int               # wrench samples in the bag
+    samples_out: int              # motion samples the dynamics node published
+    windows: int
+    rms_measured: np.ndarray | None     # [m/s^2] per axis over the run
+    rms_predicted: np.ndarray | None
+    series: dict                  # time series for the plots
+    output_bag: pathlib.Path | None
+    wall_time: float              # [s]
+    bag_duration: float           # [s]
+
+
+def find_sidecar(bag: pathlib.Path) -> pathlib.Path | None:
+    for candidate in (bag.with_name(bag.name + '.yaml'), bag.with_suffix('.yaml'),
+                      bag / 'sidecar.yaml'):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def load_sidecar(path: pathlib.Path) -> dict:
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or 'config' not in data:
+        raise ValueError(f'{path}: not a scenario sidecar (no config key)')
+    return data
+
+
+def resolve_config(name: str, base: pathlib.Path) -> pathlib.Path:
+    """A config path from a sidecar: as given, beside the sidecar, or a bundled config."""
+    for candidate in (pathlib.Path(name), base / name, ROOT / name,
+                      ROOT / 'fixture_nodes' / 'config' / pathlib.Path(name).name):
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f'config {name!r} of the sidecar not found')
+
+
+def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
+    """(wrench samples, wrench batches, duration [s], first stamp [s]) of the bag."""
+    from fixture_msgs.msg import WrenchBatch
+    batches = _read_messages(bag, '/cell/dynamometer/wrench_batch', WrenchBatch)
+    if not batches:
+        return 0, 0, 0.0, None
+    t_first = stamp_to_seconds(batches[0].header.stamp)
+    last = batches[-1]
+    t_last = stamp_to_seconds(last.header.stamp) + len(last.force_x) * last.sample_period
+    return sum(len(b.force_x) for b in batches), len(batches), t_last - t_first, t_first
+
+
+def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
+           out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
+           timeout: float = 300.0, progress=None) -> ReplayResult:
+    """Replay ``bag`` through the node suite; see the module docstring."""
+    bag = pathlib.Path(bag)
+    sidecar = find_sidecar(bag)
+    if config is None:
+        if sidecar is None:
+            raise ValueError(f'{bag}: no sidecar; give the fixture config')
+        config = resolve_config(load_sidecar(sidecar)['config'], sidecar.parent)
+    cfg = load_config(config)
+    samples_in, n_batches, duration, t_first = _bag_info(bag)
+    context = Context()
+    rclpy.init(context=context)
+    overrides = {'stability': {'criterion': criterion}} if criterion else {}
+    cell = Cell(str(config), context=context, overrides=overrides)
+    scratch = None
+    if out_dir is None:
+        scratch = tempfile.TemporaryDirectory(prefix='fixture-replay-')
+        output_bag = pathlib.Path(scratch.name) / 'outputs'
+    else:
+        output_bag = pathlib.Path(out_dir)
+        if output_bag.exists():
+            shutil.rmtree(output_bag)
+        output_bag.parent.mkdir(parents=True, exist_ok=True)
+    # The recorder's node joins the cell's executor: one thread serves everything.
+    recorder_node = rclpy.create_node('replay_recorder', context=context)
+    recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1)
+    cell.executor.add_node(recorder_node)
+    recorder.start()
+    cell.start()
+    wall = float('nan')
+    try:
+        dyn = cell.node('dynamics_node')
+        stab = cell.node('stability_node')
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and not (
+                dyn.model is not None and dyn.motion_pub.get_subscription_count() >= 2
+                and stab.pub.get_subscription_count() >= 1
+                and {'/cell/workpiece/motion_batch', '/cell/contacts/margins'}
+                <= recorder.counts.keys()):
+            time.sleep(0.02)
+        # The latched tool path first, so that the schedule exists before the positions.
+        player = BagPlayer(bag, topics=['/cell/tool/path'], fast=True, clock=False,
+                           context=context)
+        try:
+            has_path = bool(player.topics)
+            if has_path:
+                player.play()
+        finally:
+            player.close()
+        geo_node = cell.node('geometry_node')
+        deadline = time.monotonic() + timeout
+        while has_path and time.monotonic() < deadline and geo_node.tracker is None and \
+                geo_node.diagnostics.level != ERROR:
+            time.sleep(0.05)
+        with Reader(bag) as reader:
+            rest = sorted({c.topic for c in reader.connections} - {'/cell/tool/path'})
+        player = BagPlayer(bag, topics=rest, fast=True, wait_for_subscribers=1,
+                           wait_timeout=30.0, clock=False, progress=progress, context=context)
+        try:
+            player.wait_for_matches()
+            t0 = time.monotonic()           # replay time: from the first message published
+            player.play()
+        finally:
+            player.close()
+        windows = n_batches // max(1, stab.window_batches)
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and (
+                recorder.counts.get('/cell/workpiece/motion_batch', 0) < n_batches
+                or recorder.counts.get('/cell/contacts/margins', 0) < windows):
+            time.sleep(0.002)
+        wall = time.monotonic() - t0
+        time.sleep(0.1)                      # diagnostics and the last comparisons
+    finally:
+        recorder.stop()
+        cell.stop()
+        recorder_node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    outputs = _read_outputs(output_bag)
+    measured = _read_messages(bag, '/cell/accelerometer/accel_batch', AccelBatch)
+    result = _summarise(bag, cfg, outputs['margins'], outputs['motion_samples'], samples_in,
+                        outputs['predicted'], measured, t_first,
+                        None if scratch else output_bag, wall, duration)
+    if scratch is not None:
+        scratch.cleanup()
+    return result
+
+
+def _read_messages(bag: pathlib.Path, topic: str, cls) -> list:
+    from rclpy.serialization import deserialize_message
+    with Reader(bag) as reader:
+        conns = [c for c in reader.connections if c.topic == topic]
+        return [deserialize_message(bytes(raw), cls)
+                for _, _, raw in reader.messages(connections=conns)]
+
+
+def _read_outputs(bag: pathlib.Path) -> dict:
+    margins = _read_messages(bag, '/cell/contacts/margins', ContactMargins)
+    margins.sort(key=lambda m: stamp_to_seconds(m.header.stamp))
+    motion = _read_messages(bag, '/cell/workpiece/motion_batch', WorkpieceMotionBatch)
+    return {'margins': margins, 'motion_samples': sum(len(m.dx) for m in motion),
+            'predicted': _read_messages(bag, '/cell/accelerometer/predicted_batch',
+                                        AccelBatch)}
+
+
+def _summarise(bag, cfg, margins, samples_out, samples_in, predicted, measured, t_first,
+               output_bag, wall, duration) -> ReplayResult:
+    names = [e.name for e in cfg.elements]
+    n = len(names)
+    t_first = t_first or 0.0
+    if margins:
+        lift = np.array([m.liftoff for m in margins])
+        slip = np.array([m.slip for m in margins])
+        status = np.array([m.status for m in margins])
+        t_end = np.array([stamp_to_seconds(m.header.stamp) for m in margins]) - t_first
+        worst_l, worst_s = lift.max(axis=0), slip.max(axis=0)
+    else:
+        lift = slip = status = np.zeros((0, n))
+        t_end = np.zeros(0)
+        worst_l = worst_s = np.full(n, np.nan)
+    events = []
+    for i, name in enumerate(names):
+        for kind in (LIFTOFF, SLIP):
+            hits = np.flatnonzero(status[:, i] == kind) if len(status) else []
+            if len(hits):
+                k = int(hits[0])
+                value = lift[k, i] if kind == LIFTOFF else slip[k, i]
+                events.append(Event(name, KIND_NAMES[kind], float(t_end[k]), float(value)))
+    events.sort(key=lambda e: e.time)
+    rms_m = rms_p = None
+    series = {'time': t_end, 'liftoff': lift, 'slip': slip}
+    if predicted and measured:
+        pred = _by_time(predicted)
+        meas = _by_time(measured)
+        common = sorted(set(pred) & set(meas))
+        if common:
+            p = np.array([pred[k] for k in common])
+            m = np.array([meas[k] for k in common])
+            rms_p = np.sqrt(np.mean(p * p, axis=0))
+            rms_m = np.sqrt(np.mean(m * m, axis=0))
+            series['accel_time'] = np.array(common) * 1e-6 - t_first
+            series['accel_measured'] = m
+            series['accel_predicted'] = p
+    return ReplayResult(bag, cfg.name, names, worst_l, worst_s, events, samples_in,
+                        samples_out, len(margins), rms_m, rms_p, series, output_bag, wall,
+                        duration)
+
+
+def _by_time(batches) -> dict[int, np.ndarray]:
+    """Samples keyed by their time in microseconds (pairs the two streams exactly)."""
+    out = {}
+    for b in batches:
+        t0 = stamp_to_seconds(b.header.stamp)
+        for j, (x, y, z) in enumerate(zip(b.accel_x, b.accel_y, b.accel_z, strict=True)):
+            out[int(round((t0 + j * b.sample_period) * 1e6))] = np.array([x, y, z])
+    return out
+
+
+def format_report(r: ReplayResult) -> str:
+    lines = [f'replay of {r.bag} ({r.config_name}): {r.bag_duration:.3f} s of data in '
+             f'{r.wall_time:.1f} s wall ({r.bag_duration / max(r.wall_time, 1e-9):.2f} x real '
+             f'time); {r.samples_in} wrench samples in, {r.samples_out} motion samples out, '
+             f'{r.windows} margin windows',
+             '  worst values over the run (eq. 3.1; > 0 is unstable):',
+             f'  {"contact":<8} {"lift-off [um]":>14} {"slip [N]":>10}']
+    for name, lv, sv in zip(r.contacts, r.worst_liftoff, r.worst_slip, strict=True):
+        flag = '  LIFT-OFF' if lv > 0 else ('  SLIP' if sv > 0 else '')
+        lines.append(f'  {name:<8} {lv * 1e6:14.2f} {sv:10.1f}{flag}')
+    if r.events:
+        lines.append('  instability events (first window per contact and kind):')
+        for e in r.events:
+            value = f'{e.value * 1e6:.2f} um' if e.kind == 'liftoff' else f'{e.value:.1f} N'
+            lines.append(f'    t = {e.time:8.4f} s  {e.kind:<8} at {e.contact:<4} ({value})')
+    else:
+        lines.append('  no instability: every contact stuck in every window')
+    if r.rms_measured is not None:
+        rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
+        lines.append('  RMS acceleration at the accelerometer [m/s^2] (x, y, z): measured '
+                     + ', '.join(f'{v:.3f}' for v in r.rms_measured) + '; predicted '
+                     + ', '.join(f'{v:.3f}' for v in r.rms_predicted) + '; difference '
+                     + ', '.join(f'{v * 100:.1f} %' for v in rel))
+    if r.output_bag is not None:
+        lines.append(f'  node outputs recorded to {r.output_bag}')
+    return '\n'.join(lines)
+
+
+def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
+          accel_tolerance: float = 0.10) -> list[str]:
+    """Differences from the sidecar's ground truth (empty: pass)."""
+    problems = []
+    if result.samples_out != result.samples_in:
+        problems.append(f'samples in {result.samples_in} != samples out {result.samples_out}')
+    expected = truth.get('events') or []
+    if truth.get('stable', not expected):
+        if result.events:
+            e = result.events[0]
+            problems.append(f'stable scenario flagged: {e.kind} at {e.contact} at '
+                            f't = {e.time:.4f} s')
+        if result.rms_measured is not None:
+            rel = np.abs(result.rms_predicted - result.rms_measured) / result.rms_measured
+            if np.any(rel > accel_tolerance):
+                problems.append(f'predicted RMS acceleration differs by '
+                                f'{rel.max() * 100:.1f} % (> {accel_tolerance * 100:g} %)')
+    for ev in expected:
+        kind, contact, t = ev['kind'], ev['contact'], float(ev['time_s'])
+        hits = [e for e in result.events if e.kind == kind and e.contact == contact]
+        if not hits:
+            problems.append(f'expected {kind} at {contact} (t = {t:.4f} s) not detected')
+        elif abs(hits[0].time - t) > window_tolerance:
+            problems.append(f'{kind} at {contact} detected at t = {hits[0].time:.4f} s, '
+                            f'expected {t:.4f} s (tolerance {window_tolerance:g} s)')
+    return problems
+
+
+def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.Path]:
+    """Margins stem plot (thesis Fig. 3.14) and time series as PNG."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    directory.mkdir(parents=True, exist_ok=True)
+    stem = directory / 'margins.png'
+    idx = np.arange(1, len(result.contacts) + 1)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    a1.stem(idx, result.worst_liftoff * 1e6)
+    a1.axhline(0, color='k', lw=0.8)
+    a1.set_ylabel('worst lift-off [µm]')
+    a2.stem(idx, result.worst_slip)
+    a2.axhline(0, color='k', lw=0.8)
+    a2.set_ylabel('worst macro-slip [N]')
+    a2.set_xticks(idx, result.contacts)
+    fig.suptitle(f'{result.config_name}: replay of {result.bag.name} (> 0 unstable)')
+    fig.tight_layout()
+    fig.savefig(stem, dpi=110)
+    plt.close(fig)
+    series = directory / 'time_series.png'
+    s = result.series
+    rows = 3 if 'accel_time' in s else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.6 * rows), sharex=True)
+    for i, name in enumerate(result.contacts):
+        if len(s['time']):
+            axes[0].plot(s['time'], s['liftoff'][:, i] * 1e6, label=name, lw=0.8)
+            axes[1].plot(s['time'], s['slip'][:, i], label=name, lw=0.8)
+    axes[0].axhline(0, color='k', lw=0.8)
+    axes[1].axhline(0, color='k', lw=0.8)
+    axes[0].set_ylabel('lift-off [µm]')
+    axes[1].set_ylabel('slip [N]')
+    axes[0].legend(ncol=5, fontsize=7)
+    if rows == 3:
+        axes[2].plot(s['accel_time'], s['accel_measured'][:, 0], lw=0.6, label='measured x')
+        axes[2].plot(s['accel_time'], s['accel_predicted'][:, 0], lw=0.6, label='predicted x')
+        axes[2].set_ylabel('accel [m/s²]')
+        axes[2].legend(fontsize=7)
+    axes[-1].set_xlabel('time since the first sample [s]')
+    fig.tight_layout()
+    fig.savefig(series, dpi=110)
+    plt.close(fig)
+    return [stem, series]
+
+
+def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell validate') -> int:
+    parser = argparse.ArgumentParser(prog=prog, description='Replay a bag through the node '
+                                     'suite and check it against its sidecar ground truth.')
+    parser.add_argument('bags', nargs='+', metavar='BAG')
+    parser.add_argument('--config', help='fixture config (default: from the sidecar)')
+    parser.add_argument('--tolerance', type=float, default=0.02,
+                        help='allowed difference of event times [s] (default 0.02)')
+    parser.add_argument('--plots', metavar='DIR', help='write the plots here')
+    args = parser.parse_args(argv)
+    failed = 0
+    for bag in args.bags:
+        bag = pathlib.Path(bag)
+        sidecar = find_sidecar(bag)
+        if sidecar is None and args.config is None:
+            print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
+            return 2
+        try:
+            result = replay(bag, args.config)
+        except (OSError, ValueError) as exc:
+            print(f'{prog}: error: {exc}', file=sys.stderr)
+            return 2
+        print(format_report(result))
+        truth = load_sidecar(sidecar) if sidecar else {}
+        problems = check(result, truth.get('ground_truth', truth), args.tolerance)
+        if args.plots:
+            write_plots(result, pathlib.Path(args.plots) / bag.name)
+        if problems:
+            failed += 1
+            print(f'FAIL {bag.name}: ' + '; '.join(problems))
+        else:
+            print(f'PASS {bag.name}')
+    return 1 if failed else 0
+
