@@ -14,7 +14,7 @@ setup:
 	@bash scripts/setup.sh
 
 demo: setup
-	@$(ENV) fixture-cell show $(DEMO_CONFIG)
+	@$(ENV) fixture-cell demo
 
 test: setup
 	@$(ENV) python -m pytest $(PYTEST_ARGS)
@@ -22,6 +22,7 @@ test: setup
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py
 	@$(ENV) python bench/bench_geometry.py
+	@$(ENV) python bench/bench_replay.py
 
 lint: setup
 	@$(ENV) ruff check .

@@ -512,6 +512,12 @@ def build_parser() -> argparse.ArgumentParser:
                    add_help=False)
     sub.add_parser('run', help='start the node suite (fixture-cell run --help)',
                    add_help=False)
+    sub.add_parser('synth', help='write a synthetic scenario bag with its ground truth '
+                   '(fixture-cell synth --help)', add_help=False)
+    sub.add_parser('demo', help='replay the Chapter 3 bag through the nodes: report and '
+                   'plots (fixture-cell demo --help)', add_help=False)
+    sub.add_parser('validate', help='replay bags and check them against their ground truth '
+                   '(fixture-cell validate --help)', add_help=False)
     return parser
 
 
@@ -520,6 +526,13 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] == 'play':
         from fixture_nodes.bag_player import play_main
         return play_main(argv[1:], prog='fixture-cell play')
+    if argv and argv[0] in ('demo', 'validate', 'synth'):
+        from fixture_nodes import replay
+        if argv[0] == 'synth':
+            from fixture_nodes.synth import synth_main
+            return synth_main(argv[1:])
+        main_ = replay.demo_main if argv[0] == 'demo' else replay.validate_main
+        return main_(argv[1:], prog=f'fixture-cell {argv[0]}')
     if argv and argv[0] == 'run':
         from fixture_nodes.cell import run_main
         return run_main(argv[1:])

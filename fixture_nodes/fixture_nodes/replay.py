@@ -397,3 +397,48 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
             print(f'PASS {bag.name}')
     return 1 if failed else 0
 
+
+
+def scenario_bag(name: str) -> pathlib.Path:
+    """The bag of a synthetic scenario: committed in bags/, else generated on demand into
+    bags/generated/ with ``fixture-cell synth``."""
+    for candidate in (ROOT / 'bags' / name, ROOT / 'bags' / 'generated' / name):
+        if candidate.exists():
+            return candidate
+    from fixture_nodes.synth import synth_main
+    out = ROOT / 'bags' / 'generated'
+    print(f'generating the {name!r} scenario bag into {out} (fixture-cell synth)')
+    if synth_main(['--scenario', name, '--out', str(out)]) != 0:
+        raise RuntimeError(f'fixture-cell synth --scenario {name} failed')
+    return out / name
+
+
+def demo_main(argv: list[str] | None = None, prog: str = 'fixture-cell demo') -> int:
+    parser = argparse.ArgumentParser(
+        prog=prog, description='The main job on recorded data: replay the Chapter 3 bag '
+        'through the node suite, record the outputs, print the report, write the plots.')
+    parser.add_argument('--scenario', default='ch3-first-pass',
+                        help='synthetic scenario bag (default ch3-first-pass)')
+    parser.add_argument('--bag', help='replay this bag instead (needs --config or a sidecar)')
+    parser.add_argument('--config', help='fixture config for --bag without a sidecar')
+    parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
+                        help='directory for the recorded outputs and the plots')
+    args = parser.parse_args(argv)
+    bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
+    out = pathlib.Path(args.out)
+    result = replay(bag, args.config, out_dir=out / 'outputs')
+    print(format_report(result))
+    for path in write_plots(result, out):
+        print(f'  wrote {path}')
+    sidecar = find_sidecar(bag)
+    if sidecar is not None:
+        truth = load_sidecar(sidecar)
+        gt = truth.get('ground_truth', truth)
+        events = gt.get('events') or []
+        print(f'  ground truth ({sidecar.name}): ' + ('; '.join(
+            f'{e["kind"]} at {e["contact"]} at t = {float(e["time_s"]):.4f} s' for e in events)
+            if events else 'stable, no event'))
+        problems = check(result, gt)
+        print('  agrees with the ground truth' if not problems else
+              '  differs from the ground truth: ' + '; '.join(problems))
+    return 0
