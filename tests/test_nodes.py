@@ -241,3 +241,77 @@ def test_latched_state_reaches_late_joiners(ros_context):
         late.destroy_node()
     finally:
         cell.stop()
+
+
+def test_gaps_are_bridged_or_restart_the_prediction(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, force = wrench_batches(config, 40)
+    dyn = cell.node('dynamics_node')
+    # Batches 0-4, then 5-8 are dropped (a 40 ms gap < max_gap = 50 ms: bridged), 9-10,
+    # then a 0.21 s gap (> max_gap: the prediction restarts from rest) and 32-33.
+    for k in (0, 1, 2, 3, 4, 9, 10, 32, 33):
+        probe.wrench.publish(batches[k])
+    assert wait(lambda: len(probe.motion) == 9)
+    warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
+    assert 'gap of 0.210 s' in warns and 'restarted from rest' in warns
+    assert 'gap of 0.040 s' not in warns
+    q = [np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz)) for m in probe.motion]
+    # After the restart the motion is the response from rest to batches 32-33 alone.
+    model = FixtureModel(config)
+    load = model.generalized_force(force[3200:3400], None, config.operation.machining_point)
+    integ = model.integrator(DT)
+    integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
+    expect = integ.step(load)[0]
+    assert_allclose(np.vstack(q[7:9]), expect, atol=1e-12 * np.abs(expect).max())
+    assert dyn.next_stamp == pytest.approx(T0 + 3400 * DT)
+
+
+def test_repeated_stamp_and_unequal_arrays_are_rejected(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, _ = wrench_batches(config, 3)
+    short = wrench_batches(config, 3)[0][1]
+    short.force_y = short.force_y[:50]
+    for msg in (batches[0], batches[0], short, batches[1], batches[2]):
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.motion) == 3)
+    warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
+    assert 'out-of-order' in warns and 'unequal force arrays' in warns
+
+
+def test_bad_mass_properties_are_ignored(suite):
+    from fixture_msgs.msg import MassProperties
+    cell, probe = suite
+    pub = probe.node.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
+                                      LATCHED)
+    msg = MassProperties(mass=float('nan'))
+    msg.header.frame_id = 'fixture'
+    pub.publish(msg)
+    assert wait(lambda: any('mass properties ignored' in m for m in probe.messages()))
+    assert cell.node('dynamics_node').model.mass_state.mass == pytest.approx(72.9)
+
+
+def test_restarted_dynamics_node_resumes_with_the_next_batch(ros_context):
+    config = load_config(CH3)
+    batches, force = wrench_batches(config, 6)
+    probe = Probe(ros_context)
+    cells = []
+    try:
+        for part in (batches[:3], batches[3:]):
+            cell = Cell(str(CH3), ('dynamics',), context=ros_context)
+            cells.append(cell)
+            cell.executor.add_node(probe.node)
+            cell.start()
+            dyn = cell.node('dynamics_node')
+            assert wait(lambda dyn=dyn: probe.wrench.get_subscription_count() >= 1
+                        and dyn.motion_pub.get_subscription_count() >= 1)
+            before = len(probe.motion)
+            for msg in part:
+                probe.wrench.publish(msg)
+            assert wait(lambda before=before: len(probe.motion) == before + 3)
+            cell.executor.remove_node(probe.node)
+            cell.stop()
+        assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
+    finally:
+        probe.node.destroy_node()
