@@ -14,7 +14,11 @@ geometry_node:
 
 dynamics_node:
   ros__parameters:
-    damping_ratio: -1.0       # modal damping ratio; < 0: the config's model.damping_ratio
+    # Modal damping ratio of the live predictor. The thesis analyses neglect damping
+    # (model.damping_ratio: 0 in the bundled configs, used by `fixture-cell analyze`), but
+    # the measured ratios were 3-9 % (thesis Ch. 4, 5) and an undamped predictor grows
+    # without bound near a resonance; -1: use the config value.
+    damping_ratio: 0.04
     single_sample_period: 0.0 # [s] of /cell/dynamometer/wrench; 0: from the stamps
     max_gap: 0.05             # [s] longest stream gap bridged by interpolation
 

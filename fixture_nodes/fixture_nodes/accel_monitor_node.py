@@ -138,9 +138,10 @@ class AccelMonitorNode(Node):
         worst = int(np.argmax(rel))
         values = {f'relative_error_{a}': f'{r:.3f}' for a, r in zip(AXES, rel, strict=True)}
         if rel[worst] > self.warn_relative_error:
-            self.diagnostics.set(WARN, f'predicted acceleration differs from the measured one: '
-                                 f'relative RMS error {rel[worst]:.2f} on {AXES[worst]} '
-                                 f'(threshold {self.warn_relative_error:g})', **values)
+            # A fixed text per axis (values in the key-values): logged once, not per batch.
+            self.diagnostics.set(WARN, f'predicted acceleration differs from the measured one '
+                                 f'on {AXES[worst]} (relative RMS error above '
+                                 f'{self.warn_relative_error:g})', **values)
         else:
             self.diagnostics.set(OK, 'prediction matches the accelerometer', log=False,
                                  **values)

@@ -78,6 +78,7 @@ class DynamicsNode(Node):
         self._pending = None            # (clamp forces, mass state) waiting to be solved
         self._solving = False
         self._single = []               # buffered single WrenchStamped samples
+        self._closing = False
         try:
             if not self.config_path:
                 raise ConfigError('parameter fixture_config is not set')
@@ -113,6 +114,11 @@ class DynamicsNode(Node):
         # The first solution is needed before anything else: solve it here.
         self._solve(self.clamp_forces, self.mass_state)
 
+    def destroy_node(self) -> None:
+        with self._lock:                # the worker must not publish on a destroyed node
+            self._closing = True
+        super().destroy_node()
+
     # --- re-solving the static model ----------------------------------------------------
 
     def request_solve(self, clamp_forces=None, mass_state=None) -> None:
@@ -147,11 +153,13 @@ class DynamicsNode(Node):
                                  f'{exc}')
             return
         with self._lock:
+            if self._closing:
+                return
             self.model = model
             for integ in self.integrators.values():
                 integ.set_system(model.mass_matrix, model.velocity_matrix,
                                  model.stiffness_matrix)
-        self.state_pub.publish(fixture_state_msg(model, self.get_clock().now().to_msg()))
+            self.state_pub.publish(fixture_state_msg(model, self.get_clock().now().to_msg()))
         f = model.natural_frequencies
         self.diagnostics.set(OK, f'static solution: residual {model.static.residual:.1e} N, '
                              f'lowest natural frequency {f[0]:.1f} Hz',
