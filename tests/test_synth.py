@@ -1,0 +1,260 @@
+"""Synthetic bags: the truth model and `fixture-cell synth` (fixture_nodes.synth)."""
+
+import dataclasses
+
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+from rosbags.interfaces import QosDurability
+from rosbags.rosbag2 import Reader
+import yaml
+
+from fixture_nodes import synth
+from fixture_nodes.bagio import fixture_typestore
+from fixture_nodes.model import dynamics
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.milling import milling_forces, MillingCondition
+from fixture_nodes.model.system import FixtureModel
+from fixture_nodes.model.truth import sampled_input, TruthModel, TruthSettings
+
+from conftest import CONFIG_DIR, ROOT
+
+CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
+CH6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
+# Short windows that still show what each scenario is about [s].
+DURATIONS = {'ch3-first-pass': 0.2, 'ch3-last-pass': 0.2, 'liftoff': 0.7,
+             'clamp-slip': 0.6, 'stable': 0.4}
+TOPICS = {synth.TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
+          synth.TOPIC_WRENCH: 'fixture_msgs/msg/WrenchBatch',
+          synth.TOPIC_ACCEL: 'fixture_msgs/msg/AccelBatch',
+          synth.TOPIC_POSITION: 'geometry_msgs/msg/PointStamped',
+          synth.TOPIC_CLAMPS: 'fixture_msgs/msg/ClampState'}
+
+
+@pytest.fixture(scope='module')
+def generated(tmp_path_factory):
+    """Every scenario written once: name -> (run, bag directory, sidecar dict)."""
+    out = tmp_path_factory.mktemp('synth')
+    return {name: synth.generate(synth.SCENARIOS[name], out, DURATIONS[name], seed=3)
+            for name in synth.SCENARIOS}
+
+
+def read_bag(bag):
+    """topic -> list of (log time [ns], message), and topic -> connection."""
+    store = fixture_typestore()
+    out, conns = {}, {}
+    with Reader(bag) as reader:
+        for conn in reader.connections:
+            conns[conn.topic] = conn
+        for conn, ns, raw in reader.messages():
+            out.setdefault(conn.topic, []).append(
+                (ns, store.deserialize_cdr(raw, conn.msgtype)))
+    return out, conns
+
+
+def stamp_ns(msg):
+    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+
+
+# --- (a) bags -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize('name', sorted(synth.SCENARIOS))
+def test_every_scenario_writes_a_bag_with_the_input_topics(generated, name):
+    run, bag, data = generated[name]
+    duration = DURATIONS[name]
+    messages, conns = read_bag(bag)
+    assert {t: c.msgtype for t, c in conns.items()} == TOPICS
+    counts = {t: len(m) for t, m in messages.items()}
+    batches = int(round(duration * synth.SAMPLE_RATE / synth.BATCH))
+    assert counts == {synth.TOPIC_PATH: 1, synth.TOPIC_WRENCH: batches,
+                      synth.TOPIC_ACCEL: batches,
+                      synth.TOPIC_POSITION: int(round(duration * synth.POSITION_RATE)),
+                      synth.TOPIC_CLAMPS: int(round(duration * synth.CLAMP_RATE))}
+    assert {t: e['count'] for t, e in data['topics'].items()} == counts
+    assert synth._size(bag) < 5e6
+    # Header stamps are the bag time; batches are stamped at their first sample.
+    for topic, entries in messages.items():
+        for ns, msg in entries:
+            assert stamp_ns(msg) == ns, topic
+    wrench = messages[synth.TOPIC_WRENCH]
+    starts = np.array([ns for ns, _ in wrench]) - synth.START_NS
+    assert_allclose(starts, np.arange(batches) * synth.BATCH * 1e5)
+    config = run.config
+    assert {m.header.frame_id for _, m in wrench} == {config.sensors['dynamometer'].frame_id}
+    assert {m.header.frame_id for _, m in messages[synth.TOPIC_ACCEL]} == {
+        config.sensors['accelerometer'].frame_id}
+    assert {m.header.frame_id for _, m in messages[synth.TOPIC_POSITION]} == {'fixture'}
+    assert all(len(m.force_x) == len(m.torque_z) == synth.BATCH
+               and m.sample_period == pytest.approx(1e-4) for _, m in wrench)
+    # The tool path is latched and first; clamp states name the config's clamps.
+    path_conn = conns[synth.TOPIC_PATH]
+    assert [q.durability for q in path_conn.ext.offered_qos_profiles] == [
+        QosDurability.TRANSIENT_LOCAL]
+    ns, path = messages[synth.TOPIC_PATH][0]
+    assert ns == synth.START_NS and path.header.frame_id == 'fixture'
+    assert path.pass_index[-1] == synth.SCENARIOS[name].pass_index and path.cutting[-1]
+    last = messages[synth.TOPIC_POSITION][-1][1].point
+    assert [path.x[-1], path.y[-1], path.z[-1]] == pytest.approx(
+        [last.x, last.y, last.z], abs=0.01)
+    assert {tuple(m.name) for _, m in messages[synth.TOPIC_CLAMPS]} == {
+        tuple(e.name for e in config.clamps)}
+
+
+def test_sensor_streams_are_the_truth_plus_the_stated_noise(generated):
+    run, bag, data = generated['ch3-first-pass']
+    messages, _ = read_bag(bag)
+    force = np.concatenate([np.column_stack((m.force_x, m.force_y, m.force_z))
+                            for _, m in messages[synth.TOPIC_WRENCH]])
+    residual = force - run.truth.force            # dynamometer frame = fixture axes here
+    assert residual.std() == pytest.approx(data['noise']['force_sigma_N'], rel=0.05)
+    assert data['noise']['force_sigma_N'] == pytest.approx(
+        0.01 * np.abs(run.truth.force).max())
+    acc = np.concatenate([np.column_stack((m.accel_x, m.accel_y, m.accel_z))
+                          for _, m in messages[synth.TOPIC_ACCEL]])
+    mount = run.config.sensors['accelerometer']
+    expected = dynamics.accelerometer_acceleration(
+        mount.position, run.mass.center_of_mass, run.truth.velocity,
+        run.truth.acceleration) @ mount.rotation
+    residual = acc - expected - np.array(data['noise']['accel_bias_m_s2'])
+    assert np.abs(residual.mean(axis=0)).max() < 4 * data['noise']['accel_sigma_m_s2'] / np.sqrt(
+        len(acc))
+    assert residual.std() == pytest.approx(data['noise']['accel_sigma_m_s2'], rel=0.05)
+    # Tool positions move along -Y at the feed rate, from the bag start.
+    pts = np.array([[m.point.x, m.point.y, m.point.z] for _, m in messages[synth.TOPIC_POSITION]])
+    assert_allclose(pts[0], data['operation']['tool_tip_at_start_m'])
+    assert_allclose(np.diff(pts[:, 1]), -data['operation']['feed_rate_m_s'] / 250.0, rtol=1e-9)
+    clamps = [m.force for _, m in messages[synth.TOPIC_CLAMPS]]
+    assert_allclose(clamps, [[7861.0, 5527.0]] * len(clamps))
+
+
+# --- (b) the scenarios do what their names say ------------------------------------------
+
+
+def test_stable_has_no_event_and_the_others_name_theirs(generated):
+    stable = generated['stable'][2]['ground_truth']
+    assert stable['stable'] is True and stable['events'] == []
+    assert max(c['slip_distance_m'] for c in stable['contacts']) < 20e-6
+    assert min(c['min_normal_force_N'] for c in stable['contacts']) > 0
+    lift = generated['liftoff'][2]['ground_truth']
+    assert lift['stable'] is False
+    assert lift['first_liftoff']['contact'] == 'L5'
+    step = synth.SCENARIOS['liftoff'].feed_step[0]
+    assert step < lift['first_liftoff']['time_s'] < step + 0.05
+    assert all(e['time_s'] >= step for e in lift['events'])     # nothing before the step
+    slip = generated['clamp-slip'][2]['ground_truth']
+    assert slip['first_slip']['contact'] == 'C4'
+    ramp = synth.SCENARIOS['clamp-slip'].clamp_ramp
+    assert ramp.start < slip['first_slip']['time_s'] < ramp.end
+    assert slip['first_liftoff'] is None
+
+
+def test_a_scenario_whose_truth_disagrees_with_its_name_is_refused():
+    wrong = dataclasses.replace(synth.SCENARIOS['ch3-first-pass'], expect=('stable', None))
+    with pytest.raises(synth.SynthError, match='expected no lift-off or slip.*L5 liftoff'):
+        synth.run_scenario(wrong, 0.2)
+
+
+# --- (c) rest and (d) the linear limit ---------------------------------------------------
+
+
+@pytest.mark.parametrize('clamp_model', ['hydraulic', 'spring'])
+@pytest.mark.parametrize('path', [CH3, CH6])
+def test_truth_at_rest_stays_at_the_static_equilibrium(path, clamp_model):
+    model = TruthModel(load_config(path), settings=TruthSettings(clamp_model=clamp_model))
+    result = model.simulate(1e-4, 201)
+    static = model.static
+    scale = static.normal_force.max()
+    assert np.abs(result.normal_force - static.normal_force).max() <= 1e-6 * scale
+    assert np.abs(result.tangential_force - static.tangential_force).max() <= 1e-6 * scale
+    assert np.abs(result.motion).max() < 1e-12
+    assert result.events == [] and np.abs(result.slip_distance).max() < 1e-12
+
+
+def _small_cut(config, dt, n, peak=20.0):
+    cond = MillingCondition.from_operation(config.operation)     # no runout
+    force, torque = milling_forces(cond, np.arange(n) * dt)
+    scale = peak / np.abs(force).max()
+    return force * scale, torque * scale, config.operation.machining_point
+
+
+def test_truth_agrees_with_the_linear_predictor_for_a_small_force():
+    # Same damping, no runout, friction high enough that no static contact is on its cone
+    # and spring clamps (the predictor's [K] has their normal stiffness): only the contact
+    # nonlinearity is left, which a 20 N force barely excites.
+    config = load_config(CH3)
+    dt, n, mu, zeta = 1e-4, 1001, 5.0, 0.04
+    force, torque, point = _small_cut(config, dt, n)
+    predictor = FixtureModel(config, friction=mu, damping_ratio=zeta)
+    q_lin = predictor.integrator(dt).step(predictor.generalized_force(force, torque, point))[0]
+    truth = TruthModel(config, friction=mu,
+                       settings=TruthSettings(damping_ratio=zeta, clamp_model='spring'))
+    assert_allclose(truth.natural_frequencies, predictor.natural_frequencies, rtol=1e-9)
+    result = truth.simulate(dt, n, sampled_input(dt, force, torque, point))
+    assert result.events == []
+    error = np.abs(result.motion - q_lin).max(axis=0) / np.abs(q_lin).max(axis=0)
+    assert error.max() < 0.02, error
+    # Hydraulic clamps are not the predictor's springs: much softer, visibly different...
+    hydraulic = TruthModel(config, friction=mu, settings=TruthSettings(damping_ratio=zeta))
+    q_h = hydraulic.simulate(dt, n, sampled_input(dt, force, torque, point)).motion
+    assert (np.abs(q_h - q_lin).max(axis=0) / np.abs(q_lin).max(axis=0)).max() > 0.1
+    # ...but the same as the linear model without the clamps' normal stiffness.
+    integ = dynamics.StreamingIntegrator(dt)
+    integ.set_system(hydraulic.mass_matrix, hydraulic.damping_matrix,
+                     hydraulic.stiffness_matrix)
+    q_hl = integ.step(dynamics.generalized_force(force, torque, point,
+                                                 hydraulic.mass_state.center_of_mass))[0]
+    assert (np.abs(q_h - q_hl).max(axis=0) / np.abs(q_hl).max(axis=0)).max() < 0.02
+
+
+# --- (e) sidecar and CLI ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize('name', sorted(synth.SCENARIOS))
+def test_sidecar_parses_and_names_the_events(generated, name):
+    run, bag, _ = generated[name]
+    side = bag.parent / f'{bag.name}.yaml'
+    data = yaml.safe_load(side.read_text())
+    assert data['schema'] == 'fixture-cell/synth/1' and data['scenario'] == name
+    assert data['bag'] == bag.name and (ROOT / data['config']).is_file()
+    assert data['duration_s'] == DURATIONS[name] and data['seed'] == 3
+    assert set(data['clamp_forces_N']) == {e.name for e in run.config.clamps}
+    truth = data['truth_model']
+    assert truth['clamp_model'] == synth.SCENARIOS[name].clamp_model
+    assert 0.03 <= truth['damping_ratio'] <= 0.05
+    assert truth['runout_m'] > 0 and truth['slip_threshold_m'] > 0
+    names = {e.name for e in run.config.elements}
+    gt = data['ground_truth']
+    assert gt['stable'] == (gt['events'] == [])
+    assert [c['name'] for c in gt['contacts']] == [e.name for e in run.config.elements]
+    assert [(e['contact'], e['kind']) for e in gt['events']] == [
+        (e.contact, e.kind) for e in run.truth.events]
+    for e in gt['events']:
+        assert e['contact'] in names and e['kind'] in ('liftoff', 'slip')
+        assert 0 <= e['time_s'] <= data['duration_s']
+        assert e['stamp_ns'] == data['start_stamp_ns'] + round(e['time_s'] * 1e9)
+        assert e['stamp']['sec'] * 10 ** 9 + e['stamp']['nanosec'] == e['stamp_ns']
+    if name.startswith('ch3'):     # the Table 3.4 cut tips the block: L5 lifts off
+        assert gt['first_liftoff']['contact'] == 'L5'
+
+
+def test_cli_lists_refuses_to_overwrite_and_checks_arguments(generated, capsys, tmp_path):
+    assert synth.synth_main(['--list']) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == list(synth.SCENARIOS)
+    _, bag, _ = generated['stable']
+    assert synth.synth_main(['--scenario', 'stable', '--out', str(bag.parent)]) == 1
+    assert 'exists' in capsys.readouterr().err
+    assert synth.synth_main(['--scenario', 'nonesuch']) == 2
+    assert synth.synth_main(['--scenario', 'liftoff', '--duration', '0.3',
+                             '--out', str(tmp_path)]) == 2
+    assert 'too short' in capsys.readouterr().err
+    assert synth.synth_main(['--scenario', 'stable', '--duration', '0.205',
+                             '--out', str(tmp_path)]) == 2
+    assert not any(tmp_path.iterdir())
+    assert synth.synth_main(['--scenario', 'stable', '--duration', '0.2',
+                             '--out', str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert 'events: none (stable)' in out and synth.TOPIC_WRENCH in out
+    assert (tmp_path / 'stable' / 'metadata.yaml').is_file()
+    assert (tmp_path / 'stable.yaml').is_file()
