@@ -106,8 +106,9 @@ def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
 
 def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
-           timeout: float = 300.0, progress=None) -> ReplayResult:
-    """Replay ``bag`` through the node suite; see the module docstring."""
+           timeout: float = 300.0, progress=None, log_level: str = 'fatal') -> ReplayResult:
+    """Replay ``bag`` through the node suite; see the module docstring. The nodes log at
+    ``log_level`` (default: only fatal; their diagnostics are recorded and reported)."""
     bag = pathlib.Path(bag)
     sidecar = find_sidecar(bag)
     if config is None:
@@ -117,7 +118,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     cfg = load_config(config)
     samples_in, n_batches, duration, t_first = _bag_info(bag)
     context = Context()
-    rclpy.init(args=['--ros-args', '--params-file', str(default_params())], context=context)
+    rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
+                     log_level], context=context)
     overrides = {'stability': {'criterion': criterion}} if criterion else {}
     cell = Cell(str(config), context=context, overrides=overrides)
     scratch = None
@@ -363,7 +365,8 @@ def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.P
     series = directory / 'time_series.png'
     s = result.series
     rows = 3 if 'accel_time' in s else 2
-    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.6 * rows), sharex=True)
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.8 * rows))
+    axes[0].sharex(axes[1])
     for i, name in enumerate(result.contacts):
         if len(s['time']):
             axes[0].plot(s['time'], s['liftoff'][:, i] * 1e6, label=name, lw=0.8)
@@ -373,12 +376,19 @@ def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.P
     axes[0].set_ylabel('lift-off [µm]')
     axes[1].set_ylabel('slip [N]')
     axes[0].legend(ncol=5, fontsize=7)
+    axes[1].set_xlabel('time since the first sample [s]')
     if rows == 3:
-        axes[2].plot(s['accel_time'], s['accel_measured'][:, 0], lw=0.6, label='measured x')
-        axes[2].plot(s['accel_time'], s['accel_predicted'][:, 0], lw=0.6, label='predicted x')
+        # The last 25 ms only: at full length the two signals are a solid band.
+        t = s['accel_time']
+        last = t >= t[-1] - 0.025
+        for j, axis in enumerate('xyz'):
+            axes[2].plot(t[last] * 1e3, s['accel_predicted'][last, j], lw=1.0,
+                         label=f'predicted {axis}', color=f'C{j}')
+            axes[2].plot(t[last] * 1e3, s['accel_measured'][last, j], lw=0.8, ls='--',
+                         label=f'measured {axis}', color=f'C{j}', alpha=0.8)
         axes[2].set_ylabel('accel [m/s²]')
-        axes[2].legend(fontsize=7)
-    axes[-1].set_xlabel('time since the first sample [s]')
+        axes[2].set_xlabel('time since the first sample [ms] (last 25 ms)')
+        axes[2].legend(fontsize=7, ncol=3)
     fig.tight_layout()
     fig.savefig(series, dpi=110)
     plt.close(fig)
@@ -393,6 +403,7 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
     parser.add_argument('--tolerance', type=float, default=0.02,
                         help='allowed difference of event times [s] (default 0.02)')
     parser.add_argument('--plots', metavar='DIR', help='write the plots here')
+    parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
     args = parser.parse_args(argv)
     failed = 0
     for bag in args.bags:
@@ -402,7 +413,7 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
             print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
             return 2
         try:
-            result = replay(bag, args.config)
+            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal')
         except (OSError, ValueError) as exc:
             print(f'{prog}: error: {exc}', file=sys.stderr)
             return 2
@@ -444,10 +455,12 @@ def demo_main(argv: list[str] | None = None, prog: str = 'fixture-cell demo') ->
     parser.add_argument('--config', help='fixture config for --bag without a sidecar')
     parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
                         help='directory for the recorded outputs and the plots')
+    parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
     args = parser.parse_args(argv)
     bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
     out = pathlib.Path(args.out)
-    result = replay(bag, args.config, out_dir=out / 'outputs')
+    result = replay(bag, args.config, out_dir=out / 'outputs',
+                    log_level='info' if args.verbose else 'fatal')
     print(format_report(result))
     for path in write_plots(result, out):
         print(f'  wrote {path}')
