@@ -87,3 +87,21 @@ def test_validate_cli_pass_and_fail(tmp_path):
     bad = subprocess.run([sys.executable, '-m', 'fixture_nodes.cli', 'validate', str(bag)],
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 1 and 'FAIL clamp-slip: stable scenario flagged' in bad.stdout
+
+
+def test_truncated_bag_plays_up_to_the_damage(tmp_path):
+    # Cut the two-chunk Chapter 3 bag at 3/4: the first chunk is whole and is played.
+    src = BAGS / 'ch3-first-pass' / 'ch3-first-pass.mcap'
+    data = src.read_bytes()
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[:len(data) * 3 // 4])
+    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag_player', str(cut),
+                           '--as-fast-as-possible', '--quiet'], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 1
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(cut) in lines[0], proc.stderr
+    import re
+    match = re.search(r'playing the (\d+) messages before the damage .* after bag time '
+                      r'([\d.]+) s', lines[0])
+    assert match and int(match.group(1)) > 100 and float(match.group(2)) > 0.5

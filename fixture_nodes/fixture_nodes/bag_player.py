@@ -144,8 +144,88 @@ def open_bag(path: str | pathlib.Path) -> Reader:
         reader = Reader(path)
         reader.open()
     except Exception as exc:   # noqa: BLE001 - any failure of the reader is a bad bag
+        mcap_file = _mcap_file(path)
+        if mcap_file is not None:
+            damaged = DamagedMcap(mcap_file, _bad_bag(path, exc))
+            if damaged.count:
+                return damaged
         raise BagError(_bad_bag(path, exc)) from None
     return reader
+
+
+def _mcap_file(path: pathlib.Path) -> pathlib.Path | None:
+    if path.suffix == '.mcap' and path.is_file():
+        return path
+    if path.is_dir():
+        files = sorted(path.glob('*.mcap'))
+        return files[0] if len(files) == 1 else None
+    return None
+
+
+class DamagedMcap:
+    """A truncated or damaged MCAP file read record by record (mcap's StreamReader) up to
+    the damage, with the part of rosbags' Reader interface that the player uses. ``damage``
+    says what was wrong and where the readable part ends."""
+
+    def __init__(self, path: pathlib.Path, reason: str):
+        from mcap.stream_reader import StreamReader
+        from rosbags.interfaces import Connection, ConnectionExtRosbag2
+        from rosbags.rosbag2.metadata import parse_qos
+        self.path = path
+        schemas, self.connections, self._by_channel = {}, [], {}
+        self.count, self.start_time, self.end_time = 0, None, None
+        error = None
+        with path.open('rb') as f:
+            try:
+                for record in StreamReader(f).records:
+                    kind = type(record).__name__
+                    if kind == 'Schema':
+                        schemas[record.id] = record
+                    elif kind == 'Channel':
+                        schema = schemas.get(record.schema_id)
+                        offers = record.metadata.get('offered_qos_profiles', '')
+                        try:
+                            qos = parse_qos(offers) if offers else []
+                        except Exception:   # noqa: BLE001 - unreadable QoS: the default
+                            qos = []
+                        conn = Connection(
+                            id=len(self.connections) + 1, topic=record.topic,
+                            msgtype=schema.name if schema else '', msgdef=None, digest='',
+                            msgcount=0, ext=ConnectionExtRosbag2('cdr', qos), owner=self)
+                        self.connections.append(conn)
+                        self._by_channel[record.id] = conn
+                    elif kind == 'Message' and record.channel_id in self._by_channel:
+                        self.count += 1
+                        t = record.log_time
+                        self.start_time = t if self.start_time is None else min(
+                            self.start_time, t)
+                        self.end_time = t if self.end_time is None else max(self.end_time, t)
+            except Exception as exc:   # noqa: BLE001 - the damage itself
+                error = exc
+        self.damage = (f'{reason}; playing the {self.count} messages before the damage '
+                       f'({type(error).__name__ if error else "no summary"} after bag time '
+                       f'{((self.end_time or 0) - (self.start_time or 0)) * 1e-9:.3f} s)')
+
+    def messages(self, connections=None, start=None, stop=None):
+        from mcap.stream_reader import StreamReader
+        wanted = {c.id for c in connections} if connections is not None else None
+        with self.path.open('rb') as f:
+            try:
+                for record in StreamReader(f).records:
+                    if type(record).__name__ != 'Message':
+                        continue
+                    conn = self._by_channel.get(record.channel_id)
+                    if conn is None or (wanted is not None and conn.id not in wanted):
+                        continue
+                    t = record.log_time
+                    if (start is not None and t < start) or (stop is not None and t > stop):
+                        continue
+                    yield conn, t, record.data
+            except Exception:   # noqa: BLE001 - stop at the damage, as counted above
+                return
+
+    def close(self) -> None:
+        pass
 
 
 def _bad_bag(path: pathlib.Path, exc: BaseException) -> str:
@@ -507,6 +587,8 @@ def run(args: argparse.Namespace, *, out: TextIO | None = None,
             for signum in (signal.SIGINT, signal.SIGTERM):
                 handlers[signum] = signal.signal(signum, _stopper(player))
             stats = player.play()
+            if isinstance(player._reader, DamagedMcap):
+                raise BagError(player._reader.damage)
         except BagError as exc:
             err.write(f'{PROG}: error: {exc}\n')
             return 1
