@@ -1,0 +1,333 @@
+"""Clamp force optimisation (thesis Chapter 7, eq. 7.1-7.3): the smallest clamp forces that
+keep every contact from lifting off and slipping over a tool pass.
+
+Bilevel problem (7.1): minimise ||F_c||_2 over F_c within the clamps' bounds, subject to
+the lower level: the static model (3.19) gives deformations and stiffness for F_c, the
+dynamic model (3.8) the response to the pass's cutting force, the criteria (3.1) the worst
+lift-off and slip values over the pass, which must be <= -margin.
+
+Two methods behind :func:`optimize_clamps`:
+
+- ``'pso'``: particle swarm, the thesis's reference (Table 7.4: 30 particles, inertia
+  weight 0.9 -> 0.4, c1 = c2 = 1, at most 50 iterations, stop after 8 without improvement),
+  seedable; infeasible particles are penalised.
+- ``'ray'``: along a ray F_c = s d (d a direction in the positive orthant) a larger scale
+  means more preload and more contact stiffness, so the stability margin improves with s
+  and the feasible set is crossed once (the structural assumption; checked at the ends).
+  The boundary scale s*(d) is found by a bracketed secant/bisection on the worst
+  normalised margin, and ||s*(d) d|| is minimised over the directions with Nelder-Mead
+  (two angles for three clamps), starting from the direction of the clamps' nominal forces
+  and warm-starting each line search at the previous boundary. If the assumption fails
+  (the margin is not monotone on a ray, or the search does not converge), PSO is run
+  instead and the result says so.
+
+Every evaluation is cached by the forces (rounded to 0.01 N) and counted.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy import optimize
+
+from fixture_nodes.model.config import FixtureConfig
+from fixture_nodes.model.milling import milling_forces, MillingCondition
+from fixture_nodes.model.statics import StaticModelError
+from fixture_nodes.model.system import FixtureModel, MassState
+
+LIFTOFF_SCALE = 1e-6     # [m] 1 um of lift-off weighs as much as
+SLIP_SCALE = 10.0        # [N] 10 N of slip in the combined margin
+
+
+@dataclasses.dataclass(frozen=True)
+class PassLoad:
+    """The cutting load of one pass, as the planner evaluates it: a window of the
+    mechanistic (or recorded) force at the machining point, from rest."""
+
+    pass_index: int
+    mass_state: MassState
+    force: np.ndarray            # (N, 3) [N] tool on workpiece
+    torque: np.ndarray | None    # (N, 3) [N m] about M, or None
+    machining_point: np.ndarray  # (3,) [m]
+    dt: float                    # [s]
+
+    @classmethod
+    def from_condition(cls, pass_index: int, mass_state: MassState,
+                       condition: MillingCondition, machining_point: np.ndarray,
+                       revolutions: float = 4.0, samples_per_tooth: int = 32) -> PassLoad:
+        dt = condition.tooth_period / samples_per_tooth
+        n = int(round(revolutions * condition.tool.flutes * samples_per_tooth)) + 1
+        force, torque = milling_forces(condition, np.arange(n) * dt, slices=8)
+        return cls(pass_index, mass_state, force, torque, np.asarray(machining_point), dt)
+
+
+@dataclasses.dataclass
+class Evaluation:
+    forces: np.ndarray
+    feasible: bool
+    liftoff: float               # [m] worst over contacts and the pass (+ margin applied)
+    slip: float                  # [N]
+    limiting: str                # contact with the worst normalised margin
+    kind: str                    # 'liftoff', 'slip' or the static model's failure
+    lowest_frequency: float      # [Hz] (nan when the static model failed)
+
+    @property
+    def margin(self) -> float:
+        """Worst normalised margin (<= 0: stable)."""
+        return max(self.liftoff / LIFTOFF_SCALE, self.slip / SLIP_SCALE)
+
+
+@dataclasses.dataclass
+class ClampPlan:
+    pass_index: int
+    method: str
+    forces: np.ndarray           # [N] best found
+    objective: float             # ||F||_2 [N]
+    feasible: bool
+    evaluation: Evaluation
+    evaluations: int             # distinct model evaluations
+    history: list                # best objective after each iteration (convergence plot)
+    note: str = ''
+
+
+class ClampProblem:
+    """The lower level of (7.1) for one pass, with a cache of evaluations."""
+
+    def __init__(self, config: FixtureConfig, load: PassLoad, lower: np.ndarray,
+                 upper: np.ndarray, liftoff_margin: float = 0.0, slip_margin: float = 0.0,
+                 friction_factor: float = 1.0, criterion: str | None = None,
+                 damping_ratio: float | None = None):
+        self.config = config
+        self.load = load
+        self.lower = np.asarray(lower, dtype=float)
+        self.upper = np.asarray(upper, dtype=float)
+        rated = np.array([e.force_range[1] for e in config.clamps])
+        if self.lower.shape != rated.shape or self.upper.shape != rated.shape:
+            raise ValueError(f'bounds must have {rated.size} values (one per clamp)')
+        if np.any(self.upper > rated + 1e-9):
+            i = int(np.argmax(self.upper - rated))
+            raise ValueError(f'upper bound {self.upper[i]:g} N of {config.clamps[i].name} is '
+                             f'above its rated force {rated[i]:g} N')
+        if np.any(self.lower < 0) or np.any(self.lower > self.upper):
+            raise ValueError('bounds must satisfy 0 <= lower <= upper')
+        self.liftoff_margin = liftoff_margin
+        self.slip_margin = slip_margin
+        self.friction = config.friction_static * friction_factor
+        self.criterion = criterion
+        self.damping_ratio = damping_ratio
+        self.cache: dict[tuple, Evaluation] = {}
+        self._warm = None
+
+    @property
+    def evaluations(self) -> int:
+        return len(self.cache)
+
+    def evaluate(self, forces) -> Evaluation:
+        forces = np.clip(np.asarray(forces, dtype=float), self.lower, self.upper)
+        key = tuple(np.round(forces, 2))
+        hit = self.cache.get(key)
+        if hit is not None:
+            return hit
+        try:
+            model = FixtureModel(self.config, clamp_forces=forces,
+                                 mass_state=self.load.mass_state, friction=self.friction,
+                                 criterion=self.criterion, damping_ratio=self.damping_ratio,
+                                 warm_start=self._warm)
+        except (StaticModelError, ValueError) as exc:
+            result = Evaluation(forces, False, math.inf, math.inf, '', f'static: {exc}',
+                                math.nan)
+            self.cache[key] = result
+            return result
+        self._warm = model.static
+        load = model.generalized_force(self.load.force, self.load.torque,
+                                       self.load.machining_point)
+        q, _, _ = model.integrator(self.load.dt).step(load)
+        m = model.criteria().evaluate(q)
+        lift = m.liftoff + self.liftoff_margin
+        slip = m.slip + self.slip_margin
+        norm = np.maximum(lift / LIFTOFF_SCALE, slip / SLIP_SCALE)
+        worst = int(np.argmax(norm))
+        kind = 'liftoff' if lift[worst] / LIFTOFF_SCALE >= slip[worst] / SLIP_SCALE else 'slip'
+        result = Evaluation(forces, bool(norm.max() <= 0), float(lift.max()),
+                            float(slip.max()), model.names[worst], kind,
+                            float(model.natural_frequencies[0]))
+        self.cache[key] = result
+        return result
+
+    def penalised(self, forces) -> float:
+        """PSO objective: ||F|| when stable, else ||F|| + a penalty that grows with the
+        violation (so that the swarm is pulled towards the feasible side)."""
+        e = self.evaluate(forces)
+        value = float(np.linalg.norm(e.forces))
+        if e.feasible:
+            return value
+        violation = e.margin if math.isfinite(e.margin) else 1e6
+        return value + 1e4 + 100.0 * min(violation, 1e6)
+
+
+def particle_swarm(problem: ClampProblem, seed: int = 0, particles: int = 30,
+                   iterations: int = 50, patience: int = 8, w=(0.9, 0.4), c1: float = 1.0,
+                   c2: float = 1.0, tolerance: float = 1e-3) -> ClampPlan:
+    """The thesis's PSO (Section 7.3, Table 7.4 defaults)."""
+    rng = np.random.default_rng(seed)
+    lo, hi = problem.lower, problem.upper
+    x = lo + rng.random((particles, lo.size)) * (hi - lo)
+    v = np.zeros_like(x)
+    f = np.array([problem.penalised(p) for p in x])
+    pbest, pbest_f = x.copy(), f.copy()
+    g = int(np.argmin(f))
+    history = [float(pbest_f[g])]
+    stale = 0
+    for it in range(iterations):
+        inertia = w[0] + (w[1] - w[0]) * it / max(iterations - 1, 1)
+        r1, r2 = rng.random(x.shape), rng.random(x.shape)
+        v = inertia * v + c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
+        v = np.clip(v, -(hi - lo), hi - lo)
+        x = np.clip(x + v, lo, hi)
+        f = np.array([problem.penalised(p) for p in x])
+        better = f < pbest_f
+        pbest[better], pbest_f[better] = x[better], f[better]
+        new_g = int(np.argmin(pbest_f))
+        improvement = history[-1] - pbest_f[new_g]
+        g = new_g
+        history.append(float(pbest_f[g]))
+        stale = stale + 1 if improvement <= tolerance * history[-1] else 0
+        if stale >= patience:
+            break
+    best = problem.evaluate(pbest[g])
+    return ClampPlan(problem.load.pass_index, 'pso', best.forces, float(np.linalg.norm(
+        best.forces)), best.feasible, best, problem.evaluations, history)
+
+
+def _direction(angles: np.ndarray, n: int) -> np.ndarray:
+    """Unit vector in the positive orthant from n-1 angles in [0, pi/2]."""
+    a = np.clip(angles, 0.0, math.pi / 2)
+    d = np.ones(n)
+    for i, t in enumerate(a):
+        d[i] *= math.cos(t)
+        d[i + 1:] *= math.sin(t)
+    return d
+
+
+def _angles(d: np.ndarray) -> np.ndarray:
+    d = np.asarray(d, dtype=float) / np.linalg.norm(d)
+    out = []
+    rest = 1.0
+    for i in range(d.size - 1):
+        c = min(max(d[i] / rest, -1.0), 1.0) if rest > 1e-12 else 1.0
+        t = math.acos(c)
+        out.append(t)
+        rest *= math.sin(t) if rest > 1e-12 else 0.0
+    return np.array(out)
+
+
+def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
+               tolerance: float = 2e-3, grid: int = 5) -> ClampPlan:
+    """The boundary along rays, minimised over directions; see the module docstring.
+    ``tolerance`` is the relative accuracy of the boundary scale along a ray; ``grid``
+    directions per angle are scanned first (the boundary need not be convex), and the
+    local search starts from the best of them and the nominal forces' direction."""
+    n = problem.lower.size
+    history: list[float] = []
+    cache: dict[tuple, float] = {}
+    last = {'s': None}
+
+    def limits(d):
+        with np.errstate(divide='ignore'):
+            s_hi = float(np.min(np.where(d > 0, problem.upper / d, np.inf)))
+            s_lo = float(np.max(np.where(d > 0, problem.lower / d, 0.0)))
+        return s_lo, s_hi
+
+    def boundary(d) -> float:
+        """Smallest feasible scale along d (inf if even the largest is unstable)."""
+        key = tuple(np.round(d, 6))
+        if key in cache:
+            return cache[key]
+        s_lo, s_hi = limits(d)
+        top = problem.evaluate(s_hi * d)
+        if not top.feasible:
+            cache[key] = math.inf
+            return math.inf
+        bottom = problem.evaluate(s_lo * d) if s_lo > 0 else None
+        if bottom is not None and bottom.feasible:
+            cache[key] = s_lo
+            return s_lo
+        a, fa = s_lo, (bottom.margin if bottom is not None else math.inf)
+        b, fb = s_hi, top.margin
+        guess = last['s'] if last['s'] is not None and a < last['s'] < b else None
+        while b - a > tolerance * b:
+            if guess is not None:
+                s, guess = guess, None
+            elif math.isfinite(fa) and fa > fb:
+                s = b - fb * (b - a) / (fb - fa)       # secant (regula falsi) step
+                s = min(max(s, a + 0.1 * (b - a)), b - 0.1 * (b - a))
+            else:
+                s = 0.5 * (a + b)
+            e = problem.evaluate(s * d)
+            if e.feasible:
+                b, fb = s, e.margin
+            else:
+                a, fa = s, e.margin
+        last['s'] = b
+        cache[key] = b
+        return b
+
+    def objective(angles) -> float:
+        d = _direction(angles, n)
+        s = boundary(d)
+        value = s if math.isfinite(s) else 1e9
+        history.append(min(history[-1], value) if history else value)
+        return value
+
+    nominal = np.array([e.force for e in problem.config.clamps]) if start is None else start
+    if n == 1:
+        s = boundary(np.ones(1))
+        forces = np.array([s]) if math.isfinite(s) else problem.upper.copy()
+    else:
+        ticks = (np.arange(grid) + 0.5) / grid * (math.pi / 2)
+        starts = [_angles(np.maximum(nominal, 1.0))]
+        starts += [np.array(a) for a in np.array(np.meshgrid(*[ticks] * (n - 1))).reshape(
+            n - 1, -1).T]
+        scores = [objective(a) for a in starts]
+        x0 = starts[int(np.argmin(scores))]
+        step = math.pi / 2 / grid
+        simplex = np.vstack([x0] + [x0 + step * np.eye(n - 1)[i] for i in range(n - 1)])
+        res = optimize.minimize(objective, x0, method='Nelder-Mead',
+                                options={'xatol': 1e-3, 'fatol': tolerance * min(scores),
+                                         'maxfev': 40, 'initial_simplex': simplex})
+        x = res.x if res.fun <= min(scores) else x0
+        d = _direction(x, n)
+        s = boundary(d)
+        forces = s * d if math.isfinite(s) else problem.upper.copy()
+    best = problem.evaluate(forces)
+    note = ''
+    if not best.feasible:
+        upper = problem.evaluate(problem.upper)
+        if upper.feasible:
+            # The ray assumption did not hold here: fall back to the reference method.
+            plan = particle_swarm(problem)
+            plan.method = 'ray->pso'
+            plan.note = 'ray search found no stable boundary; PSO fallback'
+            return plan
+        note = (f'infeasible: even the upper bounds are unstable ({upper.kind} at '
+                f'{upper.limiting})')
+        best = upper
+    return ClampPlan(problem.load.pass_index, 'ray', best.forces,
+                     float(np.linalg.norm(best.forces)), best.feasible, best,
+                     problem.evaluations, history, note)
+
+
+def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0) -> ClampPlan:
+    """Minimum-norm stable clamp forces for the problem's pass ('ray' or 'pso')."""
+    if method == 'pso':
+        plan = particle_swarm(problem, seed=seed)
+        if not plan.feasible:
+            upper = problem.evaluate(problem.upper)
+            plan.note = (f'infeasible: no stable forces found; limiting: {upper.kind} at '
+                         f'{upper.limiting}')
+        return plan
+    if method == 'ray':
+        return ray_search(problem)
+    raise ValueError(f'method must be ray or pso, got {method!r}')

@@ -1,0 +1,73 @@
+"""Clamp force optimisation (thesis Chapter 7): the two methods, stability of the result,
+and a dense grid search on a two-clamp fixture."""
+
+import numpy as np
+import pytest
+
+from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, PassLoad
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.milling import MillingCondition
+from fixture_nodes.model.system import MassState
+
+from conftest import CONFIG_DIR
+
+CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
+
+
+@pytest.fixture(scope='module')
+def problem():
+    # Chapter 3 fixture, a lighter cut (0.1 mm/tooth) that some forces within the range hold.
+    config = load_config(CH3)
+    cond = MillingCondition.from_operation(config.operation, feed_per_tooth=1e-4)
+    load = PassLoad.from_condition(1, MassState.initial(config), cond,
+                                   config.operation.machining_point)
+    return ClampProblem(config, load, np.full(2, 1000.0), np.full(2, 10000.0),
+                        damping_ratio=0.04)
+
+
+@pytest.fixture(scope='module')
+def plans(problem):
+    return {m: optimize_clamps(problem, m, seed=1) for m in ('ray', 'pso')}
+
+
+def test_result_is_stable_and_3_percent_less_is_not(problem, plans):
+    plan = plans['ray']
+    assert plan.feasible and problem.evaluate(plan.forces).feasible
+    assert not problem.evaluate(plan.forces * 0.97).feasible
+
+
+def test_the_two_methods_agree(plans):
+    ray, pso = plans['ray'], plans['pso']
+    assert pso.feasible
+    assert abs(ray.objective - pso.objective) <= 0.01 * pso.objective
+    assert ray.evaluations < pso.evaluations
+
+
+def test_two_clamp_case_matches_a_dense_grid(problem, plans):
+    grid = np.linspace(1000.0, 10000.0, 31)
+    best = min((np.hypot(a, b) for a in grid for b in grid
+                if problem.evaluate([a, b]).feasible), default=np.inf)
+    spacing = grid[1] - grid[0]
+    assert plans['ray'].objective <= best + 1e-6
+    assert plans['ray'].objective >= best - np.sqrt(2) * spacing
+
+
+def test_bounds_beyond_the_rating_are_refused(problem):
+    with pytest.raises(ValueError, match='above its rated force'):
+        ClampProblem(problem.config, problem.load, np.full(2, 1000.0), np.full(2, 2e4))
+    with pytest.raises(ValueError, match='0 <= lower <= upper'):
+        ClampProblem(problem.config, problem.load, np.full(2, 5000.0), np.full(2, 4000.0))
+
+
+def test_an_impossible_pass_is_reported_with_the_limiting_contact(problem):
+    config = problem.config
+    heavy = MillingCondition.from_operation(config.operation)      # 0.6 mm/tooth
+    load = PassLoad.from_condition(1, MassState.initial(config), heavy,
+                                   config.operation.machining_point)
+    hard = ClampProblem(config, load, np.full(2, 1000.0), np.full(2, 3000.0),
+                        damping_ratio=0.04)
+    plan = optimize_clamps(hard, 'ray')
+    assert not plan.feasible
+    assert plan.note.startswith('infeasible') and plan.evaluation.limiting in (
+        [e.name for e in config.elements])
+    assert np.all(plan.forces <= 3000.0)
