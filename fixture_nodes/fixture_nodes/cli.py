@@ -409,6 +409,147 @@ def _row_json(schedule, i: int) -> dict:
             'principal_axes_xyzw': schedule.principal_axes[i].tolist()}
 
 
+def _pass_loads(args, config, condition):
+    """PassLoad of each requested pass: 'first' is the uncut part at the config's
+    machining point; 'last' (or a number) comes from the step path's geometry schedule."""
+    import time
+
+    from fixture_nodes.model import geometry as geo
+    from fixture_nodes.model.clamping import PassLoad
+    from fixture_nodes.model.system import MassState
+    from fixture_nodes.model.toolpath import step_milling
+    wanted = [p.strip() for p in args.passes.split(',') if p.strip()]
+    loads, schedule = [], None
+    for name in wanted:
+        if name in ('first', '1'):
+            loads.append(('first', PassLoad.from_condition(
+                1, MassState.initial(config), condition, _machining_point(args, config)),
+                ''))
+            continue
+        if schedule is None:
+            t0 = time.perf_counter()
+            try:
+                path = step_milling(config, args.step_width, args.step_depth,
+                                    condition.radial_depth, condition.axial_depth)
+            except ValueError as exc:
+                raise UsageError(f'step path for --passes {name}: {exc}') from None
+            try:
+                schedule = geo.build_schedule(config, path, increment=1.0)
+            except geo.GeometryError as exc:
+                raise UsageError(f'step path for --passes {name}: {exc}') from None
+            built = time.perf_counter() - t0
+        last = int(schedule.pass_index.max())
+        try:
+            index = last if name == 'last' else int(name)
+        except ValueError:
+            raise UsageError(f'--passes: unknown pass {name!r} (first, last or a number)') \
+                from None
+        rows = np.flatnonzero(schedule.pass_index == index)
+        if index < 1 or index > last or rows.size == 0:
+            raise UsageError(f'--passes: pass {index} is not in the step path (1..{last})')
+        start = rows[0] - 1
+        cut = rows[np.argmax(schedule.removed_volume[rows])]
+        mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
+                         schedule.inertia[start], float(schedule.mass_rate[cut]),
+                         schedule.inertia_rate[cut])
+        point = schedule.machining_point[cut]
+        loads.append((f'pass {index}', PassLoad.from_condition(index, mass, condition, point),
+                      f'part {schedule.mass[start]:.2f} kg, '
+                      f'{schedule.removed_fraction[start] * 100:.1f} % removed (step '
+                      f'{args.step_width * 1e3:g} x {args.step_depth * 1e3:g} mm, geometry '
+                      f'{built:.1f} s)'))
+    return loads
+
+
+THESIS_CH7 = {'first': ([4144.0, 3860.1, 3143.5], 454.90),
+              'last': ([1523.7, 1837.5, 1191.4], 502.39)}
+
+
+def cmd_clamps(args: argparse.Namespace) -> int:
+    import time
+
+    from fixture_nodes.model.clamping import ClampProblem, optimize_clamps
+    config = load_config(args.config)
+    condition = _condition(args, config)
+    if condition is None:
+        raise UsageError('clamp planning needs an operation (config operation section)')
+    n = len(config.clamps)
+    lower = (_floats(args.lower, n, '--lower') if args.lower
+             else np.array([e.force_range[0] for e in config.clamps]))
+    upper = (_floats(args.upper, n, '--upper') if args.upper
+             else np.array([e.force_range[1] for e in config.clamps]))
+    methods = ['ray', 'pso'] if args.method == 'both' else [args.method]
+    out, histories = [], []
+    names = [e.name for e in config.clamps]
+    for label, load, info in _pass_loads(args, config, condition):
+        for method in methods:
+            try:
+                problem = ClampProblem(config, load, lower, upper, args.liftoff_margin,
+                                       args.slip_margin, args.mu_factor,
+                                       criterion=args.criterion,
+                                       damping_ratio=args.damping_ratio)
+            except ValueError as exc:
+                raise UsageError(str(exc)) from None
+            t0 = time.perf_counter()
+            plan = optimize_clamps(problem, method, seed=args.seed)
+            elapsed = time.perf_counter() - t0
+            e = plan.evaluation
+            out.append({'pass': label, 'pass_index': load.pass_index, 'method': plan.method,
+                        'forces_N': dict(zip(names, plan.forces.tolist(), strict=True)),
+                        'objective_N': plan.objective, 'feasible': plan.feasible,
+                        'liftoff_m': e.liftoff, 'slip_N': e.slip, 'limiting': e.limiting,
+                        'limiting_kind': e.kind, 'lowest_frequency_Hz': e.lowest_frequency,
+                        'evaluations': plan.evaluations, 'seconds': elapsed,
+                        'note': plan.note, 'part': info})
+            histories.append((f'{label}, {plan.method}', plan.history))
+    if args.json:
+        print(json.dumps({'schema': 'fixture-cell/clamps/1', 'config': config.name,
+                          'plans': out}, indent=2))
+    else:
+        print(f'{config.name}: minimum clamp forces (eq. 7.1), bounds '
+              f'{lower.tolist()} - {upper.tolist()} N, margins {args.liftoff_margin * 1e6:g} um'
+              f' / {args.slip_margin:g} N, mu x {args.mu_factor:g}, '
+              f'{condition.spindle_speed * 30 / math.pi:.0f} rpm, '
+              f'{condition.tooth_passing_frequency:.2f} Hz tooth passing')
+        for row in out:
+            forces = ', '.join(f'{k} {v:7.1f}' for k, v in row['forces_N'].items())
+            status = 'stable' if row['feasible'] else 'INFEASIBLE'
+            print(f'  {row["pass"]:<9} {row["method"]:<8} {forces}  |F| {row["objective_N"]:8.1f}'
+                  f' N  {status}; worst lift-off {row["liftoff_m"] * 1e6:7.2f} um, slip '
+                  f'{row["slip_N"]:8.1f} N ({row["limiting_kind"]} at {row["limiting"]}); f1 '
+                  f'{row["lowest_frequency_Hz"]:.1f} Hz; {row["evaluations"]} evaluations, '
+                  f'{row["seconds"]:.2f} s')
+            if row['part']:
+                print(f'            {row["part"]}')
+            if row['note']:
+                print(f'            {row["note"]}')
+            if config.name == 'deng2006-ch7' and row['pass'] in ('first', 'pass 1') \
+                    or (config.name == 'deng2006-ch7' and row['pass'].startswith('pass')
+                        and 'last' in args.passes):
+                key = 'first' if row['pass_index'] == 1 else 'last'
+                forces, f1 = THESIS_CH7[key]
+                print(f'            thesis Section 7.4.3 ({key} pass): {forces} N, |F| '
+                      f'{np.linalg.norm(forces):.1f} N, f1 {f1} Hz')
+    if args.plot:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for label, history in histories:
+            ax.plot(np.arange(len(history)), history, marker='.', label=label)
+        ax.set_xlabel('iteration (PSO) / line search (ray)')
+        ax.set_ylabel('best objective |F| [N] (penalised if unstable)')
+        ax.set_yscale('log')
+        ax.legend()
+        ax.set_title(f'{config.name}: clamp force search (thesis Fig. 7.6)')
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=120)
+        plt.close(fig)
+        if not args.json:
+            print(f'wrote {args.plot}')
+    return 0
+
+
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
     p.add_argument('--clamp-forces', metavar='F1,F2,...',
@@ -504,6 +645,25 @@ def build_parser() -> argparse.ArgumentParser:
     geometry.add_argument('--cache-dir', help='schedule cache directory (default '
                           '$FIXTURE_CELL_CACHE or ~/.cache/fixture-cell)')
     geometry.set_defaults(func=cmd_geometry)
+
+    clamps = sub.add_parser(
+        'clamps', help='minimum clamp forces per pass (thesis Ch. 7), PSO or ray search',
+        description='Smallest clamp forces (2-norm) that keep every contact from lifting off '
+                    'and slipping over a pass (eq. 7.1).')
+    _add_model_options(clamps)
+    clamps.add_argument('--passes', default='first,last', help='first, last or numbers')
+    clamps.add_argument('--method', choices=['ray', 'pso', 'both'], default='both')
+    clamps.add_argument('--seed', type=int, default=0, help='PSO seed')
+    clamps.add_argument('--lower', metavar='F1,F2,..', help='[N] (default: force_range)')
+    clamps.add_argument('--upper', metavar='F1,F2,..', help='[N] (default: rated force)')
+    clamps.add_argument('--liftoff-margin', type=float, default=0.0, help='[m] safety margin')
+    clamps.add_argument('--slip-margin', type=float, default=0.0, help='[N] safety margin')
+    clamps.add_argument('--mu-factor', type=float, default=1.0,
+                        help='friction coefficient factor (e.g. 0.9: mu - 10 %%)')
+    clamps.add_argument('--step-width', type=float, default=0.254,
+                        help='step of the operation for the later passes [m]')
+    clamps.add_argument('--step-depth', type=float, default=0.150, help='[m]')
+    clamps.set_defaults(func=cmd_clamps)
 
     # Listed here for --help; main() hands their arguments to the player and recorder.
     sub.add_parser('play', help='replay a bag (MCAP or sqlite3) as raw CDR, with /clock '
