@@ -29,6 +29,7 @@ setup(
             'dynamics_node = fixture_nodes.dynamics_node:main',
             'stability_node = fixture_nodes.stability_node:main',
             'accel_monitor_node = fixture_nodes.accel_monitor_node:main',
+            'clamp_planner_node = fixture_nodes.clamp_planner_node:main',
         ],
     },
 )

@@ -415,16 +415,15 @@ def _pass_loads(args, config, condition):
     import time
 
     from fixture_nodes.model import geometry as geo
-    from fixture_nodes.model.clamping import PassLoad
-    from fixture_nodes.model.system import MassState
+    from fixture_nodes.model.clamping import pass_load
     from fixture_nodes.model.toolpath import step_milling
     wanted = [p.strip() for p in args.passes.split(',') if p.strip()]
     loads, schedule = [], None
     for name in wanted:
         if name in ('first', '1'):
-            loads.append(('first', PassLoad.from_condition(
-                1, MassState.initial(config), condition, _machining_point(args, config)),
-                ''))
+            loads.append(('first', pass_load(config, condition, 1,
+                                             machining_point=_machining_point(args, config)),
+                          ''))
             continue
         if schedule is None:
             t0 = time.perf_counter()
@@ -441,19 +440,11 @@ def _pass_loads(args, config, condition):
         last = int(schedule.pass_index.max())
         try:
             index = last if name == 'last' else int(name)
-        except ValueError:
-            raise UsageError(f'--passes: unknown pass {name!r} (first, last or a number)') \
-                from None
-        rows = np.flatnonzero(schedule.pass_index == index)
-        if index < 1 or index > last or rows.size == 0:
-            raise UsageError(f'--passes: pass {index} is not in the step path (1..{last})')
-        start = rows[0] - 1
-        cut = rows[np.argmax(schedule.removed_volume[rows])]
-        mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
-                         schedule.inertia[start], float(schedule.mass_rate[cut]),
-                         schedule.inertia_rate[cut])
-        point = schedule.machining_point[cut]
-        loads.append((f'pass {index}', PassLoad.from_condition(index, mass, condition, point),
+            load = pass_load(config, condition, index, schedule)
+        except ValueError as exc:
+            raise UsageError(f'--passes {name}: {exc}') from None
+        start = max(int(np.flatnonzero(schedule.pass_index == index)[0]) - 1, 0)
+        loads.append((f'pass {index}', load,
                       f'part {schedule.mass[start]:.2f} kg, '
                       f'{schedule.removed_fraction[start] * 100:.1f} % removed (step '
                       f'{args.step_width * 1e3:g} x {args.step_depth * 1e3:g} mm, geometry '

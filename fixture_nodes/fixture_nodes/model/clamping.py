@@ -167,6 +167,35 @@ class ClampProblem:
         return value + 1e4 + 100.0 * min(violation, 1e6)
 
 
+def pass_load(config: FixtureConfig, condition: MillingCondition, pass_index: int,
+              schedule=None, machining_point: np.ndarray | None = None) -> PassLoad:
+    """The load of pass ``pass_index``: pass 1 on the uncut part at ``machining_point``
+    (default: the config's); later passes on the part of the geometry ``schedule`` at the
+    start of the pass, at the centroid of the pass's largest chip. ValueError names a pass
+    that the schedule does not have."""
+    if pass_index == 1 and schedule is None:
+        point = machining_point if machining_point is not None else (
+            config.operation.machining_point if config.operation else None)
+        if point is None:
+            raise ValueError('no machining point for pass 1 (operation.machining_point)')
+        return PassLoad.from_condition(1, MassState.initial(config), condition, point)
+    if schedule is None:
+        raise ValueError(f'pass {pass_index} needs the tool path (geometry schedule)')
+    rows = np.flatnonzero(schedule.pass_index == pass_index)
+    if rows.size == 0 or pass_index < 1:
+        raise ValueError(f'unknown pass {pass_index} (the path has passes 1..'
+                         f'{int(schedule.pass_index.max())})')
+    start = max(int(rows[0]) - 1, 0)
+    cut = rows[np.argmax(schedule.removed_volume[rows])]
+    mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
+                     schedule.inertia[start], float(schedule.mass_rate[cut]),
+                     schedule.inertia_rate[cut])
+    point = schedule.machining_point[cut]
+    if not np.all(np.isfinite(point)):
+        raise ValueError(f'pass {pass_index} removes no material')
+    return PassLoad.from_condition(pass_index, mass, condition, point)
+
+
 def particle_swarm(problem: ClampProblem, seed: int = 0, particles: int = 30,
                    iterations: int = 50, patience: int = 8, w=(0.9, 0.4), c1: float = 1.0,
                    c2: float = 1.0, tolerance: float = 1e-3) -> ClampPlan:
