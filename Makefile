@@ -23,6 +23,7 @@ bench: setup
 	@$(ENV) python bench/bench_dynamics.py
 	@$(ENV) python bench/bench_geometry.py
 	@$(ENV) python bench/bench_replay.py
+	@$(ENV) python bench/bench_clamps.py
 
 lint: setup
 	@$(ENV) ruff check .

@@ -31,3 +31,11 @@ accel_monitor_node:
   ros__parameters:
     window: 0.5               # [s] running RMS window
     warn_relative_error: 0.5  # WARN above this relative RMS error
+
+clamp_planner_node:
+  ros__parameters:
+    method: ray               # ray (fast) or pso (the thesis' particle swarm)
+    liftoff_margin: 0.0       # [m] safety margin on lift-off
+    slip_margin: 0.0          # [N] safety margin on macro-slip
+    mu_factor: 1.0            # factor on mu_s (0.9 plans for a 10 % lower friction)
+    damping_ratio: 0.04       # modal damping of the evaluations; < 0: the config value

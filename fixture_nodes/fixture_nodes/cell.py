@@ -24,7 +24,10 @@ NODES = {
     'dynamics': ('fixture_nodes.dynamics_node', 'DynamicsNode'),
     'stability': ('fixture_nodes.stability_node', 'StabilityNode'),
     'accel_monitor': ('fixture_nodes.accel_monitor_node', 'AccelMonitorNode'),
+    'clamp_planner': ('fixture_nodes.clamp_planner_node', 'ClampPlannerNode'),
 }
+# The monitoring pipeline that a replay runs (the planner answers service calls).
+MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor')
 PARAMS = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'cell_params.yaml'
 
 
@@ -44,7 +47,7 @@ def default_params() -> pathlib.Path:
 class Cell:
     """The chosen nodes on one private context and a multi-threaded executor."""
 
-    def __init__(self, config: str, nodes=tuple(NODES), use_sim_time: bool = False,
+    def __init__(self, config: str, nodes=MONITORING, use_sim_time: bool = False,
                  params_file: str | None = None, context: Context | None = None,
                  overrides: dict | None = None):
         import importlib

@@ -1,0 +1,52 @@
+"""Benchmark: clamp force planning per pass, both methods in one run (prints only).
+
+Chapter 3 fixture with a 0.1 mm/tooth cut (first pass) and the Chapter 7 fixture's last
+pass of a 215.9 x 125 mm step (29.9 % removed), 4 % damping. Targets of the ray search:
+<= 1/10 of PSO's evaluations, objective within 0.5 %, <= 2 s per pass.
+"""
+
+import pathlib
+import time
+
+import numpy as np
+
+from fixture_nodes.model import geometry as geo
+from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.milling import MillingCondition
+from fixture_nodes.model.toolpath import step_milling
+
+CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
+
+
+def cases():
+    ch3 = load_config(CONFIGS / 'deng2006_ch3.yaml')
+    cond3 = MillingCondition.from_operation(ch3.operation, feed_per_tooth=1e-4)
+    yield 'Ch. 3 first pass (0.1 mm/tooth)', ch3, pass_load(ch3, cond3, 1)
+    ch7 = load_config(CONFIGS / 'deng2006_ch7.yaml')
+    cond7 = MillingCondition.from_operation(ch7.operation)
+    path = step_milling(ch7, 0.2159, 0.125, cond7.radial_depth, cond7.axial_depth)
+    schedule = geo.build_schedule(ch7, path, increment=1.0)
+    last = int(schedule.pass_index.max())
+    yield f'Ch. 7 last pass ({last})', ch7, pass_load(ch7, cond7, last, schedule)
+
+
+def main() -> None:
+    for label, config, load in cases():
+        lo = np.array([e.force_range[0] for e in config.clamps])
+        hi = np.array([e.force_range[1] for e in config.clamps])
+        res = {}
+        for method in ('pso', 'ray'):
+            problem = ClampProblem(config, load, lo, hi, damping_ratio=0.04)
+            t0 = time.perf_counter()
+            plan = optimize_clamps(problem, method)
+            res[method] = (plan, time.perf_counter() - t0)
+        (p, tp), (r, tr) = res['pso'], res['ray']
+        print(f'{label}: pso |F| {p.objective:.1f} N, {p.evaluations} evaluations, {tp:.2f} s;'
+              f' ray |F| {r.objective:.1f} N, {r.evaluations} evaluations, {tr:.2f} s; '
+              f'evaluations ratio {r.evaluations / p.evaluations:.2f} (target <= 0.1), '
+              f'objective {100 * (r.objective / p.objective - 1):+.2f} % (target <= +0.5 %)')
+
+
+if __name__ == '__main__':
+    main()
