@@ -203,6 +203,12 @@ class DynamicsNode(Node):
         m = np.array([msg.machining_point.x, msg.machining_point.y, msg.machining_point.z])
         if np.all(np.isfinite(m)):
             self.machining_point = m
+        current = self.mass_state
+        if (state.mass == current.mass and np.array_equal(state.inertia, current.inertia)
+                and state.mass_rate == current.mass_rate
+                and np.array_equal(state.inertia_rate, current.inertia_rate)
+                and np.array_equal(state.center_of_mass, current.center_of_mass)):
+            return                      # only M moved with the tool: nothing to re-solve
         self.request_solve(mass_state=state)
 
     # --- the stream ---------------------------------------------------------------------

@@ -28,7 +28,7 @@ import yaml
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WorkpieceMotionBatch
 from fixture_nodes.bag_player import BagPlayer
-from fixture_nodes.cell import Cell, default_params
+from fixture_nodes.cell import Cell, default_params, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.recorder import Recorder
@@ -106,7 +106,8 @@ def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
 
 def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
-           timeout: float = 300.0, progress=None, log_level: str = 'fatal') -> ReplayResult:
+           timeout: float = 300.0, progress=None, log_level: str = 'fatal',
+           nodes=MONITORING) -> ReplayResult:
     """Replay ``bag`` through the node suite; see the module docstring. The nodes log at
     ``log_level`` (default: only fatal; their diagnostics are recorded and reported)."""
     bag = pathlib.Path(bag)
@@ -121,7 +122,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
                      log_level], context=context)
     overrides = {'stability': {'criterion': criterion}} if criterion else {}
-    cell = Cell(str(config), context=context, overrides=overrides)
+    cell = Cell(str(config), nodes, context=context, overrides=overrides)
     scratch = None
     if out_dir is None:
         scratch = tempfile.TemporaryDirectory(prefix='fixture-replay-')
@@ -157,13 +158,15 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
                 player.play()
         finally:
             player.close()
-        geo_node = cell.node('geometry_node')
+        geo_node = next((n for n in cell.nodes if n.get_name() == 'geometry_node'), None)
         deadline = time.monotonic() + timeout
-        while has_path and time.monotonic() < deadline and geo_node.tracker is None and \
-                geo_node.diagnostics.level != ERROR:
+        while has_path and geo_node is not None and time.monotonic() < deadline and \
+                geo_node.tracker is None and geo_node.diagnostics.level != ERROR:
             time.sleep(0.05)
         with Reader(bag) as reader:
             rest = sorted({c.topic for c in reader.connections} - {'/cell/tool/path'})
+        if geo_node is None:                     # nobody listens to the tool positions
+            rest = [t for t in rest if t != '/cell/tool/position']
         player = BagPlayer(bag, topics=rest, fast=True, wait_for_subscribers=1,
                            wait_timeout=30.0, clock=False, progress=progress, context=context)
         try:
