@@ -13,8 +13,6 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
@@ -26,6 +24,7 @@ from fixture_nodes.ros_util import (
     LOSSLESS,
     OK,
     on_set,
+    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
@@ -148,17 +147,7 @@ class AccelMonitorNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = AccelMonitorNode()
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(AccelMonitorNode, args)
 
 
 if __name__ == '__main__':

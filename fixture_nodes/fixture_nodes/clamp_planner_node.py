@@ -14,9 +14,7 @@ from __future__ import annotations
 import threading
 
 import numpy as np
-import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 
 from fixture_msgs.msg import ClampSetpoints, MassProperties
@@ -33,6 +31,7 @@ from fixture_nodes.ros_util import (
     LATCHED,
     OK,
     on_set,
+    run_node,
     toolpath_from_msg,
     WARN,
 )
@@ -159,17 +158,7 @@ class ClampPlannerNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = ClampPlannerNode()
-    executor = MultiThreadedExecutor(num_threads=2)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(ClampPlannerNode, args, threads=2)
 
 
 if __name__ == '__main__':

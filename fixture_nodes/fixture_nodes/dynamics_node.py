@@ -16,8 +16,6 @@ import threading
 
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 
 from fixture_msgs.msg import (
@@ -42,6 +40,7 @@ from fixture_nodes.ros_util import (
     LOSSLESS,
     OK,
     on_set,
+    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
@@ -308,17 +307,7 @@ class DynamicsNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = DynamicsNode()
-    executor = MultiThreadedExecutor(num_threads=2)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(DynamicsNode, args)
 
 
 if __name__ == '__main__':

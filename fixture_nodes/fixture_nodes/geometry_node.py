@@ -15,9 +15,7 @@ import threading
 
 from geometry_msgs.msg import Point, PointStamped
 import numpy as np
-import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from visualization_msgs.msg import Marker
 
@@ -35,6 +33,7 @@ from fixture_nodes.ros_util import (
     mass_properties_msg,
     OK,
     on_set,
+    run_node,
     toolpath_from_msg,
     WARN,
 )
@@ -241,17 +240,7 @@ class GeometryNode(Node):
 
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = GeometryNode()
-    executor = MultiThreadedExecutor(num_threads=2)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(GeometryNode, args, threads=2)
 
 
 if __name__ == '__main__':

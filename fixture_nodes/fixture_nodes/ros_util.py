@@ -228,3 +228,28 @@ def static_from_fixture_state(msg):
         iterations=0, friction_utilisation=nan, yield_utilisation=nan)
     c = msg.center_of_mass
     return static, k, np.array([c.x, c.y, c.z]), float(msg.friction)
+
+
+def run_node(node_class, args=None, threads: int = 1) -> None:
+    """Entry point body of every node: init, spin until Ctrl-C or shutdown, clean up.
+
+    ``threads`` > 1 uses a MultiThreadedExecutor (for a node whose slow callback has its
+    own callback group, e.g. the clamp planner's service)."""
+    import rclpy
+    from rclpy.executors import (
+        ExternalShutdownException,
+        MultiThreadedExecutor,
+        SingleThreadedExecutor,
+    )
+    rclpy.init(args=args)
+    node = node_class()
+    executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
+                else SingleThreadedExecutor())
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

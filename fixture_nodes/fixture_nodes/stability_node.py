@@ -10,8 +10,6 @@ kind of instability and the time whenever a window is unstable. The criteria are
 from __future__ import annotations
 
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
@@ -25,6 +23,7 @@ from fixture_nodes.ros_util import (
     LOSSLESS,
     OK,
     on_set,
+    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     static_from_fixture_state,
@@ -149,17 +148,7 @@ class StabilityNode(Node):
                              unstable_windows=self.unstable_windows, **values)
 
 def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = StabilityNode()
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(StabilityNode, args)
 
 
 if __name__ == '__main__':
