@@ -556,3 +556,18 @@ def test_cli_bad_clamp_forces():
     result = run_cli('analyze', str(CH3), '--clamp-forces', '100')
     assert result.returncode == 2
     assert '--clamp-forces: expected 2 values' in result.stderr
+
+
+def test_cutting_coefficients_fitted_from_noisy_forces():
+    from fixture_nodes.model.milling import fit_coefficients, PRESETS
+    truth = PRESETS['al7075_t6_carbide']
+    cond = MillingCondition(_tool(math.radians(30)), 300.0, 1e-4, 0.0127, 0.004, 'down',
+                            np.array([1.0, 0, 0]), coefficients=truth)
+    t = np.arange(4000) * cond.tooth_period * 8 / 4000
+    force, _ = milling_forces(cond, t)
+    noisy = force + np.random.default_rng(0).normal(scale=0.01 * np.abs(force).max(),
+                                                    size=force.shape)
+    fitted, residual = fit_coefficients(cond, t, noisy)
+    assert_allclose(fitted.as_array()[:3], truth.as_array()[:3], rtol=0.02)
+    assert_allclose(fitted.as_array()[3:5], truth.as_array()[3:5], rtol=0.1)
+    assert residual < 0.05

@@ -181,3 +181,29 @@ def milling_forces(condition: MillingCondition, times: np.ndarray, slices: int =
     torque_local = np.cross(arm, dforce).sum(axis=(1, 2))
     frame = condition.frame()
     return local @ frame.T, torque_local @ frame.T
+
+
+def fit_coefficients(condition: MillingCondition, times: np.ndarray, force: np.ndarray,
+                     slices: int = 16) -> tuple[CuttingCoefficients, float]:
+    """Cutting and edge coefficients fitted by linear least squares to a measured force.
+
+    The force (N, 3) [N] at ``times`` [s] is linear in (Ktc, Krc, Kac, Kte, Kre, Kae) for a
+    given engagement, so the model evaluated with each unit coefficient gives the columns
+    of the regression (scipy.linalg.lstsq). Returns the coefficients and the relative RMS
+    residual. The times must follow the same phase convention as :func:`milling_forces`
+    (t = 0: flute 0 at the entry reference), e.g. from a synchronised spindle encoder.
+    """
+    from scipy import linalg
+    force = np.asarray(force, dtype=float)
+    columns = []
+    for k in range(6):
+        unit = np.zeros(6)
+        unit[k] = 1.0
+        trial = dataclasses.replace(condition, coefficients=CuttingCoefficients(*unit))
+        columns.append(milling_forces(trial, times, slices)[0].ravel())
+    basis = np.column_stack(columns)
+    solution, *_ = linalg.lstsq(basis, force.ravel())
+    residual = float(np.linalg.norm(basis @ solution - force.ravel())
+                     / max(np.linalg.norm(force.ravel()), 1e-300))
+    return CuttingCoefficients(*solution, source='least-squares fit to measured forces'), \
+        residual
