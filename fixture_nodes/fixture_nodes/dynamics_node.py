@@ -27,7 +27,6 @@ from fixture_msgs.msg import (
     WrenchBatch,
 )
 from fixture_nodes.model import dynamics
-from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, MassState
 from fixture_nodes.ros_util import (
@@ -37,6 +36,7 @@ from fixture_nodes.ros_util import (
     FIXTURE_FRAME,
     fixture_state_msg,
     LATCHED,
+    load_node_config,
     LOSSLESS,
     OK,
     on_set,
@@ -70,7 +70,6 @@ class DynamicsNode(Node):
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
         self.model = None
-        self.config = None
         self.integrators: dict[float, dynamics.StreamingIntegrator] = {}
         self.next_stamp = None          # expected stamp of the next sample [s]
         self.machining_point = None
@@ -78,12 +77,8 @@ class DynamicsNode(Node):
         self._solving = False
         self._single = []               # buffered single WrenchStamped samples
         self._closing = False
-        try:
-            if not self.config_path:
-                raise ConfigError('parameter fixture_config is not set')
-            self.config = load_config(self.config_path)
-        except ConfigError as exc:
-            self.diagnostics.set(ERROR, f'no fixture config: {exc}')
+        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        if self.config is None:
             return
         cfg = self.config
         self.dyn_frame = cfg.sensors['dynamometer'].frame_id

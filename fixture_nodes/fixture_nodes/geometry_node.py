@@ -22,13 +22,13 @@ from visualization_msgs.msg import Marker
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model import geometry as geo
-from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.ros_util import (
     declare,
     Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     LATCHED,
+    load_node_config,
     LOSSLESS,
     mass_properties_msg,
     OK,
@@ -74,13 +74,7 @@ class GeometryNode(Node):
         self.add_on_set_parameters_callback(self._apply_parameters)
         self.diagnostics = Diagnostics(self, 'material removal')
 
-        self.config = None
-        try:
-            if not self.config_path:
-                raise ConfigError('parameter fixture_config is not set')
-            self.config = load_config(self.config_path)
-        except ConfigError as exc:
-            self.diagnostics.set(ERROR, f'no fixture config: {exc}')
+        self.config = load_node_config(self, self.config_path, self.diagnostics)
 
         self._lock = threading.Lock()
         self.path = None

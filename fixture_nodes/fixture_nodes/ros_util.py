@@ -253,3 +253,16 @@ def run_node(node_class, args=None, threads: int = 1) -> None:
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def load_node_config(node: Node, path: str, diagnostics: Diagnostics):
+    """The node's fixture config from its ``fixture_config`` parameter, or None with an
+    ERROR diagnostic naming the problem (the node stays up and reports it)."""
+    from fixture_nodes.model.config import ConfigError, load_config
+    try:
+        if not path:
+            raise ConfigError('parameter fixture_config is not set')
+        return load_config(path)
+    except ConfigError as exc:
+        diagnostics.set(ERROR, f'no fixture config: {exc}')
+        return None

@@ -13,13 +13,13 @@ import numpy as np
 from rclpy.node import Node
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
-from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.model.stability import CRITERIA, LIFTOFF, SLIP, StabilityCriteria
 from fixture_nodes.ros_util import (
     declare,
     Diagnostics,
     ERROR,
     LATCHED,
+    load_node_config,
     LOSSLESS,
     OK,
     on_set,
@@ -57,13 +57,8 @@ class StabilityNode(Node):
         self.unstable_windows = 0
         self._last_unstable = ()
         self._since = 0.0
-        self.config = None
-        try:
-            if not self.config_path:
-                raise ConfigError('parameter fixture_config is not set')
-            self.config = load_config(self.config_path)
-        except ConfigError as exc:
-            self.diagnostics.set(ERROR, f'no fixture config: {exc}')
+        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        if self.config is None:
             return
         self.names = [e.name for e in self.config.elements]
         self.pub = self.create_publisher(ContactMargins, '/cell/contacts/margins', STREAM)
