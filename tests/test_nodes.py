@@ -323,6 +323,7 @@ def test_restarted_dynamics_node_resumes_with_the_next_batch(ros_context):
                                          ('accel_monitor_node', 'AccelMonitorNode')])
 def test_node_without_config_stays_up_and_says_why(ros_context, tmp_path, module, cls):
     import importlib
+
     from rclpy.parameter import Parameter
     node_cls = getattr(importlib.import_module(f'fixture_nodes.{module}'), cls)
     node = node_cls(context=ros_context)
