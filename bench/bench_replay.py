@@ -10,6 +10,7 @@ Run: ``make bench``. Prints only.
    stability_node; time from publishing a batch to receiving its ContactMargins (p50, p99).
 """
 
+import os
 import pathlib
 import tempfile
 import time
@@ -104,6 +105,9 @@ def latency(config, seconds: float) -> None:
         rclpy.try_shutdown(context=context)
     lat = np.array(lat) * 1e3
     steady = lat[200:]                  # after 2 s: a one-time stall of the first second
+    if os.environ.get('LATENCY_DEBUG'):
+        slow = np.flatnonzero(lat > 20)
+        print('  slow batches (index: ms):', [(int(i), round(float(lat[i]))) for i in slow][:40])
     print(f'latency batch -> margins at real time ({1 / period:g} Hz, {len(lat)} batches): '
           f'p50 {np.percentile(lat, 50):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, max '
           f'{lat.max():.2f} ms; after the first 2 s: p50 {np.percentile(steady, 50):.2f} ms, '
