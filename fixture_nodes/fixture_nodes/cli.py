@@ -17,6 +17,7 @@ from fixture_nodes.model.milling import MillingCondition, PRESETS
 from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, harmonic_sweep, simulate_operation
+from fixture_nodes.plotting import pyplot, save
 
 ANALYZE_SCHEMA = 'fixture-cell/analyze/1'
 HARMONIC_SCHEMA = 'fixture-cell/harmonic/1'
@@ -246,9 +247,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 
 def _stem_plot(path: str, names: list[str], margins, title: str) -> None:
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     idx = np.arange(1, len(names) + 1)
     ax1.stem(idx, margins.liftoff * 1e6)
@@ -260,9 +259,7 @@ def _stem_plot(path: str, names: list[str], margins, title: str) -> None:
     ax2.set_xticks(idx, names)
     ax2.set_xlabel('contact')
     fig.suptitle(f'{title}: fixturing dynamic stability (> 0 unstable)')
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path)
 
 
 def cmd_harmonic(args: argparse.Namespace) -> int:
@@ -300,9 +297,7 @@ def cmd_harmonic(args: argparse.Namespace) -> int:
         peak = int(np.argmax(np.linalg.norm(amp[:, :3], axis=1)))
         print(f'largest translation amplitude at {rpm[peak]:.0f} rpm')
     if args.plot:
-        import matplotlib
-        matplotlib.use('Agg')
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
         for j, n in enumerate(DOF_NAMES[:3]):
             ax1.semilogy(rpm, amp[:, j] * 1e6, label=n)
@@ -314,9 +309,7 @@ def cmd_harmonic(args: argparse.Namespace) -> int:
         ax1.legend()
         ax2.legend()
         fig.suptitle(f'{config.name}: vibration amplitude vs spindle speed (Fig. 3.10)')
-        fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
-        plt.close(fig)
+        save(fig, args.plot)
         if not args.json:
             print(f'wrote {args.plot}')
     return 0
@@ -522,9 +515,7 @@ def cmd_clamps(args: argparse.Namespace) -> int:
                 print(f'            thesis Section 7.4.3 ({key} pass): {forces} N, |F| '
                       f'{np.linalg.norm(forces):.1f} N, f1 {f1} Hz')
     if args.plot:
-        import matplotlib
-        matplotlib.use('Agg')
-        import matplotlib.pyplot as plt
+        plt = pyplot()
         fig, ax = plt.subplots(figsize=(7, 4))
         for label, history in histories:
             ax.plot(np.arange(len(history)), history, marker='.', label=label)
@@ -533,9 +524,7 @@ def cmd_clamps(args: argparse.Namespace) -> int:
         ax.set_yscale('log')
         ax.legend()
         ax.set_title(f'{config.name}: clamp force search (thesis Fig. 7.6)')
-        fig.tight_layout()
-        fig.savefig(args.plot, dpi=120)
-        plt.close(fig)
+        save(fig, args.plot)
         if not args.json:
             print(f'wrote {args.plot}')
     return 0

@@ -31,6 +31,7 @@ from fixture_nodes.bag_player import BagPlayer
 from fixture_nodes.cell import Cell, default_params, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stability import LIFTOFF, SLIP
+from fixture_nodes.plotting import pyplot, save
 from fixture_nodes.recorder import Recorder
 from fixture_nodes.ros_util import ERROR, stamp_to_seconds
 
@@ -347,9 +348,7 @@ def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
 
 def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.Path]:
     """Margins stem plot (thesis Fig. 3.14) and time series as PNG."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     directory.mkdir(parents=True, exist_ok=True)
     stem = directory / 'margins.png'
     idx = np.arange(1, len(result.contacts) + 1)
@@ -362,9 +361,7 @@ def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.P
     a2.set_ylabel('worst macro-slip [N]')
     a2.set_xticks(idx, result.contacts)
     fig.suptitle(f'{result.config_name}: replay of {result.bag.name} (> 0 unstable)')
-    fig.tight_layout()
-    fig.savefig(stem, dpi=110)
-    plt.close(fig)
+    save(fig, stem)
     series = directory / 'time_series.png'
     s = result.series
     rows = 3 if 'accel_time' in s else 2
@@ -392,9 +389,7 @@ def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.P
         axes[2].set_ylabel('accel [m/s²]')
         axes[2].set_xlabel('time since the first sample [ms] (last 25 ms)')
         axes[2].legend(fontsize=7, ncol=3)
-    fig.tight_layout()
-    fig.savefig(series, dpi=110)
-    plt.close(fig)
+    save(fig, series)
     return [stem, series]
 
 
