@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ClampSetpoints.msg"
   "msg/ClampState.msg"
   "msg/ContactMargins.msg"
+  "msg/CuttingCoefficients.msg"
   "msg/FixtureState.msg"
   "msg/MassProperties.msg"
   "msg/Tool.msg"

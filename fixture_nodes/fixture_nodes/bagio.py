@@ -42,3 +42,32 @@ def fixture_typestore() -> Typestore:
         types.update(get_types_from_msg(text, name))
     store.register(types)
     return store
+
+
+def read_wrench(bag: str | os.PathLike, topic: str = '/cell/dynamometer/wrench_batch'):
+    """All WrenchBatch samples of a bag, in order: (times [s] from the stamps, force (N, 3)
+    [N], torque (N, 3) [N m] or None, frame_id). Raises ValueError when the bag has no
+    batches on ``topic`` or mixes frames."""
+    import numpy as np
+    from rosbags.rosbag2 import Reader
+    store = fixture_typestore()
+    times, forces, torques, frames = [], [], [], set()
+    with Reader(pathlib.Path(bag)) as reader:
+        conns = [c for c in reader.connections if c.topic == topic]
+        if not conns:
+            raise ValueError(f'{bag}: no messages on {topic}')
+        for conn, _, raw in reader.messages(connections=conns):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            n = len(msg.force_x)
+            t0 = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+            times.append(t0 + np.arange(n) * msg.sample_period)
+            forces.append(np.column_stack((msg.force_x, msg.force_y, msg.force_z)))
+            torques.append(np.column_stack((msg.torque_x, msg.torque_y, msg.torque_z))
+                           if len(msg.torque_x) == n else None)
+            frames.add(msg.header.frame_id)
+    if len(frames) != 1:
+        raise ValueError(f'{bag}: wrench batches in several frames {sorted(frames)}')
+    torque = None if any(t is None for t in torques) else np.vstack(torques)
+    order = np.argsort(np.concatenate(times), kind='stable')
+    t, f = np.concatenate(times)[order], np.vstack(forces)[order]
+    return t, f, None if torque is None else torque[order], frames.pop()

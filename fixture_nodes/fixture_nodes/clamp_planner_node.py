@@ -4,37 +4,70 @@ Serves ``/cell/clamps/recommend`` (fixture_msgs/srv/RecommendClamps). The search
 (:mod:`fixture_nodes.model.clamping`, ``method``: ray or pso) runs in the service's own
 callback group on a multi-threaded executor, so the node's other callbacks go on while it
 searches. Subscribes the latched ``/cell/tool/path`` (passes after the first need the
-geometry schedule of the path) and ``/cell/workpiece/mass_properties`` (the pass being cut);
-when the pass changes it plans the next one in a worker thread and publishes
-``/cell/clamps/setpoints`` while the tool is still on the current pass (dynamic clamping).
+geometry schedule of the path), ``/cell/tool/position`` (which pass and move the tool is
+on), ``/cell/workpiece/mass_properties`` (the pass being cut, from the geometry node) and
+``/cell/dynamometer/wrench_batch`` (the measured cutting force).
+
+Dynamic clamping: when the tool enters pass k the node plans pass k + 1 in its worker
+thread and publishes ``/cell/clamps/setpoints`` while the tool is still on pass k. When
+the tool leaves the cutting move of pass k, the cutting coefficients are fitted by least
+squares to the forces measured on the last ``fit_passes`` passes
+(:func:`fixture_nodes.model.milling.fit_measured_forces`, tooth phase estimated per
+segment), published latched on ``/cell/clamps/cutting_coefficients``
+(fixture_msgs/CuttingCoefficients; the preset before any cut), and pass k + 1 is planned
+again with them. The loads of later passes use the last accepted fit; a fit whose
+residual exceeds ``max_fit_residual`` or whose coefficients are not positive is reported
+(WARN) and not used. ``recorded_bag`` / ``recorded_pass``: plan that pass on the wrench
+recorded in a bag (e.g. the same pass of a part cut before) instead of the force model.
 """
 
 from __future__ import annotations
 
+import collections
+import dataclasses
+import math
+import queue
 import threading
 
+from geometry_msgs.msg import PointStamped
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 
-from fixture_msgs.msg import ClampSetpoints, MassProperties
+from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_msgs.srv import RecommendClamps
 from fixture_nodes.model import geometry as geo
-from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
+from fixture_nodes.model.clamping import (
+    ClampProblem,
+    optimize_clamps,
+    pass_load,
+    RecordedForce,
+)
 from fixture_nodes.model.config import ConfigError, load_config
-from fixture_nodes.model.milling import MillingCondition
+from fixture_nodes.model.milling import (
+    fit_measured_forces,
+    ForceSegment,
+    MillingCondition,
+)
 from fixture_nodes.ros_util import (
     declare,
     Diagnostics,
     ERROR,
+    FIXTURE_FRAME,
     LATCHED,
     OK,
     on_set,
     run_node,
+    stamp_to_seconds,
+    STREAM,
     toolpath_from_msg,
     WARN,
 )
+
+STEADY_FRACTION = 0.8      # a steady-cut segment has >= this x the pass's high RMS force
+SEGMENT_TEETH = 4          # consecutive batches are joined to >= this many tooth periods
+TRACK_DISTANCE = 0.005     # [m] tool positions farther from the path are not used
 
 
 class ClampPlannerNode(Node):
@@ -43,16 +76,24 @@ class ClampPlannerNode(Node):
         super().__init__('clamp_planner_node', **kwargs)
         self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
                                    read_only=True)
-        self.method = declare(self, 'method', 'ray', 'ray (fast) or pso (thesis reference)')
-        self.liftoff_margin = declare(self, 'liftoff_margin', 0.0, 'safety margin [m]',
-                                      low=0.0, high=1e-3)
-        self.slip_margin = declare(self, 'slip_margin', 0.0, 'safety margin [N]', low=0.0,
-                                   high=1e5)
-        self.mu_factor = declare(self, 'mu_factor', 1.0, 'factor on mu_s (0.9: mu - 10 %)',
-                                 low=0.1, high=2.0)
-        self.damping_ratio = declare(self, 'damping_ratio', 0.04,
-                                     'modal damping ratio of the evaluations; < 0: config',
-                                     low=-1.0, high=1.0)
+        declare(self, 'method', 'ray', 'ray (fast) or pso (thesis reference)')
+        declare(self, 'liftoff_margin', 0.0, 'safety margin [m]', low=0.0, high=1e-3)
+        declare(self, 'slip_margin', 0.0, 'safety margin [N]', low=0.0, high=1e5)
+        declare(self, 'mu_factor', 1.0, 'factor on mu_s (0.9: mu - 10 %)', low=0.1, high=2.0)
+        declare(self, 'damping_ratio', 0.04,
+                'modal damping ratio of the evaluations; < 0: config', low=-1.0, high=1.0)
+        declare(self, 'fit_coefficients', True,
+                'fit the cutting coefficients to the forces measured on passes cut')
+        declare(self, 'fit_passes', 3, 'last passes cut that the fit uses', low=1, high=1000)
+        declare(self, 'fit_segments_per_pass', 12,
+                'steady-cut segments per pass that the fit uses', low=1, high=1000)
+        declare(self, 'max_fit_residual', 0.3,
+                'fits with a larger relative RMS residual are not used', low=0.0, high=10.0)
+        self.recorded_bag = declare(self, 'recorded_bag', '',
+                                    'bag whose wrench batches are the load of recorded_pass',
+                                    read_only=True)
+        self.recorded_pass = declare(self, 'recorded_pass', 1,
+                                     'pass that recorded_bag recorded', low=1, read_only=True)
         on_set(self, {'method': lambda v: None if v in ('ray', 'pso') else 'ray or pso'})
         self.diagnostics = Diagnostics(self, 'clamp planning')
         self.config = None
@@ -64,17 +105,59 @@ class ClampPlannerNode(Node):
         except (ConfigError, ValueError, AttributeError) as exc:
             self.diagnostics.set(ERROR, f'cannot plan: {exc}')
             return
+        self.dyn_frame = self.config.sensors['dynamometer'].frame_id \
+            if 'dynamometer' in self.config.sensors else FIXTURE_FRAME
+        self.dyn_rotation = self.config.sensors['dynamometer'].rotation \
+            if 'dynamometer' in self.config.sensors else np.eye(3)
+        self.record = None
+        if self.recorded_bag:
+            try:
+                self.record = self._read_record(self.recorded_bag)
+            except (OSError, ValueError) as exc:
+                self.diagnostics.set(ERROR, f'recorded_bag refused: {exc}')
+                return
+        self.path = None
         self.schedule = None
+        self.tracker = None
         self.current_pass = 0
-        self._planned = set()
+        self.current_segment = -1
+        self._version = 0              # coefficient version, bumped by each accepted fit
+        self._planned: dict[int, int] = {}
+        self._lock = threading.Lock()
+        # Measured force per pass: list of [t0, dt, segment, force (n, 3)] (joined batches).
+        self._measured: dict[int, list] = collections.defaultdict(list)
+        self._tasks: queue.Queue = queue.Queue()
         self.setpoints_pub = self.create_publisher(ClampSetpoints, '/cell/clamps/setpoints',
                                                    LATCHED)
+        self.coefficients_pub = self.create_publisher(
+            CuttingCoefficients, '/cell/clamps/cutting_coefficients', LATCHED)
+        self._publish_coefficients(None)
         self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
                                  self.on_mass_properties, LATCHED)
+        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position, STREAM)
+        self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_wrench,
+                                 STREAM)
         self.create_service(RecommendClamps, '/cell/clamps/recommend', self.on_request,
                             callback_group=MutuallyExclusiveCallbackGroup())
-        self.diagnostics.set(OK, 'ready')
+        threading.Thread(target=self._work, daemon=True).start()
+        self.diagnostics.set(OK, 'ready', coefficients=self.condition.coefficients.source)
+
+    def _p(self, name: str):
+        """Current value of a run-time parameter (set_parameters takes effect at once)."""
+        return self.get_parameter(name).value
+
+    def _read_record(self, bag: str) -> RecordedForce:
+        from fixture_nodes.bagio import read_wrench
+        times, force, torque, frame = read_wrench(bag)
+        if frame not in (self.dyn_frame, FIXTURE_FRAME):
+            raise ValueError(f'wrench in undeclared frame {frame!r}')
+        if frame != FIXTURE_FRAME:
+            force = force @ self.dyn_rotation.T
+            torque = None if torque is None else torque @ self.dyn_rotation.T
+        return RecordedForce(times, force, torque)
+
+    # --- inputs --------------------------------------------------------------------------
 
     def on_path(self, msg: ToolPathMsg) -> None:
         try:
@@ -85,25 +168,94 @@ class ClampPlannerNode(Node):
 
         def build():
             try:
-                self.schedule = geo.build_schedule(self.config, path, increment=1.0)
-                self.diagnostics.set(OK, f'schedule of {int(self.schedule.pass_index.max())} '
-                                     'passes ready')
+                schedule = geo.build_schedule(self.config, path, increment=1.0)
+                tracker = geo.ScheduleTracker(schedule, TRACK_DISTANCE)
             except geo.GeometryError as exc:
                 self.diagnostics.set(ERROR, f'tool path refused: {exc}')
+                return
+            with self._lock:
+                self.path, self.schedule, self.tracker = path, schedule, tracker
+            self.diagnostics.set(OK, f'schedule of {int(schedule.pass_index.max())} passes '
+                                 'ready')
         threading.Thread(target=build, daemon=True).start()
 
     def on_mass_properties(self, msg: MassProperties) -> None:
-        if msg.pass_index == self.current_pass:
-            return
-        self.current_pass = int(msg.pass_index)
-        upcoming = self.current_pass + 1
-        if self.schedule is None or upcoming in self._planned or \
-                upcoming > int(self.schedule.pass_index.max()):
-            return
-        self._planned.add(upcoming)
-        threading.Thread(target=self._publish_plan, args=(upcoming,), daemon=True).start()
+        self._enter_pass(int(msg.pass_index))
 
-    def _publish_plan(self, pass_index: int) -> None:
+    def on_position(self, msg: PointStamped) -> None:
+        if msg.header.frame_id not in ('', FIXTURE_FRAME):
+            return
+        p = np.array([msg.point.x, msg.point.y, msg.point.z])
+        if self.tracker is None or not np.all(np.isfinite(p)):
+            return
+        with self._lock:
+            row, distance = self.tracker.update(p)
+            if distance > TRACK_DISTANCE:
+                return
+            s = self.schedule
+            ahead = min(row + 1, len(s) - 1)       # the increment being cut
+            segment, pass_index = int(s.segment[ahead]), int(s.pass_index[ahead])
+            previous = self.current_segment
+            self.current_segment = segment
+        if previous >= 0 and segment != previous and self.path.cutting[previous] \
+                and not self.path.cutting[segment]:
+            # The cutting move of a pass is over: fit its forces, re-plan the next pass.
+            self._tasks.put(('fit', int(self.path.pass_index[previous])))
+        self._enter_pass(pass_index)
+
+    def on_wrench(self, msg: WrenchBatch) -> None:
+        n, dt = len(msg.force_x), float(msg.sample_period)
+        if self.current_segment < 0 or self.path is None or \
+                not self.path.cutting[self.current_segment]:
+            return
+        if msg.header.frame_id not in (self.dyn_frame, FIXTURE_FRAME) or not dt > 0 or \
+                n == 0 or len(msg.force_y) != n or len(msg.force_z) != n:
+            self.diagnostics.set(WARN, 'wrench batch refused for the coefficient fit '
+                                 f'(frame {msg.header.frame_id!r}, {n} samples, dt {dt:g})')
+            return
+        force = np.column_stack((msg.force_x, msg.force_y, msg.force_z))
+        if not np.all(np.isfinite(force)):
+            return
+        if msg.header.frame_id != FIXTURE_FRAME:
+            force = force @ self.dyn_rotation.T
+        t0 = stamp_to_seconds(msg.header.stamp)
+        segment = self.current_segment
+        pass_index = int(self.path.pass_index[segment])
+        runs = self._measured[pass_index]
+        last = runs[-1] if runs else None
+        if last is not None and last[2] == segment and abs(last[1] - dt) < 1e-3 * dt and \
+                abs(last[0] + last[3].shape[0] * dt - t0) < 0.5 * dt and \
+                last[3].shape[0] * dt < SEGMENT_TEETH * self.condition.tooth_period:
+            last[3] = np.vstack((last[3], force))
+        else:
+            runs.append([t0, dt, segment, force])
+
+    # --- planning ------------------------------------------------------------------------
+
+    def _enter_pass(self, pass_index: int) -> None:
+        if pass_index == self.current_pass:
+            return
+        self.current_pass = pass_index
+        self._tasks.put(('plan', pass_index + 1))
+
+    def _work(self) -> None:
+        """Worker thread: fits and plans in order, off the executor."""
+        while True:
+            kind, value = self._tasks.get()
+            try:
+                if kind == 'fit':
+                    if self._fit(value):
+                        self._plan_ahead(value + 1)
+                else:
+                    self._plan_ahead(value)
+            except Exception as exc:  # noqa: BLE001 -- the worker must survive any failure
+                self.diagnostics.set(ERROR, f'{kind} of pass {value} failed: {exc!r}')
+
+    def _plan_ahead(self, pass_index: int) -> None:
+        if self.schedule is None or pass_index > int(self.schedule.pass_index.max()) or \
+                self._planned.get(pass_index) == self._version:
+            return
+        self._planned[pass_index] = self._version
         try:
             sp = self.plan(pass_index, None, None)
         except ValueError as exc:
@@ -111,24 +263,102 @@ class ClampPlannerNode(Node):
             return
         self.setpoints_pub.publish(sp)
 
+    def fit_segments_of(self, passes: list[int]) -> list[ForceSegment]:
+        """The steady-cut force segments of ``passes`` (fixture frame): per pass, the joined
+        batches whose RMS force is at least STEADY_FRACTION of the pass's 90th-percentile
+        RMS (which leaves out the entry, the exit and air cutting), at most
+        ``fit_segments_per_pass`` of them spread evenly over the pass."""
+        segments = []
+        for p in passes:
+            runs = [r for r in self._measured.get(p, []) if r[3].shape[0] >= 8]
+            if not runs:
+                continue
+            rms = np.array([math.sqrt(float(np.mean(np.sum(r[3] ** 2, axis=1))))
+                            for r in runs])
+            keep = [r for r, v in zip(runs, rms, strict=True)
+                    if v >= STEADY_FRACTION * np.percentile(rms, 90) and v > 0]
+            count = min(len(keep), self._p('fit_segments_per_pass'))
+            pick = np.unique(np.linspace(0, len(keep) - 1, count).round().astype(int)) \
+                if keep else []
+            for i in pick:
+                t0, dt, seg, force = keep[i]
+                a, b = self.path.points[seg - 1], self.path.points[seg]
+                direction = (b - a) / np.linalg.norm(b - a)
+                condition = dataclasses.replace(self.condition, feed_direction=direction)
+                segments.append(ForceSegment(condition, t0 + np.arange(force.shape[0]) * dt,
+                                             force, p))
+        return segments
+
+    def _fit(self, pass_index: int) -> bool:
+        """Fit the coefficients to the passes cut up to ``pass_index``; True if accepted."""
+        if not self._p('fit_coefficients'):
+            return False
+        done = sorted(p for p in list(self._measured) if p <= pass_index)
+        passes = done[-self._p('fit_passes'):]
+        for p in done[:-self._p('fit_passes')]:
+            self._measured.pop(p, None)            # older passes are not fitted again
+        segments = self.fit_segments_of(passes)
+        if not segments:
+            self.diagnostics.set(WARN, f'no steady-cut forces measured on pass {pass_index}: '
+                                 'coefficients not fitted')
+            return False
+        try:
+            fit = fit_measured_forces(segments)
+        except ValueError as exc:
+            self.diagnostics.set(WARN, f'coefficient fit after pass {pass_index} failed: {exc}')
+            return False
+        c = fit.coefficients
+        values = dict(fit_residual=f'{fit.relative_residual:.4f}',
+                      fit_condition_number=f'{fit.condition_number:.3g}',
+                      fit_passes=','.join(map(str, fit.passes)), fit_samples=fit.samples)
+        if not fit.relative_residual <= self._p('max_fit_residual') or c.ktc <= 0 or c.krc <= 0:
+            self.diagnostics.set(WARN, f'coefficient fit after pass {pass_index} not used: '
+                                 f'relative residual {fit.relative_residual:.3f} (max '
+                                 f'{self._p("max_fit_residual"):g}), Ktc {c.ktc / 1e6:.1f}, Krc '
+                                 f'{c.krc / 1e6:.1f} N/mm^2', **values)
+            return False
+        self.condition = dataclasses.replace(self.condition, coefficients=c)
+        self._version += 1
+        self._publish_coefficients(fit)
+        self.diagnostics.set(OK, f'cutting coefficients fitted to passes '
+                             f'{values["fit_passes"]}: Ktc {c.ktc / 1e6:.1f}, Krc '
+                             f'{c.krc / 1e6:.1f}, Kac {c.kac / 1e6:.1f} N/mm^2, residual '
+                             f'{fit.relative_residual:.3f}', coefficients=c.source, **values)
+        return True
+
+    def _publish_coefficients(self, fit) -> None:
+        c = self.condition.coefficients
+        msg = CuttingCoefficients(source=c.source, ktc=c.ktc, krc=c.krc, kac=c.kac, kte=c.kte,
+                                  kre=c.kre, kae=c.kae, relative_residual=math.nan,
+                                  condition_number=math.nan, samples=0)
+        if fit is not None:
+            msg.passes = list(fit.passes)
+            msg.relative_residual = fit.relative_residual
+            msg.condition_number = fit.condition_number
+            msg.samples = fit.samples
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.frame_id = FIXTURE_FRAME
+        self.coefficients_pub.publish(msg)
+
     def plan(self, pass_index: int, lower, upper) -> ClampSetpoints:
         """ClampSetpoints of one pass (ValueError names an impossible request)."""
         clamps = self.config.clamps
         lower = np.array([e.force_range[0] for e in clamps]) if lower is None else lower
         upper = np.array([e.force_range[1] for e in clamps]) if upper is None else upper
+        record = self.record if pass_index == self.recorded_pass else None
         load = pass_load(self.config, self.condition, pass_index, self.schedule
-                         if pass_index > 1 else None)
-        problem = ClampProblem(self.config, load, lower, upper, self.liftoff_margin,
-                               self.slip_margin, self.mu_factor,
-                               damping_ratio=None if self.damping_ratio < 0
-                               else self.damping_ratio)
-        plan = optimize_clamps(problem, self.method)
+                         if pass_index > 1 else None, record=record)
+        damping = self._p('damping_ratio')
+        problem = ClampProblem(self.config, load, lower, upper, self._p('liftoff_margin'),
+                               self._p('slip_margin'), self._p('mu_factor'),
+                               damping_ratio=None if damping < 0 else damping)
+        plan = optimize_clamps(problem, self._p('method'))
         e = plan.evaluation
         sp = ClampSetpoints(pass_index=pass_index, clamp_name=[c.name for c in clamps],
                             force=plan.forces.tolist(), liftoff_margin=float(e.liftoff),
                             slip_margin=float(e.slip), feasible=bool(plan.feasible))
         sp.header.stamp = self.get_clock().now().to_msg()
-        sp.header.frame_id = 'fixture'
+        sp.header.frame_id = FIXTURE_FRAME
         if not plan.feasible:
             raise ValueError(f'no stable forces for pass {pass_index} within the bounds '
                              f'({e.kind} at {e.limiting}; best {np.round(plan.forces, 1)} N)')

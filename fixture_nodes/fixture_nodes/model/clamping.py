@@ -62,6 +62,48 @@ class PassLoad:
         force, torque = milling_forces(condition, np.arange(n) * dt, slices=8)
         return cls(pass_index, mass_state, force, torque, np.asarray(machining_point), dt)
 
+    @classmethod
+    def from_record(cls, pass_index: int, mass_state: MassState, record: RecordedForce,
+                    machining_point: np.ndarray, spindle_speed: float,
+                    revolutions: float = 4.0) -> PassLoad:
+        """A window of a recorded wrench (e.g. the same pass of a part cut before): the
+        ``revolutions``-long window (at ``spindle_speed`` [rad/s]) with the largest RMS
+        force, from rest, at its own sample period. ValueError when the record is shorter
+        than the window or not uniformly sampled."""
+        t = np.asarray(record.times, dtype=float)
+        force = np.asarray(record.force, dtype=float)
+        if t.ndim != 1 or force.shape != (t.size, 3) or t.size < 3:
+            raise ValueError(f'recorded force of pass {pass_index}: need (N, 3) samples at N '
+                             f'>= 3 times, got {force.shape}')
+        steps = np.diff(t)
+        dt = float(np.median(steps))
+        if not dt > 0 or np.max(np.abs(steps - dt)) > 0.01 * dt:
+            raise ValueError(f'recorded force of pass {pass_index} is not uniformly sampled '
+                             '(a gap in the record?)')
+        if not np.all(np.isfinite(force)):
+            raise ValueError(f'recorded force of pass {pass_index} has NaN/inf samples')
+        n = int(round(revolutions * 2.0 * math.pi / spindle_speed / dt)) + 1
+        if t.size < n:
+            raise ValueError(f'recorded force of pass {pass_index} is {t[-1] - t[0]:.4g} s '
+                             f'long, shorter than {revolutions:g} revolutions')
+        power = np.concatenate(([0.0], np.cumsum(np.einsum('ij,ij->i', force, force))))
+        start = int(np.argmax(power[n:] - power[:-n]))
+        torque = None if record.torque is None else np.asarray(
+            record.torque, dtype=float)[start:start + n]
+        return cls(pass_index, mass_state, force[start:start + n], torque,
+                   np.asarray(machining_point, dtype=float), dt)
+
+
+@dataclasses.dataclass(frozen=True)
+class RecordedForce:
+    """A recorded cutting wrench of one pass: ``times`` (N,) [s], ``force`` (N, 3) [N] of
+    the tool on the workpiece and ``torque`` (N, 3) [N m] about the machining point (or
+    None), fixture frame."""
+
+    times: np.ndarray
+    force: np.ndarray
+    torque: np.ndarray | None = None
+
 
 @dataclasses.dataclass
 class Evaluation:
@@ -168,31 +210,37 @@ class ClampProblem:
 
 
 def pass_load(config: FixtureConfig, condition: MillingCondition, pass_index: int,
-              schedule=None, machining_point: np.ndarray | None = None) -> PassLoad:
+              schedule=None, machining_point: np.ndarray | None = None,
+              record: RecordedForce | None = None) -> PassLoad:
     """The load of pass ``pass_index``: pass 1 on the uncut part at ``machining_point``
     (default: the config's); later passes on the part of the geometry ``schedule`` at the
-    start of the pass, at the centroid of the pass's largest chip. ValueError names a pass
-    that the schedule does not have."""
+    start of the pass, at the centroid of the pass's largest chip. The force is the
+    mechanistic model's for ``condition`` (preset or fitted coefficients), or a window of
+    ``record`` (recorded forces of the pass). ValueError names a pass that the schedule
+    does not have."""
     if pass_index == 1 and schedule is None:
         point = machining_point if machining_point is not None else (
             config.operation.machining_point if config.operation else None)
         if point is None:
             raise ValueError('no machining point for pass 1 (operation.machining_point)')
-        return PassLoad.from_condition(1, MassState.initial(config), condition, point)
-    if schedule is None:
-        raise ValueError(f'pass {pass_index} needs the tool path (geometry schedule)')
-    rows = np.flatnonzero(schedule.pass_index == pass_index)
-    if rows.size == 0 or pass_index < 1:
-        raise ValueError(f'unknown pass {pass_index} (the path has passes 1..'
-                         f'{int(schedule.pass_index.max())})')
-    start = max(int(rows[0]) - 1, 0)
-    cut = rows[np.argmax(schedule.removed_volume[rows])]
-    mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
-                     schedule.inertia[start], float(schedule.mass_rate[cut]),
-                     schedule.inertia_rate[cut])
-    point = schedule.machining_point[cut]
-    if not np.all(np.isfinite(point)):
-        raise ValueError(f'pass {pass_index} removes no material')
+        mass = MassState.initial(config)
+    else:
+        if schedule is None:
+            raise ValueError(f'pass {pass_index} needs the tool path (geometry schedule)')
+        rows = np.flatnonzero(schedule.pass_index == pass_index)
+        if rows.size == 0 or pass_index < 1:
+            raise ValueError(f'unknown pass {pass_index} (the path has passes 1..'
+                             f'{int(schedule.pass_index.max())})')
+        start = max(int(rows[0]) - 1, 0)
+        cut = rows[np.argmax(schedule.removed_volume[rows])]
+        mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
+                         schedule.inertia[start], float(schedule.mass_rate[cut]),
+                         schedule.inertia_rate[cut])
+        point = schedule.machining_point[cut]
+        if not np.all(np.isfinite(point)):
+            raise ValueError(f'pass {pass_index} removes no material')
+    if record is not None:
+        return PassLoad.from_record(pass_index, mass, record, point, condition.spindle_speed)
     return PassLoad.from_condition(pass_index, mass, condition, point)
 
 
