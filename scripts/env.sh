@@ -9,6 +9,10 @@ if [ "${ROS_DISTRO:-}" != jazzy ]; then
   export CMAKE_PREFIX_PATH="$VIRTUAL_ENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 fi
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+# The model's matrices are small (6x6 .. 50x50): multi-threaded BLAS only spins, and on a
+# shared machine it makes a static solve ~30x slower (measured on the clamp planner).
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 export ROS_LOG_DIR="${ROS_LOG_DIR:-$_fc_root/ros_ws/log/ros}"
 if [ "${1:-}" != --no-workspace ] && [ -f "$_fc_root/ros_ws/install/local_setup.sh" ]; then
   COLCON_CURRENT_PREFIX="$_fc_root/ros_ws/install" . "$_fc_root/ros_ws/install/local_setup.sh"
