@@ -17,10 +17,11 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, WrenchBatch
 from fixture_msgs.srv import RecommendClamps
-from fixture_nodes.bagio import fixture_typestore, read_wrench
+from fixture_nodes.bagio import fixture_typestore
+from fixture_nodes.bagio import read_recorded_force as read_recorded
 from fixture_nodes.clamp_planner_node import ClampPlannerNode
 from fixture_nodes.model import geometry as geo
-from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load, RecordedForce
+from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.milling import CuttingCoefficients as Coefficients
 from fixture_nodes.model.milling import milling_forces, MillingCondition, PRESETS
@@ -194,12 +195,25 @@ def test_pass_planned_on_recorded_forces(ros_context, light_config, tmp_path):
         _wait(future.done, what='the service')
         response = future.result()
         assert response.success, response.message
-        times, force, torque, _ = read_wrench(bag)
-        rotation = config.sensors['dynamometer'].rotation
-        record = RecordedForce(times, force @ rotation.T, torque @ rotation.T)
-        recorded = _plan(config, condition, 1, record=record)
+        recorded = _plan(config, condition, 1, record=read_recorded(bag, config))
         np.testing.assert_allclose(response.setpoints[0].force, recorded.forces, rtol=1e-9)
         model = _plan(config, condition, 1)
         assert np.linalg.norm(recorded.forces) < 0.9 * np.linalg.norm(model.forces)
     finally:
         _stop(node, peer, executor, thread)
+
+
+def test_cli_plans_a_pass_on_recorded_forces(light_config, tmp_path, capsys):
+    import json
+
+    from fixture_nodes.cli import main
+    config = load_config(light_config)
+    condition = MillingCondition.from_operation(config.operation)
+    bag = tmp_path / 'recorded'
+    _write_wrench_bag(bag, config, condition)
+    assert main(['clamps', str(light_config), '--passes', 'first', '--method', 'ray',
+                 '--damping-ratio', '0.04', '--recorded-bag', str(bag), '--json']) == 0
+    (row,) = json.loads(capsys.readouterr().out)['plans']
+    assert row['part'].startswith('recorded forces of')
+    recorded = _plan(config, condition, 1, record=read_recorded(bag, config))
+    np.testing.assert_allclose(list(row['forces_N'].values()), recorded.forces, rtol=1e-9)

@@ -71,3 +71,17 @@ def read_wrench(bag: str | os.PathLike, topic: str = '/cell/dynamometer/wrench_b
     order = np.argsort(np.concatenate(times), kind='stable')
     t, f = np.concatenate(times)[order], np.vstack(forces)[order]
     return t, f, None if torque is None else torque[order], frames.pop()
+
+
+def read_recorded_force(bag: str | os.PathLike, config):
+    """The wrench of a bag as the clamp planner's RecordedForce, in the fixture frame (the
+    dynamometer frame of ``config`` is rotated; another frame is refused, ValueError)."""
+    from fixture_nodes.model.clamping import RecordedForce
+    times, force, torque, frame = read_wrench(bag)
+    sensor = config.sensors.get('dynamometer')
+    if frame != 'fixture':
+        if sensor is None or frame != sensor.frame_id:
+            raise ValueError(f'{bag}: wrench in undeclared frame {frame!r}')
+        force = force @ sensor.rotation.T
+        torque = None if torque is None else torque @ sensor.rotation.T
+    return RecordedForce(times, force, torque)

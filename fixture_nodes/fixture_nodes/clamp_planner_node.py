@@ -37,12 +37,12 @@ from rclpy.node import Node
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_msgs.srv import RecommendClamps
+from fixture_nodes.bagio import read_recorded_force
 from fixture_nodes.model import geometry as geo
 from fixture_nodes.model.clamping import (
     ClampProblem,
     optimize_clamps,
     pass_load,
-    RecordedForce,
 )
 from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.model.milling import (
@@ -112,7 +112,7 @@ class ClampPlannerNode(Node):
         self.record = None
         if self.recorded_bag:
             try:
-                self.record = self._read_record(self.recorded_bag)
+                self.record = read_recorded_force(self.recorded_bag, self.config)
             except (OSError, ValueError) as exc:
                 self.diagnostics.set(ERROR, f'recorded_bag refused: {exc}')
                 return
@@ -146,16 +146,6 @@ class ClampPlannerNode(Node):
     def _p(self, name: str):
         """Current value of a run-time parameter (set_parameters takes effect at once)."""
         return self.get_parameter(name).value
-
-    def _read_record(self, bag: str) -> RecordedForce:
-        from fixture_nodes.bagio import read_wrench
-        times, force, torque, frame = read_wrench(bag)
-        if frame not in (self.dyn_frame, FIXTURE_FRAME):
-            raise ValueError(f'wrench in undeclared frame {frame!r}')
-        if frame != FIXTURE_FRAME:
-            force = force @ self.dyn_rotation.T
-            torque = None if torque is None else torque @ self.dyn_rotation.T
-        return RecordedForce(times, force, torque)
 
     # --- inputs --------------------------------------------------------------------------
 

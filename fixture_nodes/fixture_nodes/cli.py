@@ -412,11 +412,26 @@ def _pass_loads(args, config, condition):
     from fixture_nodes.model.toolpath import step_milling
     wanted = [p.strip() for p in args.passes.split(',') if p.strip()]
     loads, schedule = [], None
+    record = None
+    if args.recorded_bag:
+        from fixture_nodes.bagio import read_recorded_force
+        try:
+            record = read_recorded_force(args.recorded_bag, config)
+        except (OSError, ValueError) as exc:
+            raise UsageError(f'--recorded-bag: {exc}') from None
+        if args.recorded_pass not in wanted:
+            raise UsageError(f'--recorded-pass {args.recorded_pass} is not in --passes '
+                             f'{args.passes}')
     for name in wanted:
+        rec = record if name == args.recorded_pass else None
+        info = f'recorded forces of {args.recorded_bag}' if rec is not None else ''
         if name in ('first', '1'):
-            loads.append(('first', pass_load(config, condition, 1,
-                                             machining_point=_machining_point(args, config)),
-                          ''))
+            try:
+                load = pass_load(config, condition, 1,
+                                 machining_point=_machining_point(args, config), record=rec)
+            except ValueError as exc:
+                raise UsageError(f'--passes {name}: {exc}') from None
+            loads.append(('first', load, info))
             continue
         if schedule is None:
             t0 = time.perf_counter()
@@ -433,12 +448,12 @@ def _pass_loads(args, config, condition):
         last = int(schedule.pass_index.max())
         try:
             index = last if name == 'last' else int(name)
-            load = pass_load(config, condition, index, schedule)
+            load = pass_load(config, condition, index, schedule, record=rec)
         except ValueError as exc:
             raise UsageError(f'--passes {name}: {exc}') from None
         start = max(int(np.flatnonzero(schedule.pass_index == index)[0]) - 1, 0)
         loads.append((f'pass {index}', load,
-                      f'part {schedule.mass[start]:.2f} kg, '
+                      (f'{info}; ' if info else '') + f'part {schedule.mass[start]:.2f} kg, '
                       f'{schedule.removed_fraction[start] * 100:.1f} % removed (step '
                       f'{args.step_width * 1e3:g} x {args.step_depth * 1e3:g} mm, geometry '
                       f'{built:.1f} s)'))
@@ -643,6 +658,11 @@ def build_parser() -> argparse.ArgumentParser:
     clamps.add_argument('--step-width', type=float, default=0.254,
                         help='step of the operation for the later passes [m]')
     clamps.add_argument('--step-depth', type=float, default=0.150, help='[m]')
+    clamps.add_argument('--recorded-bag', metavar='BAG',
+                        help='plan --recorded-pass on the wrench recorded in this bag (e.g. '
+                             'the same pass of a part cut before) instead of the force model')
+    clamps.add_argument('--recorded-pass', default='first',
+                        help='the pass (as in --passes) that --recorded-bag recorded')
     clamps.set_defaults(func=cmd_clamps)
 
     # Listed here for --help; main() hands their arguments to the player and recorder.
