@@ -5,16 +5,22 @@ pass of a 215.9 x 125 mm step (29.9 % removed), 4 % damping. Targets of the ray 
 <= 1/10 of PSO's evaluations, objective within 0.5 %, <= 2 s per pass.
 """
 
+import os
 import pathlib
 import time
 
-import numpy as np
+# One BLAS thread, set before numpy loads (as scripts/env.sh): with the default threading a
+# static solve is ~30x slower on a shared machine.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
 
-from fixture_nodes.model import geometry as geo
-from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
-from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import MillingCondition
-from fixture_nodes.model.toolpath import step_milling
+import numpy as np  # noqa: E402
+
+from fixture_nodes.model import geometry as geo  # noqa: E402
+from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load  # noqa: E402
+from fixture_nodes.model.config import load_config  # noqa: E402
+from fixture_nodes.model.milling import MillingCondition  # noqa: E402
+from fixture_nodes.model.toolpath import step_milling  # noqa: E402
 
 CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
 
@@ -45,7 +51,8 @@ def main() -> None:
         print(f'{label}: pso |F| {p.objective:.1f} N, {p.evaluations} evaluations, {tp:.2f} s;'
               f' ray |F| {r.objective:.1f} N, {r.evaluations} evaluations, {tr:.2f} s; '
               f'evaluations ratio {r.evaluations / p.evaluations:.2f} (target <= 0.1), '
-              f'objective {100 * (r.objective / p.objective - 1):+.2f} % (target <= +0.5 %)')
+              f'objective {100 * (r.objective / p.objective - 1):+.2f} % (target <= +0.5 %); '
+              f'time ratio {tr / tp:.2f}, ray {tr:.2f} s per pass (target <= 2 s)')
 
 
 if __name__ == '__main__':

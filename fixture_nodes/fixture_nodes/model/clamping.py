@@ -13,13 +13,21 @@ Two methods behind :func:`optimize_clamps`:
   seedable; infeasible particles are penalised.
 - ``'ray'``: along a ray F_c = s d (d a direction in the positive orthant) a larger scale
   means more preload and more contact stiffness, so the stability margin improves with s
-  and the feasible set is crossed once (the structural assumption; checked at the ends).
-  The boundary scale s*(d) is found by a bracketed secant/bisection on the worst
-  normalised margin, and ||s*(d) d|| is minimised over the directions with Nelder-Mead
-  (two angles for three clamps), starting from the direction of the clamps' nominal forces
-  and warm-starting each line search at the previous boundary. If the assumption fails
-  (the margin is not monotone on a ray, or the search does not converge), PSO is run
-  instead and the result says so.
+  and the feasible set is crossed once (the structural assumption). The method works on
+  that boundary: (1) a coarse (5 %) boundary scale on the nominal forces' direction, the
+  upper bounds' direction and a few grid directions (5 for two clamps, 3 x 3 for three),
+  each line search warm-started at the previous boundary (the boundary is not convex:
+  the Ch. 3 light cut has two local minima 37 % apart, so one start is not enough);
+  (2) from the best, sequential quadratic programming on the boundary: forward-difference
+  Jacobian of every contact's lift-off and slip value (one evaluation per clamp), a small
+  QP for the smallest ||F|| under the linearised constraints within a trust radius, and a
+  line search back onto the boundary along the ray through the QP point (Illinois regula
+  falsi, to 0.2 %). Every iterate is a stable boundary point and ||F|| only decreases;
+  it stops at a KKT point (no predicted descent) or when the radius collapses. Because
+  the lower level is a max over contacts, the QP carries every nearly active contact's
+  constraint separately, so a corner where two contacts limit does not zigzag. If no
+  direction reaches a stable boundary the pass is infeasible; if the result were unstable
+  PSO is run instead and the result says so.
 
 Every evaluation is cached by the forces (rounded to 0.01 N) and counted.
 """
@@ -114,6 +122,8 @@ class Evaluation:
     limiting: str                # contact with the worst normalised margin
     kind: str                    # 'liftoff', 'slip' or the static model's failure
     lowest_frequency: float      # [Hz] (nan when the static model failed)
+    constraints: np.ndarray | None = None   # lift-off / LIFTOFF_SCALE and slip / SLIP_SCALE
+    #                                          of every contact (2 L values; None: failed)
 
     @property
     def margin(self) -> float:
@@ -194,7 +204,8 @@ class ClampProblem:
         kind = 'liftoff' if lift[worst] / LIFTOFF_SCALE >= slip[worst] / SLIP_SCALE else 'slip'
         result = Evaluation(forces, bool(norm.max() <= 0), float(lift.max()),
                             float(slip.max()), model.names[worst], kind,
-                            float(model.natural_frequencies[0]))
+                            float(model.natural_frequencies[0]),
+                            np.concatenate((lift / LIFTOFF_SCALE, slip / SLIP_SCALE)))
         self.cache[key] = result
         return result
 
@@ -288,112 +299,193 @@ def _direction(angles: np.ndarray, n: int) -> np.ndarray:
     return d
 
 
-def _angles(d: np.ndarray) -> np.ndarray:
-    d = np.asarray(d, dtype=float) / np.linalg.norm(d)
-    out = []
-    rest = 1.0
-    for i in range(d.size - 1):
-        c = min(max(d[i] / rest, -1.0), 1.0) if rest > 1e-12 else 1.0
-        t = math.acos(c)
-        out.append(t)
-        rest *= math.sin(t) if rest > 1e-12 else 0.0
-    return np.array(out)
+def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
+              tolerance: float = 2e-3) -> tuple[float, Evaluation | None]:
+    """Smallest stable scale s along the ray F = s d (d > 0) within the bounds, to the
+    relative ``tolerance``, and the evaluation there; (inf, None) when even the largest
+    scale is unstable. Bracketing: from ``guess`` (the previous boundary) outwards in
+    steps growing 3 %, 6 %, 12 % ..., else the whole ray; then the Illinois variant of
+    regula falsi on the worst normalised margin (superlinear where one contact limits)."""
+    with np.errstate(divide='ignore', invalid='ignore'):
+        s_hi = float(np.min(np.where(d > 0, problem.upper / d, np.inf)))
+        s_lo = float(np.max(np.where(d > 0, problem.lower / d, 0.0)))
+
+    def margin(e: Evaluation) -> float:
+        return e.margin if math.isfinite(e.margin) else 1e6
+
+    a = fa = b = fb = eb = None
+    if guess is not None and s_lo < guess < s_hi:
+        e = problem.evaluate(guess * d)
+        step = 0.03 * guess
+        if e.feasible:
+            b, fb, eb = guess, margin(e), e
+            while a is None:
+                s = max(b - step, s_lo)
+                e = problem.evaluate(s * d)
+                if e.feasible:
+                    b, fb, eb = s, margin(e), e
+                    if s <= s_lo:
+                        return s, e
+                    step *= 2.0
+                else:
+                    a, fa = s, margin(e)
+        else:
+            a, fa = guess, margin(e)
+            while b is None:
+                s = min(a + step, s_hi)
+                e = problem.evaluate(s * d)
+                if e.feasible:
+                    b, fb, eb = s, margin(e), e
+                elif s >= s_hi:
+                    return math.inf, None
+                else:
+                    a, fa = s, margin(e)
+                    step *= 2.0
+    if b is None:
+        top = problem.evaluate(s_hi * d)
+        if not top.feasible:
+            return math.inf, None
+        b, fb, eb = s_hi, margin(top), top
+    if a is None:
+        if s_lo > 0:
+            e = problem.evaluate(s_lo * d)
+            if e.feasible:
+                return s_lo, e
+            a, fa = s_lo, margin(e)
+        else:
+            a, fa = 0.0, math.inf
+    side = 0
+    while b - a > tolerance * b:
+        if math.isfinite(fa) and fa > fb and fa < 1e6:
+            s = b - fb * (b - a) / (fb - fa)       # regula falsi
+            s = min(max(s, a + 0.05 * (b - a)), b - 0.05 * (b - a))
+        else:
+            s = 0.5 * (a + b)
+        e = problem.evaluate(s * d)
+        if e.feasible:
+            b, fb, eb = s, margin(e), e
+            if side == 1:
+                fa *= 0.5                          # Illinois: the stale end counts less
+            side = 1
+        else:
+            a, fa = s, margin(e)
+            if side == -1:
+                fb *= 0.5
+            side = -1
+    return b, eb
+
+
+def _qp_step(x: np.ndarray, c: np.ndarray, jac: np.ndarray, lower: np.ndarray,
+             upper: np.ndarray, radius: float) -> np.ndarray | None:
+    """The step d minimising ||x + d||^2 subject to the linearised constraints
+    c + J d <= 0, the bounds and |d_j| <= radius (a small QP, SLSQP in units of ||x||);
+    None if it fails."""
+    scale = float(np.linalg.norm(x))
+    xs, js = x / scale, jac * scale
+    lo = np.maximum(lower - x, -radius) / scale
+    hi = np.minimum(upper - x, radius) / scale
+    res = optimize.minimize(
+        lambda u: float(np.dot(xs + u, xs + u)), np.zeros_like(x),
+        jac=lambda u: 2.0 * (xs + u), method='SLSQP', bounds=list(zip(lo, hi, strict=True)),
+        constraints=[{'type': 'ineq', 'fun': lambda u: -(c + js @ u),
+                      'jac': lambda u: -js}], options={'maxiter': 100, 'ftol': 1e-12})
+    if not res.success and res.status != 9:      # 9: iteration limit, still usable
+        return None
+    return np.clip(res.x, lo, hi) * scale
 
 
 def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
-               tolerance: float = 2e-3, grid: int = 5) -> ClampPlan:
-    """The boundary along rays, minimised over directions; see the module docstring.
-    ``tolerance`` is the relative accuracy of the boundary scale along a ray; ``grid``
-    directions per angle are scanned first (the boundary need not be convex), and the
-    local search starts from the best of them and the nominal forces' direction."""
+               tolerance: float = 2e-3, max_iterations: int = 15,
+               coarse: float = 0.05) -> ClampPlan:
+    """Minimum-norm stable forces by a boundary search; see the module docstring.
+
+    1. The boundary along the ray of the clamps' nominal forces (``start``), else of the
+       upper bounds (if that is unstable too, the pass is infeasible).
+    2. Sequential quadratic programming on the boundary: at the current boundary point x
+       the Jacobian of every contact's lift-off and slip values (normalised) by forward
+       differences (one evaluation per clamp), the QP step to the smallest ||x + d|| under
+       the linearised constraints, the bounds and a trust radius; then back onto the
+       boundary along the ray through x + d (warm-started line search). A step is kept
+       only if it lowers ||F||, so every iterate is a stable boundary point; the radius
+       grows after a kept step and shrinks after a refused one.
+    """
     n = problem.lower.size
+    nominal = np.array([e.force for e in problem.config.clamps]) if start is None else \
+        np.asarray(start, dtype=float)
     history: list[float] = []
-    cache: dict[tuple, float] = {}
-    last = {'s': None}
-
-    def limits(d):
-        with np.errstate(divide='ignore'):
-            s_hi = float(np.min(np.where(d > 0, problem.upper / d, np.inf)))
-            s_lo = float(np.max(np.where(d > 0, problem.lower / d, 0.0)))
-        return s_lo, s_hi
-
-    def boundary(d) -> float:
-        """Smallest feasible scale along d (inf if even the largest is unstable)."""
-        key = tuple(np.round(d, 6))
-        if key in cache:
-            return cache[key]
-        s_lo, s_hi = limits(d)
-        top = problem.evaluate(s_hi * d)
-        if not top.feasible:
-            cache[key] = math.inf
-            return math.inf
-        bottom = problem.evaluate(s_lo * d) if s_lo > 0 else None
-        if bottom is not None and bottom.feasible:
-            cache[key] = s_lo
-            return s_lo
-        a, fa = s_lo, (bottom.margin if bottom is not None else math.inf)
-        b, fb = s_hi, top.margin
-        guess = last['s'] if last['s'] is not None and a < last['s'] < b else None
-        while b - a > tolerance * b:
-            if guess is not None:
-                s, guess = guess, None
-            elif math.isfinite(fa) and fa > fb:
-                s = b - fb * (b - a) / (fb - fa)       # secant (regula falsi) step
-                s = min(max(s, a + 0.1 * (b - a)), b - 0.1 * (b - a))
-            else:
-                s = 0.5 * (a + b)
-            e = problem.evaluate(s * d)
-            if e.feasible:
-                b, fb = s, e.margin
-            else:
-                a, fa = s, e.margin
-        last['s'] = b
-        cache[key] = b
-        return b
-
-    def objective(angles) -> float:
-        d = _direction(angles, n)
-        s = boundary(d)
-        value = s if math.isfinite(s) else 1e9
-        history.append(min(history[-1], value) if history else value)
-        return value
-
-    nominal = np.array([e.force for e in problem.config.clamps]) if start is None else start
-    if n == 1:
-        s = boundary(np.ones(1))
-        forces = np.array([s]) if math.isfinite(s) else problem.upper.copy()
-    else:
-        ticks = (np.arange(grid) + 0.5) / grid * (math.pi / 2)
-        starts = [_angles(np.maximum(nominal, 1.0))]
-        starts += [np.array(a) for a in np.array(np.meshgrid(*[ticks] * (n - 1))).reshape(
-            n - 1, -1).T]
-        scores = [objective(a) for a in starts]
-        x0 = starts[int(np.argmin(scores))]
-        step = math.pi / 2 / grid
-        simplex = np.vstack([x0] + [x0 + step * np.eye(n - 1)[i] for i in range(n - 1)])
-        res = optimize.minimize(objective, x0, method='Nelder-Mead',
-                                options={'xatol': 1e-3, 'fatol': tolerance * min(scores),
-                                         'maxfev': 40, 'initial_simplex': simplex})
-        x = res.x if res.fun <= min(scores) else x0
-        d = _direction(x, n)
-        s = boundary(d)
-        forces = s * d if math.isfinite(s) else problem.upper.copy()
-    best = problem.evaluate(forces)
+    best_e, guess = None, None
+    # Coarse boundary (5 %) on a few directions; the scale found is the next one's guess.
+    ticks = {2: 5, 3: 3}.get(n, 2)
+    angles = (np.arange(ticks) + 0.5) / ticks * (math.pi / 2)
+    directions = [np.maximum(nominal, 1e-6), problem.upper]
+    if n > 1:
+        directions += [_direction(np.array(a), n) for a in np.array(
+            np.meshgrid(*[angles] * (n - 1))).reshape(n - 1, -1).T]
+    for candidate in directions:
+        d = candidate / np.linalg.norm(candidate)
+        s, e = _boundary(problem, d, guess=guess, tolerance=coarse)
+        if e is not None:
+            guess = s
+            if best_e is None or np.linalg.norm(e.forces) < np.linalg.norm(best_e.forces):
+                best_e = e
+        history.append(float(np.linalg.norm(best_e.forces)) if best_e is not None else 1e9)
     note = ''
-    if not best.feasible:
+    if best_e is None:
         upper = problem.evaluate(problem.upper)
-        if upper.feasible:
-            # The ray assumption did not hold here: fall back to the reference method.
-            plan = particle_swarm(problem)
-            plan.method = 'ray->pso'
-            plan.note = 'ray search found no stable boundary; PSO fallback'
-            return plan
         note = (f'infeasible: even the upper bounds are unstable ({upper.kind} at '
                 f'{upper.limiting})')
-        best = upper
+        return ClampPlan(problem.load.pass_index, 'ray', upper.forces,
+                         float(np.linalg.norm(upper.forces)), False, upper,
+                         problem.evaluations, history, note)
+    d = best_e.forces / np.linalg.norm(best_e.forces)
+    _, best_e = _boundary(problem, d, guess=float(np.linalg.norm(best_e.forces)),
+                          tolerance=tolerance)
+    x, ex = best_e.forces, best_e
+    history.append(float(np.linalg.norm(x)))
+    radius = 0.25 * float(np.linalg.norm(x))
+    span = problem.upper - problem.lower
+    for _ in range(max_iterations):
+        if ex.constraints is None or radius < tolerance * np.linalg.norm(x):
+            break
+        c = ex.constraints
+        h = np.maximum(0.01 * x, 1e-3 * span)
+        jac = np.empty((c.size, n))
+        ok = True
+        for j in range(n):
+            step = h[j] if x[j] + h[j] <= problem.upper[j] else -h[j]
+            xj = x.copy()
+            xj[j] += step
+            ej = problem.evaluate(xj)
+            if ej.constraints is None:
+                ok = False
+                break
+            jac[:, j] = (ej.constraints - c) / step
+        if not ok:
+            break
+        near = c > c.max() - 50.0             # constraints that can become active
+        dstep = _qp_step(x, c[near], jac[near], problem.lower, problem.upper, radius)
+        if dstep is None:
+            break
+        y = x + dstep
+        if np.linalg.norm(y) >= np.linalg.norm(x) * (1.0 - 0.5 * tolerance):
+            break                             # no descent predicted: a KKT point
+        dy = y / np.linalg.norm(y)
+        s, ey = _boundary(problem, dy, guess=float(np.linalg.norm(y)), tolerance=tolerance)
+        if ey is not None and np.linalg.norm(ey.forces) < np.linalg.norm(x):
+            x, ex = ey.forces, ey
+            radius = min(2.0 * radius, float(np.linalg.norm(span)))
+        else:
+            radius *= 0.3
+        history.append(float(np.linalg.norm(x)))
+    best = problem.evaluate(x)
+    if not best.feasible:
+        plan = particle_swarm(problem)
+        plan.method = 'ray->pso'
+        plan.note = 'boundary search lost feasibility; PSO fallback'
+        return plan
     return ClampPlan(problem.load.pass_index, 'ray', best.forces,
-                     float(np.linalg.norm(best.forces)), best.feasible, best,
-                     problem.evaluations, history, note)
+                     float(np.linalg.norm(best.forces)), True, best, problem.evaluations,
+                     history, note)
 
 
 def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0) -> ClampPlan:
