@@ -35,6 +35,7 @@ Every evaluation is cached by the forces (rounded to 0.01 N) and counted.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -300,28 +301,39 @@ def _direction(angles: np.ndarray, n: int) -> np.ndarray:
 
 
 def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
-              tolerance: float = 2e-3) -> tuple[float, Evaluation | None]:
-    """Smallest stable scale s along the ray F = s d (d > 0) within the bounds, to the
+              tolerance: float = 2e-3, origin: np.ndarray | None = None,
+              ) -> tuple[float, Evaluation | None]:
+    """Smallest stable scale s along the ray F = origin + s d (d >= 0; origin: the lower
+    bounds by default) within the bounds, to the
     relative ``tolerance``, and the evaluation there; (inf, None) when even the largest
-    scale is unstable. Bracketing: from ``guess`` (the previous boundary) outwards in
-    steps growing 3 %, 6 %, 12 % ..., else the whole ray; then the Illinois variant of
-    regula falsi on the worst normalised margin (superlinear where one contact limits)."""
+    scale is unstable. Bracketing: the far end first, then ``guess`` (the previous
+    boundary): if stable, downwards in steps growing 3 % (or twice the tolerance), 6 %,
+    12 % ...; then the Illinois
+    variant of regula falsi on the worst normalised margin (superlinear where one contact
+    limits)."""
+    o = problem.lower if origin is None else np.asarray(origin, dtype=float)
     with np.errstate(divide='ignore', invalid='ignore'):
-        s_hi = float(np.min(np.where(d > 0, problem.upper / d, np.inf)))
-        s_lo = float(np.max(np.where(d > 0, problem.lower / d, 0.0)))
+        s_hi = float(np.min(np.where(d > 0, (problem.upper - o) / d, np.inf)))
+        s_lo = max(float(np.max(np.where(d > 0, (problem.lower - o) / d, 0.0))), 0.0)
 
     def margin(e: Evaluation) -> float:
         return e.margin if math.isfinite(e.margin) else 1e6
 
-    a = fa = b = fb = eb = None
+    # Monotone along the ray: if the far end is unstable, no scale is stable (one
+    # evaluation settles the rays that never reach the stable set).
+    top = problem.evaluate(o + s_hi * d)
+    if not top.feasible:
+        return math.inf, None
+    a = fa = None
+    b, fb, eb = s_hi, margin(top), top
     if guess is not None and s_lo < guess < s_hi:
-        e = problem.evaluate(guess * d)
-        step = 0.03 * guess
+        e = problem.evaluate(o + guess * d)
         if e.feasible:
             b, fb, eb = guess, margin(e), e
+            step = max(0.03, 2.0 * tolerance) * guess
             while a is None:
                 s = max(b - step, s_lo)
-                e = problem.evaluate(s * d)
+                e = problem.evaluate(o + s * d)
                 if e.feasible:
                     b, fb, eb = s, margin(e), e
                     if s <= s_lo:
@@ -331,29 +343,11 @@ def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
                     a, fa = s, margin(e)
         else:
             a, fa = guess, margin(e)
-            while b is None:
-                s = min(a + step, s_hi)
-                e = problem.evaluate(s * d)
-                if e.feasible:
-                    b, fb, eb = s, margin(e), e
-                elif s >= s_hi:
-                    return math.inf, None
-                else:
-                    a, fa = s, margin(e)
-                    step *= 2.0
-    if b is None:
-        top = problem.evaluate(s_hi * d)
-        if not top.feasible:
-            return math.inf, None
-        b, fb, eb = s_hi, margin(top), top
     if a is None:
-        if s_lo > 0:
-            e = problem.evaluate(s_lo * d)
-            if e.feasible:
-                return s_lo, e
-            a, fa = s_lo, margin(e)
-        else:
-            a, fa = 0.0, math.inf
+        e = problem.evaluate(o + s_lo * d)
+        if e.feasible:
+            return s_lo, e
+        a, fa = s_lo, margin(e)
     side = 0
     while b - a > tolerance * b:
         if math.isfinite(fa) and fa > fb and fa < 1e6:
@@ -361,7 +355,7 @@ def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
             s = min(max(s, a + 0.05 * (b - a)), b - 0.05 * (b - a))
         else:
             s = 0.5 * (a + b)
-        e = problem.evaluate(s * d)
+        e = problem.evaluate(o + s * d)
         if e.feasible:
             b, fb, eb = s, margin(e), e
             if side == 1:
@@ -413,15 +407,24 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
     nominal = np.array([e.force for e in problem.config.clamps]) if start is None else \
         np.asarray(start, dtype=float)
     history: list[float] = []
+    lower, span = problem.lower, problem.upper - problem.lower
     best_e, guess = None, None
-    # Coarse boundary (5 %) on a few directions; the scale found is the next one's guess.
-    ticks = {2: 5, 3: 3}.get(n, 2)
-    angles = (np.arange(ticks) + 0.5) / ticks * (math.pi / 2)
-    directions = [np.maximum(nominal, 1e-6), problem.upper]
-    if n > 1:
-        directions += [_direction(np.array(a), n) for a in np.array(
-            np.meshgrid(*[angles] * (n - 1))).reshape(n - 1, -1).T]
+    # Coarse boundary (5 %) on rays from the lower-bound corner: the nominal forces'
+    # direction, each clamp alone and every subset of clamps together (two clamps: also
+    # 1 : 4 and 4 : 1; more than three: the axes and the diagonal only), in units of
+    # the bounds' span; the distance found is the next ray's guess.
+    levels = (0.0, 0.25, 1.0) if n == 2 else (0.0, 1.0)
+    subsets = [np.array(m) for m in itertools.product(levels, repeat=n)
+               if max(m) == 1.0] if n <= 3 else \
+        [np.eye(n)[j] for j in range(n)] + [np.ones(n)]
+    directions = [m * span for m in subsets]
+    own = np.maximum(nominal - lower, 0.0)
+    if np.any(own > 0) and max(float(np.dot(own, d) / np.linalg.norm(own) / np.linalg.norm(d))
+                               for d in directions) < 0.95:
+        directions.insert(0, own)           # the nominal forces, unless close to another
     for candidate in directions:
+        if not np.any(candidate > 0):
+            continue
         d = candidate / np.linalg.norm(candidate)
         s, e = _boundary(problem, d, guess=guess, tolerance=coarse)
         if e is not None:
@@ -437,13 +440,10 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
         return ClampPlan(problem.load.pass_index, 'ray', upper.forces,
                          float(np.linalg.norm(upper.forces)), False, upper,
                          problem.evaluations, history, note)
-    d = best_e.forces / np.linalg.norm(best_e.forces)
-    _, best_e = _boundary(problem, d, guess=float(np.linalg.norm(best_e.forces)),
-                          tolerance=tolerance)
+    loose = 4.0 * tolerance                    # line searches of the SQP; polished at the end
     x, ex = best_e.forces, best_e
     history.append(float(np.linalg.norm(x)))
     radius = 0.25 * float(np.linalg.norm(x))
-    span = problem.upper - problem.lower
     for _ in range(max_iterations):
         if ex.constraints is None or radius < tolerance * np.linalg.norm(x):
             break
@@ -452,14 +452,20 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
         jac = np.empty((c.size, n))
         ok = True
         for j in range(n):
-            step = h[j] if x[j] + h[j] <= problem.upper[j] else -h[j]
-            xj = x.copy()
-            xj[j] += step
-            ej = problem.evaluate(xj)
-            if ej.constraints is None:
+            # Forward difference; where the static model fails at that point (its SLSQP
+            # occasionally stops on a line-search error), the other side or twice the step.
+            for step in (h[j], -h[j], 2.0 * h[j], -2.0 * h[j]):
+                xj = x.copy()
+                xj[j] += step
+                if not problem.lower[j] <= xj[j] <= problem.upper[j]:
+                    continue
+                ej = problem.evaluate(xj)
+                if ej.constraints is not None:
+                    jac[:, j] = (ej.constraints - c) / step
+                    break
+            else:
                 ok = False
                 break
-            jac[:, j] = (ej.constraints - c) / step
         if not ok:
             break
         near = c > c.max() - 50.0             # constraints that can become active
@@ -469,14 +475,24 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
         y = x + dstep
         if np.linalg.norm(y) >= np.linalg.norm(x) * (1.0 - 0.5 * tolerance):
             break                             # no descent predicted: a KKT point
-        dy = y / np.linalg.norm(y)
-        s, ey = _boundary(problem, dy, guess=float(np.linalg.norm(y)), tolerance=tolerance)
+        rel = y - lower
+        if not np.any(rel > 1e-9):
+            break
+        s, ey = _boundary(problem, rel / np.linalg.norm(rel), guess=float(np.linalg.norm(rel)),
+                          tolerance=loose)
         if ey is not None and np.linalg.norm(ey.forces) < np.linalg.norm(x):
             x, ex = ey.forces, ey
             radius = min(2.0 * radius, float(np.linalg.norm(span)))
         else:
             radius *= 0.3
         history.append(float(np.linalg.norm(x)))
+    rel = x - lower
+    if np.any(rel > 0):                       # polish: the boundary on the last ray, to tol.
+        _, ep = _boundary(problem, rel / np.linalg.norm(rel), guess=float(np.linalg.norm(rel)),
+                          tolerance=tolerance)
+        if ep is not None and np.linalg.norm(ep.forces) <= np.linalg.norm(x):
+            x = ep.forces
+            history.append(float(np.linalg.norm(x)))
     best = problem.evaluate(x)
     if not best.feasible:
         plan = particle_swarm(problem)
