@@ -84,3 +84,36 @@ def test_requests_the_planner_cannot_honour(service):
     impossible = call(client, pass_index=[1], upper_bound=[1500.0, 1500.0])
     assert not impossible.success and 'no stable forces' in impossible.message
     assert not impossible.setpoints
+
+
+def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, light_config):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso')])
+    peer = rclpy.create_node('peer', context=ros_context)
+    seen = []
+    peer.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.append(
+        (time.monotonic(), [s.name for s in m.status])), 10)
+    client = peer.create_client(RecommendClamps, '/cell/clamps/recommend')
+    executor = SingleThreadedExecutor(context=ros_context)   # as in the Cell
+    executor.add_node(node)
+    executor.add_node(peer)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        assert client.wait_for_service(timeout_sec=20)
+        t0 = time.monotonic()
+        response = call(client, pass_index=[1], lower_bound=[1000.0, 1000.0],
+                        upper_bound=[10000.0, 10000.0])
+        t1 = time.monotonic()
+        assert response.success, response.message
+        # The PSO search takes seconds; the planner's 1 Hz diagnostics went on meanwhile.
+        during = [t for t, names in seen if t0 < t < t1 and any('clamp planning' in n
+                                                                 for n in names)]
+        assert t1 - t0 > 2.0 and len(during) >= int(t1 - t0) - 1
+    finally:
+        executor.shutdown()
+        thread.join(timeout=5)
+        node.destroy_node()
+        peer.destroy_node()

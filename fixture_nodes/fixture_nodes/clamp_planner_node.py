@@ -1,11 +1,12 @@
 """clamp_planner_node: minimum clamp forces per pass (thesis Ch. 7) as a service.
 
 Serves ``/cell/clamps/recommend`` (fixture_msgs/srv/RecommendClamps). The search
-(:mod:`fixture_nodes.model.clamping`, ``method``: ray or pso) runs in the service's own
-callback group on a multi-threaded executor, so the node's other callbacks go on while it
-searches. Subscribes the latched ``/cell/tool/path`` (passes after the first need the
-geometry schedule of the path), ``/cell/tool/position`` (which pass and move the tool is
-on), ``/cell/workpiece/mass_properties`` (the pass being cut, from the geometry node) and
+(:mod:`fixture_nodes.model.clamping`, ``method``: ray or pso) runs in a thread that the
+(coroutine) service callback awaits, so the executor, single- or multi-threaded, goes on
+with the node's other callbacks while it searches. Subscribes the latched
+``/cell/tool/path`` (passes after the first need the geometry schedule of the path),
+``/cell/tool/position`` (which pass and move the tool is on),
+``/cell/workpiece/mass_properties`` (the pass being cut, from the geometry node) and
 ``/cell/dynamometer/wrench_batch`` (the measured cutting force).
 
 Dynamic clamping: when the tool enters pass k the node plans pass k + 1 in its worker
@@ -33,6 +34,7 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
+from rclpy.task import Future
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
@@ -354,7 +356,9 @@ class ClampPlannerNode(Node):
                              f'({e.kind} at {e.limiting}; best {np.round(plan.forces, 1)} N)')
         return sp
 
-    def on_request(self, request, response):
+    async def on_request(self, request, response):
+        """The service: validation here, the search in a thread, awaited (the executor
+        serves the node's other callbacks meanwhile, even a single-threaded one)."""
         n = len(self.config.clamps) if self.config else 0
         lower = np.asarray(request.lower_bound, dtype=float) if len(request.lower_bound) \
             else None
@@ -369,11 +373,21 @@ class ClampPlannerNode(Node):
                 response.success = False
                 response.message = f'{name} has {b.size} values for {n} clamps'
                 return response
-        try:
-            response.setpoints = [self.plan(p, lower, upper) for p in passes]
-            response.success, response.message = True, ''
-        except ValueError as exc:
-            response.success, response.message = False, str(exc)
+        done = Future(executor=self.executor)
+        done.add_done_callback(lambda _: None)      # its task wakes the executor
+
+        def search():
+            try:
+                done.set_result(([self.plan(p, lower, upper) for p in passes], ''))
+            except ValueError as exc:
+                done.set_result((None, str(exc)))
+            except Exception as exc:  # noqa: BLE001 -- reported in the response
+                done.set_result((None, f'planning failed: {exc!r}'))
+        threading.Thread(target=search, daemon=True).start()
+        setpoints, message = await done
+        response.success, response.message = setpoints is not None, message
+        if setpoints is not None:
+            response.setpoints = setpoints
         return response
 
 
