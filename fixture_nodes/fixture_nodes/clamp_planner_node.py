@@ -165,8 +165,11 @@ class ClampPlannerNode(Node):
             except geo.GeometryError as exc:
                 self.diagnostics.set(ERROR, f'tool path refused: {exc}')
                 return
-            with self._lock:
+            with self._lock:        # a new operation: its passes start again at 1
                 self.path, self.schedule, self.tracker = path, schedule, tracker
+                self.current_pass, self.current_segment = 0, -1
+                self._measured.clear()
+            self._tasks.put(('new path', 0))
             self.diagnostics.set(OK, f'schedule of {int(schedule.pass_index.max())} passes '
                                  'ready')
         threading.Thread(target=build, daemon=True).start()
@@ -225,7 +228,9 @@ class ClampPlannerNode(Node):
     # --- planning ------------------------------------------------------------------------
 
     def _enter_pass(self, pass_index: int) -> None:
-        if pass_index == self.current_pass:
+        """The tool is on ``pass_index`` (from its position or the geometry node's mass
+        properties, which may lag: passes only move forward)."""
+        if pass_index <= self.current_pass:
             return
         self.current_pass = pass_index
         self._tasks.put(('plan', pass_index + 1))
@@ -235,7 +240,9 @@ class ClampPlannerNode(Node):
         while True:
             kind, value = self._tasks.get()
             try:
-                if kind == 'fit':
+                if kind == 'new path':
+                    self._planned.clear()
+                elif kind == 'fit':
                     if self._fit(value):
                         self._plan_ahead(value + 1)
                 else:
