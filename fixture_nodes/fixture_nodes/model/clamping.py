@@ -431,7 +431,8 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
             guess = s
             if best_e is None or np.linalg.norm(e.forces) < np.linalg.norm(best_e.forces):
                 best_e = e
-        history.append(float(np.linalg.norm(best_e.forces)) if best_e is not None else 1e9)
+        history.append(float(np.linalg.norm(best_e.forces)) if best_e is not None
+                       else math.nan)       # nothing stable yet (a gap in the plot)
     note = ''
     if best_e is None:
         upper = problem.evaluate(problem.upper)
