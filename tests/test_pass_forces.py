@@ -141,3 +141,31 @@ def test_recorded_load_refuses_short_or_gapped_records(ch7):
     with pytest.raises(ValueError, match='not uniformly sampled'):
         PassLoad.from_record(1, mass, RecordedForce(gapped, np.ones((100, 3))),
                              config.operation.machining_point, cond.spindle_speed)
+
+
+@pytest.mark.parametrize('bag', ['ch3-first-pass', 'ch3-last-pass'])
+def test_coefficients_fitted_to_a_synthetic_bag(bag):
+    # The committed bags: truth-model wrench with 15 um runout, an entry ramp and 1 % noise,
+    # cut with the preset coefficients. Steady-cut segments of four tooth periods.
+    import yaml
+
+    from fixture_nodes.bagio import read_recorded_force
+    from fixture_nodes.model.milling import steady_cut
+
+    from conftest import ROOT
+    side = yaml.safe_load((ROOT / 'bags' / f'{bag}.yaml').read_text())
+    config = load_config(ROOT / side['config'])
+    cond = MillingCondition.from_operation(
+        config.operation, feed_direction=np.array(side['operation']['feed_direction']))
+    record = read_recorded_force(ROOT / 'bags' / bag, config)
+    n = int(round(4 * cond.tooth_period * RATE))
+    starts = range(0, record.times.size - n, n)
+    forces = [record.force[i:i + n] for i in starts]
+    pick = steady_cut(forces, 12)
+    assert len(pick) == 12
+    assert min(pick) * n / RATE > side['operation']['full_engagement_from_s'] - 4 * n / RATE
+    fit = fit_measured_forces([ForceSegment(cond, record.times[i * n:(i + 1) * n], forces[i], 1)
+                               for i in pick])
+    truth = PRESETS[config.operation.material_preset].as_array()
+    assert_allclose(fit.coefficients.as_array()[:3], truth[:3], rtol=0.03)
+    assert fit.relative_residual < 0.1

@@ -51,6 +51,7 @@ from fixture_nodes.model.milling import (
     fit_measured_forces,
     ForceSegment,
     MillingCondition,
+    steady_cut,
 )
 from fixture_nodes.ros_util import (
     declare,
@@ -264,23 +265,16 @@ class ClampPlannerNode(Node):
 
     def fit_segments_of(self, passes: list[int]) -> list[ForceSegment]:
         """The steady-cut force segments of ``passes`` (fixture frame): per pass, the joined
-        batches whose RMS force is at least STEADY_FRACTION of the pass's 90th-percentile
-        RMS (which leaves out the entry, the exit and air cutting), at most
-        ``fit_segments_per_pass`` of them spread evenly over the pass."""
+        batches that :func:`steady_cut` keeps, at most ``fit_segments_per_pass``."""
         segments = []
         for p in passes:
             runs = [r for r in self._measured.get(p, []) if r[3].shape[0] >= 8]
             if not runs:
                 continue
-            rms = np.array([math.sqrt(float(np.mean(np.sum(r[3] ** 2, axis=1))))
-                            for r in runs])
-            keep = [r for r, v in zip(runs, rms, strict=True)
-                    if v >= STEADY_FRACTION * np.percentile(rms, 90) and v > 0]
-            count = min(len(keep), self._p('fit_segments_per_pass'))
-            pick = np.unique(np.linspace(0, len(keep) - 1, count).round().astype(int)) \
-                if keep else []
+            pick = steady_cut([r[3] for r in runs], self._p('fit_segments_per_pass'),
+                              STEADY_FRACTION)
             for i in pick:
-                t0, dt, seg, force = keep[i]
+                t0, dt, seg, force = runs[i]
                 a, b = self.path.points[seg - 1], self.path.points[seg]
                 direction = (b - a) / np.linalg.norm(b - a)
                 condition = dataclasses.replace(self.condition, feed_direction=direction)

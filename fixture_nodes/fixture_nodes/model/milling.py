@@ -336,3 +336,19 @@ def fit_measured_forces(segments: list[ForceSegment], grid: int = 24,
                                f'of pass{"es" if len(passes) > 1 else ""} {label}')
     return CoefficientFit(coef, residual, np.array(shifts), int(target.size // 3),
                           cond_number, passes)
+
+
+def steady_cut(forces: list[np.ndarray], count: int, fraction: float = 0.8) -> list[int]:
+    """Indices of the records (each (n, 3) [N]) of steady cutting, at most ``count`` of them
+    spread evenly: those whose RMS force is at least ``fraction`` of the 90th percentile of
+    all records' RMS. The full-engagement cut dominates a pass, so this leaves out the
+    entry, the exit and air cutting without any geometry."""
+    if not forces:
+        return []
+    rms = np.array([math.sqrt(float(np.mean(np.sum(np.asarray(f) ** 2, axis=1))))
+                    for f in forces])
+    keep = np.flatnonzero((rms >= fraction * np.percentile(rms, 90)) & (rms > 0))
+    if keep.size == 0:
+        return []
+    pick = np.unique(np.linspace(0, keep.size - 1, min(keep.size, count)).round().astype(int))
+    return [int(i) for i in keep[pick]]
