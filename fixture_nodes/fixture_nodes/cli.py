@@ -530,6 +530,156 @@ def cmd_clamps(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- study (thesis Ch. 6 parameter effect and sensitivity analyses) ----------------------
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    import time
+
+    from fixture_nodes.model import study
+    if len(args.paths) == 2:
+        config, spec_path = args.paths
+    elif len(args.paths) == 1:
+        config, spec_path = None, args.paths[0]
+    else:
+        raise UsageError('expected [CONFIG] SPEC')
+    if args.workers < 1:
+        raise UsageError('--workers must be >= 1')
+    try:
+        spec = study.load_spec(spec_path, config)
+        t0 = time.perf_counter()
+        result = study.run_study(spec, workers=args.workers, dask_address=args.dask)
+        elapsed = time.perf_counter() - t0
+    except study.StudyError as exc:
+        print(f'fixture-cell: error: {exc}', file=sys.stderr)
+        return 1
+    plots = []
+    if args.plot_dir:
+        plots = study_plots(result, args.plot_dir)
+    if args.json:
+        out = result.to_json()
+        out['seconds'] = elapsed
+        out['plots'] = plots
+        print(json.dumps(out, indent=2))
+    else:
+        print('\n'.join(format_study(result)))
+        print(f'{len(result.results)} cases in {elapsed:.1f} s ({result.executor})')
+        for p in plots:
+            print(f'wrote {p}')
+    return 0
+
+
+def format_study(result) -> list[str]:
+    """The table of thesis Table 6.5 / 6.6: case, factor levels, degree of (in)stability
+    (worst lift-off [um] and macro-slip [N] over contacts and operation), limiting
+    contacts; unstable cases marked with *."""
+    from fixture_nodes.model import study
+    spec = result.spec
+    op = spec.operation
+    where = ('config machining point, uncut part' if op.path == 'point' else
+             f'slot x {op.slot_x * 1e3:g} mm, width '
+             f'{(op.slot_width or 0) * 1e3:g} mm, depth {(op.slot_depth or 0) * 1e3:g} mm, '
+             f'passes {op.passes}, {len(op.positions)} points per pass')
+    lines = [f'study: {spec.name} ({spec.design}, {len(spec.cases)} cases)',
+             f'  operation: {where}; {op.revolutions:g} revolutions from rest per point',
+             '  degree of (in)stability = worst value over contacts and operation (eq. 3.1; '
+             '> 0 unstable)']
+    labels = [study.factor(f).label for f in spec.factors]
+    widths = [max(len(lb), 7) for lb in labels]
+    head = '  '.join(f'{lb:>{w}}' for lb, w in zip(labels, widths, strict=True))
+    lines.append(f'   {"case":>4}  {head}  {"lift-off [um]":>13} {"at":<4} '
+                 f'{"macro-slip [N]":>14} {"at":<4} {"pass":>4}  unstable contacts')
+    for i, r in enumerate(result.results):
+        levels = '  '.join(f'{study.format_level(f, r.case.get(f)):>{w}}'
+                           for f, w in zip(spec.factors, widths, strict=True))
+        mark = ' ' if r.stable else '*'
+        if r.error:
+            lines.append(f' {mark} {i + 1:>4}  {levels}  static model failed: {r.error}')
+            continue
+        worst_pass = int(r.slip_pass[int(np.argmax(r.slip))])
+        lines.append(f' {mark} {i + 1:>4}  {levels}  {r.worst_liftoff * 1e6:13.2f} '
+                     f'{r.liftoff_contact:<4} {r.worst_slip:14.2f} {r.slip_contact:<4} '
+                     f'{worst_pass:>4}  {", ".join(r.unstable_contacts) or "-"}')
+    n_bad = sum(not r.stable for r in result.results)
+    lines.append(f'  * unstable: {n_bad} of {len(result.results)} cases')
+    return lines
+
+
+def study_plots(result, directory: str) -> list[str]:
+    """PNG files of thesis Fig. 6.6-6.9: lift-off and macro-slip per case and contact
+    (3-D bars), plus the main effects (factorial) or the sensitivity curves."""
+    import pathlib
+
+    from fixture_nodes.model import study
+    plt = pyplot()
+    out = pathlib.Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    spec = result.spec
+    ok = [r for r in result.results if not r.error]
+    if not ok:
+        return []
+    names = ok[0].names
+    written = []
+    fig_no = ('6.6', '6.7') if spec.design == 'factorial' else ('6.8', '6.9')
+    for key, unit, scale, label, fig_id in (
+            ('liftoff', 'µm', 1e6, 'lift-off', fig_no[0]),
+            ('slip', 'N', 1.0, 'macro-slip', fig_no[1])):
+        values = np.array([getattr(r, key) * scale if not r.error else
+                           np.full(len(names), np.nan) for r in result.results])
+        fig = plt.figure(figsize=(9, 6))
+        ax = fig.add_subplot(projection='3d')
+        nc, nk = values.shape
+        xs, ys = np.meshgrid(np.arange(nk), np.arange(nc))
+        v = np.nan_to_num(values.ravel())
+        colors = np.where(v > 0, 'tab:red', 'tab:blue')
+        ax.bar3d(xs.ravel(), ys.ravel(), np.minimum(v, 0), 0.6, 0.6, np.abs(v),
+                 color=colors, shade=True)
+        ax.set_xticks(np.arange(nk) + 0.3, names)
+        ax.set_yticks(np.arange(nc) + 0.3, [str(i + 1) for i in range(nc)])
+        ax.set_xlabel('contact')
+        ax.set_ylabel('case')
+        ax.set_zlabel(f'{label} [{unit}]')
+        ax.set_title(f'{spec.name}: {label} check (thesis Fig. {fig_id}; red > 0 unstable)')
+        path = out / f'{key}.png'
+        save(fig, path)
+        written.append(str(path))
+    if spec.design == 'factorial':
+        effects = study.main_effects(result)
+        n = len(effects)
+        fig, axes = plt.subplots(2, n, figsize=(3 * n, 5.5), squeeze=False)
+        for j, (name, rows) in enumerate(effects.items()):
+            lv = [study.format_level(name, r[0]) for r in rows]
+            axes[0, j].plot(lv, [r[1] * 1e6 for r in rows], 'o-')
+            axes[1, j].plot(lv, [r[2] for r in rows], 'o-', color='tab:red')
+            axes[1, j].set_xlabel(study.factor(name).label)
+            for ax in axes[:, j]:
+                ax.axhline(0, color='k', lw=0.8)
+        axes[0, 0].set_ylabel('mean worst lift-off [µm]')
+        axes[1, 0].set_ylabel('mean worst macro-slip [N]')
+        fig.suptitle(f'{spec.name}: main effects (mean over the other factors)')
+        path = out / 'main_effects.png'
+    else:
+        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        cases = np.arange(1, len(result.results) + 1)
+        lift = [r.worst_liftoff * 1e6 for r in result.results]
+        slip = [r.worst_slip for r in result.results]
+        ax1.plot(cases, lift, 'o-')
+        ax2.plot(cases, slip, 'o-', color='tab:red')
+        for ax in (ax1, ax2):
+            ax.axhline(0, color='k', lw=0.8)
+        ax1.set_ylabel('worst lift-off [µm]')
+        ax2.set_ylabel('worst macro-slip [N]')
+        dev = spec.deviations()
+        ticks = [', '.join(f'{k} {v * 100:+.0f} %' for k, v in d.items()) or 'base'
+                 for d in dev]
+        ax2.set_xticks(cases, ticks, rotation=20, fontsize=8)
+        fig.suptitle(f'{spec.name}: sensitivity (thesis Table 6.6)')
+        path = out / 'sensitivity.png'
+    save(fig, path)
+    written.append(str(path))
+    return written
+
+
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
     p.add_argument('--clamp-forces', metavar='F1,F2,...',
@@ -644,6 +794,25 @@ def build_parser() -> argparse.ArgumentParser:
                         help='step of the operation for the later passes [m]')
     clamps.add_argument('--step-depth', type=float, default=0.150, help='[m]')
     clamps.set_defaults(func=cmd_clamps)
+
+    study_p = sub.add_parser(
+        'study', help='parameter effect / sensitivity study over configs and levels '
+                      '(thesis Ch. 6, Tables 6.5 and 6.6)',
+        description='Run every case of a study spec (full factorial or sensitivity sweep, '
+                    'schema in docs/studies.md): worst lift-off and macro-slip over the '
+                    'operation per case, in parallel on local processes or a Dask cluster.')
+    study_p.add_argument('paths', nargs='+', metavar='[CONFIG] SPEC',
+                         help='base fixture config (optional when the spec names its '
+                              'configs) and the study spec YAML')
+    study_p.add_argument('--workers', type=int, default=1,
+                         help='local worker processes (default 1: serial)')
+    study_p.add_argument('--dask', metavar='tcp://HOST:8786',
+                         help='run the cases on the Dask scheduler at this address')
+    study_p.add_argument('--plot-dir', metavar='DIR',
+                         help='write liftoff.png, slip.png and main_effects.png or '
+                              'sensitivity.png (thesis Fig. 6.6-6.9)')
+    study_p.add_argument('--json', action='store_true', help='machine-readable output')
+    study_p.set_defaults(func=cmd_study)
 
     # Listed here for --help; main() hands their arguments to the player and recorder.
     sub.add_parser('play', help='replay a bag (MCAP or sqlite3) as raw CDR, with /clock '

@@ -217,23 +217,45 @@ def step_milling(config: FixtureConfig, width: float, depth: float, stepover: fl
 
 
 def slot_milling(config: FixtureConfig, x: float, depth: float, depth_per_level: float,
-                 feed_rate: float | None = None, operation_id: str = 'slot') -> ToolPath:
-    """A slot of the tool's width along Y at ``x`` [m] on the top face (thesis Ch. 6),
-    through the whole part, ``depth`` [m] in levels; alternate feed directions."""
+                 feed_rate: float | None = None, operation_id: str = 'slot',
+                 width: float | None = None, stepover: float | None = None) -> ToolPath:
+    """A slot along Y on the top face (thesis Ch. 6), through the whole part, ``depth`` [m]
+    in levels of ``depth_per_level``; alternate feed directions.
+
+    Without ``width`` the slot is the tool's width with its axis at ``x`` [m] (one pass per
+    level). With ``width`` [m] (>= the tool diameter) the slot spans
+    [x - width/2, x + width/2] and each level is cut as thesis Section 6.3.1 describes: the
+    first pass at the +X end of the slot, then passes stepping along -X by ``stepover``
+    [m] (default: half the tool diameter), the last one at the -X wall."""
     tool, speed, feed = _operation(config, feed_rate)
     lo, hi = _box(config)
     r = tool.diameter / 2
     levels = int(round(depth / depth_per_level))
+    if width is None:
+        centres = [x]
+    else:
+        if width < tool.diameter - 1e-12:
+            raise ValueError(f'slot width {width * 1e3:g} mm is below the tool diameter '
+                             f'{tool.diameter * 1e3:g} mm')
+        step = stepover or r
+        if not 0 < step <= tool.diameter:
+            raise ValueError('slot stepover must be in (0, tool diameter]')
+        first, last = x + width / 2 - r, x - width / 2 + r
+        n = int(math.ceil((first - last) / step - 1e-9))
+        centres = [first - i * step for i in range(n)] + [last]
     ends = (hi[1] + r + CLEARANCE, lo[1] - r - CLEARANCE)
     safe = hi[2] + CLEARANCE
-    b = _Builder([x, ends[0], safe], feed)
+    b = _Builder([centres[0], ends[0], safe], feed)
+    k = 0
     for level in range(levels):
         z = hi[2] - (level + 1) * depth_per_level
-        start, end = ends if level % 2 == 0 else ends[::-1]
-        b.move([x, start, safe], False, level + 1)
-        b.move([x, start, z], False, level + 1)
-        b.move([x, end, z], True, level + 1)
-        b.move([x, end, safe], False, level + 1)
+        for cx in centres:
+            k += 1
+            start, end = ends if k % 2 == 1 else ends[::-1]
+            b.move([cx, start, safe], False, k)
+            b.move([cx, start, z], False, k)
+            b.move([cx, end, z], True, k)
+            b.move([cx, end, safe], False, k)
     return b.build(operation_id, tool, speed)
 
 
