@@ -24,6 +24,7 @@ bench: setup
 	@$(ENV) python bench/bench_geometry.py
 	@$(ENV) python bench/bench_replay.py
 	@$(ENV) python bench/bench_clamps.py
+	@$(ENV) python bench/bench_study.py
 
 lint: setup
 	@$(ENV) ruff check .
