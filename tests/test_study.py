@@ -163,7 +163,9 @@ def test_processes_and_dask_give_the_serial_table():
     spec = study.parse_spec(data, FACTORIAL)
     serial = study.run_study(spec)
     local = study.run_study(spec, workers=2)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+    # One thread in the process: threadpoolctl's BLAS limit is per process, and cases in
+    # concurrent threads of one process race on it (differences of ~1e-7 relative).
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         remote = study.run_study(spec, client=client)
