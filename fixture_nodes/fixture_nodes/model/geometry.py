@@ -200,15 +200,18 @@ class Schedule:
 
 def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | None = None,
                    facet_tolerance: float = 5e-5, check_fixture: bool = True,
-                   keep_solid: bool = False):
+                   keep_solid: bool = False, solids_at: frozenset[int] | None = None):
     """Cut ``path`` out of the config's workpiece and tabulate the mass properties.
 
     ``increment`` [m] is the longest piece of a cutting segment that is removed at once
     (default: the tool diameter); ``facet_tolerance`` [m] the chord error of the tool's
-    polygons. Returns the Schedule (and the final solid when
-    ``keep_solid``). Raises GeometryError when a segment would cut into a fixture element,
-    naming the element and the segment, before anything is cut.
+    polygons. Returns the Schedule (and the final solid when ``keep_solid``, or a dict
+    row -> solid after that row for the rows in ``solids_at``). Raises GeometryError when a
+    segment would cut into a fixture element, naming the element and the segment, before
+    anything is cut.
     """
+    if keep_solid and solids_at is not None:
+        raise ValueError('give keep_solid or solids_at, not both')
     path.validate()
     density = float(config.workpiece.material.density)
     tool = path.tool
@@ -237,6 +240,7 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
                                                      moments.inertia_origin, s)
 
     record(0, float(path.time_from_start[0]), 0, waypoints[0], current, 0.0)
+    solids = {0: solid} if solids_at is not None and 0 in solids_at else {}
     row, s_total = 1, 0.0
     for seg in range(1, len(waypoints)):
         a, b = waypoints[seg - 1], waypoints[seg]
@@ -262,6 +266,9 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
                 chip_before = chip_total
             s_total += length / pieces
             record(row, float(t0 + (t1 - t0) * k / pieces), seg, p1, current, s_total)
+            if solids_at is not None and row in solids_at:
+                solids[row] = (solid - tool_sweep(pts, a, p1)
+                               if cuts and chip_before.volume > EMPTY_VOLUME else solid)
             row += 1
         if cuts and chip_before.volume > EMPTY_VOLUME:
             solid = solid - tool_sweep(pts, a, b)
@@ -286,6 +293,8 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
     if schedule.removed_fraction[-1] <= 0.0:
         schedule.warnings.append('the tool path removes no material: it lies entirely '
                                  'outside the workpiece')
+    if solids_at is not None:
+        return schedule, solids
     return (schedule, solid) if keep_solid else schedule
 
 
@@ -353,9 +362,14 @@ def cache_path(config: FixtureConfig, path: ToolPath, increment: float | None,
         h.update(pathlib.Path(shape.path).read_bytes())
     for e in config.elements:
         h.update(e.position.tobytes() + e.normal.tobytes())
-    root = pathlib.Path(cache_dir or os.environ.get('FIXTURE_CELL_CACHE')
+    return cache_root(cache_dir) / f'schedule-{h.hexdigest()[:24]}.npz'
+
+
+def cache_root(cache_dir: str | os.PathLike | None = None) -> pathlib.Path:
+    """Directory of the disk caches: ``cache_dir``, else ``$FIXTURE_CELL_CACHE``, else
+    ``~/.cache/fixture-cell``."""
+    return pathlib.Path(cache_dir or os.environ.get('FIXTURE_CELL_CACHE')
                         or pathlib.Path.home() / '.cache' / 'fixture-cell')
-    return root / f'schedule-{h.hexdigest()[:24]}.npz'
 
 
 def cached_schedule(config: FixtureConfig, path: ToolPath, increment: float | None = None,

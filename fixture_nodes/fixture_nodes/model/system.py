@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model import dynamics
+from fixture_nodes.model import dynamics, mre
 from fixture_nodes.model.config import BoxShape, FixtureConfig
 from fixture_nodes.model.contact import ContactLaw
 from fixture_nodes.model.milling import milling_forces, MillingCondition
@@ -52,24 +52,47 @@ class FixtureModel:
                  mass_state: MassState | None = None, workpiece_stiffness=math.inf,
                  friction: float | None = None, criterion: str | None = None,
                  damping_ratio: float | None = None, yield_limit: bool | None = None,
-                 warm_start: StaticSolution | None = None):
+                 warm_start: StaticSolution | None = None, mre_level: int | None = None,
+                 initial_state: MassState | None = None):
+        """``mass_state`` is the current workpiece (default: uncut); ``workpiece_stiffness``
+        k_w [N/m], scalar or (n, 3), from the FE compliance (inf: rigid part).
+        ``mre_level`` 0..5 (thesis Section 5.5, :mod:`fixture_nodes.model.mre`) chooses which
+        effects of material removal the model includes, relative to ``initial_state``
+        (default: the uncut part); None means everything given is used (MRE4, or MRE5
+        when k_w is finite)."""
         self.config = config
         self.names = [e.name for e in config.elements]
         self.clamp_mask = np.array([e.is_clamp for e in config.elements])
         self.clamp_forces = (np.array([e.force for e in config.clamps], dtype=float)
                              if clamp_forces is None else np.asarray(clamp_forces, dtype=float))
-        self.mass_state = mass_state or MassState.initial(config)
+        current = mass_state or MassState.initial(config)
+        rigid = bool(np.all(np.isinf(np.asarray(workpiece_stiffness, dtype=float))))
+        if mre_level is None:
+            self.mre_level = 4 if rigid else 5
+            static_state = current
+        else:
+            self.mre_level = mre.check_level(mre_level)
+            if self.mre_level == 5 and rigid:
+                raise ValueError('MRE5 needs the workpiece stiffness k_w from the FE '
+                                 'compliance (workpiece_stiffness is infinite)')
+            if self.mre_level < 5:
+                workpiece_stiffness = math.inf
+            current, static_state = mre.level_states(
+                self.mre_level, initial_state or MassState.initial(config), current)
+        self.mass_state = current
+        self.workpiece_stiffness = workpiece_stiffness
         self.friction = config.friction_static if friction is None else float(friction)
         options = config.model
         self.criterion = criterion or options.criterion
         self.damping_ratio = options.damping_ratio if damping_ratio is None else damping_ratio
         self.yield_limit = options.yield_limit if yield_limit is None else yield_limit
         self.law = ContactLaw.from_config(config)
-        cg = self.mass_state.center_of_mass
-        self.configuration = config.configuration_matrix(cg)
-        weight = self.mass_state.mass * config.gravity
+        self.configuration = config.configuration_matrix(self.mass_state.center_of_mass)
+        static_configuration = (self.configuration if static_state is current else
+                                config.configuration_matrix(static_state.center_of_mass))
+        weight = static_state.mass * config.gravity
         self.static = solve_static(
-            self.configuration, self.law, self.clamp_mask, self.clamp_forces, weight,
+            static_configuration, self.law, self.clamp_mask, self.clamp_forces, weight,
             self.friction, self.names, x0=None if warm_start is None else warm_start.forces,
             yield_limit=self.yield_limit)
         self.local_stiffness = self.law.stiffness(self.static.normal_force, workpiece_stiffness)

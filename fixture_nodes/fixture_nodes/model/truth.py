@@ -61,6 +61,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 import dataclasses
+import math
 
 import numpy as np
 
@@ -78,7 +79,8 @@ CLAMP_MODELS = ('hydraulic', 'spring')
 LIFTOFF, SLIP = 'liftoff', 'slip'
 # Normal force used for the Mindlin stiffness of a contact that carries nothing statically.
 _MIN_FORCE = 1.0       # [N]
-_NEWTON_STEPS = 2      # from the Hertz-only estimate (within 1 %): relative error < 1e-9
+_NEWTON_STEPS = 2      # from the Hertz-only estimate (within 1 %): relative error < 1e-9;
+#                      doubled when a workpiece spring (~15 % of u) is in series
 _CHUNK = 4096          # internal steps whose cutting wrench is evaluated at once
 
 # (times [s]) -> force (k, 3) [N], torque about M (k, 3) [N m], machining point M (k, 3) [m]
@@ -165,9 +167,11 @@ class TruthModel:
 
     def __init__(self, config: FixtureConfig, clamp_forces: Sequence[float] | None = None,
                  mass_state: MassState | None = None, friction: float | None = None,
-                 settings: TruthSettings = TruthSettings()):
+                 settings: TruthSettings = TruthSettings(), workpiece_stiffness=math.inf):
         """``clamp_forces`` [N] in config order (default: the config's), ``mass_state``
-        the part (default: uncut), ``friction`` mu_s (default: the config's)."""
+        the part (default: uncut), ``friction`` mu_s (default: the config's),
+        ``workpiece_stiffness`` k_w [N/m] (scalar or (n, 3) in contact frames) of the
+        part's structural compliance, a linear spring in series with each contact (3.27)."""
         self.config = config
         self.settings = settings
         # The static solution is the pre-load (eq. 3.19); no damping or criteria needed.
@@ -192,13 +196,15 @@ class TruthModel:
         self.clamp_index = np.flatnonzero(self.clamp_mask)
         # Normal law u = c P^(2/3) + P / k_zf and its static approach u_0.
         self.hertz_coefficient = np.cbrt(9.0 / (16.0 * law.radius * law.modulus ** 2))
-        self.element_normal = law.element[:, 2].copy()
+        k_w = np.broadcast_to(np.asarray(workpiece_stiffness, dtype=float), (n, 3))
+        self.element_normal = composite_stiffness(law.element[:, 2], k_w[:, 2])
+        self._newton_steps = _NEWTON_STEPS if np.all(np.isinf(k_w)) else 2 * _NEWTON_STEPS
         self.approach0 = self.hertz_coefficient * np.cbrt(p0) ** 2 + p0 / self.element_normal
         # Tangential spring: Mindlin at the static normal force, element bending in series.
         p_t = np.maximum(p0, _MIN_FORCE)
         k_mindlin = mindlin_stiffness(p_t, law.radius, law.modulus, law.compliance_factor)
-        self.tangential_stiffness = composite_stiffness(law.element[:, :2],
-                                                        np.column_stack((k_mindlin, k_mindlin)))
+        self.tangential_stiffness = composite_stiffness(
+            law.element[:, :2], np.column_stack((k_mindlin, k_mindlin)), k_w[:, :2])
         self.anchor0 = self.static.tangential_force / self.tangential_stiffness
         # Linearisation at the static state, for the damping and the natural frequencies.
         k_normal = composite_stiffness(self.element_normal,
@@ -225,7 +231,7 @@ class TruthModel:
         the iteration decreases monotonically; two steps give 1e-9 relative here (the
         element takes about 1 % of u)."""
         c, k = self.hertz_coefficient[self.spring_mask], self.element_normal[self.spring_mask]
-        return _normal_force(np.asarray(approach, dtype=float), c, k)
+        return _normal_force(np.asarray(approach, dtype=float), c, k, self._newton_steps)
 
     def simulate(self, dt: float, samples: int, wrench: WrenchInput | None = None,
                  clamp_forces: ClampInput | None = None) -> TruthResult:
@@ -291,7 +297,7 @@ class TruthModel:
             nonlocal anchor
             d = (q @ s).reshape(n, 3)                       # (n, 3) d = [S]^T q
             normal = forces[:, 2]
-            normal[springs] = _normal_force(u0 - d[springs, 2], c_n, k_zf)
+            normal[springs] = _normal_force(u0 - d[springs, 2], c_n, k_zf, self._newton_steps)
             if clamp_idx.size:
                 normal[clamp_idx] = pc
             d_t = d[:, :2]
@@ -348,12 +354,13 @@ class TruthModel:
             names=list(self.names), events=events)
 
 
-def _normal_force(approach: np.ndarray, c: np.ndarray, k: np.ndarray) -> np.ndarray:
+def _normal_force(approach: np.ndarray, c: np.ndarray, k: np.ndarray,
+                  steps: int = 2) -> np.ndarray:
     """P [N] with approach = c P^(2/3) + P / k, 0 where approach <= 0 (see
     :meth:`TruthModel.normal_force`)."""
     u = np.maximum(approach, 1e-30)
     s = np.sqrt(u / c)
-    for _ in range(_NEWTON_STEPS):
+    for _ in range(steps):
         w = s / k
         s = s - (s * s * (c + w) - u) / (s * (2.0 * c + 3.0 * w))
     return np.where(approach > 0.0, s * s * s, 0.0)

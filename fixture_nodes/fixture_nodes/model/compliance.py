@@ -1,0 +1,495 @@
+"""Workpiece structural compliance at the contacts by finite elements (thesis Section 5.4).
+
+The thesis procedure, steps 1-6: mesh the current workpiece with the contacts as
+keypoints; fix all contacts but one; apply a unit load at the free one in x, y and z of
+its contact frame; the local stiffness is k_w = 1 / displacement; repeat for every contact.
+The three springs per contact go in series with the element and contact springs (3.27).
+
+Libraries: gmsh (PyPI wheel) meshes the manifold3d solid with linear or quadratic
+tetrahedra, refined around the contacts by a size field; scikit-fem assembles linear
+isotropic elasticity; scipy's SuperLU solves each restrained system.
+
+One deliberate difference from a literal point load: in 3-D elasticity the displacement
+under a point load is infinite, so a "keypoint" result depends on the mesh. Here each
+contact is a patch of radius ``patch_radius`` on the face the contact lies on: the unit
+load is a uniform traction over the patch, the fixed contacts are fixed over their
+patches, and the displacement is the patch's mean displacement along the load (the work
+conjugate of the traction). The local half-space deformation within a few contact radii
+is what Hertz (3.28) already counts, so a patch a few contact radii wide measures the
+structural part the thesis adds. The result converges with mesh refinement.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+import dataclasses
+import hashlib
+import math
+import os
+import sys
+import threading
+
+import numpy as np
+from scipy.sparse.linalg import splu
+
+from fixture_nodes.model.config import FixtureConfig, Material
+from fixture_nodes.model.kinematics import contact_frame
+
+CACHE_VERSION = 1
+_GMSH_LOCK = threading.Lock()       # gmsh is one global, non-reentrant library state
+
+
+class ComplianceError(ValueError):
+    """The FE compliance cannot be computed (no mesh, an unrestrained part, ...)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class FEOptions:
+    """Mesh and discretisation of the FE compliance.
+
+    ``mesh_size`` [m]: largest element size (default: a quarter of the part's smallest
+    bounding-box edge); ``refine_size`` [m]: element size on the contact patches (default:
+    a quarter of the patch radius); ``patch_radius`` [m]: radius of a contact's load/support patch;
+    ``order``: 1 (linear) or 2 (quadratic) tetrahedra.
+    """
+
+    mesh_size: float | None = None
+    refine_size: float | None = None
+    patch_radius: float = 0.005
+    order: int = 1
+
+    def __post_init__(self):
+        for name in ('mesh_size', 'refine_size'):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ComplianceError(f'FE option {name} must be > 0 [m], got {value}')
+        if not (math.isfinite(self.patch_radius) and self.patch_radius > 0):
+            raise ComplianceError(f'FE option patch_radius must be > 0 [m], '
+                                  f'got {self.patch_radius}')
+        if self.order not in (1, 2):
+            raise ComplianceError(f'FE option order must be 1 or 2, got {self.order}')
+
+
+@dataclasses.dataclass(frozen=True)
+class TetMesh:
+    points: np.ndarray      # (n, 3) [m]
+    tets: np.ndarray        # (m, 4) node indices
+
+    @property
+    def volume(self) -> float:
+        """[m^3]"""
+        p = self.points[self.tets]
+        d = np.linalg.det(p[:, 1:] - p[:, :1])
+        return float(np.abs(d).sum() / 6.0)
+
+
+def size_field(points: np.ndarray, refine_points: np.ndarray, mesh_size: float,
+               refine_size: float, refine_radius: float) -> np.ndarray:
+    """Target element size [m] at ``points``: ``refine_size`` within ``refine_radius`` of
+    any of ``refine_points``, growing with slope 0.5 beyond, at most ``mesh_size``."""
+    d = np.min(np.linalg.norm(np.asarray(points)[:, None, :]
+                              - np.asarray(refine_points)[None, :, :], axis=2), axis=1)
+    return np.minimum(refine_size + 0.5 * np.maximum(d - refine_radius, 0.0), mesh_size)
+
+
+def refine_surface(vertices: np.ndarray, faces: np.ndarray, target, max_passes: int = 200
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Conforming refinement of a closed triangle surface by longest-edge bisection until
+    every edge is at most ``target(midpoints)`` [m] long.
+
+    An edge is split at its midpoint together with both triangles that share it, so the
+    surface stays watertight and keeps its orientation; edges are split longest first
+    (Rivara), which keeps the smallest angles bounded.
+    """
+    v = [np.asarray(vertices, dtype=float)]
+    nv = len(v[0])
+    f = np.asarray(faces, dtype=np.int64).copy()
+    for _ in range(max_passes):
+        pts = np.vstack(v) if len(v) > 1 else v[0]
+        v = [pts]
+        edges = np.stack((f, np.roll(f, -1, axis=1)), axis=2).reshape(-1, 2)   # (3F, 2)
+        key = np.sort(edges, axis=1)
+        length = np.linalg.norm(pts[key[:, 0]] - pts[key[:, 1]], axis=1)
+        mid = 0.5 * (pts[key[:, 0]] + pts[key[:, 1]])
+        over = length > target(mid) * (1.0 + 1e-9)
+        if not over.any():
+            return pts, f
+        # Split an edge only where it is its triangle's longest, longest first, and never
+        # two edges of one triangle in a pass.
+        longest = (length.reshape(-1, 3).argmax(axis=1)[:, None] == np.arange(3)).ravel()
+        cand = np.flatnonzero(over & longest)
+        if cand.size == 0:
+            cand = np.flatnonzero(over)
+        cand = cand[np.argsort(-length[cand], kind='stable')]
+        uniq, first = np.unique(key[cand], axis=0, return_index=True)
+        order = np.argsort(first)
+        chosen_keys = uniq[order]
+        # Faces of every chosen edge (an edge of a closed manifold has two).
+        lookup = {tuple(k): j for j, k in enumerate(chosen_keys.tolist())}
+        busy = np.zeros(len(f), dtype=bool)
+        new_faces, drop, new_points = [], [], []
+        face_of_edge = {}
+        for e_idx, k in enumerate(map(tuple, key.tolist())):
+            j = lookup.get(k)
+            if j is not None:
+                face_of_edge.setdefault(j, []).append(e_idx)
+        for j in range(len(chosen_keys)):
+            slots = face_of_edge.get(j, [])
+            tris = [e // 3 for e in slots]
+            if not tris or busy[tris].any():
+                continue
+            busy[tris] = True
+            m = nv
+            nv += 1
+            new_points.append(0.5 * (pts[chosen_keys[j][0]] + pts[chosen_keys[j][1]]))
+            for e in slots:
+                t, i = divmod(e, 3)
+                a, b, c = f[t, i], f[t, (i + 1) % 3], f[t, (i + 2) % 3]
+                new_faces.append((a, m, c))
+                new_faces.append((m, b, c))
+                drop.append(t)
+        if not new_points:
+            return pts, f
+        keep = np.ones(len(f), dtype=bool)
+        keep[drop] = False
+        f = np.vstack((f[keep], np.array(new_faces, dtype=np.int64)))
+        v.append(np.array(new_points))
+    raise ComplianceError(f'surface refinement did not finish in {max_passes} passes')
+
+
+def delaunay_flips(vertices: np.ndarray, faces: np.ndarray, max_passes: int = 100,
+                   coplanar: float = 1e-9) -> np.ndarray:
+    """Flip every edge between two coplanar triangles whose opposite angles sum to more
+    than pi, until the planar regions are locally Delaunay. Boolean operations leave
+    needle triangles on machined faces; this removes most of them without moving a
+    vertex, so the solid stays exactly the same."""
+    v = np.asarray(vertices, dtype=float)
+    f = np.asarray(faces, dtype=np.int64).copy()
+
+    def angle(p, q, r):                      # angle at p of triangle p, q, r
+        u, w = v[q] - v[p], v[r] - v[p]
+        return np.arctan2(np.linalg.norm(np.cross(u, w), axis=1), np.einsum('ij,ij->i', u, w))
+
+    for _ in range(max_passes):
+        key = np.sort(np.stack((f, np.roll(f, -1, axis=1)), axis=2).reshape(-1, 2), axis=1)
+        order = np.lexsort((key[:, 1], key[:, 0]))
+        pair = np.all(key[order][1:] == key[order][:-1], axis=1)
+        t1, s1 = np.divmod(order[:-1][pair], 3)
+        t2, s2 = np.divmod(order[1:][pair], 3)
+        n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+        n /= np.maximum(np.linalg.norm(n, axis=1), 1e-300)[:, None]
+        a, b, c = f[t1, s1], f[t1, (s1 + 1) % 3], f[t1, (s1 + 2) % 3]
+        d = f[t2, (s2 + 2) % 3]
+        excess = angle(c, a, b) + angle(d, b, a)
+        flip = (np.einsum('ij,ij->i', n[t1], n[t2]) > 1.0 - coplanar) & (excess > np.pi + 1e-9)
+        busy = np.zeros(len(f), dtype=bool)
+        done = 0
+        for j in np.flatnonzero(flip)[np.argsort(-excess[flip])]:
+            x, y = t1[j], t2[j]
+            if busy[x] or busy[y]:
+                continue
+            busy[x] = busy[y] = True
+            f[x], f[y] = (a[j], d[j], c[j]), (d[j], b[j], c[j])
+            done += 1
+        if not done:
+            break
+    return f
+
+
+def tetra_mesh(vertices: np.ndarray, faces: np.ndarray, refine_points: np.ndarray,
+               mesh_size: float, refine_size: float, refine_radius: float) -> TetMesh:
+    """Tetrahedral mesh of the closed triangle surface (vertices [m], faces) with gmsh.
+
+    The surface is first cleaned of needles (:func:`delaunay_flips`) and refined
+    (:func:`refine_surface`) to the size field of :func:`size_field`; gmsh then fills
+    the volume with the same field (HXT; its Delaunay mesher stalls on the needles that
+    remain), keeping the surface triangles as they are: a CAD reparametrisation of the
+    surface breaks on the slivers that boolean operations leave on machined parts.
+    """
+    import gmsh
+    refine_points = np.asarray(refine_points, dtype=float).reshape(-1, 3)
+
+    def target(x):
+        return size_field(x, refine_points, mesh_size, refine_size, refine_radius)
+
+    vertices, faces = refine_surface(vertices, delaunay_flips(vertices, faces), target)
+    with _GMSH_LOCK:
+        gmsh.initialize(sys.argv[:1], readConfigFiles=False, interruptible=False)
+        try:
+            gmsh.option.setNumber('General.Terminal', 0)
+            gmsh.model.add('workpiece')
+            surface = gmsh.model.addDiscreteEntity(2)
+            gmsh.model.mesh.addNodes(2, surface, np.arange(1, len(vertices) + 1),
+                                     vertices.ravel())
+            gmsh.model.mesh.addElementsByType(surface, 2, [], (faces + 1).ravel())
+            loop = gmsh.model.geo.addSurfaceLoop([surface])
+            gmsh.model.geo.addVolume([loop])
+            gmsh.model.geo.synchronize()
+            fields = []
+            for c in refine_points:
+                f = gmsh.model.mesh.field.add('MathEval')
+                dist = f'Sqrt((x-({c[0]:.17g}))^2+(y-({c[1]:.17g}))^2+(z-({c[2]:.17g}))^2)'
+                gmsh.model.mesh.field.setString(
+                    f, 'F', f'{refine_size:.17g}+0.5*Max(0,{dist}-{refine_radius:.17g})')
+                fields.append(f)
+            if fields:
+                fmin = gmsh.model.mesh.field.add('Min')
+                gmsh.model.mesh.field.setNumbers(fmin, 'FieldsList', fields)
+                gmsh.model.mesh.field.setAsBackgroundMesh(fmin)
+            gmsh.option.setNumber('Mesh.MeshSizeMax', mesh_size)
+            for name in ('MeshSizeExtendFromBoundary', 'MeshSizeFromPoints',
+                         'MeshSizeFromCurvature'):
+                gmsh.option.setNumber(f'Mesh.{name}', 0)
+            gmsh.option.setNumber('Mesh.Algorithm3D', 10)
+            gmsh.model.mesh.generate(3)
+            tags, coords, _ = gmsh.model.mesh.getNodes()
+            _, tet_nodes = gmsh.model.mesh.getElementsByType(4)
+        except Exception as exc:             # gmsh raises plain Exception with its log
+            raise ComplianceError(f'gmsh could not mesh the workpiece: {exc}') from exc
+        finally:
+            gmsh.finalize()
+    if len(tet_nodes) == 0:
+        raise ComplianceError('gmsh produced no tetrahedra for the workpiece')
+    index = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
+    index[tags.astype(np.int64)] = np.arange(len(tags))
+    tets = index[tet_nodes.astype(np.int64).reshape(-1, 4)]
+    used = np.unique(tets)
+    remap = np.full(len(tags), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    return TetMesh(coords.reshape(-1, 3)[used], remap[tets])
+
+
+@dataclasses.dataclass(frozen=True)
+class Compliance:
+    """FE result of one workpiece geometry."""
+
+    stiffness: np.ndarray        # (n, 3) k_xw, k_yw, k_zw [N/m] in each contact's frame
+    nodes: int                   # mesh nodes
+    elements: int                # tetrahedra
+    mesh_volume: float           # [m^3]
+    residual: float              # largest relative residual of the solves
+    key: str = ''                # geometry hash the result is cached under
+
+
+def restrained_stiffness(mesh: TetMesh, material: Material, positions: np.ndarray,
+                         normals: np.ndarray, patch_radius: float, order: int = 1,
+                         names: Sequence[str] | None = None) -> tuple[np.ndarray, float]:
+    """Section 5.4 steps 2-6 on a mesh: (n, 3) k_w [N/m] per contact and direction of its
+    frame (x_i, y_i, z_i), and the largest relative residual of the linear solves."""
+    from skfem import (
+        asm,
+        Basis,
+        ElementTetP1,
+        ElementTetP2,
+        ElementVector,
+        FacetBasis,
+        LinearForm,
+        MeshTet,
+    )
+    from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+    positions = np.asarray(positions, dtype=float).reshape(-1, 3)
+    normals = np.asarray(normals, dtype=float).reshape(-1, 3)
+    n = len(positions)
+    names = list(names) if names is not None else [f'contact {i + 1}' for i in range(n)]
+    if n < 2:
+        raise ComplianceError('the FE compliance needs at least two contacts (one loaded, '
+                              'the others fixed)')
+    m = MeshTet(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.tets.T))
+    element = ElementVector(ElementTetP1() if order == 1 else ElementTetP2())
+    basis = Basis(m, element)
+    stiff = asm(linear_elasticity(*lame_parameters(material.youngs_modulus,
+                                                   material.poisson_ratio)), basis).tocsr()
+    facets = m.boundary_facets()
+    corners = m.p[:, m.facets[:, facets]]                      # (3, 3 corners, nf)
+    centroid = corners.mean(axis=1).T
+    normal = np.cross((corners[:, 1] - corners[:, 0]).T, (corners[:, 2] - corners[:, 0]).T)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    patches, loads, fixed = [], [], []
+    for i in range(n):
+        near = np.linalg.norm(centroid - positions[i], axis=1) <= patch_radius
+        flat = np.abs(normal @ normals[i]) >= 0.9
+        patch = facets[near & flat]
+        off = (np.abs((centroid[near & flat] - positions[i]) @ normals[i]).min()
+               if patch.size else math.inf)
+        if patch.size and off > max(1e-4, 0.02 * patch_radius):
+            raise ComplianceError(f'{names[i]}: the contact is {off * 1e3:.2f} mm off the '
+                                  f'workpiece surface (cut away?)')
+        if patch.size == 0:
+            raise ComplianceError(
+                f'{names[i]}: no mesh face within patch_radius {patch_radius * 1e3:.2f} mm '
+                f'of the contact on its face: the contact is not on the current workpiece '
+                f'surface (cut away?) or the mesh is too coarse there')
+        patches.append(patch)
+        fb = FacetBasis(m, element, facets=patch)
+        frame = contact_frame(normals[i])
+        cols = []
+        for d in range(3):
+            s = frame[:, d]
+            form = LinearForm(lambda v, w, s=s: v[0] * s[0] + v[1] * s[1] + v[2] * s[2])
+            cols.append(asm(form, fb))
+        # A unit traction integrates to the patch area along s: divide by it, so that the
+        # load is a unit total force and F . u is the patch's mean displacement along s.
+        loads.append(np.column_stack(cols) / _patch_area(m, patch))
+        fixed.append(basis.get_dofs(facets=patch).all())
+    k_w = np.empty((n, 3))
+    worst = 0.0
+    for i in range(n):
+        dofs = np.unique(np.concatenate([fixed[j] for j in range(n) if j != i]))
+        free = np.setdiff1d(np.arange(basis.N), dofs)
+        kff = stiff[free][:, free].tocsc()
+        try:
+            lu = splu(kff)
+        except RuntimeError as exc:
+            raise ComplianceError(f'{names[i]}: the other contacts do not restrain the '
+                                  f'workpiece ({exc})') from exc
+        f = loads[i][free]
+        u = lu.solve(f)
+        res = np.linalg.norm(kff @ u - f, axis=0) / np.linalg.norm(f, axis=0)
+        mean = np.einsum('ij,ij->j', f, u)
+        worst = max(worst, float(res.max()))
+        if not (np.all(np.isfinite(mean)) and np.all(mean > 0)) or res.max() > 1e-6:
+            raise ComplianceError(
+                f'{names[i]}: FE solve failed (mean displacements {mean} m, relative '
+                f'residual {res.max():.1e}): the other contacts may not restrain the part')
+        k_w[i] = 1.0 / mean
+    return k_w, worst
+
+
+def _patch_area(m, patch: np.ndarray) -> float:
+    c = m.p[:, m.facets[:, patch]]
+    return float(0.5 * np.linalg.norm(np.cross((c[:, 1] - c[:, 0]).T,
+                                               (c[:, 2] - c[:, 0]).T), axis=1).sum())
+
+
+_MEMORY: dict[str, Compliance] = {}
+_MEMORY_LIMIT = 64
+
+
+def geometry_key(vertices: np.ndarray, faces: np.ndarray, config: FixtureConfig,
+                 options: FEOptions) -> str:
+    """Hash of everything the FE result depends on: the surface (to 1 nm), the material,
+    the contacts and the options."""
+    h = hashlib.sha256()
+    h.update(np.round(np.asarray(vertices, dtype=float), 9).tobytes())
+    h.update(np.asarray(faces, dtype=np.int64).tobytes())
+    mat = config.workpiece.material
+    h.update(repr((CACHE_VERSION, mat.youngs_modulus, mat.poisson_ratio,
+                   dataclasses.astuple(options))).encode())
+    h.update(config.positions.tobytes() + config.normals.tobytes())
+    return h.hexdigest()[:24]
+
+
+def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None = None,
+                         cache_dir: str | os.PathLike | None = None) -> Compliance:
+    """k_w [N/m] of every contact of ``config`` on the workpiece ``solid`` (a manifold3d
+    Manifold: the current, partly cut workpiece), thesis Section 5.4.
+
+    Results are cached by geometry hash in memory and on disk (``cache_dir``, default
+    ``$FIXTURE_CELL_CACHE`` or ``~/.cache/fixture-cell``); ``cache_dir=False`` skips the
+    disk.
+    """
+    from fixture_nodes.model.geometry import cache_root
+    options = options or FEOptions()
+    mesh = solid.to_mesh64()
+    vertices = np.ascontiguousarray(np.asarray(mesh.vert_properties, dtype=float)[:, :3])
+    faces = np.asarray(mesh.tri_verts, dtype=np.int64)
+    if len(faces) == 0:
+        raise ComplianceError('the workpiece solid is empty')
+    key = geometry_key(vertices, faces, config, options)
+    if key in _MEMORY:
+        return _MEMORY[key]
+    file = None if cache_dir is False else cache_root(cache_dir) / f'compliance-{key}.npz'
+    if file is not None and file.is_file():
+        try:
+            with np.load(file) as data:
+                if int(data['version']) == CACHE_VERSION:
+                    result = Compliance(np.array(data['stiffness']), int(data['nodes']),
+                                        int(data['elements']), float(data['mesh_volume']),
+                                        float(data['residual']), key)
+                    _remember(result)
+                    return result
+        except (OSError, ValueError, KeyError):
+            pass                                   # unreadable: recompute and overwrite
+    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+    mesh_size = options.mesh_size or float(np.min(hi - lo)) / 4.0
+    refine = options.refine_size or options.patch_radius / 4.0
+    tets = tetra_mesh(vertices, faces, config.positions, mesh_size, refine,
+                      options.patch_radius)
+    volume = float(solid.volume())
+    if abs(tets.volume - volume) > 1e-3 * volume:
+        raise ComplianceError(f'the FE mesh volume {tets.volume * 1e6:.3f} cm^3 differs from '
+                              f'the solid volume {volume * 1e6:.3f} cm^3 by more than 0.1 %')
+    k_w, residual = restrained_stiffness(tets, config.workpiece.material, config.positions,
+                                         config.normals, options.patch_radius, options.order,
+                                         [e.name for e in config.elements])
+    result = Compliance(k_w, len(tets.points), len(tets.tets), tets.volume, residual, key)
+    _remember(result)
+    if file is not None:
+        file.parent.mkdir(parents=True, exist_ok=True)
+        tmp = file.with_suffix('.tmp.npz')
+        np.savez(tmp, version=CACHE_VERSION, stiffness=k_w, nodes=result.nodes,
+                 elements=result.elements, mesh_volume=result.mesh_volume,
+                 residual=residual)
+        os.replace(tmp, file)
+    return result
+
+
+def _remember(result: Compliance) -> None:
+    if len(_MEMORY) >= _MEMORY_LIMIT:
+        _MEMORY.pop(next(iter(_MEMORY)))
+    _MEMORY[result.key] = result
+
+
+def level_rows(schedule, every_passes: int | None = None,
+               removed_fraction_step: float | None = None) -> list[int]:
+    """Schedule rows at which the compliance is recomputed: row 0 (uncut), then the end of
+    every ``every_passes``-th pass, or the first row past each multiple of
+    ``removed_fraction_step`` of removed volume; always the last row."""
+    rows = {0, len(schedule) - 1}
+    if every_passes is not None:
+        if every_passes < 1:
+            raise ComplianceError(f'every_passes must be >= 1, got {every_passes}')
+        ends = schedule.pass_rows()
+        passes = sorted(ends)
+        rows.update(ends[p] for k, p in enumerate(passes, 1) if k % every_passes == 0)
+    if removed_fraction_step is not None:
+        if not 0 < removed_fraction_step < 1:
+            raise ComplianceError(f'removed_fraction_step must be in (0, 1), '
+                                  f'got {removed_fraction_step}')
+        frac = np.asarray(schedule.removed_fraction)
+        for level in np.arange(removed_fraction_step, frac[-1], removed_fraction_step):
+            rows.add(int(np.searchsorted(frac, level)))
+    return sorted(rows)
+
+
+@dataclasses.dataclass(frozen=True)
+class ComplianceSchedule:
+    """k_w at chosen rows of a geometry schedule, held piecewise constant in between."""
+
+    rows: np.ndarray                 # (L,) schedule rows, ascending, rows[0] == 0
+    removed_fraction: np.ndarray     # (L,)
+    stiffness: np.ndarray            # (L, n, 3) [N/m]
+    results: tuple = ()
+
+    def at(self, row: int) -> np.ndarray:
+        """k_w (n, 3) [N/m] in effect at schedule ``row``: the last level at or before it."""
+        i = max(0, int(np.searchsorted(self.rows, row, side='right')) - 1)
+        return self.stiffness[i]
+
+
+def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[int],
+                        options: FEOptions | None = None, cache_dir=None,
+                        increment: float | None = None) -> ComplianceSchedule:
+    """FE compliance of the workpiece at the given rows of ``schedule`` (the tool path's
+    geometry schedule, built with the same ``increment``)."""
+    from fixture_nodes.model.geometry import build_schedule
+    rows = sorted({int(r) for r in rows})
+    if not rows or rows[0] != 0:
+        rows = [0, *rows]
+    _, solids = build_schedule(config, path, increment, check_fixture=False,
+                               solids_at=frozenset(rows))
+    results = tuple(workpiece_compliance(config, solids[r], options, cache_dir)
+                    for r in rows)
+    return ComplianceSchedule(np.array(rows), np.asarray(schedule.removed_fraction)[rows],
+                              np.stack([r.stiffness for r in results]), results)
