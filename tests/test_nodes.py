@@ -190,6 +190,108 @@ def test_clamp_change_resolves_without_stalling(suite):
     assert wait(lambda: any('clamp state ignored' in m for m in probe.messages()))
 
 
+def test_machining_point_follows_the_tool_positions(ros_context):
+    """The wrench's torque arm is about M(t) = tool tip + offset (eq. 3.9, Fig. 3.5); a batch
+    ahead of the tool positions waits for them (position_wait, 50 ms)."""
+    import dataclasses
+
+    from geometry_msgs.msg import PointStamped
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics',), context=ros_context)
+    probe = Probe(ros_context)
+    positions = probe.node.create_publisher(PointStamped, '/cell/tool/position', DEEP)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        dyn = cell.node('dynamics_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and positions.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        feed, speed = np.array([1.0, 0.0, 0.0]), 0.2        # across the config's feed
+        tip0 = np.array([-0.05, 0.1, 0.14])
+
+        def tip(t):
+            return tip0 + np.outer(speed * (np.asarray(t) - T0), feed)
+
+        def send_position(t):
+            msg = PointStamped()
+            msg.header.stamp, msg.header.frame_id = seconds_to_stamp(t), 'fixture'
+            msg.point.x, msg.point.y, msg.point.z = (float(v) for v in tip([t])[0])
+            positions.publish(msg)
+
+        send_position(T0)
+        send_position(T0 + 0.004)
+        assert wait(lambda: len(dyn.track) == 2)
+        batches, force = wrench_batches(config, 10)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        # Batches 0-4 end within 50 ms of the last position; 5-9 wait for the positions.
+        assert wait(lambda: len(probe.motion) == 5)
+        time.sleep(0.3)
+        assert len(probe.motion) == 5 and len(dyn._deferred) == 5
+        for k in range(2, 26):                                   # 250 Hz up to 0.1 s
+            send_position(T0 + 0.004 * k)
+        assert wait(lambda: len(probe.motion) == 10)
+        assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
+        cond = MillingCondition.from_operation(config.operation)
+        offset = dataclasses.replace(cond, feed_direction=feed).machining_point_offset()
+        t = T0 + np.arange(len(force)) * DT
+        model = FixtureModel(config)
+        q_lib = model.integrator(DT).step(
+            model.generalized_force(force, None, tip(t) + offset))[0]
+        q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                            for m in probe.motion])
+        assert_allclose(q_node, q_lib, rtol=0, atol=1e-9 * np.abs(q_lib).max())
+        # The config's fixed machining point would give a different motion.
+        q_fixed = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        assert np.abs(q_fixed - q_lib).max() > 1e-3 * np.abs(q_lib).max()
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
+def test_hold_for_solve_applies_a_clamp_change_from_its_stamp(ros_context):
+    """With hold_for_solve (as in a replay) the batches stamped after a clamp change wait for
+    its static solution, so the result does not depend on how fast the worker is."""
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics',), context=ros_context,
+                overrides={'dynamics': {'hold_for_solve': True}})
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        dyn = cell.node('dynamics_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and probe.clamps.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        clamp = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
+        clamp.header.stamp = seconds_to_stamp(T0)
+        probe.clamps.publish(clamp)
+        assert wait(lambda: dyn.clamp_forces[0] == 9000.0)   # requested, maybe not solved
+        batches, force = wrench_batches(config, 5)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 5)
+        assert_allclose(dyn.model.clamp_forces, [9000.0, 8000.0])
+        model = FixtureModel(config, clamp_forces=[9000.0, 8000.0])
+        q_lib = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                            for m in probe.motion])
+        # Equal up to the static solver's tolerance (the node warm-starts it), and far from
+        # the motion with the previous clamp forces.
+        scale = np.abs(q_lib).max()
+        assert_allclose(q_node, q_lib, rtol=0, atol=1e-3 * scale)
+        old = FixtureModel(config)
+        q_old = old.integrator(DT).step(
+            old.generalized_force(force, None, config.operation.machining_point))[0]
+        assert np.abs(q_old - q_lib).max() > 0.05 * scale
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
 def test_accel_monitor_pairs_by_stamp(suite):
     cell, probe = suite
     config = load_config(CH3)

@@ -64,10 +64,10 @@ def test_stable_run_never_flagged(results):
     r = result(results, 'stable')
     assert r.events == []
     assert np.all(r.worst_liftoff < 0) and np.all(r.worst_slip < 0)
+    # Predicted against measured RMS acceleration at the accelerometer, per axis.
     rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
-    # Target is 10 %; the linear predictor is 4 %, 16 %, 9 % off on x, y, z (the truth's
-    # stick-slip friction and machining point differ; see the README).
-    assert rel.max() < 0.2, rel
+    assert rel.max() < 0.10, rel
+    assert check(r, truth_of(BAGS / 'stable')) == []
 
 
 def test_validate_cli_pass_and_fail(tmp_path):

@@ -21,6 +21,8 @@ dynamics_node:
     damping_ratio: 0.04
     single_sample_period: 0.0 # [s] of /cell/dynamometer/wrench; 0: from the stamps
     max_gap: 0.05             # [s] longest stream gap bridged by interpolation
+    position_wait: 0.05       # [s] a batch this far ahead of the tool positions waits for them
+    hold_for_solve: false     # true: batches after a clamp/mass change wait for its solution
 
 stability_node:
   ros__parameters:

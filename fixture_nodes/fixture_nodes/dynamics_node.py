@@ -2,19 +2,30 @@
 
 Subscribes ``/cell/dynamometer/wrench_batch`` (fixture_msgs/WrenchBatch) and
 ``/cell/dynamometer/wrench`` (geometry_msgs/WrenchStamped), ``/cell/workpiece/mass_properties``
-(latched) and ``/cell/clamps/state``. Publishes one ``/cell/workpiece/motion_batch`` and one
-``/cell/accelerometer/predicted_batch`` per input batch, and ``/cell/fixture/state``
-(latched) whenever the static solution changes. The static model and [K] are re-solved in
-a worker thread when clamp forces or mass properties change; the stream keeps flowing with
-the previous matrices until the new ones are ready, and the integrator's state carries
-over. All physics is :mod:`fixture_nodes.model`.
+(latched), ``/cell/clamps/state`` and ``/cell/tool/position``. Publishes one
+``/cell/workpiece/motion_batch`` and one ``/cell/accelerometer/predicted_batch`` per input
+batch, and ``/cell/fixture/state`` (latched) whenever the static solution changes.
+
+The static model and [K] are re-solved in a worker thread when clamp forces or mass
+properties change; the stream keeps flowing with the previous matrices until the new ones
+are ready (with ``hold_for_solve``, as in a replay, the batches stamped after the change
+wait for them), and the integrator's state carries over.
+
+The torque arm of the wrench (eq. 3.9) is taken about the machining point M(t), which
+follows the reported tool tip (the config's operation gives M's offset from the tip,
+thesis Fig. 3.5); a batch that ends more than ``position_wait`` after the latest tool
+position waits for the positions (a fast replay delivers them late), unless they stop for
+0.5 s. Without tool positions: the mass properties' machining point, the config's
+``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
 """
 
 from __future__ import annotations
 
+from collections import deque
 import threading
+import time
 
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PointStamped, WrenchStamped
 import numpy as np
 from rclpy.node import Node
 
@@ -27,6 +38,7 @@ from fixture_msgs.msg import (
     WrenchBatch,
 )
 from fixture_nodes.model import dynamics
+from fixture_nodes.model.milling import MachiningPointTrack, MillingCondition
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, MassState
 from fixture_nodes.ros_util import (
@@ -66,6 +78,14 @@ class DynamicsNode(Node):
         self.max_gap = declare(self, 'max_gap', 0.05,
                                'longest gap [s] bridged by interpolation; longer: restart '
                                'from rest', low=0.0, high=10.0)
+        self.position_wait = declare(
+            self, 'position_wait', 0.05, 'a wrench batch that ends more than this [s] after '
+            'the latest tool position waits for the positions (a replay delivers them late)',
+            low=0.0, high=10.0)
+        self.hold_for_solve = declare(
+            self, 'hold_for_solve', False, 'wrench batches stamped after a clamp or mass '
+            'change wait for its static solution (exact replays); false: the stream goes on '
+            'with the previous matrices until the new ones are ready (live, lowest latency)')
         on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
@@ -75,8 +95,12 @@ class DynamicsNode(Node):
         self.machining_point = None
         self._pending = None            # (clamp forces, mass state) waiting to be solved
         self._solving = False
+        self._requests: list[tuple[int, float]] = []   # (id, stamp [s]) not yet solved
+        self._request_id = 0
         self._single = []               # buffered single WrenchStamped samples
         self._closing = False
+        self._deferred: deque = deque()  # wrench batches waiting for positions or a solve
+        self._last_position_wall = 0.0
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
@@ -89,6 +113,12 @@ class DynamicsNode(Node):
         self.acc_position = acc.position if acc else None
         if cfg.operation is not None and cfg.operation.machining_point is not None:
             self.machining_point = cfg.operation.machining_point
+        self.track = None               # M(t) from the tool positions (needs the operation)
+        if cfg.operation is not None:
+            try:
+                self.track = MachiningPointTrack(MillingCondition.from_operation(cfg.operation))
+            except ValueError as exc:
+                self.get_logger().info(f'machining point from the mass properties only: {exc}')
         self.clamp_names = [e.name for e in cfg.clamps]
         self.clamp_forces = np.array([e.force for e in cfg.clamps], dtype=float)
         self.mass_state = MassState.initial(cfg)
@@ -98,13 +128,20 @@ class DynamicsNode(Node):
         self.accel_pub = self.create_publisher(AccelBatch, '/cell/accelerometer/predicted_batch',
                                                STREAM)
         self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', LATCHED)
+        # The state topics first: the executor serves ready subscriptions in this order, so
+        # a clamp change or tool position is seen before a wrench batch of the same instant.
+        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
+                                 self.on_mass_properties, LATCHED)
+        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
+        if self.track is not None:
+            self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
+                                     LOSSLESS)
+            self.create_timer(0.05, self._release_deferred)
         self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
                                  LOSSLESS)
         self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
                                  LOSSLESS)
-        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
-                                 self.on_mass_properties, LATCHED)
-        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
+        self._solved = self.create_guard_condition(self._drain)   # the worker wakes us
         # The first solution is needed before anything else: solve it here.
         self._solve(self.clamp_forces, self.mass_state)
 
@@ -115,13 +152,16 @@ class DynamicsNode(Node):
 
     # --- re-solving the static model ----------------------------------------------------
 
-    def request_solve(self, clamp_forces=None, mass_state=None) -> None:
-        """Re-solve with new clamp forces and/or mass properties in the worker thread."""
+    def request_solve(self, clamp_forces=None, mass_state=None, stamp: float = 0.0) -> None:
+        """Re-solve with new clamp forces and/or mass properties in the worker thread; the
+        change applies from ``stamp`` [s] on (see ``hold_for_solve``)."""
         with self._lock:
             forces = self.clamp_forces if clamp_forces is None else clamp_forces
             mass = self.mass_state if mass_state is None else mass_state
             self.clamp_forces, self.mass_state = forces, mass
-            self._pending = (forces, mass)
+            self._request_id += 1
+            self._requests.append((self._request_id, stamp))
+            self._pending = (forces, mass, self._request_id)
             if self._solving:
                 return                   # the worker picks up the latest request
             self._solving = True
@@ -134,7 +174,13 @@ class DynamicsNode(Node):
                 if job is None:
                     self._solving = False
                     return
-            self._solve(*job)
+            forces, mass, request = job
+            self._solve(forces, mass)
+            with self._lock:            # every request up to this one is answered
+                self._requests = [r for r in self._requests if r[0] > request]
+                if self._closing:
+                    return
+            self._solved.trigger()
 
     def _solve(self, clamp_forces, mass_state) -> None:
         damping = None if self.damping_ratio < 0 else self.damping_ratio
@@ -178,7 +224,7 @@ class DynamicsNode(Node):
             return
         if np.allclose(new, self.clamp_forces, rtol=1e-4, atol=0.5):
             return
-        self.request_solve(clamp_forces=new)
+        self.request_solve(clamp_forces=new, stamp=stamp_to_seconds(msg.header.stamp))
 
     def on_mass_properties(self, msg: MassProperties) -> None:
         if self.model is None:
@@ -203,7 +249,50 @@ class DynamicsNode(Node):
                 and np.array_equal(state.inertia_rate, current.inertia_rate)
                 and np.array_equal(state.center_of_mass, current.center_of_mass)):
             return                      # only M moved with the tool: nothing to re-solve
-        self.request_solve(mass_state=state)
+        self.request_solve(mass_state=state, stamp=stamp_to_seconds(msg.header.stamp))
+
+    def on_position(self, msg: PointStamped) -> None:
+        p = np.array([msg.point.x, msg.point.y, msg.point.z])
+        if msg.header.frame_id not in ('', FIXTURE_FRAME) or not np.all(np.isfinite(p)):
+            self.diagnostics.set(WARN, f'tool position ignored (frame {msg.header.frame_id!r}, '
+                                 f'{p.tolist()} m)')
+            return
+        if not self.track.add(stamp_to_seconds(msg.header.stamp), p):
+            self.diagnostics.set(WARN, 'tool position ignored: stamp not after the previous one')
+            return
+        self._last_position_wall = time.monotonic()
+        self._drain()
+
+    def _waits(self, msg: WrenchBatch, positions: bool = True) -> bool:
+        """Whether a batch must wait: for tool positions (up to ``position_wait`` before
+        its end) or, with ``hold_for_solve``, for a static solution requested before it."""
+        end = self._end(msg)
+        if positions and self.track is not None and len(self.track) and \
+                end - self.track.times[-1] > self.position_wait:
+            return True
+        if self.hold_for_solve:
+            with self._lock:
+                return any(stamp <= end for _, stamp in self._requests)
+        return False
+
+    def _drain(self, positions: bool = True) -> None:
+        """Process the waiting batches, in order, as far as they are ready."""
+        while self._deferred and not self._waits(self._deferred[0], positions):
+            self._process(self._deferred.popleft())
+
+    def _release_deferred(self) -> None:
+        """Tool positions stopped: the waiting batches go on with the last known M."""
+        if self._deferred and self._waits(self._deferred[0]) and \
+                time.monotonic() - self._last_position_wall > 0.5:
+            self.diagnostics.set(WARN, f'tool positions stopped at {self.track.times[-1]:.3f} '
+                                 f's: wrench batches go on with the machining point '
+                                 f'extrapolated')
+            self._drain(positions=False)
+
+    @staticmethod
+    def _end(msg: WrenchBatch) -> float:
+        """Time [s] of the last sample of a wrench batch."""
+        return stamp_to_seconds(msg.header.stamp) + (len(msg.force_x) - 1) * msg.sample_period
 
     # --- the stream ---------------------------------------------------------------------
 
@@ -227,6 +316,13 @@ class DynamicsNode(Node):
     def on_batch(self, msg: WrenchBatch) -> None:
         if self.model is None:
             return
+        if self._deferred or self._waits(msg):
+            self._deferred.append(msg)          # processed in order once it is ready
+            self._drain()
+            return
+        self._process(msg)
+
+    def _process(self, msg: WrenchBatch) -> None:
         n = len(msg.force_x)
         dt = float(msg.sample_period)
         reason = None
@@ -278,8 +374,12 @@ class DynamicsNode(Node):
                 integ.set_system(model.mass_matrix, model.velocity_matrix,
                                  model.stiffness_matrix)
                 self.integrators[dt] = integ
-            point = self.machining_point if self.machining_point is not None \
-                else model.mass_state.center_of_mass
+            if self.track is not None and len(self.track):
+                point = self.track.at(stamp + dt * np.arange(n))
+            elif self.machining_point is not None:
+                point = self.machining_point
+            else:
+                point = model.mass_state.center_of_mass
             load = model.generalized_force(force, torque, point)
             q, v, a = integ.step(load, first_interval)
         self.next_stamp = stamp + n * dt

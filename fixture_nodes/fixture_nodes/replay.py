@@ -122,7 +122,10 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     context = Context()
     rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
                      log_level], context=context)
-    overrides = {'stability': {'criterion': criterion}} if criterion else {}
+    # A replay is exact: batches stamped after a clamp or mass change use its solution.
+    overrides = {'dynamics': {'hold_for_solve': True}}
+    if criterion:
+        overrides['stability'] = {'criterion': criterion}
     cell = Cell(str(config), nodes, context=context, overrides=overrides)
     scratch = None
     if out_dir is None:
@@ -166,7 +169,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
             time.sleep(0.05)
         with Reader(bag) as reader:
             rest = sorted({c.topic for c in reader.connections} - {'/cell/tool/path'})
-        if geo_node is None:                     # nobody listens to the tool positions
+        if geo_node is None and dyn.track is None:   # nobody listens to the tool positions
             rest = [t for t in rest if t != '/cell/tool/position']
         player = BagPlayer(bag, topics=rest, fast=True, wait_for_subscribers=1,
                            wait_timeout=30.0, clock=False, progress=progress, context=context)
@@ -304,11 +307,13 @@ def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
     - every wrench sample in gives a motion sample out;
     - stable scenario: no window is flagged, and the predicted RMS acceleration is within
       ``accel_tolerance`` of the measured one on every axis;
-    - the truth's first lift-off: lift-off is flagged at that contact, in a window that ends
-      within one window plus ``window_tolerance`` [s] of the truth's time;
-    - the truth's first macro-slip: slip is flagged at that contact.
+    - the truth's first instability, the earlier of its first lift-off and first macro-slip,
+      is flagged at that contact and of that kind: a lift-off in a window that ends within
+      one window plus ``window_tolerance`` [s] of the truth's time; a slip in a window that
+      ends no later than that (it may come earlier: the force criterion of eq. 3.1 flags
+      sliding before the truth's contact has moved the 20 um of a slip event).
     Later events of the truth are secondary (the predictor is linear and does not follow
-    the part once a contact has opened) and are not required.
+    the part once a contact has opened or slipped) and are not required.
     """
     problems = []
     if result.samples_out != result.samples_in:
@@ -326,23 +331,23 @@ def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
                                 f'{rel.max() * 100:.1f} % (> {accel_tolerance * 100:g} %)')
         return problems
     window = result.bag_duration / max(result.windows, 1)
-    first_liftoff = truth.get('first_liftoff') or next(
-        (e for e in events if e['kind'] == 'liftoff'), None)
-    first_slip = truth.get('first_slip') or next(
-        (e for e in events if e['kind'] == 'slip'), None)
-    if first_liftoff:
-        contact, t = first_liftoff['contact'], float(first_liftoff['time_s'])
-        hits = [e for e in result.events if e.kind == 'liftoff' and e.contact == contact]
-        if not hits:
-            problems.append(f'lift-off at {contact} (truth t = {t:.4f} s) not flagged')
-        elif not -window_tolerance <= hits[0].time - t <= window + window_tolerance:
-            problems.append(f'lift-off at {contact} flagged in the window ending at '
-                            f'{hits[0].time:.4f} s, truth {t:.4f} s (window {window:.3f} s)')
-    if first_slip and not first_liftoff:
-        contact = first_slip['contact']
-        if not any(e.kind == 'slip' and e.contact == contact for e in result.events):
-            problems.append(f'macro-slip at {contact} (truth t = '
-                            f'{float(first_slip["time_s"]):.4f} s) not flagged')
+    firsts = [truth.get(f'first_{kind}') or next(
+        (e for e in events if e['kind'] == kind), None) for kind in ('liftoff', 'slip')]
+    firsts = [dict(e, kind=kind) for e, kind in zip(firsts, ('liftoff', 'slip'), strict=True)
+              if e]
+    if not firsts:
+        return problems
+    first = min(firsts, key=lambda e: float(e['time_s']))
+    kind, contact, t = first['kind'], first['contact'], float(first['time_s'])
+    name = 'lift-off' if kind == 'liftoff' else 'macro-slip'
+    hits = [e for e in result.events if e.kind == kind and e.contact == contact]
+    low = -window_tolerance if kind == 'liftoff' else -np.inf
+    if not hits:
+        problems.append(f'{name} at {contact} (truth t = {t:.4f} s, its first instability) '
+                        f'not flagged')
+    elif not low <= hits[0].time - t <= window + window_tolerance:
+        problems.append(f'{name} at {contact} flagged in the window ending at '
+                        f'{hits[0].time:.4f} s, truth {t:.4f} s (window {window:.3f} s)')
     return problems
 
 
