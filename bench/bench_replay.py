@@ -3,11 +3,14 @@
 Run: ``make bench``. Prints only.
 
 1. Throughput: a 12 kHz wrench + accelerometer stream in 10 ms batches (120 samples),
-   written to an MCAP bag, replayed as fast as lossless allows through the player, the
-   geometry, dynamics, stability and accelerometer nodes and the recorder (one process,
-   fixture_nodes.replay), as a multiple of real time.
+   written to an MCAP bag, replayed as fast as lossless allows (one process,
+   fixture_nodes.replay) through the player, dynamics and stability nodes and the
+   recorder (the target's chain), then through the whole monitoring suite (+ geometry and
+   accelerometer monitor), as a multiple of real time.
 2. Latency: batches published at real-time rate (100 Hz) into dynamics_node ->
    stability_node; time from publishing a batch to receiving its ContactMargins (p50, p99).
+   The batches are made before the clock starts (making them while publishing held the
+   GIL for the first second and queued ~100 batches: the old "one-time stall").
 """
 
 import os
@@ -23,7 +26,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WrenchBatch  # noqa: I001
 from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.cell import Cell
+from fixture_nodes.cell import Cell, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.milling import milling_forces, MillingCondition
 from fixture_nodes.replay import replay
@@ -54,7 +57,7 @@ def batches(config, seconds: float, t0: float = 100.0):
     return out
 
 
-def throughput(config, seconds: float) -> None:
+def throughput(config, seconds: float, nodes=MONITORING) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         bag = pathlib.Path(tmp) / 'stream'
         store = fixture_typestore()
@@ -67,11 +70,11 @@ def throughput(config, seconds: float) -> None:
                 t = int(stamp_to_seconds(m.header.stamp) * 1e9)
                 w.write(cw, t, serialize_message(m))
                 w.write(ca, t + 1, serialize_message(a))
-        result = replay(bag, CH3, out_dir=pathlib.Path(tmp) / 'out')
-    print(f'end-to-end replay, {RATE / 1e3:g} kHz in {BATCH}-sample batches, {seconds:g} s of '
-          f'data: {result.wall_time:.2f} s wall = {result.bag_duration / result.wall_time:.1f} x '
-          f'real time (target >= 20 x); {result.samples_in} samples in, {result.samples_out} '
-          f'out')
+        result = replay(bag, CH3, out_dir=pathlib.Path(tmp) / 'out', nodes=nodes)
+    print(f'end-to-end replay through {", ".join(nodes)} and the recorder, {RATE / 1e3:g} kHz '
+          f'in {BATCH}-sample batches, {seconds:g} s of data: {result.wall_time:.2f} s wall = '
+          f'{result.bag_duration / result.wall_time:.1f} x real time (target >= 20 x); '
+          f'{result.samples_in} samples in, {result.samples_out} out')
 
 
 def latency(config, seconds: float) -> None:
@@ -92,8 +95,9 @@ def latency(config, seconds: float) -> None:
                 cell.node('stability_node').criteria is None:
             time.sleep(0.01)
         period = BATCH / RATE
+        stream = [m for m, _ in batches(config, seconds)]   # before the clock starts
         start = time.perf_counter()
-        for k, (m, _) in enumerate(batches(config, seconds)):
+        for k, m in enumerate(stream):
             while time.perf_counter() < start + k * period:
                 time.sleep(0.0005)
             sent[(m.header.stamp.sec, m.header.stamp.nanosec)] = time.perf_counter()
@@ -104,7 +108,7 @@ def latency(config, seconds: float) -> None:
         probe.destroy_node()
         rclpy.try_shutdown(context=context)
     lat = np.array(lat) * 1e3
-    steady = lat[200:]                  # after 2 s: a one-time stall of the first second
+    steady = lat[200:]                  # after 2 s of the stream
     if os.environ.get('LATENCY_DEBUG'):
         slow = np.flatnonzero(lat > 20)
         print('  slow batches (index: ms):', [(int(i), round(float(lat[i]))) for i in slow][:40])
@@ -117,7 +121,8 @@ def latency(config, seconds: float) -> None:
 
 def main() -> None:
     config = load_config(CH3)
-    throughput(config, 5.0)
+    throughput(config, 5.0, ('dynamics', 'stability'))    # the target's chain
+    throughput(config, 5.0)                               # + geometry, accelerometer monitor
     latency(config, 8.0)
 
 

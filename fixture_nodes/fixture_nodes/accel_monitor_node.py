@@ -13,11 +13,11 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-from rclpy.node import Node
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.ros_util import (
+    CellNode,
     declare,
     Diagnostics,
     ERROR,
@@ -34,7 +34,7 @@ from fixture_nodes.ros_util import (
 AXES = 'xyz'
 
 
-class AccelMonitorNode(Node):
+class AccelMonitorNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('accel_monitor_node', **kwargs)

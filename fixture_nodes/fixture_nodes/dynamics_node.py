@@ -27,7 +27,6 @@ import time
 
 from geometry_msgs.msg import PointStamped, WrenchStamped
 import numpy as np
-from rclpy.node import Node
 
 from fixture_msgs.msg import (
     AccelBatch,
@@ -42,11 +41,13 @@ from fixture_nodes.model.milling import MachiningPointTrack, MillingCondition
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, MassState
 from fixture_nodes.ros_util import (
+    CellNode,
     declare,
     Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
+    float_array,
     LATCHED,
     load_node_config,
     LOSSLESS,
@@ -62,7 +63,7 @@ from fixture_nodes.ros_util import (
 GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
 
 
-class DynamicsNode(Node):
+class DynamicsNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('dynamics_node', **kwargs)
@@ -263,14 +264,18 @@ class DynamicsNode(Node):
         self._last_position_wall = time.monotonic()
         self._drain()
 
+    def _waits_for_positions(self, msg: WrenchBatch) -> bool:
+        """The batch ends more than ``position_wait`` after the latest tool position."""
+        return self.track is not None and len(self.track) > 0 and \
+            self._end(msg) - self.track.times[-1] > self.position_wait
+
     def _waits(self, msg: WrenchBatch, positions: bool = True) -> bool:
-        """Whether a batch must wait: for tool positions (up to ``position_wait`` before
-        its end) or, with ``hold_for_solve``, for a static solution requested before it."""
-        end = self._end(msg)
-        if positions and self.track is not None and len(self.track) and \
-                end - self.track.times[-1] > self.position_wait:
+        """Whether a batch must wait: for tool positions or, with ``hold_for_solve``, for a
+        static solution requested at or before its last sample."""
+        if positions and self._waits_for_positions(msg):
             return True
         if self.hold_for_solve:
+            end = self._end(msg)
             with self._lock:
                 return any(stamp <= end for _, stamp in self._requests)
         return False
@@ -282,7 +287,7 @@ class DynamicsNode(Node):
 
     def _release_deferred(self) -> None:
         """Tool positions stopped: the waiting batches go on with the last known M."""
-        if self._deferred and self._waits(self._deferred[0]) and \
+        if self._deferred and self._waits_for_positions(self._deferred[0]) and \
                 time.monotonic() - self._last_position_wall > 0.5:
             self.diagnostics.set(WARN, f'tool positions stopped at {self.track.times[-1]:.3f} '
                                  f's: wrench batches go on with the machining point '
@@ -386,7 +391,7 @@ class DynamicsNode(Node):
         out = WorkpieceMotionBatch(sample_period=dt)
         out.header.stamp = msg.header.stamp
         out.header.frame_id = FIXTURE_FRAME
-        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (q[:, j].tolist() for j in range(6))
+        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (float_array(q[:, j]) for j in range(6))
         self.motion_pub.publish(out)
         if self.acc_position is not None:
             acc = dynamics.accelerometer_acceleration(self.acc_position,
@@ -395,7 +400,7 @@ class DynamicsNode(Node):
             pred = AccelBatch(sample_period=dt)
             pred.header.stamp = msg.header.stamp
             pred.header.frame_id = self.acc_frame
-            pred.accel_x, pred.accel_y, pred.accel_z = (acc[:, j].tolist() for j in range(3))
+            pred.accel_x, pred.accel_y, pred.accel_z = (float_array(acc[:, j]) for j in range(3))
             self.accel_pub.publish(pred)
         if self.diagnostics.level == WARN and 'rejected' in self.diagnostics.message:
             self.diagnostics.set(OK, 'wrench stream accepted again', log=False)

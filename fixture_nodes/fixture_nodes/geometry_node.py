@@ -16,13 +16,13 @@ import threading
 from geometry_msgs.msg import Point, PointStamped
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
 from visualization_msgs.msg import Marker
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model import geometry as geo
 from fixture_nodes.ros_util import (
+    CellNode,
     declare,
     Diagnostics,
     ERROR,
@@ -47,7 +47,7 @@ def _non_negative(value) -> str | None:
     return None if isinstance(value, float) and value >= 0 else 'must be >= 0'
 
 
-class GeometryNode(Node):
+class GeometryNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('geometry_node', **kwargs)

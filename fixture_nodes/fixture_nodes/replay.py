@@ -33,7 +33,7 @@ from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.plotting import pyplot, save
 from fixture_nodes.recorder import Recorder
-from fixture_nodes.ros_util import ERROR, stamp_to_seconds
+from fixture_nodes.ros_util import CellNode, ERROR, stamp_to_seconds
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
@@ -137,7 +137,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
             shutil.rmtree(output_bag)
         output_bag.parent.mkdir(parents=True, exist_ok=True)
     # The recorder's node joins the cell's executor: one thread serves everything.
-    recorder_node = rclpy.create_node('replay_recorder', context=context)
+    recorder_node = CellNode('replay_recorder', context=context,
+                             start_parameter_services=False)
     recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1)
     cell.executor.add_node(recorder_node)
     recorder.start()
@@ -169,8 +170,9 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
             time.sleep(0.05)
         with Reader(bag) as reader:
             rest = sorted({c.topic for c in reader.connections} - {'/cell/tool/path'})
-        if geo_node is None and dyn.track is None:   # nobody listens to the tool positions
-            rest = [t for t in rest if t != '/cell/tool/position']
+        # Only the topics that a node of the cell takes (the player waits for a subscriber).
+        taken = {sub.topic_name for node in cell.nodes for sub in node.subscriptions}
+        rest = [t for t in rest if t in taken]
         player = BagPlayer(bag, topics=rest, fast=True, wait_for_subscribers=1,
                            wait_timeout=30.0, clock=False, progress=progress, context=context)
         try:

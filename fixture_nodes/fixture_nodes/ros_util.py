@@ -3,6 +3,7 @@ translation between fixture_msgs and the model's plain data. Nothing physical he
 
 from __future__ import annotations
 
+import array
 from collections.abc import Callable
 import math
 
@@ -16,6 +17,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -75,6 +77,33 @@ def on_set(node: Node, checks: dict[str, Callable[[object], str | None]]) -> Non
     node.add_on_set_parameters_callback(callback)
 
 
+class CellNode(Node):
+    """A Node with lean QoS-event handling, for the nodes on the stream's path.
+
+    rclpy gives every publisher and subscription two default event handlers (incompatible
+    QoS and type), each a waitable that the executor visits on every spin: with ~40 of
+    them a spin costs about twice as much. Here publishers get none and subscriptions only
+    the incompatible-QoS warning (the subscriber's side of every mismatch).
+    """
+
+    def create_publisher(self, *args, event_callbacks=None, **kwargs):
+        if event_callbacks is None:
+            event_callbacks = PublisherEventCallbacks(use_default_callbacks=False)
+        return super().create_publisher(*args, event_callbacks=event_callbacks, **kwargs)
+
+    def create_subscription(self, msg_type, topic, callback, qos_profile, *args,
+                            event_callbacks=None, **kwargs):
+        if event_callbacks is None:
+            def warn(event, topic=topic):
+                self.get_logger().warning(
+                    f'{topic}: a publisher offers an incompatible QoS (policy '
+                    f'{event.last_policy_kind}); nothing is received from it')
+            event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
+                                                         use_default_callbacks=False)
+        return super().create_subscription(msg_type, topic, callback, qos_profile, *args,
+                                           event_callbacks=event_callbacks, **kwargs)
+
+
 class Diagnostics:
     """Publishes one DiagnosticStatus per node on /diagnostics (on change and at 1 Hz)."""
 
@@ -109,6 +138,14 @@ class Diagnostics:
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = self.node.get_clock().now().to_msg()
         self.pub.publish(msg)
+
+
+def float_array(values) -> array.array:
+    """A float64[] message field from a 1-D array: array('d') is taken by the generated
+    setter without its per-element checks (~10x faster than a list for 100 samples)."""
+    out = array.array('d')
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+    return out
 
 
 def stamp_to_seconds(stamp: Time) -> float:

@@ -3,18 +3,21 @@
 Subscribes ``/cell/workpiece/motion_batch`` and ``/cell/fixture/state`` (latched); publishes
 ``/cell/contacts/margins`` (fixture_msgs/ContactMargins) for every window of
 ``window_batches`` motion batches, and an ERROR on ``/diagnostics`` naming the contact, the
-kind of instability and the time whenever a window is unstable. The criteria are
+kind of instability and the time whenever a window is unstable (a changed set of unstable
+contacts at most every 0.1 s; the latest values are in the key-values). The criteria are
 :class:`fixture_nodes.model.stability.StabilityCriteria` (``criterion``: thesis or force).
 """
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
-from rclpy.node import Node
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
 from fixture_nodes.model.stability import CRITERIA, LIFTOFF, SLIP, StabilityCriteria
 from fixture_nodes.ros_util import (
+    CellNode,
     declare,
     Diagnostics,
     ERROR,
@@ -32,9 +35,10 @@ from fixture_nodes.ros_util import (
 )
 
 KIND = {LIFTOFF: 'lift-off', SLIP: 'macro-slip'}
+ERROR_INTERVAL = 0.1    # [s] shortest time between two different UNSTABLE messages
 
 
-class StabilityNode(Node):
+class StabilityNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('stability_node', **kwargs)
@@ -57,6 +61,7 @@ class StabilityNode(Node):
         self.unstable_windows = 0
         self._last_unstable = ()
         self._since = 0.0
+        self._last_error = -1e9         # monotonic time of the last UNSTABLE message
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
@@ -126,8 +131,17 @@ class StabilityNode(Node):
         self.unstable_windows += 1
         # The message names the unstable contacts, the kind and when this set of contacts
         # became unstable, so it changes (and is published and logged) only when the set
-        # does; the latest values are in the key-values (published at 1 Hz).
+        # does; the values of that window are in the key-values (published at 1 Hz).
         unstable = tuple((int(i), int(margins.status[i])) for i in np.flatnonzero(margins.status))
+        now = time.monotonic()
+        if self.diagnostics.level == ERROR and (unstable == self._last_unstable
+                                                or now - self._last_error < ERROR_INTERVAL):
+            # The same set, or one that flickers window by window: the next message (at most
+            # every ERROR_INTERVAL) and the 1 Hz status carry it.
+            if unstable != self._last_unstable:
+                self._last_unstable = ()
+            return
+        self._last_error = now
         values = {}
         for i, kind in unstable:
             index = margins.liftoff_index[i] if kind == LIFTOFF else margins.slip_index[i]

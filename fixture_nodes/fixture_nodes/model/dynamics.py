@@ -317,5 +317,12 @@ def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,
     """
     r = np.asarray(position, dtype=float) - np.asarray(center_of_mass, dtype=float)
     omega, alpha = velocity[:, 3:], acceleration[:, 3:]
-    r_b = np.broadcast_to(r, omega.shape)
-    return acceleration[:, :3] + np.cross(alpha, r_b) + np.cross(omega, np.cross(omega, r_b))
+    return acceleration[:, :3] + _cross(alpha, r) + _cross(omega, _cross(omega, r))
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a x b of (N, 3) arrays (b may be one (3,) vector); np.cross costs ~10x more
+    for a batch of a hundred rows."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
