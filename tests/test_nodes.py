@@ -153,28 +153,87 @@ def test_instability_is_an_error_naming_contact_and_time(suite):
     del errors
 
 
-def test_bad_batches_are_rejected_and_the_stream_goes_on(suite):
+def _bad_batch(config, case):
+    """Batch 1 of the stream, spoilt as ``case`` says."""
+    batches, _ = wrench_batches(config, 3, frame='bogus' if case == 'frame' else 'dynamometer')
+    bad = batches[1]
+    if case == 'nan':
+        bad.force_x = [float('nan')] * BATCH
+    elif case == 'inf':
+        bad.force_z = [float('inf')] + [0.0] * (BATCH - 1)
+    elif case == 'backwards':
+        bad.header.stamp = seconds_to_stamp(T0 - 0.5)
+    elif case == 'repeat':
+        bad.header.stamp = seconds_to_stamp(T0)          # batch 0's stamp again
+    elif case == 'unequal':
+        bad.force_y = bad.force_y[:50]
+    elif case == 'torque':
+        bad.torque_x, bad.torque_y, bad.torque_z = [0.0] * BATCH, [0.0] * BATCH, [0.0] * 7
+    elif case == 'period':
+        bad.sample_period = 0.0
+    return bad
+
+
+@pytest.mark.parametrize('case, reason', [
+    ('nan', 'NaN/inf samples'), ('inf', 'NaN/inf samples'),
+    ('backwards', 'out-of-order wrench batch'), ('repeat', 'out-of-order wrench batch'),
+    ('unequal', 'unequal force arrays'), ('torque', 'torque arrays of the wrong length'),
+    ('period', 'sample_period 0.0'), ('frame', "undeclared frame 'bogus'")])
+def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, case, reason):
     cell, probe = suite
     config = load_config(CH3)
-    batches, _ = wrench_batches(config, 4)
-    bad_frame, _ = wrench_batches(config, 1, frame='bogus')
-    nan = wrench_batches(config, 2)[0][1]
-    nan.force_x = [float('nan')] * BATCH
-    probe.wrench.publish(batches[0])
-    probe.wrench.publish(bad_frame[0])                 # undeclared frame
-    probe.wrench.publish(batches[1])
-    probe.wrench.publish(nan)                          # NaN samples
-    probe.wrench.publish(batches[0])                   # out of order (earlier stamp)
-    probe.wrench.publish(batches[2])
-    probe.wrench.publish(batches[3])
-    assert wait(lambda: len(probe.motion) == 4)
+    batches, force = wrench_batches(config, 3)
+    for msg in (batches[0], _bad_batch(config, case), batches[1], batches[2]):
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.motion) == 3)
     time.sleep(0.2)
-    assert len(probe.motion) == 4
     assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
     warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
-    assert "undeclared frame 'bogus'" in warns
-    assert 'NaN' in warns
-    assert 'out-of-order' in warns
+    assert reason in warns and 'rejected' in warns, warns
+    # The rejected batch left no trace: the motion is the library's for the good ones.
+    model = FixtureModel(config)
+    q_lib = model.integrator(DT).step(
+        model.generalized_force(force, None, config.operation.machining_point))[0]
+    q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                        for m in probe.motion])
+    assert_allclose(q_node, q_lib, rtol=0, atol=1e-12 * np.abs(q_lib).max())
+    assert cell.node('dynamics_node').context.ok()
+
+
+def test_stability_window_of_several_batches(ros_context):
+    """window_batches = 3: one ContactMargins per three motion batches, the worst values over
+    their 300 samples; a window of 0 batches is refused by the on-set validation."""
+    from rclpy.parameter import Parameter
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics', 'stability'), context=ros_context,
+                overrides={'stability': {'window_batches': 3}})
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        stab = cell.node('stability_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and stab.pub.get_subscription_count() >= 1 and stab.criteria is not None)
+        batches, force = wrench_batches(config, 7)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 7 and len(probe.margins) == 2)
+        time.sleep(0.2)
+        assert len(probe.margins) == 2                 # batch 6 waits for two more
+        model = FixtureModel(config)
+        q = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        for k, m in enumerate(probe.margins):
+            lib = model.criteria().evaluate(q[300 * k:300 * (k + 1)])
+            assert_allclose(m.liftoff, lib.liftoff, rtol=1e-9)
+            assert_allclose(m.slip, lib.slip, rtol=1e-9)
+            assert m.window_start == batches[3 * k].header.stamp
+            assert m.header.stamp == seconds_to_stamp(T0 + (300 * k + 299) * DT)
+        result = stab.set_parameters([Parameter('window_batches', value=0)])[0]
+        assert not result.successful and stab.window_batches == 3
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
 
 
 def test_clamp_change_resolves_without_stalling(suite):
@@ -369,26 +428,15 @@ def test_gaps_are_bridged_or_restart_the_prediction(suite):
     assert dyn.next_stamp == pytest.approx(T0 + 3400 * DT)
 
 
-def test_repeated_stamp_and_unequal_arrays_are_rejected(suite):
-    cell, probe = suite
-    config = load_config(CH3)
-    batches, _ = wrench_batches(config, 3)
-    short = wrench_batches(config, 3)[0][1]
-    short.force_y = short.force_y[:50]
-    for msg in (batches[0], batches[0], short, batches[1], batches[2]):
-        probe.wrench.publish(msg)
-    assert wait(lambda: len(probe.motion) == 3)
-    warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
-    assert 'out-of-order' in warns and 'unequal force arrays' in warns
-
-
-def test_bad_mass_properties_are_ignored(suite):
+@pytest.mark.parametrize('mass, frame', [(float('nan'), 'fixture'), (-3.0, 'fixture'),
+                                         (60.0, 'table')])
+def test_bad_mass_properties_are_ignored(suite, mass, frame):
     from fixture_msgs.msg import MassProperties
     cell, probe = suite
     pub = probe.node.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
                                       LATCHED)
-    msg = MassProperties(mass=float('nan'))
-    msg.header.frame_id = 'fixture'
+    msg = MassProperties(mass=mass)
+    msg.header.frame_id = frame
     pub.publish(msg)
     assert wait(lambda: any('mass properties ignored' in m for m in probe.messages()))
     assert cell.node('dynamics_node').model.mass_state.mass == pytest.approx(72.9)
