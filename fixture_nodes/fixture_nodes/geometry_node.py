@@ -85,6 +85,7 @@ class GeometryNode(CellNode):
         self._solid = None
         self._solid_row = 0
         self._mesh_row = None
+        self._mesh_thread = None
         self._build_thread = None
         self._path_digest = None
 
@@ -206,20 +207,35 @@ class GeometryNode(CellNode):
     # --- mesh --------------------------------------------------------------------------
 
     def publish_mesh(self) -> None:
+        """Timer: the mesh of the part as cut so far, built in a worker thread (the booleans
+        over a long path take seconds and must not hold up the executor)."""
+        if self._mesh_thread is not None and self._mesh_thread.is_alive():
+            return
         with self._lock:
             row, schedule = self.last_row, self.schedule
         if schedule is None or row is None or row == self._mesh_row:
             return
-        if row < self._solid_row:           # a new path: start from the blank
-            self._solid = geo.initial_solid(self.config)
-            self._solid_row = 0
-        for r in range(self._solid_row + 1, row + 1):
+        self._mesh_thread = threading.Thread(target=self._build_mesh, args=(row, schedule),
+                                             daemon=True)
+        self._mesh_thread.start()
+
+    def _build_mesh(self, row: int, schedule) -> None:
+        with self._lock:
+            if schedule is not self.schedule:
+                return
+            solid, solid_row, tool = self._solid, self._solid_row, self._tool_points
+        if row < solid_row:                 # start from the blank
+            solid, solid_row = geo.initial_solid(self.config), 0
+        for r in range(solid_row + 1, row + 1):
             if schedule.removed_volume[r] > 0:
-                self._solid = self._solid - geo.tool_sweep(
-                    self._tool_points, schedule.position[r - 1], schedule.position[r])
-        self._solid_row = row
+                solid = solid - geo.tool_sweep(tool, schedule.position[r - 1],
+                                               schedule.position[r])
+        with self._lock:
+            if schedule is not self.schedule:      # a new path meanwhile
+                return
+            self._solid, self._solid_row = solid, row
         self._mesh_row = row
-        mesh = self._solid.to_mesh()
+        mesh = solid.to_mesh()
         verts = np.asarray(mesh.vert_properties)[:, :3]
         tris = np.asarray(mesh.tri_verts)
         marker = Marker(ns='workpiece', id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
@@ -230,7 +246,10 @@ class GeometryNode(CellNode):
         marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.7, 0.75, 0.8, 1.0
         marker.points = [Point(x=float(v[0]), y=float(v[1]), z=float(v[2]))
                          for v in verts[tris.ravel()]]
-        self.mesh_pub.publish(marker)
+        try:
+            self.mesh_pub.publish(marker)
+        except Exception:   # noqa: BLE001 - the node was destroyed while the mesh was built
+            pass
 
 
 def main(args=None) -> None:

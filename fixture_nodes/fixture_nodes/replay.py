@@ -122,8 +122,10 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     context = Context()
     rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
                      log_level], context=context)
-    # A replay is exact: batches stamped after a clamp or mass change use its solution.
-    overrides = {'dynamics': {'hold_for_solve': True}}
+    # A replay is exact: batches stamped after a clamp or mass change use its solution. No
+    # workpiece mesh: nobody looks at it, and its first boolean over a long path (ch3-last-
+    # pass: ~7,800 increments) held the one executor thread for ~20 s.
+    overrides = {'dynamics': {'hold_for_solve': True}, 'geometry': {'mesh_period': 0.0}}
     if criterion:
         overrides['stability'] = {'criterion': criterion}
     cell = Cell(str(config), nodes, context=context, overrides=overrides)
