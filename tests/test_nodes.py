@@ -285,9 +285,9 @@ def test_machining_point_follows_the_tool_positions(ros_context):
         for msg in batches:
             probe.wrench.publish(msg)
         # Batches 0-4 end within 50 ms of the last position; 5-9 wait for the positions.
-        assert wait(lambda: len(probe.motion) == 5)
-        time.sleep(0.3)
-        assert len(probe.motion) == 5 and len(dyn._deferred) == 5
+        assert wait(lambda: len(probe.motion) == 5 and len(dyn._deferred) == 5)
+        time.sleep(0.1)
+        assert len(probe.motion) == 5
         for k in range(2, 26):                                   # 250 Hz up to 0.1 s
             send_position(T0 + 0.004 * k)
         assert wait(lambda: len(probe.motion) == 10)
@@ -305,6 +305,12 @@ def test_machining_point_follows_the_tool_positions(ros_context):
         q_fixed = model.integrator(DT).step(
             model.generalized_force(force, None, config.operation.machining_point))[0]
         assert np.abs(q_fixed - q_lib).max() > 1e-3 * np.abs(q_lib).max()
+        # Positions that stop: the next batches wait 0.5 s, then go on with a WARN.
+        for msg in wrench_batches(config, 20)[0][10:]:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 20)
+        assert any('no tool position within 0.05 s' in m
+                   for m in probe.messages(DiagnosticStatus.WARN))
     finally:
         cell.stop()
         probe.node.destroy_node()

@@ -14,8 +14,8 @@ wait for them), and the integrator's state carries over.
 The torque arm of the wrench (eq. 3.9) is taken about the machining point M(t), which
 follows the reported tool tip (the config's operation gives M's offset from the tip,
 thesis Fig. 3.5); a batch that ends more than ``position_wait`` after the latest tool
-position waits for the positions (a fast replay delivers them late), unless they stop for
-0.5 s. Without tool positions: the mass properties' machining point, the config's
+position waits for the positions (a fast replay delivers them late), for at most 0.5 s.
+Without tool positions: the mass properties' machining point, the config's
 ``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
 """
 
@@ -61,6 +61,7 @@ from fixture_nodes.ros_util import (
 )
 
 GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
+POSITION_PATIENCE = 0.5  # [s] wall time a batch waits for tool positions at most
 
 
 class DynamicsNode(CellNode):
@@ -100,8 +101,8 @@ class DynamicsNode(CellNode):
         self._request_id = 0
         self._single = []               # buffered single WrenchStamped samples
         self._closing = False
-        self._deferred: deque = deque()  # wrench batches waiting for positions or a solve
-        self._last_position_wall = 0.0
+        # Wrench batches waiting for positions or a solve: (message, monotonic arrival [s]).
+        self._deferred: deque = deque()
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
@@ -261,7 +262,6 @@ class DynamicsNode(CellNode):
         if not self.track.add(stamp_to_seconds(msg.header.stamp), p):
             self.diagnostics.set(WARN, 'tool position ignored: stamp not after the previous one')
             return
-        self._last_position_wall = time.monotonic()
         self._drain()
 
     def _waits_for_positions(self, msg: WrenchBatch) -> bool:
@@ -282,16 +282,20 @@ class DynamicsNode(CellNode):
 
     def _drain(self, positions: bool = True) -> None:
         """Process the waiting batches, in order, as far as they are ready."""
-        while self._deferred and not self._waits(self._deferred[0], positions):
-            self._process(self._deferred.popleft())
+        while self._deferred and not self._waits(self._deferred[0][0], positions):
+            self._process(self._deferred.popleft()[0])
 
     def _release_deferred(self) -> None:
-        """Tool positions stopped: the waiting batches go on with the last known M."""
-        if self._deferred and self._waits_for_positions(self._deferred[0]) and \
-                time.monotonic() - self._last_position_wall > 0.5:
-            self.diagnostics.set(WARN, f'tool positions stopped at {self.track.times[-1]:.3f} '
-                                 f's: wrench batches go on with the machining point '
-                                 f'extrapolated')
+        """Timer: a batch that has waited 0.5 s for tool positions (they stopped, or their
+        stamps lag the wrench's) goes on with M extrapolated, and the ones behind it."""
+        if not self._deferred:
+            return
+        head, arrival = self._deferred[0]
+        if self._waits_for_positions(head) and time.monotonic() - arrival > POSITION_PATIENCE:
+            self.diagnostics.set(WARN, f'no tool position within {self.position_wait:g} s of '
+                                 f'the wrench stream for {POSITION_PATIENCE:g} s (latest at '
+                                 f'{self.track.times[-1]:.3f} s): batches go on with the '
+                                 f'machining point extrapolated')
             self._drain(positions=False)
 
     @staticmethod
@@ -322,7 +326,7 @@ class DynamicsNode(CellNode):
         if self.model is None:
             return
         if self._deferred or self._waits(msg):
-            self._deferred.append(msg)          # processed in order once it is ready
+            self._deferred.append((msg, time.monotonic()))   # in order once it is ready
             self._drain()
             return
         self._process(msg)
