@@ -14,7 +14,8 @@ wait for them), and the integrator's state carries over.
 The torque arm of the wrench (eq. 3.9) is taken about the machining point M(t), which
 follows the reported tool tip (the config's operation gives M's offset from the tip,
 thesis Fig. 3.5); a batch that ends more than ``position_wait`` after the latest tool
-position waits for the positions (a fast replay delivers them late), for at most 0.5 s.
+position waits for the positions (a fast replay delivers them late), unless they stop for
+0.5 s or stay behind for 5 s.
 Without tool positions: the mass properties' machining point, the config's
 ``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
 """
@@ -61,7 +62,8 @@ from fixture_nodes.ros_util import (
 )
 
 GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
-POSITION_PATIENCE = 0.5  # [s] wall time a batch waits for tool positions at most
+POSITION_PATIENCE = 0.5  # [s] wall time without a new tool position before batches go on
+POSITION_MAX_WAIT = 5.0  # [s] wall time a batch waits for late-stamped positions at most
 
 
 class DynamicsNode(CellNode):
@@ -103,6 +105,7 @@ class DynamicsNode(CellNode):
         self._closing = False
         # Wrench batches waiting for positions or a solve: (message, monotonic arrival [s]).
         self._deferred: deque = deque()
+        self._last_position_wall = 0.0
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
@@ -262,6 +265,7 @@ class DynamicsNode(CellNode):
         if not self.track.add(stamp_to_seconds(msg.header.stamp), p):
             self.diagnostics.set(WARN, 'tool position ignored: stamp not after the previous one')
             return
+        self._last_position_wall = time.monotonic()
         self._drain()
 
     def _waits_for_positions(self, msg: WrenchBatch) -> bool:
@@ -286,16 +290,19 @@ class DynamicsNode(CellNode):
             self._process(self._deferred.popleft()[0])
 
     def _release_deferred(self) -> None:
-        """Timer: a batch that has waited 0.5 s for tool positions (they stopped, or their
-        stamps lag the wrench's) goes on with M extrapolated, and the ones behind it."""
+        """Timer: batches waiting for tool positions go on with M extrapolated when no
+        position has come for POSITION_PATIENCE, or the first has waited POSITION_MAX_WAIT
+        (positions that keep coming with stamps behind the wrench's: a clock offset)."""
         if not self._deferred:
             return
         head, arrival = self._deferred[0]
-        if self._waits_for_positions(head) and time.monotonic() - arrival > POSITION_PATIENCE:
+        now = time.monotonic()
+        if self._waits_for_positions(head) and (
+                now - self._last_position_wall > POSITION_PATIENCE
+                or now - arrival > POSITION_MAX_WAIT):
             self.diagnostics.set(WARN, f'no tool position within {self.position_wait:g} s of '
-                                 f'the wrench stream for {POSITION_PATIENCE:g} s (latest at '
-                                 f'{self.track.times[-1]:.3f} s): batches go on with the '
-                                 f'machining point extrapolated')
+                                 f'the wrench stream (latest at {self.track.times[-1]:.3f} s): '
+                                 f'batches go on with the machining point extrapolated')
             self._drain(positions=False)
 
     @staticmethod
