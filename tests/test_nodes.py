@@ -153,28 +153,87 @@ def test_instability_is_an_error_naming_contact_and_time(suite):
     del errors
 
 
-def test_bad_batches_are_rejected_and_the_stream_goes_on(suite):
+def _bad_batch(config, case):
+    """Batch 1 of the stream, spoilt as ``case`` says."""
+    batches, _ = wrench_batches(config, 3, frame='bogus' if case == 'frame' else 'dynamometer')
+    bad = batches[1]
+    if case == 'nan':
+        bad.force_x = [float('nan')] * BATCH
+    elif case == 'inf':
+        bad.force_z = [float('inf')] + [0.0] * (BATCH - 1)
+    elif case == 'backwards':
+        bad.header.stamp = seconds_to_stamp(T0 - 0.5)
+    elif case == 'repeat':
+        bad.header.stamp = seconds_to_stamp(T0)          # batch 0's stamp again
+    elif case == 'unequal':
+        bad.force_y = bad.force_y[:50]
+    elif case == 'torque':
+        bad.torque_x, bad.torque_y, bad.torque_z = [0.0] * BATCH, [0.0] * BATCH, [0.0] * 7
+    elif case == 'period':
+        bad.sample_period = 0.0
+    return bad
+
+
+@pytest.mark.parametrize('case, reason', [
+    ('nan', 'NaN/inf samples'), ('inf', 'NaN/inf samples'),
+    ('backwards', 'out-of-order wrench batch'), ('repeat', 'out-of-order wrench batch'),
+    ('unequal', 'unequal force arrays'), ('torque', 'torque arrays of the wrong length'),
+    ('period', 'sample_period 0.0'), ('frame', "undeclared frame 'bogus'")])
+def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, case, reason):
     cell, probe = suite
     config = load_config(CH3)
-    batches, _ = wrench_batches(config, 4)
-    bad_frame, _ = wrench_batches(config, 1, frame='bogus')
-    nan = wrench_batches(config, 2)[0][1]
-    nan.force_x = [float('nan')] * BATCH
-    probe.wrench.publish(batches[0])
-    probe.wrench.publish(bad_frame[0])                 # undeclared frame
-    probe.wrench.publish(batches[1])
-    probe.wrench.publish(nan)                          # NaN samples
-    probe.wrench.publish(batches[0])                   # out of order (earlier stamp)
-    probe.wrench.publish(batches[2])
-    probe.wrench.publish(batches[3])
-    assert wait(lambda: len(probe.motion) == 4)
+    batches, force = wrench_batches(config, 3)
+    for msg in (batches[0], _bad_batch(config, case), batches[1], batches[2]):
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.motion) == 3)
     time.sleep(0.2)
-    assert len(probe.motion) == 4
     assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
     warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
-    assert "undeclared frame 'bogus'" in warns
-    assert 'NaN' in warns
-    assert 'out-of-order' in warns
+    assert reason in warns and 'rejected' in warns, warns
+    # The rejected batch left no trace: the motion is the library's for the good ones.
+    model = FixtureModel(config)
+    q_lib = model.integrator(DT).step(
+        model.generalized_force(force, None, config.operation.machining_point))[0]
+    q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                        for m in probe.motion])
+    assert_allclose(q_node, q_lib, rtol=0, atol=1e-12 * np.abs(q_lib).max())
+    assert cell.node('dynamics_node').context.ok()
+
+
+def test_stability_window_of_several_batches(ros_context):
+    """window_batches = 3: one ContactMargins per three motion batches, the worst values over
+    their 300 samples; a window of 0 batches is refused by the on-set validation."""
+    from rclpy.parameter import Parameter
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics', 'stability'), context=ros_context,
+                overrides={'stability': {'window_batches': 3}})
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        stab = cell.node('stability_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and stab.pub.get_subscription_count() >= 1 and stab.criteria is not None)
+        batches, force = wrench_batches(config, 7)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 7 and len(probe.margins) == 2)
+        time.sleep(0.2)
+        assert len(probe.margins) == 2                 # batch 6 waits for two more
+        model = FixtureModel(config)
+        q = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        for k, m in enumerate(probe.margins):
+            lib = model.criteria().evaluate(q[300 * k:300 * (k + 1)])
+            assert_allclose(m.liftoff, lib.liftoff, rtol=1e-9)
+            assert_allclose(m.slip, lib.slip, rtol=1e-9)
+            assert m.window_start == batches[3 * k].header.stamp
+            assert m.header.stamp == seconds_to_stamp(T0 + (300 * k + 299) * DT)
+        result = stab.set_parameters([Parameter('window_batches', value=0)])[0]
+        assert not result.successful and stab.window_batches == 3
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
 
 
 def test_clamp_change_resolves_without_stalling(suite):
@@ -188,6 +247,114 @@ def test_clamp_change_resolves_without_stalling(suite):
     assert_allclose(new.normal_force[6:], [9000.0, 8000.0])
     probe.clamps.publish(ClampState(name=['C1', 'C9'], force=[1.0, 2.0]))
     assert wait(lambda: any('clamp state ignored' in m for m in probe.messages()))
+
+
+def test_machining_point_follows_the_tool_positions(ros_context):
+    """The wrench's torque arm is about M(t) = tool tip + offset (eq. 3.9, Fig. 3.5); a batch
+    ahead of the tool positions waits for them (position_wait, 50 ms)."""
+    import dataclasses
+
+    from geometry_msgs.msg import PointStamped
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics',), context=ros_context)
+    probe = Probe(ros_context)
+    positions = probe.node.create_publisher(PointStamped, '/cell/tool/position', DEEP)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        dyn = cell.node('dynamics_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and positions.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        feed, speed = np.array([1.0, 0.0, 0.0]), 0.2        # across the config's feed
+        tip0 = np.array([-0.05, 0.1, 0.14])
+
+        def tip(t):
+            return tip0 + np.outer(speed * (np.asarray(t) - T0), feed)
+
+        def send_position(t):
+            msg = PointStamped()
+            msg.header.stamp, msg.header.frame_id = seconds_to_stamp(t), 'fixture'
+            msg.point.x, msg.point.y, msg.point.z = (float(v) for v in tip([t])[0])
+            positions.publish(msg)
+
+        send_position(T0)
+        send_position(T0 + 0.004)
+        assert wait(lambda: len(dyn.track) == 2)
+        batches, force = wrench_batches(config, 10)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        # Batches 0-4 end within 50 ms of the last position; 5-9 wait for the positions.
+        assert wait(lambda: len(probe.motion) == 5 and len(dyn._deferred) == 5)
+        time.sleep(0.1)
+        assert len(probe.motion) == 5
+        for k in range(2, 26):                                   # 250 Hz up to 0.1 s
+            send_position(T0 + 0.004 * k)
+        assert wait(lambda: len(probe.motion) == 10)
+        assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
+        cond = MillingCondition.from_operation(config.operation)
+        offset = dataclasses.replace(cond, feed_direction=feed).machining_point_offset()
+        t = T0 + np.arange(len(force)) * DT
+        model = FixtureModel(config)
+        q_lib = model.integrator(DT).step(
+            model.generalized_force(force, None, tip(t) + offset))[0]
+        q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                            for m in probe.motion])
+        assert_allclose(q_node, q_lib, rtol=0, atol=1e-9 * np.abs(q_lib).max())
+        # The config's fixed machining point would give a different motion.
+        q_fixed = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        assert np.abs(q_fixed - q_lib).max() > 1e-3 * np.abs(q_lib).max()
+        # Positions that stop: the next batches wait 0.5 s, then go on with a WARN.
+        for msg in wrench_batches(config, 20)[0][10:]:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 20)
+        assert any('no tool position within 0.05 s' in m
+                   for m in probe.messages(DiagnosticStatus.WARN))
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
+def test_hold_for_solve_applies_a_clamp_change_from_its_stamp(ros_context):
+    """With hold_for_solve (as in a replay) the batches stamped after a clamp change wait for
+    its static solution, so the result does not depend on how fast the worker is."""
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics',), context=ros_context,
+                overrides={'dynamics': {'hold_for_solve': True}})
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        dyn = cell.node('dynamics_node')
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and probe.clamps.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        clamp = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
+        clamp.header.stamp = seconds_to_stamp(T0)
+        probe.clamps.publish(clamp)
+        assert wait(lambda: dyn.clamp_forces[0] == 9000.0)   # requested, maybe not solved
+        batches, force = wrench_batches(config, 5)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 5)
+        assert_allclose(dyn.model.clamp_forces, [9000.0, 8000.0])
+        model = FixtureModel(config, clamp_forces=[9000.0, 8000.0])
+        q_lib = model.integrator(DT).step(
+            model.generalized_force(force, None, config.operation.machining_point))[0]
+        q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                            for m in probe.motion])
+        # Equal up to the static solver's tolerance (the node warm-starts it), and far from
+        # the motion with the previous clamp forces.
+        scale = np.abs(q_lib).max()
+        assert_allclose(q_node, q_lib, rtol=0, atol=1e-3 * scale)
+        old = FixtureModel(config)
+        q_old = old.integrator(DT).step(
+            old.generalized_force(force, None, config.operation.machining_point))[0]
+        assert np.abs(q_old - q_lib).max() > 0.05 * scale
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
 
 
 def test_accel_monitor_pairs_by_stamp(suite):
@@ -267,26 +434,15 @@ def test_gaps_are_bridged_or_restart_the_prediction(suite):
     assert dyn.next_stamp == pytest.approx(T0 + 3400 * DT)
 
 
-def test_repeated_stamp_and_unequal_arrays_are_rejected(suite):
-    cell, probe = suite
-    config = load_config(CH3)
-    batches, _ = wrench_batches(config, 3)
-    short = wrench_batches(config, 3)[0][1]
-    short.force_y = short.force_y[:50]
-    for msg in (batches[0], batches[0], short, batches[1], batches[2]):
-        probe.wrench.publish(msg)
-    assert wait(lambda: len(probe.motion) == 3)
-    warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
-    assert 'out-of-order' in warns and 'unequal force arrays' in warns
-
-
-def test_bad_mass_properties_are_ignored(suite):
+@pytest.mark.parametrize('mass, frame', [(float('nan'), 'fixture'), (-3.0, 'fixture'),
+                                         (60.0, 'table')])
+def test_bad_mass_properties_are_ignored(suite, mass, frame):
     from fixture_msgs.msg import MassProperties
     cell, probe = suite
     pub = probe.node.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
                                       LATCHED)
-    msg = MassProperties(mass=float('nan'))
-    msg.header.frame_id = 'fixture'
+    msg = MassProperties(mass=mass)
+    msg.header.frame_id = frame
     pub.publish(msg)
     assert wait(lambda: any('mass properties ignored' in m for m in probe.messages()))
     assert cell.node('dynamics_node').model.mass_state.mass == pytest.approx(72.9)

@@ -2,21 +2,32 @@
 
 Subscribes ``/cell/dynamometer/wrench_batch`` (fixture_msgs/WrenchBatch) and
 ``/cell/dynamometer/wrench`` (geometry_msgs/WrenchStamped), ``/cell/workpiece/mass_properties``
-(latched) and ``/cell/clamps/state``. Publishes one ``/cell/workpiece/motion_batch`` and one
-``/cell/accelerometer/predicted_batch`` per input batch, and ``/cell/fixture/state``
-(latched) whenever the static solution changes. The static model and [K] are re-solved in
-a worker thread when clamp forces or mass properties change; the stream keeps flowing with
-the previous matrices until the new ones are ready, and the integrator's state carries
-over. All physics is :mod:`fixture_nodes.model`.
+(latched), ``/cell/clamps/state`` and ``/cell/tool/position``. Publishes one
+``/cell/workpiece/motion_batch`` and one ``/cell/accelerometer/predicted_batch`` per input
+batch, and ``/cell/fixture/state`` (latched) whenever the static solution changes.
+
+The static model and [K] are re-solved in a worker thread when clamp forces or mass
+properties change; the stream keeps flowing with the previous matrices until the new ones
+are ready (with ``hold_for_solve``, as in a replay, the batches stamped after the change
+wait for them), and the integrator's state carries over.
+
+The torque arm of the wrench (eq. 3.9) is taken about the machining point M(t), which
+follows the reported tool tip (the config's operation gives M's offset from the tip,
+thesis Fig. 3.5); a batch that ends more than ``position_wait`` after the latest tool
+position waits for the positions (a fast replay delivers them late), unless they stop for
+0.5 s or stay behind for 5 s.
+Without tool positions: the mass properties' machining point, the config's
+``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
 """
 
 from __future__ import annotations
 
+from collections import deque
 import threading
+import time
 
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PointStamped, WrenchStamped
 import numpy as np
-from rclpy.node import Node
 
 from fixture_msgs.msg import (
     AccelBatch,
@@ -27,14 +38,17 @@ from fixture_msgs.msg import (
     WrenchBatch,
 )
 from fixture_nodes.model import dynamics
+from fixture_nodes.model.milling import MachiningPointTrack, MillingCondition
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, MassState
 from fixture_nodes.ros_util import (
+    CellNode,
     declare,
     Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
+    float_array,
     LATCHED,
     load_node_config,
     LOSSLESS,
@@ -48,9 +62,11 @@ from fixture_nodes.ros_util import (
 )
 
 GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
+POSITION_PATIENCE = 0.5  # [s] wall time without a new tool position before batches go on
+POSITION_MAX_WAIT = 5.0  # [s] wall time a batch waits for late-stamped positions at most
 
 
-class DynamicsNode(Node):
+class DynamicsNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('dynamics_node', **kwargs)
@@ -66,6 +82,14 @@ class DynamicsNode(Node):
         self.max_gap = declare(self, 'max_gap', 0.05,
                                'longest gap [s] bridged by interpolation; longer: restart '
                                'from rest', low=0.0, high=10.0)
+        self.position_wait = declare(
+            self, 'position_wait', 0.05, 'a wrench batch that ends more than this [s] after '
+            'the latest tool position waits for the positions (a replay delivers them late)',
+            low=0.0, high=10.0)
+        self.hold_for_solve = declare(
+            self, 'hold_for_solve', False, 'wrench batches stamped after a clamp or mass '
+            'change wait for its static solution (exact replays); false: the stream goes on '
+            'with the previous matrices until the new ones are ready (live, lowest latency)')
         on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
@@ -75,8 +99,13 @@ class DynamicsNode(Node):
         self.machining_point = None
         self._pending = None            # (clamp forces, mass state) waiting to be solved
         self._solving = False
+        self._requests: list[tuple[int, float]] = []   # (id, stamp [s]) not yet solved
+        self._request_id = 0
         self._single = []               # buffered single WrenchStamped samples
         self._closing = False
+        # Wrench batches waiting for positions or a solve: (message, monotonic arrival [s]).
+        self._deferred: deque = deque()
+        self._last_position_wall = 0.0
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
@@ -89,6 +118,12 @@ class DynamicsNode(Node):
         self.acc_position = acc.position if acc else None
         if cfg.operation is not None and cfg.operation.machining_point is not None:
             self.machining_point = cfg.operation.machining_point
+        self.track = None               # M(t) from the tool positions (needs the operation)
+        if cfg.operation is not None:
+            try:
+                self.track = MachiningPointTrack(MillingCondition.from_operation(cfg.operation))
+            except ValueError as exc:
+                self.get_logger().info(f'machining point from the mass properties only: {exc}')
         self.clamp_names = [e.name for e in cfg.clamps]
         self.clamp_forces = np.array([e.force for e in cfg.clamps], dtype=float)
         self.mass_state = MassState.initial(cfg)
@@ -98,13 +133,20 @@ class DynamicsNode(Node):
         self.accel_pub = self.create_publisher(AccelBatch, '/cell/accelerometer/predicted_batch',
                                                STREAM)
         self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', LATCHED)
+        # The state topics first: the executor serves ready subscriptions in this order, so
+        # a clamp change or tool position is seen before a wrench batch of the same instant.
+        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
+                                 self.on_mass_properties, LATCHED)
+        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
+        if self.track is not None:
+            self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
+                                     LOSSLESS)
+            self.create_timer(0.05, self._release_deferred)
         self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
                                  LOSSLESS)
         self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
                                  LOSSLESS)
-        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
-                                 self.on_mass_properties, LATCHED)
-        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
+        self._solved = self.create_guard_condition(self._drain)   # the worker wakes us
         # The first solution is needed before anything else: solve it here.
         self._solve(self.clamp_forces, self.mass_state)
 
@@ -115,13 +157,16 @@ class DynamicsNode(Node):
 
     # --- re-solving the static model ----------------------------------------------------
 
-    def request_solve(self, clamp_forces=None, mass_state=None) -> None:
-        """Re-solve with new clamp forces and/or mass properties in the worker thread."""
+    def request_solve(self, clamp_forces=None, mass_state=None, stamp: float = 0.0) -> None:
+        """Re-solve with new clamp forces and/or mass properties in the worker thread; the
+        change applies from ``stamp`` [s] on (see ``hold_for_solve``)."""
         with self._lock:
             forces = self.clamp_forces if clamp_forces is None else clamp_forces
             mass = self.mass_state if mass_state is None else mass_state
             self.clamp_forces, self.mass_state = forces, mass
-            self._pending = (forces, mass)
+            self._request_id += 1
+            self._requests.append((self._request_id, stamp))
+            self._pending = (forces, mass, self._request_id)
             if self._solving:
                 return                   # the worker picks up the latest request
             self._solving = True
@@ -134,7 +179,13 @@ class DynamicsNode(Node):
                 if job is None:
                     self._solving = False
                     return
-            self._solve(*job)
+            forces, mass, request = job
+            self._solve(forces, mass)
+            with self._lock:            # every request up to this one is answered
+                self._requests = [r for r in self._requests if r[0] > request]
+                if self._closing:
+                    return
+            self._solved.trigger()
 
     def _solve(self, clamp_forces, mass_state) -> None:
         damping = None if self.damping_ratio < 0 else self.damping_ratio
@@ -178,7 +229,7 @@ class DynamicsNode(Node):
             return
         if np.allclose(new, self.clamp_forces, rtol=1e-4, atol=0.5):
             return
-        self.request_solve(clamp_forces=new)
+        self.request_solve(clamp_forces=new, stamp=stamp_to_seconds(msg.header.stamp))
 
     def on_mass_properties(self, msg: MassProperties) -> None:
         if self.model is None:
@@ -203,7 +254,61 @@ class DynamicsNode(Node):
                 and np.array_equal(state.inertia_rate, current.inertia_rate)
                 and np.array_equal(state.center_of_mass, current.center_of_mass)):
             return                      # only M moved with the tool: nothing to re-solve
-        self.request_solve(mass_state=state)
+        self.request_solve(mass_state=state, stamp=stamp_to_seconds(msg.header.stamp))
+
+    def on_position(self, msg: PointStamped) -> None:
+        p = np.array([msg.point.x, msg.point.y, msg.point.z])
+        if msg.header.frame_id not in ('', FIXTURE_FRAME) or not np.all(np.isfinite(p)):
+            self.diagnostics.set(WARN, f'tool position ignored (frame {msg.header.frame_id!r}, '
+                                 f'{p.tolist()} m)')
+            return
+        if not self.track.add(stamp_to_seconds(msg.header.stamp), p):
+            self.diagnostics.set(WARN, 'tool position ignored: stamp not after the previous one')
+            return
+        self._last_position_wall = time.monotonic()
+        self._drain()
+
+    def _waits_for_positions(self, msg: WrenchBatch) -> bool:
+        """The batch ends more than ``position_wait`` after the latest tool position."""
+        return self.track is not None and len(self.track) > 0 and \
+            self._end(msg) - self.track.times[-1] > self.position_wait
+
+    def _waits(self, msg: WrenchBatch, positions: bool = True) -> bool:
+        """Whether a batch must wait: for tool positions or, with ``hold_for_solve``, for a
+        static solution requested at or before its last sample."""
+        if positions and self._waits_for_positions(msg):
+            return True
+        if self.hold_for_solve:
+            end = self._end(msg)
+            with self._lock:
+                return any(stamp <= end for _, stamp in self._requests)
+        return False
+
+    def _drain(self, positions: bool = True) -> None:
+        """Process the waiting batches, in order, as far as they are ready."""
+        while self._deferred and not self._waits(self._deferred[0][0], positions):
+            self._process(self._deferred.popleft()[0])
+
+    def _release_deferred(self) -> None:
+        """Timer: batches waiting for tool positions go on with M extrapolated when no
+        position has come for POSITION_PATIENCE, or the first has waited POSITION_MAX_WAIT
+        (positions that keep coming with stamps behind the wrench's: a clock offset)."""
+        if not self._deferred:
+            return
+        head, arrival = self._deferred[0]
+        now = time.monotonic()
+        if self._waits_for_positions(head) and (
+                now - self._last_position_wall > POSITION_PATIENCE
+                or now - arrival > POSITION_MAX_WAIT):
+            self.diagnostics.set(WARN, f'no tool position within {self.position_wait:g} s of '
+                                 f'the wrench stream (latest at {self.track.times[-1]:.3f} s): '
+                                 f'batches go on with the machining point extrapolated')
+            self._drain(positions=False)
+
+    @staticmethod
+    def _end(msg: WrenchBatch) -> float:
+        """Time [s] of the last sample of a wrench batch."""
+        return stamp_to_seconds(msg.header.stamp) + (len(msg.force_x) - 1) * msg.sample_period
 
     # --- the stream ---------------------------------------------------------------------
 
@@ -227,6 +332,13 @@ class DynamicsNode(Node):
     def on_batch(self, msg: WrenchBatch) -> None:
         if self.model is None:
             return
+        if self._deferred or self._waits(msg):
+            self._deferred.append((msg, time.monotonic()))   # in order once it is ready
+            self._drain()
+            return
+        self._process(msg)
+
+    def _process(self, msg: WrenchBatch) -> None:
         n = len(msg.force_x)
         dt = float(msg.sample_period)
         reason = None
@@ -278,15 +390,19 @@ class DynamicsNode(Node):
                 integ.set_system(model.mass_matrix, model.velocity_matrix,
                                  model.stiffness_matrix)
                 self.integrators[dt] = integ
-            point = self.machining_point if self.machining_point is not None \
-                else model.mass_state.center_of_mass
+            if self.track is not None and len(self.track):
+                point = self.track.at(stamp + dt * np.arange(n))
+            elif self.machining_point is not None:
+                point = self.machining_point
+            else:
+                point = model.mass_state.center_of_mass
             load = model.generalized_force(force, torque, point)
             q, v, a = integ.step(load, first_interval)
         self.next_stamp = stamp + n * dt
         out = WorkpieceMotionBatch(sample_period=dt)
         out.header.stamp = msg.header.stamp
         out.header.frame_id = FIXTURE_FRAME
-        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (q[:, j].tolist() for j in range(6))
+        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (float_array(q[:, j]) for j in range(6))
         self.motion_pub.publish(out)
         if self.acc_position is not None:
             acc = dynamics.accelerometer_acceleration(self.acc_position,
@@ -295,7 +411,7 @@ class DynamicsNode(Node):
             pred = AccelBatch(sample_period=dt)
             pred.header.stamp = msg.header.stamp
             pred.header.frame_id = self.acc_frame
-            pred.accel_x, pred.accel_y, pred.accel_z = (acc[:, j].tolist() for j in range(3))
+            pred.accel_x, pred.accel_y, pred.accel_z = (float_array(acc[:, j]) for j in range(3))
             self.accel_pub.publish(pred)
         if self.diagnostics.level == WARN and 'rejected' in self.diagnostics.message:
             self.diagnostics.set(OK, 'wrench stream accepted again', log=False)
