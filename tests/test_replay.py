@@ -105,3 +105,28 @@ def test_truncated_bag_plays_up_to_the_damage(tmp_path):
     match = re.search(r'playing the (\d+) messages before the damage .* after bag time '
                       r'([\d.]+) s', lines[0])
     assert match and int(match.group(1)) > 100 and float(match.group(2)) > 0.5
+
+
+def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(tmp_path, monkeypatch):
+    """MRE5 through the nodes: the FE compliance of the part at start-up, in series with
+    the contacts (3.27), every sample predicted; the state equals the library's MRE5."""
+    from fixture_msgs.msg import FixtureState
+    from fixture_nodes.model import compliance
+    from fixture_nodes.model.config import load_config
+    from fixture_nodes.model.system import FixtureModel
+    from fixture_nodes.replay import _read_messages, find_sidecar, load_sidecar, resolve_config
+    monkeypatch.setenv('FIXTURE_CELL_CACHE', str(tmp_path / 'cache'))
+    bag = BAGS / 'stable'
+    r = replay(bag, out_dir=tmp_path / 'out', mre_level=5)
+    assert r.samples_out == r.samples_in > 5000
+    states = _read_messages(tmp_path / 'out', '/cell/fixture/state', FixtureState)
+    assert states
+    sidecar = find_sidecar(bag)
+    cfg = load_config(resolve_config(load_sidecar(sidecar)['config'], sidecar.parent))
+    k_w = compliance.initial_compliance(cfg).stiffness[0]      # from the disk cache now
+    first = states[0]
+    rigid = FixtureModel(cfg, clamp_forces=first.clamp_force)
+    mre5 = FixtureModel(cfg, clamp_forces=first.clamp_force, workpiece_stiffness=k_w)
+    np.testing.assert_allclose(first.stiffness_z, mre5.local_stiffness[:, 2], rtol=1e-6)
+    np.testing.assert_allclose(first.natural_frequencies, mre5.natural_frequencies, rtol=1e-6)
+    assert np.all(np.asarray(first.natural_frequencies) < rigid.natural_frequencies)

@@ -23,6 +23,14 @@ dynamics_node:
     max_gap: 0.05             # [s] longest stream gap bridged by interpolation
     position_wait: 0.05       # [s] a batch this far ahead of the tool positions waits for them
     hold_for_solve: false     # true: batches after a clamp/mass change wait for its solution
+    # Material-removal effects (thesis Section 5.5, Table 5.5): 0 none, 1 mass and moments
+    # of inertia, 2 + C.G. and frame, 3 + dM/dt, 4 + contact compliance (re-solved static
+    # model), 5 + workpiece FE compliance (gmsh + scikit-fem; seconds per level, cached).
+    mre_level: 4
+    fe_every_passes: 0            # MRE5: FE level every N passes (0: by removed fraction)
+    fe_removed_fraction_step: 0.1 # MRE5: FE level every 10 % of removed volume
+    fe_patch_radius: 0.005        # [m] MRE5: load/support patch of a contact
+    fe_mesh_size: 0.0             # [m] MRE5: largest element; 0: smallest part edge / 8
 
 stability_node:
   ros__parameters:

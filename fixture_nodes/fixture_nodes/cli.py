@@ -5,6 +5,7 @@ needs a running ROS graph unless it says so.
 """
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -16,7 +17,7 @@ from fixture_nodes.model.config import ConfigError, FixtureConfig, load_config
 from fixture_nodes.model.milling import MillingCondition, PRESETS
 from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.model.statics import StaticModelError
-from fixture_nodes.model.system import FixtureModel, harmonic_sweep, simulate_operation
+from fixture_nodes.model.system import FixtureModel, harmonic_sweep, MassState, simulate_operation
 from fixture_nodes.plotting import pyplot, save
 
 ANALYZE_SCHEMA = 'fixture-cell/analyze/1'
@@ -337,6 +338,134 @@ def cmd_toolpath(args: argparse.Namespace) -> int:
           f'{int(path.pass_index.max())} passes, {cut:.3f} m cutting at '
           f'{path.feed_rate * 1e3:.1f} mm/s, {path.time_from_start[-1]:.1f} s')
     return 0
+
+
+def _fe_options(args: argparse.Namespace):
+    from fixture_nodes.model.compliance import ComplianceError, FEOptions
+    try:
+        return FEOptions(mesh_size=args.mesh_size, patch_radius=args.patch_radius,
+                         order=args.order)
+    except ComplianceError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _load_path(text: str):
+    from fixture_nodes.model.toolpath import ToolPath
+    try:
+        return ToolPath.load(text)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f'{text}: {exc}') from None
+
+
+def cmd_compliance(args: argparse.Namespace) -> int:
+    from fixture_nodes.model import compliance as fe
+    from fixture_nodes.model import geometry as geo
+    config = load_config(args.config)
+    options = _fe_options(args)
+    try:
+        if args.path:
+            path = _load_path(args.path)
+            schedule, _ = geo.cached_schedule(config, path)
+            rows = fe.level_rows(schedule, args.every_passes, args.removed_fraction_step)
+            levels = fe.compliance_schedule(config, path, schedule, rows, options)
+        else:
+            schedule, levels = None, fe.initial_compliance(config, options)
+    except (fe.ComplianceError, geo.GeometryError) as exc:
+        print(f'fixture-cell: error: {exc}', file=sys.stderr)
+        return 1
+    names = [e.name for e in config.elements]
+    out = {'schema': 'fixture-cell/compliance/1', 'config': config.name,
+           'options': dataclasses.asdict(options), 'levels': []}
+    lines = [f'fixture: {config.name}; workpiece compliance by FE (thesis Section 5.4; '
+             f'gmsh + scikit-fem, {"linear" if options.order == 1 else "quadratic"} tets, '
+             f'patch radius {options.patch_radius * 1e3:g} mm)']
+    for row, frac, k, res in zip(levels.rows, levels.removed_fraction, levels.stiffness,
+                                 levels.results, strict=True):
+        state = (MassState(schedule.mass[row], schedule.center_of_mass[row],
+                           schedule.inertia[row]) if schedule is not None else None)
+        rigid = FixtureModel(config, mass_state=state)
+        flexible = FixtureModel(config, mass_state=state, workpiece_stiffness=k)
+        out['levels'].append({
+            'row': int(row), 'removed_fraction': float(frac), 'nodes': res.nodes,
+            'elements': res.elements, 'k_w_N_per_m': dict(zip(names, k.tolist(), strict=True)),
+            'natural_frequencies_rigid_Hz': rigid.natural_frequencies.tolist(),
+            'natural_frequencies_fe_Hz': flexible.natural_frequencies.tolist()})
+        lines += ['', f'level at row {row} ({frac:.1%} removed): {res.nodes} nodes, '
+                  f'{res.elements} tetrahedra, residual {res.residual:.1e}',
+                  f'  {"contact":<8}{"k_xw":>9}{"k_yw":>9}{"k_zw":>9}  [N/um]  '
+                  f'{"k_z contact":>12}']
+        contact = rigid.law.contact_stiffness(rigid.static.normal_force)
+        for name, kk, kc in zip(names, k, contact, strict=True):
+            lines.append(f'  {name:<8}' + ''.join(f'{v / 1e6:9.0f}' for v in kk)
+                         + f'  {"":6}  {kc[2] / 1e6:12.0f}')
+        lines.append('  natural frequencies [Hz] rigid part: '
+                     + ', '.join(f'{f:.1f}' for f in rigid.natural_frequencies))
+        lines.append('                       with k_w (MRE5): '
+                     + ', '.join(f'{f:.1f}' for f in flexible.natural_frequencies))
+    print(json.dumps(out, indent=2) if args.json else '\n'.join(lines))
+    return 0
+
+
+def cmd_mre(args: argparse.Namespace) -> int:
+    from fixture_nodes.model import compliance as fe
+    from fixture_nodes.model import mre
+    config = load_config(args.config)
+    if config.operation is None or 'accelerometer' not in config.sensors:
+        raise UsageError('the MRE comparison needs an operation and an accelerometer in the '
+                         'config')
+    path = _load_path(args.path)
+    passes = [int(p) for p in _floats(args.passes, None, '--passes')]
+    try:
+        table = mre.compare_levels(config, path, passes, duration=args.duration,
+                                   options=_fe_options(args), damping_ratio=args.damping_ratio)
+    except (fe.ComplianceError, ValueError) as exc:
+        print(f'fixture-cell: error: {exc}', file=sys.stderr)
+        return 1
+    err = table.error * 100
+    if args.json:
+        print(json.dumps({'schema': 'fixture-cell/mre/1', 'config': config.name,
+                          'passes': passes, 'rows': table.rows.tolist(),
+                          'removed_fraction': table.removed_fraction.tolist(),
+                          'truth_rms_m_s2': table.measured_rms.tolist(),
+                          'predicted_rms_m_s2': table.predicted_rms.tolist(),
+                          'mean_abs_error_percent': (table.mean_abs_error * 100).tolist()},
+                         indent=2))
+    else:
+        print(f'fixture: {config.name}; RMS acceleration at the accelerometer, truth '
+              f'simulation vs MRE0..MRE5 (form of thesis Table 5.5) [m/s^2], Diff [%]')
+        print(f'  {"removed":>8} {"axis":>4} {"truth":>7} '
+              + ' '.join(f'{"MRE" + str(k):>7} {"Diff":>6}' for k in range(6)))
+        for i, frac in enumerate(table.removed_fraction):
+            for j, axis in enumerate('xyz'):
+                print(f'  {frac:8.2%} {"a_" + axis:>4} {table.measured_rms[i, j]:7.2f} '
+                      + ' '.join(f'{table.predicted_rms[i, k, j]:7.2f} {err[i, k, j]:6.1f}'
+                                 for k in range(6)))
+        print('  mean |Diff| [%] per level (Fig. 5.7): '
+              + ', '.join(f'MRE{k} {v:.2f}' for k, v in
+                          enumerate(table.mean_abs_error.mean(axis=0) * 100)))
+    if args.plot:
+        plt = pyplot()
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for k in range(6):
+            ax.plot(table.removed_fraction * 100, table.mean_abs_error[:, k] * 100, 'o-',
+                    label=f'MRE{k}')
+        ax.set_xlabel('volume removed [%]')
+        ax.set_ylabel('mean |prediction error| [%]')
+        ax.legend()
+        fig.suptitle(f'{config.name}: prediction errors of MRE0-MRE5 (Fig. 5.7)')
+        save(fig, args.plot)
+        if not args.json:
+            print(f'wrote {args.plot}')
+    return 0
+
+
+def _add_fe_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--mesh-size', type=float, help='largest FE element [m] (default: '
+                        'an eighth of the smallest part edge)')
+    parser.add_argument('--patch-radius', type=float, default=0.005,
+                        help="radius [m] of a contact's FE load/support patch (default 0.005)")
+    parser.add_argument('--order', type=int, choices=[1, 2], default=1,
+                        help='FE element order: 1 linear (default), 2 quadratic tetrahedra')
 
 
 def cmd_geometry(args: argparse.Namespace) -> int:
@@ -790,6 +919,37 @@ def build_parser() -> argparse.ArgumentParser:
     geometry.add_argument('--cache-dir', help='schedule cache directory (default '
                           '$FIXTURE_CELL_CACHE or ~/.cache/fixture-cell)')
     geometry.set_defaults(func=cmd_geometry)
+
+    comp = sub.add_parser(
+        'compliance', help='workpiece compliance at the contacts by FE (thesis 5.4, MRE5)',
+        description='k_w of every contact and direction by FE unit loads (all contacts '
+                    'fixed but one), for the uncut part or at levels along a tool path, and '
+                    'the natural frequencies with and without it.')
+    comp.add_argument('config', metavar='CONFIG')
+    comp.add_argument('path', metavar='PATH', nargs='?',
+                      help='tool path file (fixture-cell toolpath); omitted: the uncut part')
+    comp.add_argument('--every-passes', type=int, help='a level every N passes')
+    comp.add_argument('--removed-fraction-step', type=float, default=0.1,
+                      help='a level every this fraction of removed volume (default 0.1)')
+    _add_fe_options(comp)
+    comp.add_argument('--json', action='store_true', help='machine-readable output')
+    comp.set_defaults(func=cmd_compliance)
+
+    mre_p = sub.add_parser(
+        'mre', help='MRE0..MRE5 against a truth simulation along a tool path (Table 5.5)',
+        description='At the middle of each given pass, simulate the truth (nonlinear contacts, '
+                    'FE compliance on a finer mesh) and predict with every material-removal '
+                    'level; print the RMS accelerations in the form of thesis Table 5.5.')
+    mre_p.add_argument('config', metavar='CONFIG')
+    mre_p.add_argument('path', metavar='PATH', help='tool path file (fixture-cell toolpath)')
+    mre_p.add_argument('--passes', required=True, help='pass numbers, e.g. 1,74,121,182,241')
+    mre_p.add_argument('--duration', type=float, default=0.1, help='RMS window [s]')
+    mre_p.add_argument('--damping-ratio', type=float, default=0.04,
+                       help='modal damping of truth and predictor (default 0.04)')
+    _add_fe_options(mre_p)
+    mre_p.add_argument('--plot', metavar='FILE.png', help='write the Fig. 5.7 plot')
+    mre_p.add_argument('--json', action='store_true', help='machine-readable output')
+    mre_p.set_defaults(func=cmd_mre)
 
     clamps = sub.add_parser(
         'clamps', help='minimum clamp forces per pass (thesis Ch. 7), PSO or ray search',

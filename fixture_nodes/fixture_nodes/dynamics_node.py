@@ -18,11 +18,19 @@ position waits for the positions (a fast replay delivers them late), unless they
 0.5 s or stay behind for 5 s.
 Without tool positions: the mass properties' machining point, the config's
 ``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
+
+``mre_level`` (thesis Section 5.5) chooses which effects of material removal the predictor
+includes, 0 (none) to 5 (all, with the workpiece's FE compliance). At MRE5 the compliance
+of the uncut part is computed at start-up, and that of the part along ``/cell/tool/path``
+(every ``fe_every_passes`` passes or ``fe_removed_fraction_step`` of removed volume) in a
+worker thread; each level applies once the part has lost that much volume. Results are
+cached on disk by geometry hash.
 """
 
 from __future__ import annotations
 
 from collections import deque
+import math
 import threading
 import time
 
@@ -37,7 +45,8 @@ from fixture_msgs.msg import (
     WorkpieceMotionBatch,
     WrenchBatch,
 )
-from fixture_nodes.model import dynamics
+from fixture_msgs.msg import ToolPath as ToolPathMsg
+from fixture_nodes.model import compliance, dynamics, mre
 from fixture_nodes.model.milling import MachiningPointTrack, MillingCondition
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, MassState
@@ -58,6 +67,7 @@ from fixture_nodes.ros_util import (
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
+    toolpath_from_msg,
     WARN,
 )
 
@@ -90,7 +100,25 @@ class DynamicsNode(CellNode):
             self, 'hold_for_solve', False, 'wrench batches stamped after a clamp or mass '
             'change wait for its static solution (exact replays); false: the stream goes on '
             'with the previous matrices until the new ones are ready (live, lowest latency)')
+        self.mre_level = declare(self, 'mre_level', 4, 'material-removal effects in the '
+                                 'predictor, thesis Table 5.5: 0 none .. 4 all but the '
+                                 'workpiece compliance, 5 with the FE compliance',
+                                 low=0, high=5, read_only=True)
+        self.fe_every_passes = declare(self, 'fe_every_passes', 0, 'MRE5: recompute the FE '
+                                       'compliance every N passes (0: by removed fraction)',
+                                       low=0, high=100000, read_only=True)
+        self.fe_fraction_step = declare(self, 'fe_removed_fraction_step', 0.1, 'MRE5: '
+                                        'recompute the FE compliance every this fraction of '
+                                        'removed volume (0: off)', low=0.0, high=0.99,
+                                        read_only=True)
+        self.fe_patch_radius = declare(self, 'fe_patch_radius', 0.005, 'MRE5: radius [m] of '
+                                       'the FE load/support patch of a contact', low=1e-4,
+                                       high=0.1, read_only=True)
+        self.fe_mesh_size = declare(self, 'fe_mesh_size', 0.0, 'MRE5: largest FE element '
+                                    '[m]; 0: an eighth of the smallest part edge',
+                                    low=0.0, high=1.0, read_only=True)
         on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
+        self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
         self.model = None
@@ -127,6 +155,10 @@ class DynamicsNode(CellNode):
         self.clamp_names = [e.name for e in cfg.clamps]
         self.clamp_forces = np.array([e.force for e in cfg.clamps], dtype=float)
         self.mass_state = MassState.initial(cfg)
+        self.initial_state = self.mass_state
+        if self.mre_level == 5 and not self._initial_compliance():
+            self.config = None
+            return
 
         self.motion_pub = self.create_publisher(WorkpieceMotionBatch,
                                                 '/cell/workpiece/motion_batch', STREAM)
@@ -142,6 +174,8 @@ class DynamicsNode(CellNode):
             self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
                                      LOSSLESS)
             self.create_timer(0.05, self._release_deferred)
+        if self.mre_level == 5:
+            self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
                                  LOSSLESS)
         self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
@@ -154,6 +188,55 @@ class DynamicsNode(CellNode):
         with self._lock:                # the worker must not publish on a destroyed node
             self._closing = True
         super().destroy_node()
+
+    # --- workpiece compliance (MRE5) -----------------------------------------------------
+
+    def _fe_options(self) -> compliance.FEOptions:
+        return compliance.FEOptions(mesh_size=self.fe_mesh_size or None,
+                                    patch_radius=self.fe_patch_radius)
+
+    def _initial_compliance(self) -> bool:
+        try:
+            self.compliance = compliance.initial_compliance(self.config, self._fe_options())
+        except compliance.ComplianceError as exc:
+            self.diagnostics.set(ERROR, f'MRE5: FE compliance of the uncut part failed: {exc}')
+            return False
+        k = self.compliance.stiffness[0]
+        self.diagnostics.set(OK, f'MRE5: FE compliance of the uncut part, k_w '
+                             f'{k.min() / 1e6:.0f}-{k.max() / 1e6:.0f} N/um')
+        return True
+
+    def on_path(self, msg: ToolPathMsg) -> None:
+        try:
+            path = toolpath_from_msg(msg)
+        except ValueError as exc:
+            self.diagnostics.set(WARN, f'MRE5: tool path ignored: {exc}')
+            return
+        threading.Thread(target=self._path_compliance, args=(path,), daemon=True).start()
+
+    def _path_compliance(self, path) -> None:
+        try:
+            levels = compliance.compliance_for_path(
+                self.config, path, self.fe_every_passes or None, self.fe_fraction_step or None,
+                self._fe_options())
+        except Exception as exc:        # keep the node and the previous levels
+            self.diagnostics.set(ERROR, f'MRE5: FE compliance along {path.operation_id!r} '
+                                 f'failed, keeping the previous levels: {exc}')
+            return
+        with self._lock:
+            if self._closing:
+                return
+            self.compliance = levels
+        self.diagnostics.set(OK, f'MRE5: FE compliance at {len(levels.rows)} levels of '
+                             f'{path.operation_id!r} (removed fractions '
+                             f'{", ".join(f"{f:.2f}" for f in levels.removed_fraction)})')
+        self.request_solve()
+
+    def _workpiece_stiffness(self, mass_state: MassState):
+        if self.compliance is None:
+            return math.inf
+        removed = 1.0 - mass_state.mass / self.initial_state.mass
+        return self.compliance.at_fraction(removed)
 
     # --- re-solving the static model ----------------------------------------------------
 
@@ -192,7 +275,9 @@ class DynamicsNode(CellNode):
         try:
             previous = self.model.static if self.model is not None else None
             model = FixtureModel(self.config, clamp_forces=clamp_forces, mass_state=mass_state,
-                                 damping_ratio=damping, warm_start=previous)
+                                 damping_ratio=damping, warm_start=previous,
+                                 mre_level=self.mre_level, initial_state=self.initial_state,
+                                 workpiece_stiffness=self._workpiece_stiffness(mass_state))
         except (StaticModelError, ValueError) as exc:
             self.diagnostics.set(ERROR, f'static model failed, keeping the previous solution: '
                                  f'{exc}')
@@ -207,7 +292,8 @@ class DynamicsNode(CellNode):
             self.state_pub.publish(fixture_state_msg(model, self.get_clock().now().to_msg()))
         f = model.natural_frequencies
         self.diagnostics.set(OK, f'static solution: residual {model.static.residual:.1e} N, '
-                             f'lowest natural frequency {f[0]:.1f} Hz',
+                             f'lowest natural frequency {f[0]:.1f} Hz, MRE{model.mre_level} '
+                             f'({mre.MRE_LEVELS[model.mre_level]})',
                              natural_frequencies_Hz=np.round(f, 2).tolist(),
                              clamp_forces_N=np.round(model.clamp_forces, 1).tolist(),
                              mass_kg=round(model.mass_state.mass, 4))

@@ -108,9 +108,10 @@ def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
 def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
            timeout: float = 300.0, progress=None, log_level: str = 'fatal',
-           nodes=MONITORING) -> ReplayResult:
+           nodes=MONITORING, mre_level: int | None = None) -> ReplayResult:
     """Replay ``bag`` through the node suite; see the module docstring. The nodes log at
-    ``log_level`` (default: only fatal; their diagnostics are recorded and reported)."""
+    ``log_level`` (default: only fatal; their diagnostics are recorded and reported).
+    ``mre_level`` overrides the dynamics node's (thesis Table 5.5; 5: FE compliance)."""
     bag = pathlib.Path(bag)
     sidecar = find_sidecar(bag)
     if config is None:
@@ -128,6 +129,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     overrides = {'dynamics': {'hold_for_solve': True}, 'geometry': {'mesh_period': 0.0}}
     if criterion:
         overrides['stability'] = {'criterion': criterion}
+    if mre_level is not None:
+        overrides['dynamics']['mre_level'] = int(mre_level)
     cell = Cell(str(config), nodes, context=context, overrides=overrides)
     scratch = None
     if out_dir is None:
@@ -410,6 +413,9 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
     parser.add_argument('--tolerance', type=float, default=0.02,
                         help='allowed difference of event times [s] (default 0.02)')
     parser.add_argument('--plots', metavar='DIR', help='write the plots here')
+    parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
+                        help='material-removal effects in the predictor (thesis Table 5.5; '
+                        '5: with the FE workpiece compliance); default: cell_params.yaml')
     parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
     args = parser.parse_args(argv)
     failed = 0
@@ -420,7 +426,8 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
             print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
             return 2
         try:
-            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal')
+            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal',
+                            mre_level=args.mre_level)
         except (OSError, ValueError) as exc:
             print(f'{prog}: error: {exc}', file=sys.stderr)
             return 2
@@ -462,12 +469,14 @@ def demo_main(argv: list[str] | None = None, prog: str = 'fixture-cell demo') ->
     parser.add_argument('--config', help='fixture config for --bag without a sidecar')
     parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
                         help='directory for the recorded outputs and the plots')
+    parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
+                        help='material-removal effects in the predictor (thesis Table 5.5)')
     parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
     args = parser.parse_args(argv)
     bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
     out = pathlib.Path(args.out)
     result = replay(bag, args.config, out_dir=out / 'outputs',
-                    log_level='info' if args.verbose else 'fatal')
+                    log_level='info' if args.verbose else 'fatal', mre_level=args.mre_level)
     print(format_report(result))
     for path in write_plots(result, out):
         print(f'  wrote {path}')

@@ -35,7 +35,7 @@ from scipy.sparse.linalg import splu
 from fixture_nodes.model.config import FixtureConfig, Material
 from fixture_nodes.model.kinematics import contact_frame
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2          # 2: element deletion on the uncut mesh
 _GMSH_LOCK = threading.Lock()       # gmsh is one global, non-reentrant library state
 
 
@@ -47,7 +47,7 @@ class ComplianceError(ValueError):
 class FEOptions:
     """Mesh and discretisation of the FE compliance.
 
-    ``mesh_size`` [m]: largest element size (default: a quarter of the part's smallest
+    ``mesh_size`` [m]: largest element size (default: an eighth of the part's smallest
     bounding-box edge); ``refine_size`` [m]: element size on the contact patches (default:
     a quarter of the patch radius); ``patch_radius`` [m]: radius of a contact's load/support patch;
     ``order``: 1 (linear) or 2 (quadratic) tetrahedra.
@@ -202,9 +202,9 @@ def tetra_mesh(vertices: np.ndarray, faces: np.ndarray, refine_points: np.ndarra
 
     The surface is first cleaned of needles (:func:`delaunay_flips`) and refined
     (:func:`refine_surface`) to the size field of :func:`size_field`; gmsh then fills
-    the volume with the same field (HXT; its Delaunay mesher stalls on the needles that
-    remain), keeping the surface triangles as they are: a CAD reparametrisation of the
-    surface breaks on the slivers that boolean operations leave on machined parts.
+    the volume with the same field, keeping the surface triangles as they are. Meant for
+    clean surfaces (the config's uncut shape): the slivers that boolean operations leave
+    on machined parts stall or crash the 3-D meshers, hence :func:`remaining_mesh`.
     """
     import gmsh
     refine_points = np.asarray(refine_points, dtype=float).reshape(-1, 3)
@@ -240,7 +240,7 @@ def tetra_mesh(vertices: np.ndarray, faces: np.ndarray, refine_points: np.ndarra
             for name in ('MeshSizeExtendFromBoundary', 'MeshSizeFromPoints',
                          'MeshSizeFromCurvature'):
                 gmsh.option.setNumber(f'Mesh.{name}', 0)
-            gmsh.option.setNumber('Mesh.Algorithm3D', 10)
+            gmsh.option.setNumber('Mesh.Algorithm3D', 1)        # Delaunay, deterministic
             gmsh.model.mesh.generate(3)
             tags, coords, _ = gmsh.model.mesh.getNodes()
             _, tet_nodes = gmsh.model.mesh.getElementsByType(4)
@@ -339,7 +339,8 @@ def restrained_stiffness(mesh: TetMesh, material: Material, positions: np.ndarra
         free = np.setdiff1d(np.arange(basis.N), dofs)
         kff = stiff[free][:, free].tocsc()
         try:
-            lu = splu(kff)
+            # K is symmetric: a symmetric ordering halves the fill and the time.
+            lu = splu(kff, permc_spec='MMD_AT_PLUS_A', options={'SymmetricMode': True})
         except RuntimeError as exc:
             raise ComplianceError(f'{names[i]}: the other contacts do not restrain the '
                                   f'workpiece ({exc})') from exc
@@ -411,15 +412,13 @@ def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None
                     return result
         except (OSError, ValueError, KeyError):
             pass                                   # unreadable: recompute and overwrite
-    lo, hi = vertices.min(axis=0), vertices.max(axis=0)
-    mesh_size = options.mesh_size or float(np.min(hi - lo)) / 4.0
-    refine = options.refine_size or options.patch_radius / 4.0
-    tets = tetra_mesh(vertices, faces, config.positions, mesh_size, refine,
-                      options.patch_radius)
+    from fixture_nodes.model.geometry import initial_solid
+    tets = remaining_mesh(initial_mesh(config, options), solid, initial_solid(config))
     volume = float(solid.volume())
-    if abs(tets.volume - volume) > 1e-3 * volume:
+    if abs(tets.volume - volume) > MAX_VOLUME_ERROR * volume:
         raise ComplianceError(f'the FE mesh volume {tets.volume * 1e6:.3f} cm^3 differs from '
-                              f'the solid volume {volume * 1e6:.3f} cm^3 by more than 0.1 %')
+                              f'the solid volume {volume * 1e6:.3f} cm^3 by more than '
+                              f'{MAX_VOLUME_ERROR:.0%}: make fe mesh_size smaller')
     k_w, residual = restrained_stiffness(tets, config.workpiece.material, config.positions,
                                          config.normals, options.patch_radius, options.order,
                                          [e.name for e in config.elements])
@@ -433,6 +432,81 @@ def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None
                  residual=residual)
         os.replace(tmp, file)
     return result
+
+
+MAX_VOLUME_ERROR = 0.1      # element deletion: mesh volume vs solid volume
+_BASE_MESHES: dict[str, TetMesh] = {}
+
+
+def initial_mesh(config: FixtureConfig, options: FEOptions) -> TetMesh:
+    """Tetrahedral mesh of the uncut workpiece, refined at the contacts (cached per
+    geometry and options). Its surface is the config's clean shape, not a boolean result."""
+    from fixture_nodes.model.geometry import initial_solid
+    mesh = initial_solid(config).to_mesh64()
+    vertices = np.ascontiguousarray(np.asarray(mesh.vert_properties, dtype=float)[:, :3])
+    faces = np.asarray(mesh.tri_verts, dtype=np.int64)
+    key = geometry_key(vertices, faces, config, options)
+    if key not in _BASE_MESHES:
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+        mesh_size = options.mesh_size or float(np.min(hi - lo)) / 8.0
+        refine = options.refine_size or options.patch_radius / 4.0
+        tets = tetra_mesh(vertices, faces, config.positions, mesh_size, refine,
+                          options.patch_radius)
+        volume = float(initial_solid(config).volume())
+        if abs(tets.volume - volume) > 1e-6 * volume:
+            raise ComplianceError(f'the FE mesh of the uncut part has volume '
+                                  f'{tets.volume * 1e6:.3f} cm^3, the part {volume * 1e6:.3f}')
+        if len(_BASE_MESHES) >= 8:
+            _BASE_MESHES.pop(next(iter(_BASE_MESHES)))
+        _BASE_MESHES[key] = tets
+    return _BASE_MESHES[key]
+
+
+def remaining_mesh(base: TetMesh, solid, initial=None) -> TetMesh:
+    """Element deletion (the element "death" of commercial FE codes for machining): the
+    tetrahedra of the uncut mesh whose centroid lies inside the current ``solid``, in the
+    largest face-connected piece. The cut surfaces are staircased to the element size; the
+    mesh stays the uncut part's, so no remeshing of boolean results is ever needed."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    import trimesh
+    mesh = solid.to_mesh64()
+    surface = trimesh.Trimesh(np.asarray(mesh.vert_properties, dtype=float)[:, :3],
+                              np.asarray(mesh.tri_verts), process=False)
+    centroid = base.points[base.tets].mean(axis=1)
+    lo, hi = surface.bounds
+    inside = np.all((centroid >= lo) & (centroid <= hi), axis=1)
+    if initial is not None:
+        # Only elements near the removed material need the (slow) ray test.
+        removed = initial - solid
+        if removed.is_empty():
+            candidates = np.zeros(len(centroid), dtype=bool)
+        else:
+            box = np.asarray(removed.bounding_box(), dtype=float)
+            reach = np.max(np.linalg.norm(base.points[base.tets] - centroid[:, None], axis=2))
+            candidates = np.all((centroid >= box[:3] - reach) & (centroid <= box[3:] + reach),
+                                axis=1)
+        idx = np.flatnonzero(inside & candidates)
+    else:
+        idx = np.flatnonzero(inside)
+    inside[idx] = surface.contains(centroid[idx])
+    tets = base.tets[inside]
+    if len(tets) == 0:
+        raise ComplianceError('no element of the FE mesh is left inside the cut workpiece')
+    # Face-connected pieces: two tetrahedra sharing three nodes.
+    faces = np.sort(tets[:, [[1, 2, 3], [0, 2, 3], [0, 1, 3], [0, 1, 2]]], axis=2)
+    faces = faces.reshape(-1, 3)
+    owner = np.repeat(np.arange(len(tets)), 4)
+    order = np.lexsort(faces.T[::-1])
+    same = np.all(faces[order][1:] == faces[order][:-1], axis=1)
+    a, b = owner[order][:-1][same], owner[order][1:][same]
+    graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(tets), len(tets)))
+    _, label = connected_components(graph, directed=False)
+    tets = tets[label == np.bincount(label).argmax()]
+    used = np.unique(tets)
+    remap = np.full(len(base.points), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    return TetMesh(base.points[used], remap[tets])
 
 
 def _remember(result: Compliance) -> None:
@@ -477,6 +551,13 @@ class ComplianceSchedule:
         i = max(0, int(np.searchsorted(self.rows, row, side='right')) - 1)
         return self.stiffness[i]
 
+    def at_fraction(self, removed_fraction: float) -> np.ndarray:
+        """k_w (n, 3) [N/m] for a part with this removed volume fraction: the last level
+        removed no more than that (1e-6 slack)."""
+        i = int(np.searchsorted(self.removed_fraction, removed_fraction + 1e-6,
+                                side='right')) - 1
+        return self.stiffness[max(0, i)]
+
 
 def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[int],
                         options: FEOptions | None = None, cache_dir=None,
@@ -493,3 +574,23 @@ def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[in
                     for r in rows)
     return ComplianceSchedule(np.array(rows), np.asarray(schedule.removed_fraction)[rows],
                               np.stack([r.stiffness for r in results]), results)
+
+
+def initial_compliance(config: FixtureConfig, options: FEOptions | None = None,
+                       cache_dir=None) -> ComplianceSchedule:
+    """The one-level schedule of the uncut workpiece."""
+    from fixture_nodes.model.geometry import initial_solid
+    result = workpiece_compliance(config, initial_solid(config), options, cache_dir)
+    return ComplianceSchedule(np.array([0]), np.array([0.0]), result.stiffness[None],
+                              (result,))
+
+
+def compliance_for_path(config: FixtureConfig, path, every_passes: int | None = None,
+                        removed_fraction_step: float | None = 0.1,
+                        options: FEOptions | None = None, cache_dir=None,
+                        increment: float | None = None) -> ComplianceSchedule:
+    """The FE compliance along a tool path at the levels of :func:`level_rows`."""
+    from fixture_nodes.model.geometry import cached_schedule
+    schedule, _ = cached_schedule(config, path, increment, cache_dir=cache_dir or None)
+    rows = level_rows(schedule, every_passes, removed_fraction_step)
+    return compliance_schedule(config, path, schedule, rows, options, cache_dir, increment)
