@@ -25,6 +25,7 @@ bench: setup
 	@$(ENV) python bench/bench_replay.py
 	@$(ENV) python bench/bench_clamps.py
 	@$(ENV) python bench/bench_study.py
+	@$(ENV) python bench/bench_compliance.py
 
 lint: setup
 	@$(ENV) ruff check .

@@ -164,3 +164,49 @@ def test_mre_levels_ordered_as_table_5_5_against_a_truth(tmp_path):
     err = table.mean_abs_error
     assert np.all(err[:, 5] == err.min(axis=1))           # MRE5 best at every point
     assert err[-1, 0] > 2 * err[0, 0]                     # MRE0 worse as material goes
+
+
+def test_compliance_and_mre_cli(tmp_path, capsys, monkeypatch):
+    import json
+
+    from fixture_nodes.cli import main
+    monkeypatch.setenv('FIXTURE_CELL_CACHE', str(tmp_path / 'cache'))
+    ch5 = str(CONFIG / 'deng2006_ch5.yaml')
+    assert main(['compliance', ch5, '--json', '--patch-radius', '0.008']) == 0
+    out = json.loads(capsys.readouterr().out)
+    (level,) = out['levels']
+    assert level['removed_fraction'] == 0.0 and set(level['k_w_N_per_m']) >= {'L1', 'C2'}
+    assert all(fe < rigid for fe, rigid in zip(level['natural_frequencies_fe_Hz'],
+                                               level['natural_frequencies_rigid_Hz'],
+                                               strict=True))
+    path = tmp_path / 'pocket.yaml'
+    assert main(['toolpath', 'pocket', '--config', ch5, '--out', str(path), '--size',
+                 '0.0889,0.1143', '--depth', '0.00508', '--level-depth', '0.00254']) == 0
+    capsys.readouterr()
+    assert main(['mre', ch5, str(path), '--passes', '999']) == 1
+    assert 'pass 999 removes no material' in capsys.readouterr().err
+    assert main(['compliance', ch5, '--patch-radius', '-1']) == 2
+
+
+def test_points_inside_agrees_with_the_winding_number():
+    """The element-deletion inside test (ray parity on a grid) against the generalised
+    winding number (solid angles) on a machined part."""
+    cfg = load_config(CONFIG / 'deng2006_ch5.yaml')
+    path = toolpath.pocketing(cfg, np.zeros(2), np.array([0.0889, 0.1143]), 0.0127, 0.00254,
+                              0.0127)
+    schedule, solid = geometry.build_schedule(cfg, path, keep_solid=True)
+    mesh = solid.to_mesh64()
+    v, f = np.asarray(mesh.vert_properties)[:, :3], np.asarray(mesh.tri_verts)
+    rng = np.random.default_rng(1)
+    pts = rng.uniform(v.min(axis=0) - 0.005, v.max(axis=0) + 0.005, size=(2000, 3))
+    r = v[f][None, :, :, :] - pts[:, None, None, :]            # (P, T, 3, 3)
+    length = np.linalg.norm(r, axis=3)
+    num = np.einsum('ptj,ptj->pt', r[:, :, 0], np.cross(r[:, :, 1], r[:, :, 2]))
+    den = (length[..., 0] * length[..., 1] * length[..., 2]
+           + np.einsum('ptj,ptj->pt', r[:, :, 0], r[:, :, 1]) * length[..., 2]
+           + np.einsum('ptj,ptj->pt', r[:, :, 1], r[:, :, 2]) * length[..., 0]
+           + np.einsum('ptj,ptj->pt', r[:, :, 2], r[:, :, 0]) * length[..., 1])
+    winding = 2 * np.arctan2(num, den).sum(axis=1) / (4 * np.pi)
+    inside = compliance.points_inside(pts, v, f)
+    np.testing.assert_array_equal(inside, winding > 0.5)
+    assert 0.2 < inside.mean() < 0.9 and schedule.removed_fraction[-1] > 0.05

@@ -119,6 +119,7 @@ class DynamicsNode(CellNode):
                                     low=0.0, high=1.0, read_only=True)
         on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
+        self._fe_thread = None
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
         self.model = None
@@ -187,6 +188,10 @@ class DynamicsNode(CellNode):
     def destroy_node(self) -> None:
         with self._lock:                # the worker must not publish on a destroyed node
             self._closing = True
+        # An FE level in progress finishes (seconds); the rest are cancelled. A thread left
+        # running into interpreter shutdown crashes it inside the native libraries.
+        if self._fe_thread is not None:
+            self._fe_thread.join(timeout=120.0)
         super().destroy_node()
 
     # --- workpiece compliance (MRE5) -----------------------------------------------------
@@ -212,13 +217,19 @@ class DynamicsNode(CellNode):
         except ValueError as exc:
             self.diagnostics.set(WARN, f'MRE5: tool path ignored: {exc}')
             return
-        threading.Thread(target=self._path_compliance, args=(path,), daemon=True).start()
+        if self._fe_thread is not None and self._fe_thread.is_alive():
+            self._fe_thread.join()      # one FE computation at a time (gmsh is global)
+        self._fe_thread = threading.Thread(target=self._path_compliance, args=(path,),
+                                           daemon=True)
+        self._fe_thread.start()
 
     def _path_compliance(self, path) -> None:
         try:
             levels = compliance.compliance_for_path(
                 self.config, path, self.fe_every_passes or None, self.fe_fraction_step or None,
-                self._fe_options())
+                self._fe_options(), cancel=lambda: self._closing)
+        except compliance.Cancelled:
+            return
         except Exception as exc:        # keep the node and the previous levels
             self.diagnostics.set(ERROR, f'MRE5: FE compliance along {path.operation_id!r} '
                                  f'failed, keeping the previous levels: {exc}')

@@ -125,6 +125,13 @@ class GeometryNode(CellNode):
 
     # --- tool path -> schedule ---------------------------------------------------------
 
+    def destroy_node(self) -> None:
+        # Worker threads left running into interpreter shutdown crash it inside manifold3d.
+        for thread in (self._build_thread, self._mesh_thread):
+            if thread is not None:
+                thread.join(timeout=60.0)
+        super().destroy_node()
+
     def on_path(self, msg: ToolPathMsg) -> None:
         if self.config is None:
             return

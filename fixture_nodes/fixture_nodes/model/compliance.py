@@ -43,6 +43,10 @@ class ComplianceError(ValueError):
     """The FE compliance cannot be computed (no mesh, an unrestrained part, ...)."""
 
 
+class Cancelled(Exception):
+    """A compliance schedule given up because its ``cancel`` callback said so."""
+
+
 @dataclasses.dataclass(frozen=True)
 class FEOptions:
     """Mesh and discretisation of the FE compliance.
@@ -462,6 +466,57 @@ def initial_mesh(config: FixtureConfig, options: FEOptions) -> TetMesh:
     return _BASE_MESHES[key]
 
 
+def points_inside(points: np.ndarray, vertices: np.ndarray, faces: np.ndarray,
+                  cells: int = 64) -> np.ndarray:
+    """Which ``points`` (N, 3) lie inside the closed surface (vertices, faces): parity of
+    the crossings of a ray along +Z, with the triangles binned on an XY grid of
+    ``cells`` x ``cells`` so each point is tested against the few above and below it.
+    The points are moved by 1e-9 of the box in XY (a generic ray: no edge or vertex
+    hits)."""
+    points = np.asarray(points, dtype=float)
+    tri = np.asarray(vertices, dtype=float)[np.asarray(faces)]
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+    lo, hi = tri.reshape(-1, 3).min(axis=0), tri.reshape(-1, 3).max(axis=0)
+    span = np.maximum(hi[:2] - lo[:2], 1e-12)
+    keep = np.abs(det) > 1e-18 * span.prod()          # vertical faces never cross the ray
+    a, b, c, det = a[keep], b[keep], c[keep], det[keep]
+    tlo = np.minimum(np.minimum(a, b), c)[:, :2]
+    thi = np.maximum(np.maximum(a, b), c)[:, :2]
+    size = span / cells
+    i0 = np.clip(((tlo - lo[:2]) / size).astype(int), 0, cells - 1)
+    i1 = np.clip(((thi - lo[:2]) / size).astype(int), 0, cells - 1)
+    # Triangle -> every grid cell its XY box covers.
+    nx, ny = i1[:, 0] - i0[:, 0] + 1, i1[:, 1] - i0[:, 1] + 1
+    count = nx * ny
+    owner = np.repeat(np.arange(len(count)), count)
+    local = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    cx = i0[owner, 0] + local % nx[owner]
+    cy = i0[owner, 1] + local // nx[owner]
+    cell = cx * cells + cy
+    order = np.argsort(cell, kind='stable')
+    cell, owner = cell[order], owner[order]
+    start = np.searchsorted(cell, np.arange(cells * cells))
+    stop = np.searchsorted(cell, np.arange(cells * cells), side='right')
+    p = points[:, :2] + 1e-9 * span * np.array([0.6180339887, 0.4142135624])
+    pc = np.clip(((p - lo[:2]) / size).astype(int), 0, cells - 1)
+    pcell = pc[:, 0] * cells + pc[:, 1]
+    n = stop[pcell] - start[pcell]
+    pid = np.repeat(np.arange(len(points)), n)
+    local = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
+    tid = owner[start[pcell][pid] + local]
+    # Barycentric coordinates of the point's XY in each candidate triangle.
+    px, py = p[pid, 0], p[pid, 1]
+    ta, tb, tc, td = a[tid], b[tid], c[tid], det[tid]
+    l1 = ((tb[:, 0] - px) * (tc[:, 1] - py) - (tc[:, 0] - px) * (tb[:, 1] - py)) / td
+    l2 = ((tc[:, 0] - px) * (ta[:, 1] - py) - (ta[:, 0] - px) * (tc[:, 1] - py)) / td
+    l3 = 1.0 - l1 - l2
+    hit = (l1 >= 0) & (l2 >= 0) & (l3 >= 0)
+    z = l1 * ta[:, 2] + l2 * tb[:, 2] + l3 * tc[:, 2]
+    above = hit & (z > points[pid, 2])
+    return np.bincount(pid[above], minlength=len(points)) % 2 == 1
+
+
 def remaining_mesh(base: TetMesh, solid, initial=None) -> TetMesh:
     """Element deletion (the element "death" of commercial FE codes for machining): the
     tetrahedra of the uncut mesh whose centroid lies inside the current ``solid``, in the
@@ -489,7 +544,7 @@ def remaining_mesh(base: TetMesh, solid, initial=None) -> TetMesh:
         idx = np.flatnonzero(inside & candidates)
     else:
         idx = np.flatnonzero(inside)
-    inside[idx] = surface.contains(centroid[idx])
+    inside[idx] = points_inside(centroid[idx], surface.vertices, surface.faces)
     tets = base.tets[inside]
     if len(tets) == 0:
         raise ComplianceError('no element of the FE mesh is left inside the cut workpiece')
@@ -561,17 +616,22 @@ class ComplianceSchedule:
 
 def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[int],
                         options: FEOptions | None = None, cache_dir=None,
-                        increment: float | None = None) -> ComplianceSchedule:
+                        increment: float | None = None, cancel=None) -> ComplianceSchedule:
     """FE compliance of the workpiece at the given rows of ``schedule`` (the tool path's
-    geometry schedule, built with the same ``increment``)."""
+    geometry schedule, built with the same ``increment``). ``cancel()`` returning true
+    between levels raises :class:`Cancelled` (a node shutting down)."""
     from fixture_nodes.model.geometry import build_schedule
     rows = sorted({int(r) for r in rows})
     if not rows or rows[0] != 0:
         rows = [0, *rows]
     _, solids = build_schedule(config, path, increment, check_fixture=False,
                                solids_at=frozenset(rows))
-    results = tuple(workpiece_compliance(config, solids[r], options, cache_dir)
-                    for r in rows)
+    results = []
+    for r in rows:
+        if cancel is not None and cancel():
+            raise Cancelled('compliance schedule cancelled')
+        results.append(workpiece_compliance(config, solids[r], options, cache_dir))
+    results = tuple(results)
     return ComplianceSchedule(np.array(rows), np.asarray(schedule.removed_fraction)[rows],
                               np.stack([r.stiffness for r in results]), results)
 
@@ -588,9 +648,10 @@ def initial_compliance(config: FixtureConfig, options: FEOptions | None = None,
 def compliance_for_path(config: FixtureConfig, path, every_passes: int | None = None,
                         removed_fraction_step: float | None = 0.1,
                         options: FEOptions | None = None, cache_dir=None,
-                        increment: float | None = None) -> ComplianceSchedule:
+                        increment: float | None = None, cancel=None) -> ComplianceSchedule:
     """The FE compliance along a tool path at the levels of :func:`level_rows`."""
     from fixture_nodes.model.geometry import cached_schedule
     schedule, _ = cached_schedule(config, path, increment, cache_dir=cache_dir or None)
     rows = level_rows(schedule, every_passes, removed_fraction_step)
-    return compliance_schedule(config, path, schedule, rows, options, cache_dir, increment)
+    return compliance_schedule(config, path, schedule, rows, options, cache_dir, increment,
+                               cancel)

@@ -178,20 +178,29 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         if k % 3 == 2:
             z0[j] = min(max(z0[j], 1e-3), bounds[j][1])
 
-    result = optimize.minimize(
-        objective, z0, jac=True, method='SLSQP', bounds=bounds,
-        constraints=[{'type': 'eq', 'fun': lambda z: a_free @ z + b, 'jac': lambda z: a_free},
-                     {'type': 'ineq', 'fun': cone, 'jac': cone_jac}],
-        options={'ftol': 1e-12, 'maxiter': 500})
-    forces = unpack(result.x).copy() * s
     applied = float(np.linalg.norm(weight) + clamp_forces.sum())
-    residual = float(np.linalg.norm(configuration @ forces + wrench))
-    f = forces.reshape(-1, 3)
-    q_norm = np.hypot(f[:, 0], f[:, 1])
-    cone_violation = q_norm - mu * f[:, 2]
     tol = 1e-6 * max(applied, 1.0)
-    ok = (residual <= RESIDUAL_TOLERANCE * max(applied, 1.0) and np.all(f[:, 2] >= -tol)
-          and np.all(cone_violation <= tol))
+    start = z0
+    for attempt in range(2):
+        result = optimize.minimize(
+            objective, start, jac=True, method='SLSQP', bounds=bounds,
+            constraints=[{'type': 'eq', 'fun': lambda z: a_free @ z + b,
+                          'jac': lambda z: a_free},
+                         {'type': 'ineq', 'fun': cone, 'jac': cone_jac}],
+            options={'ftol': 1e-12, 'maxiter': 500})
+        forces = unpack(result.x).copy() * s
+        residual = float(np.linalg.norm(configuration @ forces + wrench))
+        f = forces.reshape(-1, 3)
+        q_norm = np.hypot(f[:, 0], f[:, 1])
+        cone_violation = q_norm - mu * f[:, 2]
+        ok = (residual <= RESIDUAL_TOLERANCE * max(applied, 1.0) and np.all(f[:, 2] >= -tol)
+              and np.all(cone_violation <= tol))
+        # SLSQP sometimes stops in equilibrium with a contact a hair outside its friction
+        # cone (contacts sit on the cone here); one restart from that point finishes it.
+        if ok or attempt or residual > RESIDUAL_TOLERANCE * max(applied, 1.0) \
+                or cone_violation.max() > 1e-3 * max(applied, 1.0):
+            break
+        start = result.x
     if not ok:
         raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
                                          law, names, result, residual, applied))
