@@ -31,7 +31,7 @@ def result(results, name):
 
 
 @pytest.mark.parametrize('name', ['ch3-first-pass', 'liftoff', 'clamp-slip', 'stable',
-                                  'ch3-last-pass'])
+                                  'ch3-last-pass', 'stable-fe'])
 def test_every_sample_in_gives_a_sample_out(results, name):
     r = result(results, name)
     assert r.samples_in > 5000
@@ -107,22 +107,26 @@ def test_truncated_bag_plays_up_to_the_damage(tmp_path):
     assert match and int(match.group(1)) > 100 and float(match.group(2)) > 0.5
 
 
-def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(tmp_path, monkeypatch):
-    """MRE5 through the nodes: the FE compliance of the part at start-up, in series with
-    the contacts (3.27), every sample predicted; the state equals the library's MRE5."""
+def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
+    """MRE5 through the nodes, on the bag whose truth has an elastic part (its sidecar asks
+    for MRE5): the FE compliance of the part at start-up, in series with the contacts
+    (3.27), every sample predicted, the fixture state equal to the library's MRE5 model,
+    the prediction within 10 % of the measured RMS acceleration; at MRE4 (rigid part) the
+    same bag is missed by far more."""
     from fixture_msgs.msg import FixtureState
     from fixture_nodes.model import compliance
     from fixture_nodes.model.config import load_config
     from fixture_nodes.model.system import FixtureModel
-    from fixture_nodes.replay import _read_messages, find_sidecar, load_sidecar, resolve_config
-    monkeypatch.setenv('FIXTURE_CELL_CACHE', str(tmp_path / 'cache'))
-    bag = BAGS / 'stable'
-    r = replay(bag, out_dir=tmp_path / 'out', mre_level=5)
-    assert r.samples_out == r.samples_in > 5000
-    states = _read_messages(tmp_path / 'out', '/cell/fixture/state', FixtureState)
-    assert states
+    from fixture_nodes.replay import _read_messages, resolve_config
+    bag = BAGS / 'stable-fe'
     sidecar = find_sidecar(bag)
-    cfg = load_config(resolve_config(load_sidecar(sidecar)['config'], sidecar.parent))
+    truth = load_sidecar(sidecar)
+    assert truth['predictor']['mre_level'] == 5
+    r = replay(bag, out_dir=tmp_path / 'out')
+    assert r.samples_out == r.samples_in > 5000
+    assert check(r, truth['ground_truth']) == []
+    states = _read_messages(tmp_path / 'out', '/cell/fixture/state', FixtureState)
+    cfg = load_config(resolve_config(truth['config'], sidecar.parent))
     k_w = compliance.initial_compliance(cfg).stiffness[0]      # from the disk cache now
     first = states[0]
     rigid = FixtureModel(cfg, clamp_forces=first.clamp_force)
@@ -130,3 +134,6 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(tmp_path, monkeypatch):
     np.testing.assert_allclose(first.stiffness_z, mre5.local_stiffness[:, 2], rtol=1e-6)
     np.testing.assert_allclose(first.natural_frequencies, mre5.natural_frequencies, rtol=1e-6)
     assert np.all(np.asarray(first.natural_frequencies) < rigid.natural_frequencies)
+    rigid_run = replay(bag, mre_level=4)
+    miss = np.abs(rigid_run.rms_predicted / rigid_run.rms_measured - 1.0)
+    assert miss.min() > 0.3

@@ -23,7 +23,7 @@ CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 CH6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
 # Short windows that still show what each scenario is about [s].
 DURATIONS = {'ch3-first-pass': 0.2, 'ch3-last-pass': 0.2, 'liftoff': 0.7,
-             'clamp-slip': 0.6, 'stable': 0.4}
+             'clamp-slip': 0.6, 'stable': 0.4, 'stable-fe': 0.4}
 TOPICS = {synth.TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
           synth.TOPIC_WRENCH: 'fixture_msgs/msg/WrenchBatch',
           synth.TOPIC_ACCEL: 'fixture_msgs/msg/AccelBatch',

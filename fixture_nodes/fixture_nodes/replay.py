@@ -111,13 +111,17 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            nodes=MONITORING, mre_level: int | None = None) -> ReplayResult:
     """Replay ``bag`` through the node suite; see the module docstring. The nodes log at
     ``log_level`` (default: only fatal; their diagnostics are recorded and reported).
-    ``mre_level`` overrides the dynamics node's (thesis Table 5.5; 5: FE compliance)."""
+    ``mre_level`` overrides the dynamics node's (thesis Table 5.5; 5: FE compliance);
+    default: the sidecar's ``predictor.mre_level``, else cell_params.yaml."""
     bag = pathlib.Path(bag)
     sidecar = find_sidecar(bag)
     if config is None:
         if sidecar is None:
             raise ValueError(f'{bag}: no sidecar; give the fixture config')
         config = resolve_config(load_sidecar(sidecar)['config'], sidecar.parent)
+    if mre_level is None and sidecar is not None:
+        # A bag whose truth has an elastic part says so: replay it at MRE5.
+        mre_level = (load_sidecar(sidecar).get('predictor') or {}).get('mre_level')
     cfg = load_config(config)
     samples_in, n_batches, duration, t_first = _bag_info(bag)
     context = Context()

@@ -45,7 +45,7 @@ import yaml
 
 from fixture_msgs.msg import AccelBatch, ClampState, WrenchBatch
 from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.model import dynamics
+from fixture_nodes.model import compliance, dynamics, geometry
 from fixture_nodes.model.config import BoxShape, FixtureConfig, load_config
 from fixture_nodes.model.milling import milling_forces, MillingCondition
 from fixture_nodes.model.statics import StaticModelError
@@ -129,6 +129,10 @@ class Scenario:
     # acts like a locator's, preloaded to the clamp force, as in the predictor's [K] (used
     # by the scenario that compares predicted and measured acceleration).
     clamp_model: str = 'hydraulic'
+    # The truth's part is elastic: FE compliance at the contacts (thesis Section 5.4, on a
+    # mesh finer than the predictor's default) in series with every contact; the sidecar
+    # then asks the predictor for MRE5.
+    workpiece_compliance: bool = False
 
 
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
@@ -154,7 +158,14 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
         'or slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
         expect=('stable', None), clamp_model='spring'),
+    Scenario(
+        'stable-fe', 'the stable scenario with an elastic part (FE workpiece compliance in '
+        'the truth; replayed with the predictor at MRE5), at 0.06 mm/tooth',
+        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25, feed_per_tooth=0.06e-3,
+        expect=('stable', None), clamp_model='spring', workpiece_compliance=True),
 )}
+TRUTH_FE = compliance.FEOptions(refine_size=0.005 / 6)   # finer than the predictor's /4
 
 
 @dataclasses.dataclass
@@ -303,8 +314,14 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     clamp_fn = _clamp_schedule(scenario.clamp_ramp, clamps, forces0)
 
     try:
+        k_w = math.inf
+        if scenario.workpiece_compliance:
+            solid = (geometry.build_schedule(config, full, check_fixture=False,
+                                             solids_at=frozenset([end - 1]))[1][end - 1]
+                     if scenario.mass_from_schedule else geometry.initial_solid(config))
+            k_w = compliance.workpiece_compliance(config, solid, TRUTH_FE).stiffness
         model = TruthModel(config, forces0, mass, friction=scenario.friction,
-                           settings=settings)
+                           settings=settings, workpiece_stiffness=k_w)
     except StaticModelError as exc:
         raise SynthError(f'scenario {scenario.name}: {exc}') from None
     offset = condition.machining_point_offset()
@@ -578,9 +595,14 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
             'internal_step_s': 1.0 / (SAMPLE_RATE * st.substeps),
             'slip_threshold_m': st.slip_threshold,
             'natural_frequencies_Hz': model.natural_frequencies.tolist(),
-            'runout_m': run.operation['runout_m']},
+            'runout_m': run.operation['runout_m'],
+            'workpiece_compliance': ('FE (thesis 5.4), refine '
+                                     f'{TRUTH_FE.refine_size * 1e3:.2f} mm'
+                                     if sc.workpiece_compliance else 'rigid part')},
         'ground_truth': {'stable': truth.stable, **first, 'events': events,
                          'contacts': contacts},
+        # How to replay it: the predictor level that models what the truth contains.
+        'predictor': {'mre_level': 5 if sc.workpiece_compliance else 4},
     }
 
 
