@@ -120,6 +120,8 @@ class DynamicsNode(CellNode):
         on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
         self._fe_thread = None
+        self._fe_pending = None
+        self._fe_running = False
         self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
         self.model = None
@@ -217,11 +219,23 @@ class DynamicsNode(CellNode):
         except ValueError as exc:
             self.diagnostics.set(WARN, f'MRE5: tool path ignored: {exc}')
             return
-        if self._fe_thread is not None and self._fe_thread.is_alive():
-            self._fe_thread.join()      # one FE computation at a time (gmsh is global)
-        self._fe_thread = threading.Thread(target=self._path_compliance, args=(path,),
-                                           daemon=True)
+        with self._lock:
+            self._fe_pending = path
+            if self._fe_running:
+                return                  # the worker takes the latest path when it is done
+            self._fe_running = True
+        self._fe_thread = threading.Thread(target=self._fe_worker, daemon=True)
         self._fe_thread.start()
+
+    def _fe_worker(self) -> None:
+        """One FE computation at a time (gmsh is one global state), latest path first."""
+        while True:
+            with self._lock:
+                path, self._fe_pending = self._fe_pending, None
+                if path is None or self._closing:
+                    self._fe_running = False
+                    return
+            self._path_compliance(path)
 
     def _path_compliance(self, path) -> None:
         try:
