@@ -137,3 +137,14 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     rigid_run = replay(bag, mre_level=4)
     miss = np.abs(rigid_run.rms_predicted / rigid_run.rms_measured - 1.0)
     assert miss.min() > 0.3
+
+
+def test_mre_table_on_a_recorded_bag(capsys):
+    """`fixture-cell mre --bag`: Table 5.5 on recorded data, one replay per level."""
+    import json
+
+    from fixture_nodes.cli import main
+    assert main(['mre', '--bag', str(BAGS / 'stable-fe'), '--json']) == 0
+    err = np.abs(np.array(json.loads(capsys.readouterr().out)['error_percent']))
+    assert err.shape == (6, 3)
+    assert np.all(err[5] < 10.0) and np.all(err[4] > 30.0)

@@ -406,9 +406,49 @@ def cmd_compliance(args: argparse.Namespace) -> int:
     return 0
 
 
+def _mre_on_bag(args: argparse.Namespace) -> int:
+    """Table 5.5 on recorded data: the bag replayed through the nodes at every level."""
+    from fixture_nodes.replay import replay
+    rows = []
+    for level in range(6):
+        try:
+            r = replay(args.bag, args.config, mre_level=level)
+        except (OSError, ValueError) as exc:
+            print(f'fixture-cell: error: {exc}', file=sys.stderr)
+            return 1
+        if r.rms_measured is None:
+            print(f'fixture-cell: error: {args.bag}: no measured and predicted '
+                  f'accelerometer batches to compare', file=sys.stderr)
+            return 1
+        rows.append(r)
+    measured = rows[0].rms_measured
+    predicted = np.array([r.rms_predicted for r in rows])
+    err = (predicted / measured - 1.0) * 100
+    if args.json:
+        print(json.dumps({'schema': 'fixture-cell/mre-bag/1', 'bag': str(args.bag),
+                          'measured_rms_m_s2': measured.tolist(),
+                          'predicted_rms_m_s2': predicted.tolist(),
+                          'error_percent': err.tolist()}, indent=2))
+        return 0
+    print(f'{args.bag}: RMS acceleration at the accelerometer over the bag, measured vs '
+          f'the node suite at MRE0..MRE5 (form of thesis Table 5.5) [m/s^2], Diff [%]')
+    print(f'  {"axis":>4} {"meas.":>7} ' + ' '.join(f'{"MRE" + str(k):>7} {"Diff":>6}'
+                                                  for k in range(6)))
+    for j, axis in enumerate('xyz'):
+        print(f'  {"a_" + axis:>4} {measured[j]:7.2f} '
+              + ' '.join(f'{predicted[k, j]:7.2f} {err[k, j]:6.1f}' for k in range(6)))
+    print('  mean |Diff| [%]: ' + ', '.join(f'MRE{k} {v:.2f}' for k, v in
+                                           enumerate(np.abs(err).mean(axis=1))))
+    return 0
+
+
 def cmd_mre(args: argparse.Namespace) -> int:
     from fixture_nodes.model import compliance as fe
     from fixture_nodes.model import mre
+    if args.bag:
+        return _mre_on_bag(args)
+    if not args.config or not args.path or not args.passes:
+        raise UsageError('give CONFIG PATH --passes, or --bag BAG')
     config = load_config(args.config)
     if config.operation is None or 'accelerometer' not in config.sensors:
         raise UsageError('the MRE comparison needs an operation and an accelerometer in the '
@@ -939,10 +979,16 @@ def build_parser() -> argparse.ArgumentParser:
         'mre', help='MRE0..MRE5 against a truth simulation along a tool path (Table 5.5)',
         description='At the middle of each given pass, simulate the truth (nonlinear contacts, '
                     'FE compliance on a finer mesh) and predict with every material-removal '
-                    'level; print the RMS accelerations in the form of thesis Table 5.5.')
-    mre_p.add_argument('config', metavar='CONFIG')
-    mre_p.add_argument('path', metavar='PATH', help='tool path file (fixture-cell toolpath)')
-    mre_p.add_argument('--passes', required=True, help='pass numbers, e.g. 1,74,121,182,241')
+                    'level; print the RMS accelerations in the form of thesis Table 5.5. '
+                    'With --bag: the same table on recorded data (the bag replayed through '
+                    'the node suite at each level).')
+    mre_p.add_argument('config', metavar='CONFIG', nargs='?',
+                       help='fixture config (with --bag: only if the bag has no sidecar)')
+    mre_p.add_argument('path', metavar='PATH', nargs='?',
+                       help='tool path file (fixture-cell toolpath)')
+    mre_p.add_argument('--passes', help='pass numbers, e.g. 1,74,121,182,241')
+    mre_p.add_argument('--bag', help='instead: replay this recorded bag through the nodes at '
+                       'every level and compare with its measured accelerations')
     mre_p.add_argument('--duration', type=float, default=0.1, help='RMS window [s]')
     mre_p.add_argument('--damping-ratio', type=float, default=0.04,
                        help='modal damping of truth and predictor (default 0.04)')
