@@ -381,8 +381,7 @@ def cmd_compliance(args: argparse.Namespace) -> int:
              f'patch radius {options.patch_radius * 1e3:g} mm)']
     for row, frac, k, res in zip(levels.rows, levels.removed_fraction, levels.stiffness,
                                  levels.results, strict=True):
-        state = (MassState(schedule.mass[row], schedule.center_of_mass[row],
-                           schedule.inertia[row]) if schedule is not None else None)
+        state = MassState.from_schedule(schedule, row) if schedule is not None else None
         rigid = FixtureModel(config, mass_state=state)
         flexible = FixtureModel(config, mass_state=state, workpiece_stiffness=k)
         out['levels'].append({

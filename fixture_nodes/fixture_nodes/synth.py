@@ -425,8 +425,7 @@ def _mass_at(config: FixtureConfig, full: ToolPath, row: int) -> MassState:
                     full.x[keep], full.y[keep], full.z[keep], full.time_from_start[keep],
                     full.pass_index[keep], full.cutting[keep])
     schedule = build_schedule(config, part, increment=1.0, check_fixture=False)
-    return MassState(float(schedule.mass[-1]), schedule.center_of_mass[-1].copy(),
-                     schedule.inertia[-1].copy())
+    return MassState.from_schedule(schedule, len(schedule) - 1)
 
 
 def _clamp_schedule(ramp: ClampRamp | None, names: list[str],

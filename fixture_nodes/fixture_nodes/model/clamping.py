@@ -248,9 +248,7 @@ def pass_load(config: FixtureConfig, condition: MillingCondition, pass_index: in
         # Rates are forward differences: row k holds (row k+1 - row k) / dt, so the
         # increment that ends at ``cut`` is described by row cut - 1.
         rate_row = max(int(cut) - 1, 0)
-        mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
-                         schedule.inertia[start], float(schedule.mass_rate[rate_row]),
-                         schedule.inertia_rate[rate_row])
+        mass = MassState.from_schedule(schedule, start, rates_from=rate_row)
         point = schedule.machining_point[cut]
         if not np.all(np.isfinite(point)):
             raise ValueError(f'pass {pass_index} removes no material')

@@ -154,9 +154,7 @@ def compare_levels(config, path, points: list[int], duration: float = 0.1,
                                    runout_angle=float(rng.uniform(0, 2 * np.pi)))
         force, _ = milling_forces(cond, t)
         point = schedule.machining_point[row]
-        current = MassState(float(schedule.mass[row]), schedule.center_of_mass[row],
-                            schedule.inertia[row], float(schedule.mass_rate[row]),
-                            schedule.inertia_rate[row])
+        current = MassState.from_schedule(schedule, row, rates_from=row)
         truth = TruthModel(config, mass_state=current,
                            settings=TruthSettings(damping_ratio=damping_ratio,
                                                   clamp_model='spring'),

@@ -610,9 +610,7 @@ def pass_loadings(config: FixtureConfig, op: OperationSpec) -> list[PassLoading]
             raise StudyError(f'slot pass {k} removes no material')
         cut = int(cut_rows[0])
         start = cut - 1                          # the part before this pass's chip
-        mass = MassState(float(schedule.mass[start]), schedule.center_of_mass[start],
-                         schedule.inertia[start], float(schedule.mass_rate[start]),
-                         schedule.inertia_rate[start])
+        mass = MassState.from_schedule(schedule, start, rates_from=start)
         # Tool tip along the fully engaged stretch of the pass (entry 0 .. exit 1).
         corners = lo + (hi - lo) * np.array(list(itertools.product((0, 1), repeat=3)))
         s_min, s_max = float((corners @ feed).min()), float((corners @ feed).max())

@@ -33,6 +33,16 @@ class MassState:
     inertia_rate: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((3, 3)))
 
     @classmethod
+    def from_schedule(cls, schedule, row: int, rates_from: int | None = None) -> MassState:
+        """The part after ``row`` of a geometry schedule; [dM/dt] from row ``rates_from``
+        (a forward difference: the increment after that row), zero when None."""
+        rates = ({} if rates_from is None else
+                 {'mass_rate': float(schedule.mass_rate[rates_from]),
+                  'inertia_rate': np.array(schedule.inertia_rate[rates_from])})
+        return cls(float(schedule.mass[row]), np.array(schedule.center_of_mass[row]),
+                   np.array(schedule.inertia[row]), **rates)
+
+    @classmethod
     def initial(cls, config: FixtureConfig) -> MassState:
         """The uncut workpiece: homogeneous box or mesh of the config's material."""
         wp = config.workpiece
