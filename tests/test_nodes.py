@@ -104,6 +104,9 @@ def suite(ros_context):
                 and dyn.accel_pub.get_subscription_count() >= 2
                 and cell.node('stability_node').pub.get_subscription_count() >= 1
                 and probe.measured.get_subscription_count() >= 1)
+    # The stability node drops motion before it has the (latched) fixture state: the probe
+    # having it does not mean the stability node has it yet.
+    assert wait(lambda: cell.node('stability_node').criteria is not None)
     yield cell, probe
     cell.stop()
     probe.node.destroy_node()

@@ -102,6 +102,7 @@ class StabilityNode(CellNode):
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
         if self.criteria is None:
+            self.diagnostics.set(WARN, 'motion batch dropped: no /cell/fixture/state yet')
             return
         q = np.column_stack((msg.dx, msg.dy, msg.dz, msg.rx, msg.ry, msg.rz))
         if q.size == 0 or not np.all(np.isfinite(q)) or not msg.sample_period > 0:
