@@ -18,7 +18,7 @@ from fixture_nodes.model.milling import MillingCondition, PRESETS
 from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.model.statics import StaticModelError
 from fixture_nodes.model.system import FixtureModel, harmonic_sweep, MassState, simulate_operation
-from fixture_nodes.plotting import pyplot, save
+from fixture_nodes.plotting import margins_stem, pyplot, save
 
 ANALYZE_SCHEMA = 'fixture-cell/analyze/1'
 HARMONIC_SCHEMA = 'fixture-cell/harmonic/1'
@@ -238,29 +238,14 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         lines.append(f'  {"STABLE" if m.stable else "UNSTABLE"}: worst lift-off '
                      f'{m.liftoff.max() * 1e6:.2f} um, worst slip {m.slip.max():.1f} N')
         if args.plot:
-            _stem_plot(args.plot, model.names, m, config.name)
+            margins_stem(args.plot, model.names, m.liftoff, m.slip,
+                         f'{config.name}: fixturing dynamic stability (> 0 unstable)')
             lines.append(f'wrote {args.plot}')
     if args.json:
         print(json.dumps(out, indent=2))
     else:
         print('\n'.join(lines))
     return 0
-
-
-def _stem_plot(path: str, names: list[str], margins, title: str) -> None:
-    plt = pyplot()
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    idx = np.arange(1, len(names) + 1)
-    ax1.stem(idx, margins.liftoff * 1e6)
-    ax1.axhline(0, color='k', lw=0.8)
-    ax1.set_ylabel('lift-off max $\\Delta_z$ [µm]')
-    ax2.stem(idx, margins.slip)
-    ax2.axhline(0, color='k', lw=0.8)
-    ax2.set_ylabel('macro-slip [N]')
-    ax2.set_xticks(idx, names)
-    ax2.set_xlabel('contact')
-    fig.suptitle(f'{title}: fixturing dynamic stability (> 0 unstable)')
-    save(fig, path)
 
 
 def cmd_harmonic(args: argparse.Namespace) -> int:

@@ -31,7 +31,7 @@ from fixture_nodes.bag_player import BagPlayer
 from fixture_nodes.cell import Cell, default_params, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stability import LIFTOFF, SLIP
-from fixture_nodes.plotting import pyplot, save
+from fixture_nodes.plotting import margins_stem, pyplot, save
 from fixture_nodes.recorder import Recorder
 from fixture_nodes.ros_util import CellNode, ERROR, stamp_to_seconds
 
@@ -367,17 +367,8 @@ def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.P
     plt = pyplot()
     directory.mkdir(parents=True, exist_ok=True)
     stem = directory / 'margins.png'
-    idx = np.arange(1, len(result.contacts) + 1)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    a1.stem(idx, result.worst_liftoff * 1e6)
-    a1.axhline(0, color='k', lw=0.8)
-    a1.set_ylabel('worst lift-off [µm]')
-    a2.stem(idx, result.worst_slip)
-    a2.axhline(0, color='k', lw=0.8)
-    a2.set_ylabel('worst macro-slip [N]')
-    a2.set_xticks(idx, result.contacts)
-    fig.suptitle(f'{result.config_name}: replay of {result.bag.name} (> 0 unstable)')
-    save(fig, stem)
+    margins_stem(stem, result.contacts, result.worst_liftoff, result.worst_slip,
+                 f'{result.config_name}: replay of {result.bag.name} (> 0 unstable)', 'worst')
     series = directory / 'time_series.png'
     s = result.series
     rows = 3 if 'accel_time' in s else 2

@@ -616,16 +616,17 @@ class ComplianceSchedule:
 
 def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[int],
                         options: FEOptions | None = None, cache_dir=None,
-                        increment: float | None = None, cancel=None) -> ComplianceSchedule:
+                        increment: float | None = None, cancel=None,
+                        solids: dict | None = None) -> ComplianceSchedule:
     """FE compliance of the workpiece at the given rows of ``schedule`` (the tool path's
-    geometry schedule, built with the same ``increment``). ``cancel()`` returning true
+    geometry schedule, built with the same ``increment``). ``solids`` (row -> solid, with
+    row 0) saves re-cutting the path when the caller has them. ``cancel()`` returning true
     between levels raises :class:`Cancelled` (a node shutting down)."""
     from fixture_nodes.model.geometry import build_schedule
-    rows = sorted({int(r) for r in rows})
-    if not rows or rows[0] != 0:
-        rows = [0, *rows]
-    _, solids = build_schedule(config, path, increment, check_fixture=False,
-                               solids_at=frozenset(rows))
+    rows = sorted({int(r) for r in rows} | {0})
+    if solids is None:
+        _, solids = build_schedule(config, path, increment, check_fixture=False,
+                                   solids_at=frozenset(rows))
     results = []
     for r in rows:
         if cancel is not None and cancel():

@@ -134,10 +134,13 @@ def compare_levels(config, path, points: list[int], duration: float = 0.1,
         if in_pass.size == 0:
             raise ValueError(f'pass {p} removes no material (or is not in the tool path)')
         rows.append(int(in_pass[in_pass.size // 2]))
+    # Cut the path once more for the solids at those rows; both FE levels share them.
+    _, solids = geometry.build_schedule(config, path, check_fixture=False,
+                                        solids_at=frozenset([0, *rows]))
     predicted_k = compliance.compliance_schedule(config, path, schedule, rows, options,
-                                                 cache_dir)
+                                                 cache_dir, solids=solids)
     truth_k = compliance.compliance_schedule(config, path, schedule, rows, truth_options,
-                                             cache_dir)
+                                             cache_dir, solids=solids)
     initial = MassState.initial(config)
     base = MillingCondition.from_operation(config.operation)
     rng = np.random.default_rng(seed)
