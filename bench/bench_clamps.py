@@ -19,11 +19,11 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from fixture_nodes.model import geometry as geo  # noqa: E402
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load  # noqa: E402
 from fixture_nodes.model.config import load_config  # noqa: E402
-from fixture_nodes.model.milling import CuttingCoefficients, MillingCondition  # noqa: E402
-from fixture_nodes.model.toolpath import step_milling  # noqa: E402
+from fixture_nodes.model.machining import geometry as geo  # noqa: E402
+from fixture_nodes.model.machining.milling import CuttingCoefficients, MillingCondition  # noqa: E402
+from fixture_nodes.model.machining.toolpath import step_milling  # noqa: E402
 
 CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
 

@@ -12,9 +12,11 @@ import pathlib
 import time
 
 from fixture_nodes.model import compliance as fe
-from fixture_nodes.model import geometry
+from fixture_nodes.model.compliance import fe as fe_solve
+from fixture_nodes.model.compliance import levels, mesh
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.toolpath import step_milling
+from fixture_nodes.model.machining import geometry
+from fixture_nodes.model.machining.toolpath import step_milling
 
 CH3 = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config' / \
     'deng2006_ch3.yaml'
@@ -34,10 +36,10 @@ def main() -> None:
     _, solids = geometry.build_schedule(config, path, check_fixture=False,
                                         solids_at=frozenset([0, last]))
     options = fe.FEOptions()
-    fe._BASE_MESHES.clear()
+    mesh._BASE_MESHES.clear()
     first, t_first = timed(lambda: fe.workpiece_compliance(config, solids[0], options,
                                                            cache_dir=False))
-    fe._MEMORY.clear()
+    levels._MEMORY.clear()
     final, t_last = timed(lambda: fe.workpiece_compliance(config, solids[last], options,
                                                           cache_dir=False))
     print(f'FE compliance of the Ch. 3 part ({len(config.elements)} contacts, linear tets, '
@@ -47,18 +49,17 @@ def main() -> None:
     print(f'  last level ({schedule.removed_fraction[last]:.1%} removed):  {t_last:6.2f} s  '
           f'({final.nodes} nodes, {final.elements} tets)')
     # Baseline: the unsymmetric ordering, on the last level's mesh.
-    from fixture_nodes.model import compliance as mod
-    original = mod.splu
+    original = fe_solve.splu
 
     def colamd(a, **_kw):
         return original(a)
-    mod.splu = colamd
-    fe._MEMORY.clear()
+    fe_solve.splu = colamd
+    levels._MEMORY.clear()
     try:
         _, t_base = timed(lambda: fe.workpiece_compliance(config, solids[last], options,
                                                           cache_dir=False))
     finally:
-        mod.splu = original
+        fe_solve.splu = original
     print(f'  last level with COLAMD ordering (baseline): {t_base:6.2f} s; '
           f'symmetric ordering is {t_base / t_last:.2f}x faster')
 

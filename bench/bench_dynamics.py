@@ -26,9 +26,9 @@ import numpy as np  # noqa: E402
 from scipy import integrate  # noqa: E402
 
 from fixture_nodes.model.config import load_config, parse_config  # noqa: E402
-from fixture_nodes.model.milling import milling_forces, MillingCondition  # noqa: E402
-from fixture_nodes.model.statics import solve_static  # noqa: E402
-from fixture_nodes.model.system import FixtureModel  # noqa: E402
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition  # noqa: E402
+from fixture_nodes.model.mechanics.statics import solve_static  # noqa: E402
+from fixture_nodes.model.mechanics.system import FixtureModel  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'

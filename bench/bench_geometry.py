@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 
-from fixture_nodes.model import geometry as geo
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.toolpath import step_milling
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining.toolpath import step_milling
 
 CH3 = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config' / \
     'deng2006_ch3.yaml'

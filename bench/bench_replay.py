@@ -4,7 +4,7 @@ Run: ``make bench``. Prints only.
 
 1. Throughput: a 12 kHz wrench + accelerometer stream in 10 ms batches (120 samples),
    written to an MCAP bag, replayed as fast as lossless allows (one process,
-   fixture_nodes.replay) through the player, dynamics and stability nodes and the
+   fixture_nodes.cell.replay) through the player, dynamics and stability nodes and the
    recorder (the target's chain), then through the whole monitoring suite (+ geometry and
    accelerometer monitor), as a multiple of real time.
 2. Latency: batches published at real-time rate (100 Hz) into dynamics_node ->
@@ -25,12 +25,12 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WrenchBatch  # noqa: I001
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.cell import Cell, MONITORING
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.cell.replay import replay
+from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import milling_forces, MillingCondition
-from fixture_nodes.replay import replay
-from fixture_nodes.ros_util import LOSSLESS, seconds_to_stamp, stamp_to_seconds
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.ros import LOSSLESS, seconds_to_stamp, stamp_to_seconds
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'

@@ -11,7 +11,7 @@ import os
 import pathlib
 import time
 
-from fixture_nodes.model import study
+from fixture_nodes.model import studies as study
 
 SPEC = (pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config' / 'studies'
         / 'deng2006_ch6_factorial.yaml')

@@ -25,12 +25,12 @@ setup(
     entry_points={
         'console_scripts': [
             'fixture-cell = fixture_nodes.cli:main',
-            'bag_player = fixture_nodes.bag_player:play_main',
-            'geometry_node = fixture_nodes.geometry_node:main',
-            'dynamics_node = fixture_nodes.dynamics_node:main',
-            'stability_node = fixture_nodes.stability_node:main',
-            'accel_monitor_node = fixture_nodes.accel_monitor_node:main',
-            'clamp_planner_node = fixture_nodes.clamp_planner_node:main',
+            'bag_player = fixture_nodes.bag.player:play_main',
+            'geometry_node = fixture_nodes.nodes.geometry_node:main',
+            'dynamics_node = fixture_nodes.nodes.dynamics_node:main',
+            'stability_node = fixture_nodes.nodes.stability_node:main',
+            'accel_monitor_node = fixture_nodes.nodes.accel_monitor_node:main',
+            'clamp_planner_node = fixture_nodes.nodes.clamp_planner_node:main',
         ],
     },
 )

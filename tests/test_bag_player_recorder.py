@@ -25,9 +25,9 @@ from rosbags.interfaces import (
 )
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
-from fixture_nodes.bag_player import BagPlayer, player_qos
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.recorder import record_main, Recorder
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.player import BagPlayer, player_qos
+from fixture_nodes.bag.recorder import record_main, Recorder
 
 from msgsamples import message_class, plain, sample
 
@@ -71,7 +71,7 @@ def write_bag(path: pathlib.Path, topics: dict[str, str], n: int, span: float,
 
 
 def player_cmd(*args: str) -> list[str]:
-    return [sys.executable, '-m', 'fixture_nodes.bag_player', *args]
+    return [sys.executable, '-m', 'fixture_nodes.bag.player', *args]
 
 
 def spin_until(executor, done, timeout: float) -> bool:
@@ -343,7 +343,7 @@ def test_recorder_closes_the_bag_on_sigint(ros_node, tmp_path):
     pub = node.create_publisher(message_class('geometry_msgs/msg/PointStamped'), '/sig/p',
                                 RELIABLE)
     proc = subprocess.Popen(
-        [sys.executable, '-m', 'fixture_nodes.recorder', '-o', str(out), '--topics', '/sig/p',
+        [sys.executable, '-m', 'fixture_nodes.bag.recorder', '-o', str(out), '--topics', '/sig/p',
          '--discovery-period', '0.1'],
         env=dict(os.environ), text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:

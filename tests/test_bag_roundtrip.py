@@ -7,7 +7,7 @@ import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
-from fixture_nodes.bagio import fixture_typestore
+from fixture_nodes.bag.io import fixture_typestore
 
 from msgsamples import CONTRACT_TYPES, message_class, plain, sample
 

@@ -17,16 +17,16 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, WrenchBatch
 from fixture_msgs.srv import RecommendClamps
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.bagio import read_recorded_force as read_recorded
-from fixture_nodes.clamp_planner_node import ClampPlannerNode
-from fixture_nodes.model import geometry as geo
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.io import read_recorded_force as read_recorded
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import CuttingCoefficients as Coefficients
-from fixture_nodes.model.milling import milling_forces, MillingCondition, PRESETS
-from fixture_nodes.model.toolpath import step_milling
-from fixture_nodes.ros_util import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining.milling import CuttingCoefficients as Coefficients
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition, PRESETS
+from fixture_nodes.model.machining.toolpath import step_milling
+from fixture_nodes.nodes.clamp_planner_node import ClampPlannerNode
+from fixture_nodes.ros import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
 
 from conftest import CONFIG_DIR
 

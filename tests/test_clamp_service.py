@@ -10,10 +10,10 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
 
 from fixture_msgs.srv import RecommendClamps
-from fixture_nodes.clamp_planner_node import ClampPlannerNode
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import MillingCondition
+from fixture_nodes.model.machining.milling import MillingCondition
+from fixture_nodes.nodes.clamp_planner_node import ClampPlannerNode
 
 from conftest import CONFIG_DIR
 

@@ -6,8 +6,8 @@ import pytest
 
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, PassLoad
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import MillingCondition
-from fixture_nodes.model.system import MassState
+from fixture_nodes.model.machining.milling import MillingCondition
+from fixture_nodes.model.mechanics.system import MassState
 
 from conftest import CONFIG_DIR
 

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import trimesh
 
-from fixture_nodes.model import compliance, geometry, toolpath
+from fixture_nodes.model import compliance
 from fixture_nodes.model.compliance import ComplianceError, FEOptions
 from fixture_nodes.model.config import load_config, Material
-from fixture_nodes.model.system import FixtureModel, MassState
+from fixture_nodes.model.machining import geometry, toolpath
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 CONFIG = pathlib.Path(__file__).parent.parent / 'fixture_nodes' / 'config'
 ALUMINIUM = Material('al', 70.0e9, 0.33)
@@ -146,7 +147,7 @@ def test_mre_levels_ordered_as_table_5_5_against_a_truth(tmp_path):
     """Thesis Table 5.5 / Fig. 5.7 trend on the Ch. 5 pocket: the more material-removal
     effects the predictor includes, the smaller its error; MRE0's error grows with the
     removed volume; MRE3 (dM/dt) adds nothing at this removal rate (thesis: 0 %)."""
-    from fixture_nodes.model import mre
+    from fixture_nodes.analysis.mre_table import compare_levels
     cfg = load_config(CONFIG / 'deng2006_ch5.yaml')
     path = toolpath.pocketing(cfg, np.zeros(2), np.array([0.0889, 0.1143]), 0.0635, 0.00254,
                               0.0127)
@@ -154,7 +155,7 @@ def test_mre_levels_ordered_as_table_5_5_against_a_truth(tmp_path):
     # A coarser FE than the default (8 mm patches), the same for the truth, keeps the test
     # near a minute; the truth then differs from MRE5 only by its nonlinear contacts.
     fe = FEOptions(patch_radius=0.008)
-    table = mre.compare_levels(cfg, path, [1, 121, 241], duration=0.05, settle=0.03,
+    table = compare_levels(cfg, path, [1, 121, 241], duration=0.05, settle=0.03,
                                options=fe, truth_options=fe, cache_dir=tmp_path)
     assert table.removed_fraction[0] < 0.01 and table.removed_fraction[-1] > 0.4
     mean = table.mean_abs_error.mean(axis=0)           # over the points, per level

@@ -6,10 +6,12 @@ import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 
-from fixture_nodes.model import geometry as geo
-from fixture_nodes.model import toolpath as tp
 from fixture_nodes.model.config import load_config, Tool
-from fixture_nodes.model.dynamics import box_inertia
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining import toolpath as tp
+from fixture_nodes.model.machining.solids import _circle_count, GeometryError
+from fixture_nodes.model.machining.tracking import ScheduleTracker
+from fixture_nodes.model.mechanics.dynamics import box_inertia
 
 from conftest import CONFIG_DIR
 
@@ -96,7 +98,7 @@ def test_pocket_volume_and_cg_closed_form(ch3):
     # area is sx sy - 4 (R^2 - n/4 * R^2 sin(2 pi / n) / 2) exactly.
     tool = ch3.operation.tool
     r = tool.diameter / 2
-    n = geo._circle_count(r, 5e-5)
+    n = _circle_count(r, 5e-5)
     size, depth = np.array([0.1, 0.08]), 0.005
     center = np.array([-0.02, 0.03])
     path = tp.pocketing(ch3, center, size, depth, depth, 0.6 * tool.diameter)
@@ -169,7 +171,7 @@ def test_path_into_a_fixture_element_is_refused_before_cutting(ch3):
     path = tp.ToolPath('crash', tool, 262.0, 0.1, pts[:, 0], pts[:, 1], pts[:, 2],
                        np.array([0.0, 4.0]), np.array([1, 1], np.uint32),
                        np.array([False, True]))
-    with pytest.raises(geo.GeometryError, match='segment 1 .* fixture element L4'):
+    with pytest.raises(GeometryError, match='segment 1 .* fixture element L4'):
         geo.build_schedule(ch3, path)
 
 
@@ -197,7 +199,7 @@ def test_schedule_cache(ch3, tmp_path):
 def test_tracker_is_monotone_and_rejects_far_positions(ch3):
     path = tp.step_milling(ch3, 0.0381, 0.005, 0.0127, 0.005)
     schedule = geo.build_schedule(ch3, path)
-    tracker = geo.ScheduleTracker(schedule, max_distance=0.002)
+    tracker = ScheduleTracker(schedule, max_distance=0.002)
     rows = []
     rng = np.random.default_rng(3)
     t = np.linspace(0, path.time_from_start[-1], 2000)

@@ -14,14 +14,14 @@ from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import MassProperties
-from fixture_nodes.bag_player import BagPlayer
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.geometry_node import GeometryNode
-from fixture_nodes.model import geometry as geo
-from fixture_nodes.model import toolpath as tp
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.player import BagPlayer
+from fixture_nodes.bag.recorder import bag_qos
 from fixture_nodes.model.config import load_config
-from fixture_nodes.recorder import bag_qos
-from fixture_nodes.ros_util import LATCHED, seconds_to_stamp, toolpath_to_msg
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining import toolpath as tp
+from fixture_nodes.nodes.geometry_node import GeometryNode
+from fixture_nodes.ros import LATCHED, seconds_to_stamp, toolpath_to_msg
 
 from conftest import CONFIG_DIR
 

@@ -11,9 +11,16 @@ from numpy.testing import assert_allclose
 import pytest
 from scipy import optimize
 
-from fixture_nodes.model import dynamics
 from fixture_nodes.model.config import load_config, Material
-from fixture_nodes.model.contact import (
+from fixture_nodes.model.kinematics import configuration_matrix, contact_frame
+from fixture_nodes.model.machining.machining_point import MachiningPointTrack
+from fixture_nodes.model.machining.milling import (
+    CuttingCoefficients,
+    milling_forces,
+    MillingCondition,
+)
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.contact import (
     contact_radius,
     ContactLaw,
     effective_modulus,
@@ -24,21 +31,14 @@ from fixture_nodes.model.contact import (
     tangential_compliance_factor,
     yield_force,
 )
-from fixture_nodes.model.kinematics import configuration_matrix, contact_frame
-from fixture_nodes.model.milling import (
-    CuttingCoefficients,
-    MachiningPointTrack,
-    milling_forces,
-    MillingCondition,
-)
-from fixture_nodes.model.stability import LIFTOFF, StabilityCriteria, STICK
-from fixture_nodes.model.statics import (
+from fixture_nodes.model.mechanics.stability import LIFTOFF, StabilityCriteria, STICK
+from fixture_nodes.model.mechanics.statics import (
     complementary_energy,
     solve_static,
     solve_static_kkt,
     StaticModelError,
 )
-from fixture_nodes.model.system import FixtureModel, MassState
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 from conftest import CONFIG_DIR
 
@@ -586,7 +586,8 @@ def test_cli_bad_clamp_forces():
 
 
 def test_cutting_coefficients_fitted_from_noisy_forces():
-    from fixture_nodes.model.milling import fit_coefficients, PRESETS
+    from fixture_nodes.model.machining.coefficient_fit import fit_coefficients
+    from fixture_nodes.model.machining.milling import PRESETS
     truth = PRESETS['al7075_t6_carbide']
     cond = MillingCondition(_tool(math.radians(30)), 300.0, 1e-4, 0.0127, 0.004, 'down',
                             np.array([1.0, 0, 0]), coefficients=truth)

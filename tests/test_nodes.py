@@ -19,11 +19,11 @@ from fixture_msgs.msg import (
     WorkpieceMotionBatch,
     WrenchBatch,
 )
-from fixture_nodes.cell import Cell
+from fixture_nodes.cell.suite import Cell
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import milling_forces, MillingCondition
-from fixture_nodes.model.system import FixtureModel
-from fixture_nodes.ros_util import LATCHED, seconds_to_stamp
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.mechanics.system import FixtureModel
+from fixture_nodes.ros import LATCHED, seconds_to_stamp
 
 from conftest import CONFIG_DIR
 
@@ -484,7 +484,7 @@ def test_node_without_config_stays_up_and_says_why(ros_context, tmp_path, module
     import importlib
 
     from rclpy.parameter import Parameter
-    node_cls = getattr(importlib.import_module(f'fixture_nodes.{module}'), cls)
+    node_cls = getattr(importlib.import_module(f'fixture_nodes.nodes.{module}'), cls)
     node = node_cls(context=ros_context)
     assert node.diagnostics.level == DiagnosticStatus.ERROR
     assert 'fixture_config' in node.diagnostics.message

@@ -9,17 +9,19 @@ import pytest
 
 from fixture_nodes.model.clamping import ClampProblem, pass_load, PassLoad, RecordedForce
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import (
-    CuttingCoefficients,
+from fixture_nodes.model.machining.coefficient_fit import (
     estimate_tooth_shift,
     fit_coefficients,
     fit_measured_forces,
     ForceSegment,
+)
+from fixture_nodes.model.machining.milling import (
+    CuttingCoefficients,
     milling_forces,
     MillingCondition,
     PRESETS,
 )
-from fixture_nodes.model.system import MassState
+from fixture_nodes.model.mechanics.system import MassState
 
 from conftest import CONFIG_DIR
 
@@ -149,8 +151,8 @@ def test_coefficients_fitted_to_a_synthetic_bag(bag):
     # cut with the preset coefficients. Steady-cut segments of four tooth periods.
     import yaml
 
-    from fixture_nodes.bagio import read_recorded_force
-    from fixture_nodes.model.milling import steady_cut
+    from fixture_nodes.bag.io import read_recorded_force
+    from fixture_nodes.model.machining.coefficient_fit import steady_cut
 
     from conftest import ROOT
     side = yaml.safe_load((ROOT / 'bags' / f'{bag}.yaml').read_text())

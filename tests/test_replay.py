@@ -1,5 +1,5 @@
 """The committed synthetic bags replayed through the real nodes over rclpy, checked against
-their sidecars' ground truth (fixture_nodes.replay, `fixture-cell validate`)."""
+their sidecars' ground truth (fixture_nodes.cell.replay, `fixture-cell validate`)."""
 
 import subprocess
 import sys
@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from fixture_nodes.replay import check, find_sidecar, load_sidecar, replay
+from fixture_nodes.cell.replay import check, find_sidecar, load_sidecar, replay
 
 from conftest import ROOT
 
@@ -95,7 +95,7 @@ def test_truncated_bag_plays_up_to_the_damage(tmp_path):
     data = src.read_bytes()
     cut = tmp_path / 'cut.mcap'
     cut.write_bytes(data[:len(data) * 3 // 4])
-    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag_player', str(cut),
+    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag.player', str(cut),
                            '--as-fast-as-possible', '--quiet'], capture_output=True,
                           text=True, timeout=120)
     assert proc.returncode == 1
@@ -114,10 +114,10 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     the prediction within 10 % of the measured RMS acceleration; at MRE4 (rigid part) the
     same bag is missed by far more."""
     from fixture_msgs.msg import FixtureState
+    from fixture_nodes.cell.replay import _read_messages, resolve_config
     from fixture_nodes.model import compliance
     from fixture_nodes.model.config import load_config
-    from fixture_nodes.model.system import FixtureModel
-    from fixture_nodes.replay import _read_messages, resolve_config
+    from fixture_nodes.model.mechanics.system import FixtureModel
     bag = BAGS / 'stable-fe'
     sidecar = find_sidecar(bag)
     truth = load_sidecar(sidecar)

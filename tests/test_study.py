@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from fixture_nodes.cli import main
-from fixture_nodes.model import study
+from fixture_nodes.model import studies as study
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.toolpath import slot_milling
+from fixture_nodes.model.machining.toolpath import slot_milling
 
 from conftest import CONFIG_DIR
 

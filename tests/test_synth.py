@@ -1,4 +1,4 @@
-"""Synthetic bags: the truth model and `fixture-cell synth` (fixture_nodes.synth)."""
+"""Synthetic bags: the truth model and `fixture-cell synth` (fixture_nodes.bag.synth)."""
 
 import dataclasses
 
@@ -9,12 +9,12 @@ from rosbags.interfaces import QosDurability
 from rosbags.rosbag2 import Reader
 import yaml
 
-from fixture_nodes import synth
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.model import dynamics
+from fixture_nodes.bag import synth
+from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.milling import milling_forces, MillingCondition
-from fixture_nodes.model.system import FixtureModel
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.system import FixtureModel
 from fixture_nodes.model.truth import sampled_input, TruthModel, TruthSettings
 
 from conftest import CONFIG_DIR, ROOT

@@ -12,6 +12,8 @@ import pathlib
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from rosbags.typesys.store import Typestore
 
+from fixture_nodes.resources import ROOT
+
 PACKAGE = 'fixture_msgs'
 
 
@@ -21,7 +23,7 @@ def fixture_msgs_share() -> pathlib.Path:
         candidate = pathlib.Path(prefix, 'share', PACKAGE)
         if (candidate / 'msg').is_dir():
             return candidate
-    source = pathlib.Path(__file__).resolve().parents[2] / PACKAGE
+    source = ROOT / PACKAGE
     if (source / 'msg').is_dir():
         return source
     raise FileNotFoundError(f'{PACKAGE} not found on AMENT_PREFIX_PATH nor beside the source')

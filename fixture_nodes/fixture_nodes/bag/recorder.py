@@ -2,7 +2,7 @@
 
 Subscriptions are raw (no deserialisation) and match the publishers' QoS (reliability and
 transient-local durability); every connection carries the full message definition from
-:func:`fixture_nodes.bagio.fixture_typestore` and the publishers' offered QoS profiles.
+:func:`fixture_nodes.bag.io.fixture_typestore` and the publishers' offered QoS profiles.
 The log time of a message is its receive time [ns since the epoch].
 
 Usable in-process (:class:`Recorder`) and as ``fixture-cell record`` (:func:`record_main`).
@@ -34,8 +34,8 @@ from rosbags.interfaces import (
 )
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from fixture_nodes.bag_player import message_class
-from fixture_nodes.bagio import fixture_typestore
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.player import message_class
 
 PROG = 'recorder'
 DEFAULT_DEPTH = 1000

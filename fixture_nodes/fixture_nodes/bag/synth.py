@@ -22,8 +22,7 @@ needs for one tool radius (entry), then steady cutting. Header stamps are the ba
 batches are stamped at their first sample. The wrench is the force of the tool on the
 workpiece and its torque about the machining point M (eq. 3.9's Gamma), in the
 dynamometer frame; the acceleration is eq. 5.1 at the accelerometer (no gravity, as a
-piezoelectric sensor), in its frame.
-"""
+piezoelectric sensor), in its frame."""
 
 from __future__ import annotations
 
@@ -44,40 +43,83 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 import yaml
 
 from fixture_msgs.msg import AccelBatch, ClampState, WrenchBatch
-from fixture_nodes.bagio import fixture_typestore
-from fixture_nodes.model import compliance, dynamics, geometry
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.recorder import bag_qos
+from fixture_nodes.bag.scenarios import ClampRamp, Scenario, SCENARIOS
+from fixture_nodes.model import compliance
 from fixture_nodes.model.config import BoxShape, FixtureConfig, load_config
-from fixture_nodes.model.milling import milling_forces, MillingCondition
-from fixture_nodes.model.statics import StaticModelError
-from fixture_nodes.model.system import MassState
-from fixture_nodes.model.toolpath import slot_milling, step_milling, ToolPath
+from fixture_nodes.model.machining import geometry
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.machining.toolpath import slot_milling, step_milling, ToolPath
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.statics import StaticModelError
+from fixture_nodes.model.mechanics.system import MassState
 from fixture_nodes.model.truth import TruthModel, TruthResult, TruthSettings
-from fixture_nodes.recorder import bag_qos
-from fixture_nodes.ros_util import FIXTURE_FRAME, LATCHED, STREAM, toolpath_to_msg
+from fixture_nodes.resources import config_dir
+from fixture_nodes.ros import FIXTURE_FRAME, LATCHED, STREAM, toolpath_to_msg
 
 PROG = 'fixture-cell synth'
+
+
 SCHEMA = 'fixture-cell/synth/1'
+
+
 DEFAULT_OUT = pathlib.Path('bags') / 'generated'
+
+
 SAMPLE_RATE = 10_000.0          # [Hz] dynamometer and accelerometer
+
+
 BATCH = 100                     # samples per WrenchBatch / AccelBatch
+
+
 POSITION_RATE = 250.0           # [Hz] tool position
+
+
 CLAMP_RATE = 10.0               # [Hz] clamp state
+
+
 START_NS = 1_700_000_000_000_000_000   # bag start stamp [ns since the epoch] (2023-11-14)
+
+
 LEAD_IN = 0.05                  # [s] tool in air before it touches the part
+
+
 RUNOUT = 15.0e-6                # [m] radial runout of the tool axis in the truth
+
+
 RUNOUT_ANGLE = 0.3              # [rad] its direction relative to flute 0
+
+
 FORCE_NOISE = 0.01              # Gaussian sigma / peak |F| (and |Gamma|)
+
+
 ACCEL_NOISE = 0.01              # Gaussian sigma / peak |a|
+
+
 ACCEL_BIAS = 0.005              # sigma of the constant bias per axis / peak |a|
+
+
 # Step milling of Ch. 3 (Section 3.6.1): 254 mm wide in 20 passes of 12.7 mm, 150 mm deep in
 # levels of the axial depth; the Ch. 6 slot is cut at x = 0 (between the top clamps).
 STEP_WIDTH, STEP_DEPTH, STEPOVER = 0.254, 0.150, 0.0127   # [m]
+
+
 SLOT_X = 0.0                                              # [m]
 
+
 TOPIC_WRENCH = '/cell/dynamometer/wrench_batch'
+
+
 TOPIC_ACCEL = '/cell/accelerometer/accel_batch'
+
+
 TOPIC_POSITION = '/cell/tool/position'
+
+
 TOPIC_CLAMPS = '/cell/clamps/state'
+
+
 TOPIC_PATH = '/cell/tool/path'
 
 
@@ -89,82 +131,6 @@ class SynthError(Exception):
         self.code = code
 
 
-@dataclasses.dataclass(frozen=True)
-class ClampRamp:
-    """One hydraulic clamp's force going linearly to ``force`` [N] between two times [s]."""
-
-    clamp: str
-    start: float
-    end: float
-    force: float
-
-
-@dataclasses.dataclass(frozen=True)
-class Scenario:
-    """A synthetic run: fixture, operation, clamp forces and what the truth must show.
-
-    ``expect``: ('stable', None) nothing lifts off or slips; ('liftoff', name) the first
-    lift-off is at that contact; ('slip', name) the first macro-slip is at that contact;
-    (None, None) no requirement. Times are since the bag start [s].
-    """
-
-    name: str
-    summary: str
-    config: str                           # file in the bundled config directory
-    path: str                             # 'step' (Ch. 3/7 step milling) or 'slot' (Ch. 6)
-    pass_index: int                       # the pass that is cut in the window
-    duration: float                       # [s] default window
-    min_duration: float                   # [s] shortest window that shows the scenario
-    clamp_forces: tuple[float, ...] | None = None   # [N]; None: the pass's, else config's
-    friction: float | None = None         # mu_s override
-    spindle_rpm: float | None = None      # [rev/min] override of the config operation
-    feed_per_tooth: float | None = None   # [m] override
-    axial_depth: float | None = None      # [m] override
-    feed_step: tuple[float, float] | None = None   # (time [s], new feed per tooth [m])
-    clamp_ramp: ClampRamp | None = None
-    mass_from_schedule: bool = False      # part at the start of the pass (geometry model)
-    whole_operation: bool = False         # ToolPath from the operation start, else the pass
-    expect: tuple[str | None, str | None] = (None, None)
-    # 'hydraulic': the clamp holds its force whatever the part does; 'spring': its contact
-    # acts like a locator's, preloaded to the clamp force, as in the predictor's [K] (used
-    # by the scenario that compares predicted and measured acceleration).
-    clamp_model: str = 'hydraulic'
-    # The truth's part is elastic: FE compliance at the contacts (thesis Section 5.4, on a
-    # mesh finer than the predictor's default) in series with every contact; the sidecar
-    # then asks the predictor for MRE5.
-    workpiece_compliance: bool = False
-
-
-SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
-    Scenario(
-        'ch3-first-pass', 'Ch. 3 step milling, pass 1, thesis clamp forces 7861/5527 N '
-        '(Table 3.4 cut; the truth tips the part about Y)',
-        'deng2006_ch3.yaml', 'step', 1, duration=2.0, min_duration=0.2),
-    Scenario(
-        'ch3-last-pass', 'Ch. 3 step milling, pass 600 on the cut part, thesis clamp forces '
-        '5546/5055 N', 'deng2006_ch3.yaml', 'step', 600, duration=1.5, min_duration=0.2,
-        mass_from_schedule=True, whole_operation=True),
-    Scenario(
-        'liftoff', 'Ch. 3 pass 1 at 0.15 mm/tooth, feed override to 0.5 mm/tooth at 0.6 s: '
-        'L5 lifts off', 'deng2006_ch3.yaml', 'step', 1, duration=1.5, min_duration=0.7,
-        feed_per_tooth=0.15e-3, feed_step=(0.6, 0.5e-3), expect=('liftoff', 'L5')),
-    Scenario(
-        'clamp-slip', 'Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N '
-        '(0.3-0.6 s) and slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0,
-        min_duration=0.6, clamp_forces=(3000.0, 3000.0, 3000.0, 3000.0), friction=0.25,
-        clamp_ramp=ClampRamp('C4', 0.3, 0.6, 300.0), expect=('slip', 'C4')),
-    Scenario(
-        'stable', 'Ch. 6 layout 1 slot, mu 0.25, generous 8000 N clamps: nothing lifts off '
-        'or slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
-        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
-        expect=('stable', None), clamp_model='spring'),
-    Scenario(
-        'stable-fe', 'the stable scenario with an elastic part (FE workpiece compliance in '
-        'the truth; replayed with the predictor at MRE5), at 0.06 mm/tooth',
-        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
-        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25, feed_per_tooth=0.06e-3,
-        expect=('stable', None), clamp_model='spring', workpiece_compliance=True),
-)}
 TRUTH_FE = compliance.FEOptions(refine_size=0.005 / 6)   # finer than the predictor's /4
 
 
@@ -188,15 +154,6 @@ class SynthRun:
     noise: dict
     operation: dict
     mass: MassState
-
-
-def config_dir() -> pathlib.Path:
-    """The bundled configs: the source tree, else the installed share directory."""
-    source = pathlib.Path(__file__).resolve().parents[1] / 'config'
-    if source.is_dir():
-        return source
-    from ament_index_python.packages import get_package_share_directory
-    return pathlib.Path(get_package_share_directory('fixture_nodes')) / 'config'
 
 
 def _stamp(ns: int) -> Time:
@@ -419,7 +376,7 @@ def _truncated_path(full: ToolPath, end: int, whole: bool, last: np.ndarray) -> 
 
 def _mass_at(config: FixtureConfig, full: ToolPath, row: int) -> MassState:
     """Mass properties after the path up to waypoint ``row`` (one increment per move)."""
-    from fixture_nodes.model.geometry import build_schedule
+    from fixture_nodes.model.machining.geometry import build_schedule
     keep = slice(0, row + 1)
     part = ToolPath(full.operation_id, full.tool, full.spindle_speed, full.feed_rate,
                     full.x[keep], full.y[keep], full.z[keep], full.time_from_start[keep],
@@ -462,9 +419,6 @@ def _check(scenario: Scenario, truth: TruthResult) -> None:
     if first is None or first.contact != contact:
         raise SynthError(f'scenario {scenario.name}: expected the first {kind} at {contact}, '
                          f'the truth gives: {got}')
-
-
-# --- bag and sidecar --------------------------------------------------------------------
 
 
 def write_bag(run: SynthRun, bag: pathlib.Path, start_ns: int = START_NS) -> dict[str, int]:

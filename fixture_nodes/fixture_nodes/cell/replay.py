@@ -7,90 +7,36 @@ writes every output topic to MCAP, and the outputs are summarised: worst lift-of
 per contact, every instability event (contact, kind, first time), predicted against
 measured RMS acceleration, samples in against samples out. With a sidecar
 (``<bag>.yaml``, written by ``fixture-cell synth``) the result is checked against its
-ground truth.
-"""
+ground truth."""
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import pathlib
 import shutil
 import sys
 import tempfile
 import time
 
-import numpy as np
 import rclpy
 from rclpy.context import Context
 from rosbags.rosbag2 import Reader
-import yaml
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WorkpieceMotionBatch
-from fixture_nodes.bag_player import BagPlayer
-from fixture_nodes.cell import Cell, default_params, MONITORING
+from fixture_nodes.analysis.replay_check import _summarise, check, ReplayResult
+from fixture_nodes.analysis.report import format_report
+from fixture_nodes.bag.player import BagPlayer
+from fixture_nodes.bag.recorder import Recorder
+from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar, resolve_config
+from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.stability import LIFTOFF, SLIP
 from fixture_nodes.plotting import margins_stem, pyplot, save
-from fixture_nodes.recorder import Recorder
-from fixture_nodes.ros_util import CellNode, ERROR, stamp_to_seconds
+from fixture_nodes.resources import default_params, ROOT
+from fixture_nodes.ros import CellNode, ERROR, stamp_to_seconds
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
            '/cell/contacts/margins', '/cell/fixture/state', '/cell/workpiece/mass_properties',
            '/cell/accelerometer/comparison', '/diagnostics']
-KIND_NAMES = {LIFTOFF: 'liftoff', SLIP: 'slip'}
-
-
-@dataclasses.dataclass
-class Event:
-    contact: str
-    kind: str                 # 'liftoff' or 'slip'
-    time: float               # [s] since the first sample of the bag
-    value: float              # [m] or [N], the worst value of the first unstable window
-
-
-@dataclasses.dataclass
-class ReplayResult:
-    bag: pathlib.Path
-    config_name: str
-    contacts: list[str]
-    worst_liftoff: np.ndarray     # [m] per contact over the run
-    worst_slip: np.ndarray        # [N]
-    events: list[Event]
-    samples_in: int               # wrench samples in the bag
-    samples_out: int              # motion samples the dynamics node published
-    windows: int
-    rms_measured: np.ndarray | None     # [m/s^2] per axis over the run
-    rms_predicted: np.ndarray | None
-    series: dict                  # time series for the plots
-    output_bag: pathlib.Path | None
-    wall_time: float              # [s]
-    bag_duration: float           # [s]
-
-
-def find_sidecar(bag: pathlib.Path) -> pathlib.Path | None:
-    for candidate in (bag.with_name(bag.name + '.yaml'), bag.with_suffix('.yaml'),
-                      bag / 'sidecar.yaml'):
-        if candidate.is_file():
-            return candidate
-    return None
-
-
-def load_sidecar(path: pathlib.Path) -> dict:
-    data = yaml.safe_load(path.read_text())
-    if not isinstance(data, dict) or 'config' not in data:
-        raise ValueError(f'{path}: not a scenario sidecar (no config key)')
-    return data
-
-
-def resolve_config(name: str, base: pathlib.Path) -> pathlib.Path:
-    """A config path from a sidecar: as given, beside the sidecar, or a bundled config."""
-    for candidate in (pathlib.Path(name), base / name, ROOT / name,
-                      ROOT / 'fixture_nodes' / 'config' / pathlib.Path(name).name):
-        if candidate.is_file():
-            return candidate
-    raise FileNotFoundError(f'config {name!r} of the sidecar not found')
 
 
 def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
@@ -230,138 +176,6 @@ def _read_outputs(bag: pathlib.Path) -> dict:
                                         AccelBatch)}
 
 
-def _summarise(bag, cfg, margins, samples_out, samples_in, predicted, measured, t_first,
-               output_bag, wall, duration) -> ReplayResult:
-    names = [e.name for e in cfg.elements]
-    n = len(names)
-    t_first = t_first or 0.0
-    if margins:
-        lift = np.array([m.liftoff for m in margins])
-        slip = np.array([m.slip for m in margins])
-        status = np.array([m.status for m in margins])
-        t_end = np.array([stamp_to_seconds(m.header.stamp) for m in margins]) - t_first
-        worst_l, worst_s = lift.max(axis=0), slip.max(axis=0)
-    else:
-        lift = slip = status = np.zeros((0, n))
-        t_end = np.zeros(0)
-        worst_l = worst_s = np.full(n, np.nan)
-    events = []
-    for i, name in enumerate(names):
-        for kind in (LIFTOFF, SLIP):
-            hits = np.flatnonzero(status[:, i] == kind) if len(status) else []
-            if len(hits):
-                k = int(hits[0])
-                value = lift[k, i] if kind == LIFTOFF else slip[k, i]
-                events.append(Event(name, KIND_NAMES[kind], float(t_end[k]), float(value)))
-    events.sort(key=lambda e: e.time)
-    rms_m = rms_p = None
-    series = {'time': t_end, 'liftoff': lift, 'slip': slip}
-    if predicted and measured:
-        pred = _by_time(predicted)
-        meas = _by_time(measured)
-        common = sorted(set(pred) & set(meas))
-        if common:
-            p = np.array([pred[k] for k in common])
-            m = np.array([meas[k] for k in common])
-            rms_p = np.sqrt(np.mean(p * p, axis=0))
-            rms_m = np.sqrt(np.mean(m * m, axis=0))
-            series['accel_time'] = np.array(common) * 1e-6 - t_first
-            series['accel_measured'] = m
-            series['accel_predicted'] = p
-    return ReplayResult(bag, cfg.name, names, worst_l, worst_s, events, samples_in,
-                        samples_out, len(margins), rms_m, rms_p, series, output_bag, wall,
-                        duration)
-
-
-def _by_time(batches) -> dict[int, np.ndarray]:
-    """Samples keyed by their time in microseconds (pairs the two streams exactly)."""
-    out = {}
-    for b in batches:
-        t0 = stamp_to_seconds(b.header.stamp)
-        for j, (x, y, z) in enumerate(zip(b.accel_x, b.accel_y, b.accel_z, strict=True)):
-            out[int(round((t0 + j * b.sample_period) * 1e6))] = np.array([x, y, z])
-    return out
-
-
-def format_report(r: ReplayResult) -> str:
-    lines = [f'replay of {r.bag} ({r.config_name}): {r.bag_duration:.3f} s of data in '
-             f'{r.wall_time:.1f} s wall ({r.bag_duration / max(r.wall_time, 1e-9):.2f} x real '
-             f'time); {r.samples_in} wrench samples in, {r.samples_out} motion samples out, '
-             f'{r.windows} margin windows',
-             '  worst values over the run (eq. 3.1; > 0 is unstable):',
-             f'  {"contact":<8} {"lift-off [um]":>14} {"slip [N]":>10}']
-    for name, lv, sv in zip(r.contacts, r.worst_liftoff, r.worst_slip, strict=True):
-        flag = '  LIFT-OFF' if lv > 0 else ('  SLIP' if sv > 0 else '')
-        lines.append(f'  {name:<8} {lv * 1e6:14.2f} {sv:10.1f}{flag}')
-    if r.events:
-        lines.append('  instability events (first window per contact and kind):')
-        for e in r.events:
-            value = f'{e.value * 1e6:.2f} um' if e.kind == 'liftoff' else f'{e.value:.1f} N'
-            lines.append(f'    t = {e.time:8.4f} s  {e.kind:<8} at {e.contact:<4} ({value})')
-    else:
-        lines.append('  no instability: every contact stuck in every window')
-    if r.rms_measured is not None:
-        rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
-        lines.append('  RMS acceleration at the accelerometer [m/s^2] (x, y, z): measured '
-                     + ', '.join(f'{v:.3f}' for v in r.rms_measured) + '; predicted '
-                     + ', '.join(f'{v:.3f}' for v in r.rms_predicted) + '; difference '
-                     + ', '.join(f'{v * 100:.1f} %' for v in rel))
-    if r.output_bag is not None:
-        lines.append(f'  node outputs recorded to {r.output_bag}')
-    return '\n'.join(lines)
-
-
-def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
-          accel_tolerance: float = 0.10) -> list[str]:
-    """Differences from the sidecar's ground truth (empty: pass).
-
-    - every wrench sample in gives a motion sample out;
-    - stable scenario: no window is flagged, and the predicted RMS acceleration is within
-      ``accel_tolerance`` of the measured one on every axis;
-    - the truth's first instability, the earlier of its first lift-off and first macro-slip,
-      is flagged at that contact and of that kind: a lift-off in a window that ends within
-      one window plus ``window_tolerance`` [s] of the truth's time; a slip in a window that
-      ends no later than that (it may come earlier: the force criterion of eq. 3.1 flags
-      sliding before the truth's contact has moved the 20 um of a slip event).
-    Later events of the truth are secondary (the predictor is linear and does not follow
-    the part once a contact has opened or slipped) and are not required.
-    """
-    problems = []
-    if result.samples_out != result.samples_in:
-        problems.append(f'samples in {result.samples_in} != samples out {result.samples_out}')
-    events = truth.get('events') or []
-    if truth.get('stable', not events):
-        if result.events:
-            e = result.events[0]
-            problems.append(f'stable scenario flagged: {e.kind} at {e.contact} at '
-                            f't = {e.time:.4f} s')
-        if result.rms_measured is not None:
-            rel = np.abs(result.rms_predicted - result.rms_measured) / result.rms_measured
-            if np.any(rel > accel_tolerance):
-                problems.append(f'predicted RMS acceleration differs by '
-                                f'{rel.max() * 100:.1f} % (> {accel_tolerance * 100:g} %)')
-        return problems
-    window = result.bag_duration / max(result.windows, 1)
-    firsts = [truth.get(f'first_{kind}') or next(
-        (e for e in events if e['kind'] == kind), None) for kind in ('liftoff', 'slip')]
-    firsts = [dict(e, kind=kind) for e, kind in zip(firsts, ('liftoff', 'slip'), strict=True)
-              if e]
-    if not firsts:
-        return problems
-    first = min(firsts, key=lambda e: float(e['time_s']))
-    kind, contact, t = first['kind'], first['contact'], float(first['time_s'])
-    name = 'lift-off' if kind == 'liftoff' else 'macro-slip'
-    hits = [e for e in result.events if e.kind == kind and e.contact == contact]
-    low = -window_tolerance if kind == 'liftoff' else -np.inf
-    if not hits:
-        problems.append(f'{name} at {contact} (truth t = {t:.4f} s, its first instability) '
-                        f'not flagged')
-    elif not low <= hits[0].time - t <= window + window_tolerance:
-        problems.append(f'{name} at {contact} flagged in the window ending at '
-                        f'{hits[0].time:.4f} s, truth {t:.4f} s (window {window:.3f} s)')
-    return problems
-
-
 def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.Path]:
     """Margins stem plot (thesis Fig. 3.14) and time series as PNG."""
     plt = pyplot()
@@ -439,14 +253,13 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
     return 1 if failed else 0
 
 
-
 def scenario_bag(name: str) -> pathlib.Path:
     """The bag of a synthetic scenario: committed in bags/, else generated on demand into
     bags/generated/ with ``fixture-cell synth``."""
     for candidate in (ROOT / 'bags' / name, ROOT / 'bags' / 'generated' / name):
         if candidate.exists():
             return candidate
-    from fixture_nodes.synth import synth_main
+    from fixture_nodes.bag.synth import synth_main
     out = ROOT / 'bags' / 'generated'
     print(f'generating the {name!r} scenario bag into {out} (fixture-cell synth)')
     if synth_main(['--scenario', name, '--out', str(out)]) != 0:

@@ -19,29 +19,17 @@ from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
+from fixture_nodes.resources import default_params
+
 NODES = {
-    'geometry': ('fixture_nodes.geometry_node', 'GeometryNode'),
-    'dynamics': ('fixture_nodes.dynamics_node', 'DynamicsNode'),
-    'stability': ('fixture_nodes.stability_node', 'StabilityNode'),
-    'accel_monitor': ('fixture_nodes.accel_monitor_node', 'AccelMonitorNode'),
-    'clamp_planner': ('fixture_nodes.clamp_planner_node', 'ClampPlannerNode'),
+    'geometry': ('fixture_nodes.nodes.geometry_node', 'GeometryNode'),
+    'dynamics': ('fixture_nodes.nodes.dynamics_node', 'DynamicsNode'),
+    'stability': ('fixture_nodes.nodes.stability_node', 'StabilityNode'),
+    'accel_monitor': ('fixture_nodes.nodes.accel_monitor_node', 'AccelMonitorNode'),
+    'clamp_planner': ('fixture_nodes.nodes.clamp_planner_node', 'ClampPlannerNode'),
 }
 # The monitoring pipeline that a replay runs (the planner answers service calls).
 MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor')
-PARAMS = pathlib.Path(__file__).resolve().parents[1] / 'config' / 'cell_params.yaml'
-
-
-def default_params() -> pathlib.Path:
-    """cell_params.yaml from the installed share directory, else the source tree."""
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        installed = pathlib.Path(get_package_share_directory('fixture_nodes'),
-                                 'config', 'cell_params.yaml')
-        if installed.is_file():
-            return installed
-    except (ImportError, LookupError, ValueError, OSError):
-        pass
-    return PARAMS
 
 
 class Cell:

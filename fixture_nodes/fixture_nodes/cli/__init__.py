@@ -14,10 +14,15 @@ import numpy as np
 
 from fixture_nodes import __version__
 from fixture_nodes.model.config import ConfigError, FixtureConfig, load_config
-from fixture_nodes.model.milling import MillingCondition, PRESETS
-from fixture_nodes.model.stability import LIFTOFF, SLIP
-from fixture_nodes.model.statics import StaticModelError
-from fixture_nodes.model.system import FixtureModel, harmonic_sweep, MassState, simulate_operation
+from fixture_nodes.model.machining.milling import MillingCondition, PRESETS
+from fixture_nodes.model.mechanics.stability import LIFTOFF, SLIP
+from fixture_nodes.model.mechanics.statics import StaticModelError
+from fixture_nodes.model.mechanics.system import (
+    FixtureModel,
+    harmonic_sweep,
+    MassState,
+    simulate_operation,
+)
 from fixture_nodes.plotting import margins_stem, pyplot, save
 
 ANALYZE_SCHEMA = 'fixture-cell/analyze/1'
@@ -302,7 +307,7 @@ def cmd_harmonic(args: argparse.Namespace) -> int:
 
 
 def cmd_toolpath(args: argparse.Namespace) -> int:
-    from fixture_nodes.model import toolpath as tp
+    from fixture_nodes.model.machining import toolpath as tp
     config = load_config(args.config)
     try:
         if args.kind == 'step':
@@ -335,7 +340,7 @@ def _fe_options(args: argparse.Namespace):
 
 
 def _load_path(text: str):
-    from fixture_nodes.model.toolpath import ToolPath
+    from fixture_nodes.model.machining.toolpath import ToolPath
     try:
         return ToolPath.load(text)
     except (OSError, ValueError) as exc:
@@ -344,7 +349,8 @@ def _load_path(text: str):
 
 def cmd_compliance(args: argparse.Namespace) -> int:
     from fixture_nodes.model import compliance as fe
-    from fixture_nodes.model import geometry as geo
+    from fixture_nodes.model.machining import geometry as geo
+    from fixture_nodes.model.machining.solids import GeometryError
     config = load_config(args.config)
     options = _fe_options(args)
     try:
@@ -355,7 +361,7 @@ def cmd_compliance(args: argparse.Namespace) -> int:
             levels = fe.compliance_schedule(config, path, schedule, rows, options)
         else:
             schedule, levels = None, fe.initial_compliance(config, options)
-    except (fe.ComplianceError, geo.GeometryError) as exc:
+    except (fe.ComplianceError, GeometryError) as exc:
         print(f'fixture-cell: error: {exc}', file=sys.stderr)
         return 1
     names = [e.name for e in config.elements]
@@ -392,7 +398,7 @@ def cmd_compliance(args: argparse.Namespace) -> int:
 
 def _mre_on_bag(args: argparse.Namespace) -> int:
     """Table 5.5 on recorded data: the bag replayed through the nodes at every level."""
-    from fixture_nodes.replay import replay
+    from fixture_nodes.cell.replay import replay
     rows = []
     for level in range(6):
         try:
@@ -427,8 +433,8 @@ def _mre_on_bag(args: argparse.Namespace) -> int:
 
 
 def cmd_mre(args: argparse.Namespace) -> int:
+    from fixture_nodes.analysis.mre_table import compare_levels
     from fixture_nodes.model import compliance as fe
-    from fixture_nodes.model import mre
     if args.bag:
         return _mre_on_bag(args)
     if not args.config or not args.path or not args.passes:
@@ -440,7 +446,7 @@ def cmd_mre(args: argparse.Namespace) -> int:
     path = _load_path(args.path)
     passes = [int(p) for p in _floats(args.passes, None, '--passes')]
     try:
-        table = mre.compare_levels(config, path, passes, duration=args.duration,
+        table = compare_levels(config, path, passes, duration=args.duration,
                                    options=_fe_options(args), damping_ratio=args.damping_ratio)
     except (fe.ComplianceError, ValueError) as exc:
         print(f'fixture-cell: error: {exc}', file=sys.stderr)
@@ -493,8 +499,9 @@ def _add_fe_options(parser: argparse.ArgumentParser) -> None:
 
 
 def cmd_geometry(args: argparse.Namespace) -> int:
-    from fixture_nodes.model import geometry as geo
-    from fixture_nodes.model.toolpath import ToolPath
+    from fixture_nodes.model.machining import geometry as geo
+    from fixture_nodes.model.machining.solids import GeometryError, to_trimesh
+    from fixture_nodes.model.machining.toolpath import ToolPath
     config = load_config(args.config)
     try:
         path = ToolPath.load(args.path)
@@ -508,7 +515,7 @@ def cmd_geometry(args: argparse.Namespace) -> int:
         else:
             schedule, cached = geo.cached_schedule(config, path, args.increment,
                                                    cache_dir=args.cache_dir)
-    except geo.GeometryError as exc:
+    except GeometryError as exc:
         print(f'fixture-cell: error: {exc}', file=sys.stderr)
         return 1
     rows = schedule.pass_rows()
@@ -540,7 +547,7 @@ def cmd_geometry(args: argparse.Namespace) -> int:
         for w in schedule.warnings:
             print(f'warning: {w}')
     if args.stl:
-        geo.to_trimesh(solid).export(args.stl)
+        to_trimesh(solid).export(args.stl)
         if not args.json:
             print(f'wrote {args.stl}')
     return 0
@@ -560,14 +567,15 @@ def _pass_loads(args, config, condition):
     machining point; 'last' (or a number) comes from the step path's geometry schedule."""
     import time
 
-    from fixture_nodes.model import geometry as geo
     from fixture_nodes.model.clamping import pass_load
-    from fixture_nodes.model.toolpath import step_milling
+    from fixture_nodes.model.machining import geometry as geo
+    from fixture_nodes.model.machining.solids import GeometryError
+    from fixture_nodes.model.machining.toolpath import step_milling
     wanted = [p.strip() for p in args.passes.split(',') if p.strip()]
     loads, schedule = [], None
     record = None
     if args.recorded_bag:
-        from fixture_nodes.bagio import read_recorded_force
+        from fixture_nodes.bag.io import read_recorded_force
         try:
             record = read_recorded_force(args.recorded_bag, config)
         except (OSError, ValueError) as exc:
@@ -595,7 +603,7 @@ def _pass_loads(args, config, condition):
                 raise UsageError(f'step path for --passes {name}: {exc}') from None
             try:
                 schedule = geo.build_schedule(config, path, increment=1.0)
-            except geo.GeometryError as exc:
+            except GeometryError as exc:
                 raise UsageError(f'step path for --passes {name}: {exc}') from None
             built = time.perf_counter() - t0
         last = int(schedule.pass_index.max())
@@ -704,7 +712,7 @@ def cmd_clamps(args: argparse.Namespace) -> int:
 def cmd_study(args: argparse.Namespace) -> int:
     import time
 
-    from fixture_nodes.model import study
+    from fixture_nodes.model import studies as study
     if len(args.paths) == 2:
         config, spec_path = args.paths
     elif len(args.paths) == 1:
@@ -741,7 +749,7 @@ def format_study(result) -> list[str]:
     """The table of thesis Table 6.5 / 6.6: case, factor levels, degree of (in)stability
     (worst lift-off [um] and macro-slip [N] over contacts and operation), limiting
     contacts; unstable cases marked with *."""
-    from fixture_nodes.model import study
+    from fixture_nodes.model import studies as study
     spec = result.spec
     op = spec.operation
     where = ('config machining point, uncut part' if op.path == 'point' else
@@ -778,7 +786,7 @@ def study_plots(result, directory: str) -> list[str]:
     (3-D bars), plus the main effects (factorial) or the sensitivity curves."""
     import pathlib
 
-    from fixture_nodes.model import study
+    from fixture_nodes.model import studies as study
     plt = pyplot()
     out = pathlib.Path(directory)
     out.mkdir(parents=True, exist_ok=True)
@@ -1043,20 +1051,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] == 'play':
-        from fixture_nodes.bag_player import play_main
+        from fixture_nodes.bag.player import play_main
         return play_main(argv[1:], prog='fixture-cell play')
     if argv and argv[0] in ('demo', 'validate', 'synth'):
-        from fixture_nodes import replay
+        from fixture_nodes.cell import replay
         if argv[0] == 'synth':
-            from fixture_nodes.synth import synth_main
+            from fixture_nodes.bag.synth import synth_main
             return synth_main(argv[1:])
         main_ = replay.demo_main if argv[0] == 'demo' else replay.validate_main
         return main_(argv[1:], prog=f'fixture-cell {argv[0]}')
     if argv and argv[0] == 'run':
-        from fixture_nodes.cell import run_main
+        from fixture_nodes.cell.suite import run_main
         return run_main(argv[1:])
     if argv and argv[0] == 'record':
-        from fixture_nodes.recorder import record_main
+        from fixture_nodes.bag.recorder import record_main
         return record_main(argv[1:], prog='fixture-cell record')
     args = build_parser().parse_args(argv)
     try:

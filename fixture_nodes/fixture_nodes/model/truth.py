@@ -6,8 +6,8 @@ This model keeps what the linearisation drops, so that bags made with it test th
 predictor against physics it does not contain:
 
 - rigid workpiece, 6 DOF, q = (dx, dy, dz, rx, ry, rz) at the CG in fixture axes [m, rad],
-  [M] from the :class:`~fixture_nodes.model.system.MassState` (constant over the window; the
-  mass removed in a few seconds is < 0.1 % of the part, so no [dM/dt] term);
+  [M] from the :class:`~fixture_nodes.model.mechanics.system.MassState` (constant over the
+  window; the mass removed in a few seconds is < 0.1 % of the part, so no [dM/dt] term);
 - every locator is a unilateral nonlinear spring: the Hertz contact (eq. 3.10) in series
   with the element's axial spring (eq. 3.29); with u = u_0 - d_z the normal approach left,
 
@@ -65,15 +65,15 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model import dynamics
 from fixture_nodes.model.config import FixtureConfig
-from fixture_nodes.model.contact import (
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.contact import (
     composite_stiffness,
     ContactLaw,
     hertz_stiffness,
     mindlin_stiffness,
 )
-from fixture_nodes.model.system import FixtureModel, MassState
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 CLAMP_MODELS = ('hydraulic', 'spring')
 LIFTOFF, SLIP = 'liftoff', 'slip'

@@ -16,7 +16,7 @@ import numpy as np
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.model.config import ConfigError, load_config
-from fixture_nodes.ros_util import (
+from fixture_nodes.ros import (
     CellNode,
     declare,
     Diagnostics,

@@ -13,7 +13,7 @@ Dynamic clamping: when the tool enters pass k the node plans pass k + 1 in its w
 thread and publishes ``/cell/clamps/setpoints`` while the tool is still on pass k. When
 the tool leaves the cutting move of pass k, the cutting coefficients are fitted by least
 squares to the forces measured on the last ``fit_passes`` passes
-(:func:`fixture_nodes.model.milling.fit_measured_forces`, tooth phase estimated per
+(:func:`fixture_nodes.model.machining.milling.fit_measured_forces`, tooth phase estimated per
 segment), published latched on ``/cell/clamps/cutting_coefficients``
 (fixture_msgs/CuttingCoefficients; the preset before any cut), and pass k + 1 is planned
 again with them. The loads of later passes use the last accepted fit; a fit whose
@@ -39,21 +39,23 @@ from rclpy.task import Future
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_msgs.srv import RecommendClamps
-from fixture_nodes.bagio import read_recorded_force
-from fixture_nodes.model import geometry as geo
+from fixture_nodes.bag.io import read_recorded_force
 from fixture_nodes.model.clamping import (
     ClampProblem,
     optimize_clamps,
     pass_load,
 )
 from fixture_nodes.model.config import ConfigError, load_config
-from fixture_nodes.model.milling import (
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining.coefficient_fit import (
     fit_measured_forces,
     ForceSegment,
-    MillingCondition,
     steady_cut,
 )
-from fixture_nodes.ros_util import (
+from fixture_nodes.model.machining.milling import MillingCondition
+from fixture_nodes.model.machining.solids import GeometryError
+from fixture_nodes.model.machining.tracking import ScheduleTracker
+from fixture_nodes.ros import (
     declare,
     Diagnostics,
     ERROR,
@@ -162,8 +164,8 @@ class ClampPlannerNode(Node):
         def build():
             try:
                 schedule = geo.build_schedule(self.config, path, increment=1.0)
-                tracker = geo.ScheduleTracker(schedule, TRACK_DISTANCE)
-            except geo.GeometryError as exc:
+                tracker = ScheduleTracker(schedule, TRACK_DISTANCE)
+            except GeometryError as exc:
                 self.diagnostics.set(ERROR, f'tool path refused: {exc}')
                 return
             with self._lock:        # a new operation: its passes start again at 1

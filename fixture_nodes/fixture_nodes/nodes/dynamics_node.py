@@ -46,11 +46,13 @@ from fixture_msgs.msg import (
     WrenchBatch,
 )
 from fixture_msgs.msg import ToolPath as ToolPathMsg
-from fixture_nodes.model import compliance, dynamics, mre
-from fixture_nodes.model.milling import MachiningPointTrack, MillingCondition
-from fixture_nodes.model.statics import StaticModelError
-from fixture_nodes.model.system import FixtureModel, MassState
-from fixture_nodes.ros_util import (
+from fixture_nodes.model import compliance, mre
+from fixture_nodes.model.machining.machining_point import MachiningPointTrack
+from fixture_nodes.model.machining.milling import MillingCondition
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.statics import StaticModelError
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
+from fixture_nodes.ros import (
     CellNode,
     declare,
     Diagnostics,

@@ -6,7 +6,7 @@ Subscribes ``/cell/tool/path`` (fixture_msgs/ToolPath, transient local) and
 schedule row changes), a throttled ``/cell/workpiece/mesh`` (visualization_msgs/Marker,
 TRIANGLE_LIST) and ``/diagnostics``. The schedule of mass properties is computed once per
 path in a worker thread (cached on disk, so a restarted node resumes without recomputing);
-all geometry is :mod:`fixture_nodes.model.geometry`.
+all geometry is :mod:`fixture_nodes.model.machining.geometry`.
 """
 
 from __future__ import annotations
@@ -20,8 +20,10 @@ from visualization_msgs.msg import Marker
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
-from fixture_nodes.model import geometry as geo
-from fixture_nodes.ros_util import (
+from fixture_nodes.model.machining import geometry as geo
+from fixture_nodes.model.machining.solids import GeometryError
+from fixture_nodes.model.machining.tracking import ScheduleTracker
+from fixture_nodes.ros import (
     CellNode,
     declare,
     Diagnostics,
@@ -153,7 +155,7 @@ class GeometryNode(CellNode):
             schedule, cached = geo.cached_schedule(
                 self.config, path, self.increment or None, self.facet_tolerance,
                 self.cache_dir or None)
-        except geo.GeometryError as exc:
+        except GeometryError as exc:
             self.diagnostics.set(ERROR, f'tool path refused before cutting: {exc}')
             return
         except Exception as exc:      # keep the node alive; the reason goes to diagnostics
@@ -168,7 +170,7 @@ class GeometryNode(CellNode):
         with self._lock:
             self.path = path
             self.schedule = schedule
-            self.tracker = geo.ScheduleTracker(schedule, self.max_distance)
+            self.tracker = ScheduleTracker(schedule, self.max_distance)
             self._solid = geo.initial_solid(self.config)
             self._solid_row = 0
             self._tool_points = geo.tool_points(path.tool, self.facet_tolerance)

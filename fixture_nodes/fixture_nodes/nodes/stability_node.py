@@ -5,7 +5,8 @@ Subscribes ``/cell/workpiece/motion_batch`` and ``/cell/fixture/state`` (latched
 ``window_batches`` motion batches, and an ERROR on ``/diagnostics`` naming the contact, the
 kind of instability and the time whenever a window is unstable (a changed set of unstable
 contacts at most every 0.1 s; the latest values are in the key-values). The criteria are
-:class:`fixture_nodes.model.stability.StabilityCriteria` (``criterion``: thesis or force).
+:class:`fixture_nodes.model.mechanics.stability.StabilityCriteria` (``criterion``: thesis or
+force).
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ import time
 import numpy as np
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
-from fixture_nodes.model.stability import CRITERIA, LIFTOFF, SLIP, StabilityCriteria
-from fixture_nodes.ros_util import (
+from fixture_nodes.model.mechanics.stability import CRITERIA, LIFTOFF, SLIP, StabilityCriteria
+from fixture_nodes.ros import (
     CellNode,
     declare,
     Diagnostics,

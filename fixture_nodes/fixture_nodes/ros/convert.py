@@ -4,140 +4,21 @@ translation between fixture_msgs and the model's plain data. Nothing physical he
 from __future__ import annotations
 
 import array
-from collections.abc import Callable
 import math
 
 from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Quaternion
 import numpy as np
-from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    SetParametersResult,
-)
-from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import Tool as ToolMsg
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model.config import Tool
-from fixture_nodes.model.toolpath import ToolPath
+from fixture_nodes.model.machining.toolpath import ToolPath
 
 FIXTURE_FRAME = 'fixture'
 
-# Latched topics (tool path, mass properties): late joiners get the last message.
-LATCHED = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Sensor streams and predictions: reliable, deep enough for a burst of batches.
-STREAM = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
-                    reliability=ReliabilityPolicy.RELIABLE,
-                    durability=DurabilityPolicy.VOLATILE)
 
-# Inputs that a replay must not lose: reliable and keep-all, so that a publisher faster than
-# the node waits (DDS flow control) instead of overwriting unread samples.
-LOSSLESS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_ALL,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
-
-OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
-
-
-def declare(node: Node, name: str, default, description: str, *, low=None, high=None,
-            read_only: bool = False):
-    """Declare a parameter with a descriptor (and a range for numbers); return its value."""
-    descriptor = ParameterDescriptor(description=description, read_only=read_only)
-    if isinstance(default, bool):
-        pass
-    elif isinstance(default, float) and (low is not None or high is not None):
-        descriptor.floating_point_range = [FloatingPointRange(
-            from_value=float(-math.inf if low is None else low),
-            to_value=float(math.inf if high is None else high), step=0.0)]
-    elif isinstance(default, int) and (low is not None or high is not None):
-        descriptor.integer_range = [IntegerRange(
-            from_value=int(-2 ** 31 if low is None else low),
-            to_value=int(2 ** 31 - 1 if high is None else high), step=1)]
-    return node.declare_parameter(name, default, descriptor).value
-
-
-def on_set(node: Node, checks: dict[str, Callable[[object], str | None]]) -> None:
-    """Install a validation callback: ``checks[name](value)`` returns a reason to refuse."""
-    def callback(params: list[Parameter]) -> SetParametersResult:
-        for p in params:
-            check = checks.get(p.name)
-            reason = check(p.value) if check else None
-            if reason:
-                return SetParametersResult(successful=False, reason=f'{p.name}: {reason}')
-        return SetParametersResult(successful=True)
-    node.add_on_set_parameters_callback(callback)
-
-
-class CellNode(Node):
-    """A Node with lean QoS-event handling, for the nodes on the stream's path.
-
-    rclpy gives every publisher and subscription two default event handlers (incompatible
-    QoS and type), each a waitable that the executor visits on every spin: with ~40 of
-    them a spin costs about twice as much. Here publishers get none and subscriptions only
-    the incompatible-QoS warning (the subscriber's side of every mismatch).
-    """
-
-    def create_publisher(self, *args, event_callbacks=None, **kwargs):
-        if event_callbacks is None:
-            event_callbacks = PublisherEventCallbacks(use_default_callbacks=False)
-        return super().create_publisher(*args, event_callbacks=event_callbacks, **kwargs)
-
-    def create_subscription(self, msg_type, topic, callback, qos_profile, *args,
-                            event_callbacks=None, **kwargs):
-        if event_callbacks is None:
-            def warn(event, topic=topic):
-                self.get_logger().warning(
-                    f'{topic}: a publisher offers an incompatible QoS (policy '
-                    f'{event.last_policy_kind}); nothing is received from it')
-            event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
-                                                         use_default_callbacks=False)
-        return super().create_subscription(msg_type, topic, callback, qos_profile, *args,
-                                           event_callbacks=event_callbacks, **kwargs)
-
-
-class Diagnostics:
-    """Publishes one DiagnosticStatus per node on /diagnostics (on change and at 1 Hz)."""
-
-    def __init__(self, node: Node, name: str, hardware_id: str = 'fixture-cell'):
-        self.node = node
-        self.name = f'{node.get_name()}: {name}'
-        self.hardware_id = hardware_id
-        self.pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.level, self.message, self.values = OK, 'starting', {}
-        node.create_timer(1.0, self.publish)
-
-    def set(self, level: int, message: str, log: bool = True, **values) -> None:
-        changed = (level, message) != (self.level, self.message)
-        self.level, self.message = level, message
-        self.values.update({k: str(v) for k, v in values.items()})
-        if changed:
-            if log:     # one call site per severity: rclpy refuses to mix them
-                logger = self.node.get_logger()
-                if level == OK:
-                    logger.info(message)
-                elif level == WARN:
-                    logger.warning(message)
-                else:
-                    logger.error(message)
-            self.publish()
-
-    def publish(self) -> None:
-        status = DiagnosticStatus(level=self.level, name=self.name, message=self.message,
-                                  hardware_id=self.hardware_id,
-                                  values=[KeyValue(key=k, value=v)
-                                          for k, v in sorted(self.values.items())])
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = self.node.get_clock().now().to_msg()
-        self.pub.publish(msg)
 
 
 def float_array(values) -> array.array:
@@ -215,7 +96,7 @@ def mass_properties_msg(schedule, row: int, stamp: Time) -> MassProperties:
 
 
 def fixture_state_msg(model, stamp: Time):
-    """FixtureState of a :class:`fixture_nodes.model.system.FixtureModel`."""
+    """FixtureState of a :class:`fixture_nodes.model.mechanics.system.FixtureModel`."""
     from fixture_msgs.msg import FixtureState
     st = model.static
     msg = FixtureState()
@@ -245,7 +126,7 @@ def fixture_state_msg(model, stamp: Time):
 def static_from_fixture_state(msg):
     """(StaticSolution, local stiffness (n, 3), CG (3,), mu) from a FixtureState message:
     what the stability criteria need, without re-solving the static model."""
-    from fixture_nodes.model.statics import StaticSolution
+    from fixture_nodes.model.mechanics.statics import StaticSolution
     n = len(msg.contact_name)
     fields = ('normal_force', 'tangential_force_x', 'tangential_force_y', 'deformation_x',
               'deformation_y', 'deformation_z', 'stiffness_x', 'stiffness_y', 'stiffness_z')
@@ -265,41 +146,3 @@ def static_from_fixture_state(msg):
         iterations=0, friction_utilisation=nan, yield_utilisation=nan)
     c = msg.center_of_mass
     return static, k, np.array([c.x, c.y, c.z]), float(msg.friction)
-
-
-def run_node(node_class, args=None, threads: int = 1) -> None:
-    """Entry point body of every node: init, spin until Ctrl-C or shutdown, clean up.
-
-    ``threads`` > 1 uses a MultiThreadedExecutor (for a node whose slow callback has its
-    own callback group, e.g. the clamp planner's service)."""
-    import rclpy
-    from rclpy.executors import (
-        ExternalShutdownException,
-        MultiThreadedExecutor,
-        SingleThreadedExecutor,
-    )
-    rclpy.init(args=args)
-    node = node_class()
-    executor = (MultiThreadedExecutor(num_threads=threads) if threads > 1
-                else SingleThreadedExecutor())
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-
-
-def load_node_config(node: Node, path: str, diagnostics: Diagnostics):
-    """The node's fixture config from its ``fixture_config`` parameter, or None with an
-    ERROR diagnostic naming the problem (the node stays up and reports it)."""
-    from fixture_nodes.model.config import ConfigError, load_config
-    try:
-        if not path:
-            raise ConfigError('parameter fixture_config is not set')
-        return load_config(path)
-    except ConfigError as exc:
-        diagnostics.set(ERROR, f'no fixture config: {exc}')
-        return None

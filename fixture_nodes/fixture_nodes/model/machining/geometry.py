@@ -9,8 +9,7 @@ mass, first moment and inertia about a fixed point are additive over disjoint vo
 
 Faceting: the tool's circles are polygons whose vertex count is chosen so that the chord
 error is below ``facet_tolerance`` [m]; the count is a multiple of 4, so straight passes
-along X or Y have exact flat walls.
-"""
+along X or Y have exact flat walls."""
 
 from __future__ import annotations
 
@@ -19,122 +18,23 @@ import math
 import os
 import pathlib
 
-import manifold3d as m3
 import numpy as np
-from scipy.spatial import cKDTree
-from scipy.spatial.transform import Rotation
-import trimesh
 
-from fixture_nodes.model.config import BoxShape, FixtureConfig, Tool
-from fixture_nodes.model.kinematics import contact_frame
-from fixture_nodes.model.toolpath import ToolPath
+from fixture_nodes.model.config import BoxShape, FixtureConfig
+from fixture_nodes.model.machining.collisions import check_fixture_collisions
+from fixture_nodes.model.machining.solids import (
+    _bounds,
+    _overlaps,
+    EMPTY_VOLUME,
+    initial_solid,
+    Moments,
+    principal_axes,
+    tool_points,
+    tool_sweep,
+)
+from fixture_nodes.model.machining.toolpath import ToolPath
 
 CACHE_VERSION = 1
-EMPTY_VOLUME = 1e-15        # [m^3] below this a boolean result counts as empty
-
-
-class GeometryError(ValueError):
-    """A tool path that cannot be cut as given (e.g. it would hit a fixture element)."""
-
-
-def _circle_count(radius: float, tolerance: float) -> int:
-    if radius <= 0:
-        return 4
-    n = math.pi / math.acos(max(-1.0, 1.0 - tolerance / radius))
-    return max(8, 4 * int(math.ceil(n / 4)))
-
-
-def tool_points(tool: Tool, facet_tolerance: float = 5e-5) -> np.ndarray:
-    """Points whose convex hull is the tool body [m], tip (bottom centre) at the origin,
-    axis +Z, up to the flute length."""
-    r, rc, length = tool.diameter / 2, min(tool.corner_radius, tool.diameter / 2), \
-        tool.flute_length
-    n = _circle_count(r, facet_tolerance)
-    ang = 2 * np.pi * np.arange(n) / n
-    ring = np.column_stack((np.cos(ang), np.sin(ang), np.zeros(n)))
-    pts = [ring * [r, r, 0] + [0, 0, length]]
-    if rc <= 0:
-        pts.append(ring * [r, r, 0])
-    else:
-        # Corner (torus) section: rings at heights rc (1 - cos t), radius r - rc + rc sin t.
-        m = max(2, _circle_count(rc, facet_tolerance) // 4)
-        for t in np.linspace(0, np.pi / 2, m + 1):
-            rad = r - rc + rc * math.sin(t)
-            pts.append(ring * [rad, rad, 0] + [0, 0, rc * (1 - math.cos(t))])
-        if r - rc <= 1e-12:
-            pts.append(np.zeros((1, 3)))
-    return np.vstack(pts)
-
-
-def tool_sweep(points: np.ndarray, start: np.ndarray, end: np.ndarray) -> m3.Manifold:
-    """Swept volume of the (convex) tool moving from ``start`` to ``end`` (tip positions)."""
-    return m3.Manifold.hull_points(np.vstack((points + start, points + end)))
-
-
-def initial_solid(config: FixtureConfig) -> m3.Manifold:
-    shape = config.workpiece.shape
-    if isinstance(shape, BoxShape):
-        return m3.Manifold.cube(shape.size.tolist(), True).translate(shape.center.tolist())
-    mesh = shape.mesh
-    return m3.Manifold(m3.Mesh(np.asarray(mesh.vertices, dtype=np.float32),
-                               np.asarray(mesh.faces, dtype=np.uint32)))
-
-
-def to_trimesh(solid: m3.Manifold) -> trimesh.Trimesh:
-    mesh = solid.to_mesh64()
-    return trimesh.Trimesh(np.asarray(mesh.vert_properties)[:, :3],
-                           np.asarray(mesh.tri_verts), process=False)
-
-
-@dataclasses.dataclass(frozen=True)
-class Moments:
-    """Additive mass moments of a homogeneous solid: volume [m^3], first moment [m^4] and
-    inertia tensor about the fixture origin per unit density [m^5]."""
-
-    volume: float
-    first: np.ndarray
-    inertia_origin: np.ndarray
-
-    @classmethod
-    def of(cls, solid: m3.Manifold) -> Moments:
-        if solid.is_empty():
-            return cls(0.0, np.zeros(3), np.zeros((3, 3)))
-        mesh = to_trimesh(solid)
-        props = trimesh.triangles.mass_properties(mesh.triangles, density=1.0,
-                                                  skip_inertia=False)
-        v = float(props['volume'])
-        c = np.asarray(props['center_mass'], dtype=float)
-        i_cm = np.asarray(props['inertia'], dtype=float)
-        return cls(v, v * c, i_cm + v * (np.dot(c, c) * np.eye(3) - np.outer(c, c)))
-
-    def __sub__(self, other: Moments) -> Moments:
-        return Moments(self.volume - other.volume, self.first - other.first,
-                       self.inertia_origin - other.inertia_origin)
-
-    @property
-    def center(self) -> np.ndarray:
-        return self.first / self.volume
-
-    def inertia_about_center(self, density: float) -> np.ndarray:
-        """[kg m^2] about the CG, fixture axes."""
-        c = self.center
-        i = self.inertia_origin - self.volume * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
-        return density * 0.5 * (i + i.T)
-
-
-def principal_axes(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Principal moments (ascending) and the quaternion (x, y, z, w) of the rotation from
-    fixture axes to principal axes (columns of the rotation = principal directions).
-    Works on one (3, 3) tensor or a stack (n, 3, 3)."""
-    values, vectors = np.linalg.eigh(inertia)
-    vectors = np.array(vectors)
-    # Deterministic signs: the largest component of each axis positive, right-handed.
-    idx = np.argmax(np.abs(vectors), axis=-2)[..., None, :]
-    sign = np.sign(np.take_along_axis(vectors, idx, axis=-2))
-    vectors = vectors * np.where(sign == 0, 1.0, sign)
-    flip = np.linalg.det(vectors) < 0
-    vectors[..., 2] *= np.where(flip, -1.0, 1.0)[..., None]
-    return values, Rotation.from_matrix(vectors).as_quat()
 
 
 FIELDS = ('time', 'segment', 'position', 'pass_index', 'volume', 'mass', 'center_of_mass',
@@ -298,55 +198,6 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
     return (schedule, solid) if keep_solid else schedule
 
 
-def element_solids(config: FixtureConfig, facet_tolerance: float = 1e-4):
-    """(name, solid) of every fixture element: spherical tip plus cylindrical body, outside
-    the workpiece along -normal from the contact point."""
-    out = []
-    for e in config.elements:
-        t = e.type
-        frame = contact_frame(e.normal)
-        centre = e.position - e.normal * t.tip_radius
-        n = _circle_count(t.tip_radius, facet_tolerance)
-        tip = m3.Manifold.sphere(t.tip_radius, n).translate(centre.tolist())
-        r = t.body.diameter / 2
-        body = m3.Manifold.cylinder(t.body.length, r, r, n)
-        # Cylinder along +z from 0 to length: point it along -normal from the tip centre.
-        rot = np.column_stack((frame[:, 0], -frame[:, 1], -frame[:, 2]))
-        affine = np.column_stack((rot, centre))
-        body = body.transform(affine.tolist())
-        out.append((e.name, tip + body))
-    return out
-
-
-def check_fixture_collisions(config: FixtureConfig, path: ToolPath,
-                             points: np.ndarray) -> None:
-    """Raise GeometryError if any segment's tool sweep intersects a fixture element."""
-    waypoints = path.points
-    reach = float(np.max(np.linalg.norm(points, axis=1)))
-    for name, solid in element_solids(config):
-        box = _bounds(solid)
-        for seg in range(1, len(waypoints)):
-            a, b = waypoints[seg - 1], waypoints[seg]
-            if not _overlaps(box, a, b, reach):
-                continue
-            hit = solid ^ tool_sweep(points, a, b)
-            if not hit.is_empty() and hit.volume() > EMPTY_VOLUME:
-                raise GeometryError(
-                    f'tool path segment {seg} (waypoints {seg - 1} -> {seg}, pass '
-                    f'{int(path.pass_index[seg])}) would cut into fixture element {name} '
-                    f'({hit.volume() * 1e9:.1f} mm^3 overlap)')
-
-
-def _overlaps(box, a: np.ndarray, b: np.ndarray, reach: float) -> bool:
-    lo, hi = box
-    return bool(np.all(np.minimum(a, b) - reach <= hi) and np.all(np.maximum(a, b) + reach >= lo))
-
-
-def _bounds(solid: m3.Manifold) -> tuple[np.ndarray, np.ndarray]:
-    box = np.asarray(solid.bounding_box(), dtype=float)
-    return box[:3], box[3:]
-
-
 def cache_path(config: FixtureConfig, path: ToolPath, increment: float | None,
                facet_tolerance: float, cache_dir: str | os.PathLike | None = None
                ) -> pathlib.Path:
@@ -385,56 +236,3 @@ def cached_schedule(config: FixtureConfig, path: ToolPath, increment: float | No
     schedule = build_schedule(config, path, increment, facet_tolerance)
     schedule.save(file)
     return schedule, False
-
-
-class ScheduleTracker:
-    """Live lookup of the schedule row for reported tool positions.
-
-    The path (consecutive rows are joined by straight moves) is resampled every
-    ``spacing`` [m] into a k-d tree of (point, arc length), so a query is O(log n). The
-    arc length never moves backwards: among the points near the reported position, the
-    first one at or after the current arc length is taken, and a position that only
-    matches earlier points keeps the current row (jitter, or a rapid retracing a plunge).
-    """
-
-    def __init__(self, schedule: Schedule, max_distance: float, start_row: int = 0,
-                 spacing: float | None = None):
-        self.schedule = schedule
-        self.max_distance = float(max_distance)
-        spacing = spacing or max(self.max_distance / 2, 1e-4)
-        pos, arc = schedule.position, schedule.arc_length
-        points, s_values = [pos[:1]], [arc[:1]]
-        for i in range(1, len(pos)):
-            n = max(1, int(math.ceil((arc[i] - arc[i - 1]) / spacing)))
-            f = np.arange(1, n + 1) / n
-            points.append(pos[i - 1] + np.outer(f, pos[i] - pos[i - 1]))
-            s_values.append(arc[i - 1] + f * (arc[i] - arc[i - 1]))
-        self.points = np.vstack(points)
-        self.arc = np.concatenate(s_values)
-        self.tree = cKDTree(self.points)
-        self.row = int(start_row)
-        self.s = float(arc[self.row])
-        self._tolerance = spacing
-
-    def update(self, position: np.ndarray) -> tuple[int, float]:
-        """Advance along the path to ``position`` [m]. Returns (row, distance [m]): the
-        last schedule row completed at that point, and the distance from the path. A
-        distance above ``max_distance`` means the position was not used."""
-        position = np.asarray(position, dtype=float)
-        best, _ = self.tree.query(position)
-        if not best <= self.max_distance:
-            return self.row, float(best)
-        near = np.asarray(self.tree.query_ball_point(position, best + self._tolerance))
-        near = near[self.arc[near] >= self.s - self._tolerance]
-        if near.size:
-            # Candidates can lie on several stretches of the path that pass the same place
-            # (a plunge retraced by a later pass): keep the first stretch ahead, and in it
-            # the point nearest the reported position.
-            near = near[np.argsort(self.arc[near])]
-            breaks = np.flatnonzero(np.diff(self.arc[near]) > 2.5 * self._tolerance)
-            first = near[:breaks[0] + 1] if breaks.size else near
-            dist = np.linalg.norm(self.points[first] - position, axis=1)
-            self.s = max(self.s, float(self.arc[first[int(np.argmin(dist))]]))
-            self.row = max(self.row, int(np.searchsorted(self.schedule.arc_length, self.s,
-                                                         side='right')) - 1)
-        return self.row, float(best)

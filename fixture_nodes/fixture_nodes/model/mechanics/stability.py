@@ -21,7 +21,7 @@ import dataclasses
 
 import numpy as np
 
-from fixture_nodes.model.statics import StaticSolution
+from fixture_nodes.model.mechanics.statics import StaticSolution
 
 STICK, SLIP, LIFTOFF = 0, 1, 2
 CRITERIA = ('thesis', 'force')

@@ -19,7 +19,7 @@ import dataclasses
 import numpy as np
 from scipy import optimize
 
-from fixture_nodes.model.contact import ContactLaw
+from fixture_nodes.model.mechanics.contact import ContactLaw
 
 FORCE_SCALE = 1.0e3      # N per solver unit (kN)
 ENERGY_SCALE = 1.0e3     # solver units per J (mJ)

@@ -14,12 +14,13 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model import dynamics, mre
+from fixture_nodes.model import mre
 from fixture_nodes.model.config import BoxShape, FixtureConfig
-from fixture_nodes.model.contact import ContactLaw
-from fixture_nodes.model.milling import milling_forces, MillingCondition
-from fixture_nodes.model.stability import Margins, StabilityCriteria
-from fixture_nodes.model.statics import solve_static, StaticSolution
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.contact import ContactLaw
+from fixture_nodes.model.mechanics.stability import Margins, StabilityCriteria
+from fixture_nodes.model.mechanics.statics import solve_static, StaticSolution
 
 
 @dataclasses.dataclass(frozen=True)

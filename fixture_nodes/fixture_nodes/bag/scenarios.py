@@ -1,0 +1,84 @@
+"""The synthetic scenarios: fixture, operation, clamp forces and what the truth must show
+(``fixture-cell synth --list``)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+
+@dataclasses.dataclass(frozen=True)
+class ClampRamp:
+    """One hydraulic clamp's force going linearly to ``force`` [N] between two times [s]."""
+
+    clamp: str
+    start: float
+    end: float
+    force: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """A synthetic run: fixture, operation, clamp forces and what the truth must show.
+
+    ``expect``: ('stable', None) nothing lifts off or slips; ('liftoff', name) the first
+    lift-off is at that contact; ('slip', name) the first macro-slip is at that contact;
+    (None, None) no requirement. Times are since the bag start [s].
+    """
+
+    name: str
+    summary: str
+    config: str                           # file in the bundled config directory
+    path: str                             # 'step' (Ch. 3/7 step milling) or 'slot' (Ch. 6)
+    pass_index: int                       # the pass that is cut in the window
+    duration: float                       # [s] default window
+    min_duration: float                   # [s] shortest window that shows the scenario
+    clamp_forces: tuple[float, ...] | None = None   # [N]; None: the pass's, else config's
+    friction: float | None = None         # mu_s override
+    spindle_rpm: float | None = None      # [rev/min] override of the config operation
+    feed_per_tooth: float | None = None   # [m] override
+    axial_depth: float | None = None      # [m] override
+    feed_step: tuple[float, float] | None = None   # (time [s], new feed per tooth [m])
+    clamp_ramp: ClampRamp | None = None
+    mass_from_schedule: bool = False      # part at the start of the pass (geometry model)
+    whole_operation: bool = False         # ToolPath from the operation start, else the pass
+    expect: tuple[str | None, str | None] = (None, None)
+    # 'hydraulic': the clamp holds its force whatever the part does; 'spring': its contact
+    # acts like a locator's, preloaded to the clamp force, as in the predictor's [K] (used
+    # by the scenario that compares predicted and measured acceleration).
+    clamp_model: str = 'hydraulic'
+    # The truth's part is elastic: FE compliance at the contacts (thesis Section 5.4, on a
+    # mesh finer than the predictor's default) in series with every contact; the sidecar
+    # then asks the predictor for MRE5.
+    workpiece_compliance: bool = False
+
+
+SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
+    Scenario(
+        'ch3-first-pass', 'Ch. 3 step milling, pass 1, thesis clamp forces 7861/5527 N '
+        '(Table 3.4 cut; the truth tips the part about Y)',
+        'deng2006_ch3.yaml', 'step', 1, duration=2.0, min_duration=0.2),
+    Scenario(
+        'ch3-last-pass', 'Ch. 3 step milling, pass 600 on the cut part, thesis clamp forces '
+        '5546/5055 N', 'deng2006_ch3.yaml', 'step', 600, duration=1.5, min_duration=0.2,
+        mass_from_schedule=True, whole_operation=True),
+    Scenario(
+        'liftoff', 'Ch. 3 pass 1 at 0.15 mm/tooth, feed override to 0.5 mm/tooth at 0.6 s: '
+        'L5 lifts off', 'deng2006_ch3.yaml', 'step', 1, duration=1.5, min_duration=0.7,
+        feed_per_tooth=0.15e-3, feed_step=(0.6, 0.5e-3), expect=('liftoff', 'L5')),
+    Scenario(
+        'clamp-slip', 'Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N '
+        '(0.3-0.6 s) and slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0,
+        min_duration=0.6, clamp_forces=(3000.0, 3000.0, 3000.0, 3000.0), friction=0.25,
+        clamp_ramp=ClampRamp('C4', 0.3, 0.6, 300.0), expect=('slip', 'C4')),
+    Scenario(
+        'stable', 'Ch. 6 layout 1 slot, mu 0.25, generous 8000 N clamps: nothing lifts off '
+        'or slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
+        expect=('stable', None), clamp_model='spring'),
+    Scenario(
+        'stable-fe', 'the stable scenario with an elastic part (FE workpiece compliance in '
+        'the truth; replayed with the predictor at MRE5), at 0.06 mm/tooth',
+        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25, feed_per_tooth=0.06e-3,
+        expect=('stable', None), clamp_model='spring', workpiece_compliance=True),
+)}

@@ -1,0 +1,33 @@
+"""Scenario sidecars (``<bag>.yaml``): the ground truth of a synthetic bag."""
+
+from __future__ import annotations
+
+import pathlib
+
+import yaml
+
+from fixture_nodes.resources import ROOT
+
+
+def find_sidecar(bag: pathlib.Path) -> pathlib.Path | None:
+    for candidate in (bag.with_name(bag.name + '.yaml'), bag.with_suffix('.yaml'),
+                      bag / 'sidecar.yaml'):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def load_sidecar(path: pathlib.Path) -> dict:
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or 'config' not in data:
+        raise ValueError(f'{path}: not a scenario sidecar (no config key)')
+    return data
+
+
+def resolve_config(name: str, base: pathlib.Path) -> pathlib.Path:
+    """A config path from a sidecar: as given, beside the sidecar, or a bundled config."""
+    for candidate in (pathlib.Path(name), base / name, ROOT / name,
+                      ROOT / 'fixture_nodes' / 'config' / pathlib.Path(name).name):
+        if candidate.is_file():
+            return candidate
+    raise FileNotFoundError(f'config {name!r} of the sidecar not found')

@@ -1,0 +1,1 @@
+"""The node suite as one unit: the cell runner (suite) and bag replay through it (replay)."""

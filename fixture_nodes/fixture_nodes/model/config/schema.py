@@ -1,0 +1,235 @@
+"""The fixture configuration as typed, frozen objects (the contract's schema plus the
+optional ``operation`` and ``model`` sections). SI units throughout."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pathlib
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from fixture_nodes.model.kinematics import configuration_matrix
+
+ROLES = ('locator', 'clamp')
+
+
+MILLING_MODES = ('up', 'down')
+
+
+# An element counts as on the surface within this distance [m] (table values are in mm).
+SURFACE_TOLERANCE = 1.0e-5
+
+
+# Largest angle [rad] between a given normal and the surface's inward normal.
+NORMAL_TOLERANCE = math.radians(1.0)
+
+
+UNIT_TOLERANCE = 1.0e-6
+
+
+class ConfigError(ValueError):
+    """An invalid fixture configuration; the message names the key and the reason."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Material:
+    name: str
+    youngs_modulus: float            # [Pa]
+    poisson_ratio: float             # [1]
+    density: float | None = None     # [kg/m^3]
+    yield_strength: float | None = None  # [Pa]
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + nu)) [Pa]."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+
+@dataclasses.dataclass(frozen=True)
+class ElementBody:
+    shape: str                       # 'cylinder'
+    diameter: float                  # [m]
+    length: float                    # [m]
+
+
+@dataclasses.dataclass(frozen=True)
+class ElementType:
+    name: str
+    material: Material
+    tip_radius: float                # [m] spherical tip
+    body: ElementBody
+
+
+@dataclasses.dataclass(frozen=True)
+class Element:
+    """One locator or clamp; ``index`` is its 0-based contact index (config order)."""
+
+    index: int
+    name: str
+    role: str
+    type: ElementType
+    position: np.ndarray             # [m] contact point, fixture frame
+    normal: np.ndarray               # inward unit normal of the workpiece (z_i)
+    surface_radius: float = math.inf  # [m] workpiece surface radius at the contact
+    force: float | None = None       # [N] nominal clamp force (clamps only)
+    force_range: tuple[float, float] | None = None  # [N] (min, rated max) (clamps only)
+
+    @property
+    def is_clamp(self) -> bool:
+        return self.role == 'clamp'
+
+
+@dataclasses.dataclass(frozen=True)
+class BoxShape:
+    size: np.ndarray                 # [m] edge lengths along fixture x, y, z
+    center: np.ndarray               # [m]
+
+    @property
+    def volume(self) -> float:
+        return float(np.prod(self.size))
+
+    def surface_check(self, point: np.ndarray) -> tuple[float, list[np.ndarray]]:
+        """Distance [m] from ``point`` to the box surface and the inward normals there."""
+        local = np.asarray(point, dtype=float) - self.center
+        half = self.size / 2.0
+        outside = np.maximum(np.abs(local) - half, 0.0)
+        if np.any(outside > 0):
+            distance = float(np.linalg.norm(outside))
+        else:
+            distance = float(np.min(half - np.abs(local)))
+        normals = []
+        for axis in range(3):
+            if abs(abs(local[axis]) - half[axis]) <= SURFACE_TOLERANCE:
+                n = np.zeros(3)
+                n[axis] = -math.copysign(1.0, local[axis])
+                normals.append(n)
+        return distance, normals
+
+
+@dataclasses.dataclass(frozen=True)
+class MeshShape:
+    path: pathlib.Path
+    mesh: Any = dataclasses.field(repr=False, compare=False)   # trimesh.Trimesh
+
+    @property
+    def volume(self) -> float:
+        return float(self.mesh.volume)
+
+    def surface_check(self, point: np.ndarray) -> tuple[float, list[np.ndarray]]:
+        from trimesh.proximity import closest_point
+        _, distance, face = closest_point(self.mesh, np.asarray([point], dtype=float))
+        return float(distance[0]), [-np.asarray(self.mesh.face_normals[face[0]])]
+
+
+@dataclasses.dataclass(frozen=True)
+class Workpiece:
+    material: Material
+    shape: BoxShape | MeshShape
+
+    @property
+    def volume(self) -> float:
+        """[m^3]"""
+        return self.shape.volume
+
+    @property
+    def mass(self) -> float:
+        """[kg]"""
+        return float(self.material.density) * self.volume
+
+
+@dataclasses.dataclass(frozen=True)
+class SensorMount:
+    frame_id: str
+    rotation_rpy: np.ndarray         # [rad] roll, pitch, yaw of the sensor frame in fixture
+    position: np.ndarray | None = None  # [m] mounting point (accelerometer)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """3x3 rotation taking sensor-frame vectors to the fixture frame (REP 103 RPY)."""
+        return Rotation.from_euler('xyz', self.rotation_rpy).as_matrix()
+
+
+@dataclasses.dataclass(frozen=True)
+class Tool:
+    id: str
+    diameter: float                  # [m]
+    flute_length: float              # [m]
+    corner_radius: float             # [m] 0 flat, diameter/2 ball
+    flutes: int
+    helix_angle: float               # [rad]
+
+
+@dataclasses.dataclass(frozen=True)
+class Operation:
+    tool: Tool | None = None
+    spindle_speed: float | None = None       # [rad/s]
+    feed_per_tooth: float | None = None      # [m]
+    radial_depth: float | None = None        # [m]
+    axial_depth: float | None = None         # [m]
+    milling_mode: str | None = None          # 'up' or 'down'
+    feed_direction: np.ndarray | None = None  # unit vector, fixture frame
+    passes: int | None = None
+    machining_point: np.ndarray | None = None   # [m] point M of the first pass (Fig. 3.5)
+    material_preset: str | None = None          # cutting coefficient preset (milling.PRESETS)
+    clamp_forces_by_pass: dict[int, tuple[float, ...]] = dataclasses.field(default_factory=dict)
+
+
+CRITERIA = ('thesis', 'force')
+
+
+@dataclasses.dataclass(frozen=True)
+class ModelOptions:
+    """Choices of the physics model (optional ``model`` section of the config)."""
+
+    yield_limit: bool = True         # enforce eq. 3.18 in the static model
+    criterion: str = 'thesis'        # stability criterion form: 'thesis' (3.1) or 'force'
+    damping_ratio: float = 0.0       # modal damping ratio zeta (the thesis neglects damping)
+
+
+@dataclasses.dataclass(frozen=True)
+class FixtureConfig:
+    name: str
+    description: str
+    gravity: np.ndarray              # [m/s^2]
+    materials: dict[str, Material]
+    workpiece: Workpiece
+    friction_static: float           # mu_s
+    element_types: dict[str, ElementType]
+    elements: tuple[Element, ...]
+    sensors: dict[str, SensorMount]
+    operation: Operation | None = None
+    model: ModelOptions = ModelOptions()
+    source: pathlib.Path | None = None
+
+    @property
+    def locators(self) -> tuple[Element, ...]:
+        return tuple(e for e in self.elements if e.role == 'locator')
+
+    @property
+    def clamps(self) -> tuple[Element, ...]:
+        return tuple(e for e in self.elements if e.role == 'clamp')
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(L+C) x 3 contact points [m]."""
+        return np.array([e.position for e in self.elements])
+
+    @property
+    def normals(self) -> np.ndarray:
+        """(L+C) x 3 inward normals."""
+        return np.array([e.normal for e in self.elements])
+
+    def configuration_matrix(self, center_of_mass: np.ndarray | None = None) -> np.ndarray:
+        """[S] (eq. 3.21) about ``center_of_mass`` [m] (default: the initial CG)."""
+        cg = self.workpiece_center_of_mass() if center_of_mass is None else center_of_mass
+        return configuration_matrix(self.positions, self.normals, cg)
+
+    def workpiece_center_of_mass(self) -> np.ndarray:
+        """CG of the initial (homogeneous) workpiece [m]."""
+        shape = self.workpiece.shape
+        if isinstance(shape, BoxShape):
+            return shape.center.copy()
+        return np.asarray(shape.mesh.center_mass, dtype=float)

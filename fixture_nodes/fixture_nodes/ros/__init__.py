@@ -1,0 +1,42 @@
+"""What every node of the suite shares: QoS profiles, parameters, diagnostics, the base
+node, and the translation between fixture_msgs and the model's plain data. Nothing physical
+here."""
+
+from fixture_nodes.ros.convert import (
+    FIXTURE_FRAME,
+    fixture_state_msg,
+    float_array,
+    mass_properties_msg,
+    seconds_to_stamp,
+    stamp_to_seconds,
+    static_from_fixture_state,
+    toolpath_from_msg,
+    toolpath_to_msg,
+)
+from fixture_nodes.ros.diagnostics import (
+    Diagnostics,
+    ERROR,
+    OK,
+    WARN,
+)
+from fixture_nodes.ros.node import (
+    CellNode,
+    load_node_config,
+    run_node,
+)
+from fixture_nodes.ros.params import (
+    declare,
+    on_set,
+)
+from fixture_nodes.ros.qos import (
+    LATCHED,
+    LOSSLESS,
+    STREAM,
+)
+
+__all__ = [
+    'CellNode', 'declare', 'Diagnostics', 'ERROR', 'FIXTURE_FRAME', 'fixture_state_msg',
+    'float_array', 'LATCHED', 'load_node_config', 'LOSSLESS', 'mass_properties_msg', 'OK',
+    'on_set', 'run_node', 'seconds_to_stamp', 'stamp_to_seconds', 'static_from_fixture_state',
+    'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
+]
