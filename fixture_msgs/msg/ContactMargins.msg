@@ -9,3 +9,6 @@ float64[] liftoff                   # [m] max over the window of Delta_z (eq. 3.
 float64[] slip                      # [N] max over the window of the macro-slip expression (eq. 3.1); > 0 is macro-slip
 uint8[] status                      # worst state reached in the window (STICK, SLIP, LIFTOFF)
 bool stable                         # no contact lifted off or slipped
+# Added beyond the contract:
+builtin_interfaces/Time[] liftoff_time   # stamp of the worst lift-off sample per contact
+builtin_interfaces/Time[] slip_time      # stamp of the worst macro-slip sample per contact

@@ -22,3 +22,6 @@ geometry_msgs/Point center_of_mass  # [m] CG about which [K], [M] and the motion
 float64 mass                        # [kg] workpiece mass of the solution
 float64 friction                    # mu_s used
 float64[36] mass_rate_matrix        # [dM/dt] 6x6 row-major [kg/s, kg m^2/s]
+float64[] mean_pressure_ratio       # [1] mean Hertz contact pressure P / (pi a^2) over the yield strength S_y (eq. 3.18 is <= 1); NaN: no S_y
+float64[] peak_pressure_ratio       # [1] peak Hertz pressure 1.5 P / (pi a^2) over S_y (first yield near 1.1, plastic indentation near 3)
+float64 damping_ratio               # modal damping ratio zeta in use

@@ -13,3 +13,4 @@ uint32 pass_index                        # tool pass the values belong to
 geometry_msgs/Point machining_point      # [m] centre of the material the last increment removed (NaN: air move)
 float64 time_from_start                  # [s] planned path time of these values
 uint32 increment                         # row of the geometry schedule
+geometry_msgs/Vector3 engagement_offset  # [m] machining point M minus the tool tip for the increment being cut (thesis Fig. 3.5), tool feed frame: x along the feed, y = tool axis x feed, z along the tool axis; NaN: no material ahead

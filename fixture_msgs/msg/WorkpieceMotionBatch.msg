@@ -7,3 +7,5 @@ float64[] dz               # [m]
 float64[] rx               # [rad] small rotations about fixture axes
 float64[] ry               # [rad]
 float64[] rz               # [rad]
+# Added beyond the contract:
+builtin_interfaces/Time fixture_state_stamp   # stamp of the FixtureState in force at the last sample (the one this batch was computed with)

@@ -14,15 +14,11 @@ geometry_node:
 
 dynamics_node:
   ros__parameters:
-    # Modal damping ratio of the live predictor. The thesis analyses neglect damping
-    # (model.damping_ratio: 0 in the bundled configs, used by `fixture-cell analyze`), but
-    # the measured ratios were 3-9 % (thesis Ch. 4, 5) and an undamped predictor grows
-    # without bound near a resonance; -1: use the config value.
-    damping_ratio: 0.04
+    damping_ratio: -1.0       # < 0: the fixture config's model.damping_ratio (the one source)
     single_sample_period: 0.0 # [s] of /cell/dynamometer/wrench; 0: from the stamps
     max_gap: 0.05             # [s] longest stream gap bridged by interpolation
-    position_wait: 0.05       # [s] a batch this far ahead of the tool positions waits for them
-    hold_for_solve: false     # true: batches after a clamp/mass change wait for its solution
+    exact: false              # true (replays): batches wait for every expected state stream
+    reorder_window: 0.05      # [s] live: longest wait of a batch for the state streams
     # Material-removal effects (thesis Section 5.5, Table 5.5): 0 none, 1 mass and moments
     # of inertia, 2 + C.G. and frame, 3 + dM/dt, 4 + contact compliance (re-solved static
     # model), 5 + workpiece FE compliance (gmsh + scikit-fem; seconds per level, cached).
@@ -35,7 +31,7 @@ dynamics_node:
 stability_node:
   ros__parameters:
     criterion: ''             # thesis | force; '': the config's model.criterion
-    window_batches: 1         # motion batches per ContactMargins window
+    window: 0.01              # [s] of data time per ContactMargins window
 
 accel_monitor_node:
   ros__parameters:
@@ -48,4 +44,4 @@ clamp_planner_node:
     liftoff_margin: 0.0       # [m] safety margin on lift-off
     slip_margin: 0.0          # [N] safety margin on macro-slip
     mu_factor: 1.0            # factor on mu_s (0.9 plans for a 10 % lower friction)
-    damping_ratio: 0.04       # modal damping of the evaluations; < 0: the config value
+    damping_ratio: -1.0       # modal damping of the evaluations; < 0: the config value

@@ -4,18 +4,12 @@ checked against a scenario's ground truth."""
 from __future__ import annotations
 
 import dataclasses
-import pathlib
 
 import numpy as np
 
 from fixture_nodes.model.mechanics.stability import LIFTOFF, SLIP
 
 KIND_NAMES = {LIFTOFF: 'liftoff', SLIP: 'slip'}
-
-
-def _seconds(stamp) -> float:
-    """[s] of a builtin_interfaces/Time (any object with ``sec`` and ``nanosec``)."""
-    return stamp.sec + stamp.nanosec * 1e-9
 
 
 @dataclasses.dataclass
@@ -28,7 +22,7 @@ class Event:
 
 @dataclasses.dataclass
 class ReplayResult:
-    bag: pathlib.Path
+    bag: object                   # pathlib.Path of the bag
     config_name: str
     contacts: list[str]
     worst_liftoff: np.ndarray     # [m] per contact over the run
@@ -40,21 +34,106 @@ class ReplayResult:
     rms_measured: np.ndarray | None     # [m/s^2] per axis over the run
     rms_predicted: np.ndarray | None
     series: dict                  # time series for the plots
-    output_bag: pathlib.Path | None
+    output_bag: object            # pathlib.Path of the recorded outputs, or None
     wall_time: float              # [s]
     bag_duration: float           # [s]
+    rejected: list = dataclasses.field(default_factory=list)   # what the nodes refused
 
 
-def _summarise(bag, cfg, margins, samples_out, samples_in, predicted, measured, t_first,
-               output_bag, wall, duration) -> ReplayResult:
+@dataclasses.dataclass
+class ReplayOutputs:
+    """What the suite computed from a bag, in data time, as arrays: from a ROS replay's
+    recorded outputs or from the offline stream cores (the two must be equal)."""
+
+    motion_stamp: np.ndarray        # (B,) int64 [ns] first sample of each motion batch
+    motion_period: np.ndarray       # (B,) [s]
+    motion: list[np.ndarray]        # B x (N, 6) q [m, rad]
+    predicted: list[np.ndarray]     # B x (N, 3) [m/s^2] at the accelerometer (or empty)
+    window_start: np.ndarray        # (W,) int64 [ns]
+    window_end: np.ndarray          # (W,) int64 [ns]
+    liftoff: np.ndarray             # (W, n) [m]
+    slip: np.ndarray                # (W, n) [N]
+    status: np.ndarray              # (W, n) uint8
+    state_stamp: np.ndarray         # (K,) int64 [ns] from which each fixture state applies
+    state_frequencies: list[np.ndarray]   # K x natural frequencies [Hz]
+    notices: list[str] = dataclasses.field(default_factory=list)
+
+    @property
+    def samples(self) -> int:
+        return int(sum(len(q) for q in self.motion))
+
+    @property
+    def windows(self) -> int:
+        return len(self.window_end)
+
+    def differences(self, other: ReplayOutputs, tolerance: float = 1e-9) -> list[str]:
+        """What differs from ``other`` beyond ``tolerance`` (relative to each array's
+        scale): empty when the two replays computed the same."""
+        out = []
+        for name in ('motion_stamp', 'window_start', 'window_end', 'state_stamp'):
+            a, b = getattr(self, name), getattr(other, name)
+            if len(a) != len(b) or not np.array_equal(a, b):
+                out.append(f'{name}: {len(a)} vs {len(b)} entries, or different stamps')
+        for name in ('motion', 'predicted', 'state_frequencies'):
+            a, b = getattr(self, name), getattr(other, name)
+            if len(a) != len(b):
+                out.append(f'{name}: {len(a)} vs {len(b)} batches')
+                continue
+            for k, (x, y) in enumerate(zip(a, b, strict=True)):
+                if x.shape != y.shape or not _close(x, y, tolerance):
+                    out.append(f'{name}[{k}] differs (max |diff| '
+                               f'{_maxdiff(x, y):.3g})')
+                    break
+        for name in ('liftoff', 'slip', 'status'):
+            a, b = getattr(self, name), getattr(other, name)
+            if a.shape != b.shape or not _close(a, b, tolerance):
+                out.append(f'{name} differs (max |diff| {_maxdiff(a, b):.3g})')
+        return out
+
+
+def outputs_from(motion, predicted, windows, states) -> ReplayOutputs:
+    """ReplayOutputs of (stamp, period, q) motion, {stamp: a} predictions, (start, end,
+    liftoff, slip, status) windows and (stamp, frequencies) states, sorted by stamp."""
+    motion = sorted(motion, key=lambda m: m[0])
+    windows = sorted(windows, key=lambda w: w[1])
+    states = sorted(states, key=lambda s: s[0])
+    n = len(windows[0][2]) if windows else 0
+    return ReplayOutputs(
+        motion_stamp=np.array([m[0] for m in motion], dtype=np.int64),
+        motion_period=np.array([m[1] for m in motion]),
+        motion=[m[2] for m in motion],
+        predicted=[predicted[m[0]] for m in motion if m[0] in predicted],
+        window_start=np.array([w[0] for w in windows], dtype=np.int64),
+        window_end=np.array([w[1] for w in windows], dtype=np.int64),
+        liftoff=np.array([w[2] for w in windows]).reshape(-1, n),
+        slip=np.array([w[3] for w in windows]).reshape(-1, n),
+        status=np.array([w[4] for w in windows], dtype=np.uint8).reshape(-1, n),
+        state_stamp=np.array([s[0] for s in states], dtype=np.int64),
+        state_frequencies=[s[1] for s in states])
+
+
+def _close(a: np.ndarray, b: np.ndarray, tolerance: float) -> bool:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    scale = max(float(np.max(np.abs(a))) if a.size else 0.0, 1e-30)
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= tolerance * scale))
+
+
+def _maxdiff(a: np.ndarray, b: np.ndarray) -> float:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(np.max(np.abs(a - b))) if a.shape == b.shape and a.size else float('nan')
+
+
+def summarise(bag, cfg, outputs: ReplayOutputs, measured: dict[int, np.ndarray],
+              samples_in: int, duration: float, t_first: int | None, wall: float,
+              output_bag, rejected_samples: int = 0) -> ReplayResult:
+    """The ReplayResult of ``outputs``; ``measured`` maps each accelerometer sample's stamp
+    [us] to its (3,) value, ``t_first`` [ns] is the bag's first wrench sample."""
     names = [e.name for e in cfg.elements]
     n = len(names)
-    t_first = t_first or 0.0
-    if margins:
-        lift = np.array([m.liftoff for m in margins])
-        slip = np.array([m.slip for m in margins])
-        status = np.array([m.status for m in margins])
-        t_end = np.array([_seconds(m.header.stamp) for m in margins]) - t_first
+    t0 = (t_first or 0) * 1e-9
+    if outputs.windows:
+        lift, slip, status = outputs.liftoff, outputs.slip, outputs.status
+        t_end = outputs.window_end * 1e-9 - t0
         worst_l, worst_s = lift.max(axis=0), slip.max(axis=0)
     else:
         lift = slip = status = np.zeros((0, n))
@@ -71,31 +150,24 @@ def _summarise(bag, cfg, margins, samples_out, samples_in, predicted, measured, 
     events.sort(key=lambda e: e.time)
     rms_m = rms_p = None
     series = {'time': t_end, 'liftoff': lift, 'slip': slip}
-    if predicted and measured:
-        pred = _by_time(predicted)
-        meas = _by_time(measured)
-        common = sorted(set(pred) & set(meas))
-        if common:
-            p = np.array([pred[k] for k in common])
-            m = np.array([meas[k] for k in common])
-            rms_p = np.sqrt(np.mean(p * p, axis=0))
-            rms_m = np.sqrt(np.mean(m * m, axis=0))
-            series['accel_time'] = np.array(common) * 1e-6 - t_first
-            series['accel_measured'] = m
-            series['accel_predicted'] = p
-    return ReplayResult(bag, cfg.name, names, worst_l, worst_s, events, samples_in,
-                        samples_out, len(margins), rms_m, rms_p, series, output_bag, wall,
-                        duration)
-
-
-def _by_time(batches) -> dict[int, np.ndarray]:
-    """Samples keyed by their time in microseconds (pairs the two streams exactly)."""
-    out = {}
-    for b in batches:
-        t0 = _seconds(b.header.stamp)
-        for j, (x, y, z) in enumerate(zip(b.accel_x, b.accel_y, b.accel_z, strict=True)):
-            out[int(round((t0 + j * b.sample_period) * 1e6))] = np.array([x, y, z])
-    return out
+    pred = {}
+    for stamp, period, a in zip(outputs.motion_stamp, outputs.motion_period,
+                                outputs.predicted, strict=False):
+        for j, row in enumerate(a):
+            pred[int(round((int(stamp) + j * period * 1e9) * 1e-3))] = row
+    common = sorted(set(pred) & set(measured))
+    if common:
+        p = np.array([pred[k] for k in common])
+        m = np.array([measured[k] for k in common])
+        rms_p = np.sqrt(np.mean(p * p, axis=0))
+        rms_m = np.sqrt(np.mean(m * m, axis=0))
+        series['accel_time'] = np.array(common) * 1e-6 - t0
+        series['accel_measured'] = m
+        series['accel_predicted'] = p
+    return ReplayResult(bag, cfg.name, names, worst_l, worst_s, events,
+                        samples_in - rejected_samples, outputs.samples, outputs.windows,
+                        rms_m, rms_p, series, output_bag, wall, duration,
+                        rejected=list(outputs.notices))
 
 
 def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
@@ -114,6 +186,8 @@ def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
     the part once a contact has opened or slipped) and are not required.
     """
     problems = []
+    if result.windows == 0:
+        problems.append('no margin window was evaluated: nothing to check')
     if result.samples_out != result.samples_in:
         problems.append(f'samples in {result.samples_in} != samples out {result.samples_out}')
     events = truth.get('events') or []

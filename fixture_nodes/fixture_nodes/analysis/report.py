@@ -22,8 +22,15 @@ def format_report(r: ReplayResult) -> str:
         for e in r.events:
             value = f'{e.value * 1e6:.2f} um' if e.kind == 'liftoff' else f'{e.value:.1f} N'
             lines.append(f'    t = {e.time:8.4f} s  {e.kind:<8} at {e.contact:<4} ({value})')
+    elif r.windows:
+        lines.append(f'  no instability: every contact stuck in every one of the {r.windows} '
+                     f'windows')
     else:
-        lines.append('  no instability: every contact stuck in every window')
+        lines.append('  NO RESULT: no margin window was evaluated')
+    for text in r.rejected[:10]:
+        lines.append(f'  rejected: {text}')
+    if len(r.rejected) > 10:
+        lines.append(f'  ... and {len(r.rejected) - 10} more rejected messages')
     if r.rms_measured is not None:
         rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
         lines.append('  RMS acceleration at the accelerometer [m/s^2] (x, y, z): measured '

@@ -96,12 +96,24 @@ class Recorder:
     its own. ``topics`` are recorded once they have a publisher; ``all_topics`` records
     every topic discovered (except /rosout and /parameter_events), checked every
     ``discovery_period`` [s].
+
+    ``log_time``: 'receive' (rosbag2's convention) or 'header': the MCAP log time of a
+    message whose first field is a std_msgs/Header (or a Time, like /clock) is its stamp,
+    so that a replay's outputs line up with its inputs in one time base (data time); other
+    messages keep the receive time. A write that fails (disk full, read-only) stops the
+    recording with the reason in :attr:`error`, never in the executor.
     """
 
     def __init__(self, output: str | pathlib.Path, topics: Sequence[str] | None = None, *,
                  all_topics: bool = False, node: Node | None = None,
                  context: Context | None = None, discovery_period: float = 0.5,
-                 depth: int = DEFAULT_DEPTH, log: TextIO | None = None) -> None:
+                 depth: int = DEFAULT_DEPTH, log: TextIO | None = None,
+                 log_time: str = 'receive') -> None:
+        if log_time not in ('receive', 'header'):
+            raise ValueError(f"log_time must be 'receive' or 'header', got {log_time!r}")
+        self.log_time = log_time
+        self.error: str | None = None
+        self._stamped: dict[str, bool] = {}
         if not topics and not all_topics:
             raise ValueError('give topics or all_topics=True')
         self.output = pathlib.Path(output)
@@ -216,6 +228,9 @@ class Recorder:
             offered_qos_profiles=[bag_qos(p) for p in offers])
         self.counts[topic] = 0
         self.types[topic] = msgtype
+        first = store.fielddefs[msgtype][1][0][1]
+        self._stamped[topic] = first[0].name == 'NAME' and first[1] in (
+            'std_msgs/msg/Header', 'builtin_interfaces/msg/Time')
 
         def callback(raw: bytes, info: Any, topic: str = topic) -> None:
             self._write(topic, raw, info)
@@ -225,15 +240,54 @@ class Recorder:
 
     def _write(self, topic: str, raw: bytes, info: Any) -> None:
         stamp = 0
-        if isinstance(info, dict):
+        if self.log_time == 'header' and self._stamped.get(topic) and len(raw) >= 12:
+            # CDR: 4 bytes of encapsulation, then the stamp (int32 sec, uint32 nanosec).
+            order = 'little' if raw[1] == 1 else 'big'
+            sec = int.from_bytes(raw[4:8], order, signed=True)
+            stamp = sec * 1_000_000_000 + int.from_bytes(raw[8:12], order)
+        if stamp <= 0 and isinstance(info, dict):
             stamp = int(info.get('received_timestamp') or 0)
         if stamp <= 0:
             stamp = time.time_ns()
         with self._lock:
             if self._writer is None:
                 return
-            self._writer.write(self._connections[topic], stamp, raw)
+            try:
+                self._writer.write(self._connections[topic], stamp, raw)
+            except OSError as exc:
+                self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
+                return
             self.counts[topic] += 1
+
+    def write_raw(self, topic: str, msgtype: str, raw: bytes, log_time: int,
+                  offered_qos: Sequence[Qos] = ()) -> None:
+        """Write a serialised message that did not come over DDS (e.g. a replay's inputs,
+        copied from the source bag), at ``log_time`` [ns]."""
+        with self._lock:
+            if self._writer is None:
+                return
+            if topic not in self._connections:
+                self._connections[topic] = self._writer.add_connection(
+                    topic, msgtype, typestore=fixture_typestore(),
+                    offered_qos_profiles=list(offered_qos))
+                self.counts[topic] = 0
+                self.types[topic] = msgtype
+            try:
+                self._writer.write(self._connections[topic], log_time, raw)
+            except OSError as exc:
+                self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
+                return
+            self.counts[topic] += 1
+
+    def _fail(self, reason: str) -> None:
+        """Stop writing after an output error; the bag is closed as far as it goes."""
+        self.error = reason
+        self._warn(reason)
+        writer, self._writer = self._writer, None
+        try:
+            writer.close()
+        except Exception:   # noqa: BLE001 - the disk that failed the write may fail this too
+            pass
 
     def stop(self) -> dict[str, int]:
         """Stop recording and close the bag (idempotent); returns messages per topic."""

@@ -38,7 +38,7 @@ class Scenario:
     feed_per_tooth: float | None = None   # [m] override
     axial_depth: float | None = None      # [m] override
     feed_step: tuple[float, float] | None = None   # (time [s], new feed per tooth [m])
-    clamp_ramp: ClampRamp | None = None
+    clamp_ramp: ClampRamp | tuple[ClampRamp, ...] | None = None
     mass_from_schedule: bool = False      # part at the start of the pass (geometry model)
     whole_operation: bool = False         # ToolPath from the operation start, else the pass
     expect: tuple[str | None, str | None] = (None, None)
@@ -50,6 +50,18 @@ class Scenario:
     # mesh finer than the predictor's default) in series with every contact; the sidecar
     # then asks the predictor for MRE5.
     workpiece_compliance: bool = False
+    # The predictor's config beside the bag has only the contract's keys (plus the
+    # physical model.damping_ratio): no operation section, no extras.
+    contract_only: bool = False
+    # The sensor noise comes from this key and the seed (default: the name), so that two
+    # scenarios can share the same measured inputs up to the moment they differ.
+    noise_key: str | None = None
+    clamp_rate: float = 10.0              # [Hz] of /cell/clamps/state
+
+    @property
+    def ramps(self) -> tuple[ClampRamp, ...]:
+        ramp = self.clamp_ramp
+        return () if ramp is None else (ramp,) if isinstance(ramp, ClampRamp) else ramp
 
 
 SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
@@ -75,6 +87,30 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
         'or slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
         expect=('stable', None), clamp_model='spring'),
+    Scenario(
+        'stable-contract', 'the stable scenario with a contract-only config (no operation '
+        'section): the machining point from the tool positions and the removal',
+        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
+        expect=('stable', None), clamp_model='spring', contract_only=True,
+        noise_key='stable'),
+    Scenario(
+        'liftoff-contract', 'the liftoff scenario with a contract-only config',
+        'deng2006_ch3.yaml', 'step', 1, duration=1.5, min_duration=0.7,
+        feed_per_tooth=0.15e-3, feed_step=(0.6, 0.5e-3), expect=('liftoff', 'L5'),
+        contract_only=True, noise_key='liftoff'),
+    Scenario(
+        'clamp-drop', 'Ch. 3 pass 1 at 0.08 mm/tooth, both clamps lose pressure to 1.5 kN at '
+        '1.5 s (a hydraulic failure; clamp state at 100 Hz): stable before, unstable after',
+        'deng2006_ch3.yaml', 'step', 1, duration=2.0, min_duration=1.7,
+        feed_per_tooth=0.08e-3, clamp_ramp=(ClampRamp('C1', 1.5 - 1e-6, 1.5, 1500.0),
+                                            ClampRamp('C2', 1.5 - 1e-6, 1.5, 1500.0)),
+        clamp_rate=100.0, noise_key='clamp-drop'),
+    Scenario(
+        'clamp-hold', 'the clamp-drop scenario without the drop (the same measured inputs up '
+        'to 1.5 s): stable throughout', 'deng2006_ch3.yaml', 'step', 1, duration=2.0,
+        min_duration=1.7, feed_per_tooth=0.08e-3, expect=('stable', None), clamp_rate=100.0,
+        noise_key='clamp-drop'),
     Scenario(
         'stable-fe', 'the stable scenario with an elastic part (FE workpiece compliance in '
         'the truth; replayed with the predictor at MRE5), at 0.06 mm/tooth',

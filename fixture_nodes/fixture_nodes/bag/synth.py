@@ -48,6 +48,7 @@ from fixture_nodes.bag.recorder import bag_qos
 from fixture_nodes.bag.scenarios import ClampRamp, Scenario, SCENARIOS
 from fixture_nodes.model import compliance
 from fixture_nodes.model.config import BoxShape, FixtureConfig, load_config
+from fixture_nodes.model.config import load as config_load
 from fixture_nodes.model.machining import geometry
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.model.machining.toolpath import slot_milling, step_milling, ToolPath
@@ -76,7 +77,7 @@ BATCH = 100                     # samples per WrenchBatch / AccelBatch
 POSITION_RATE = 250.0           # [Hz] tool position
 
 
-CLAMP_RATE = 10.0               # [Hz] clamp state
+CLAMP_RATE = 10.0               # [Hz] clamp state (default; a scenario may set its own)
 
 
 START_NS = 1_700_000_000_000_000_000   # bag start stamp [ns since the epoch] (2023-11-14)
@@ -230,6 +231,9 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
                             feed_rate=feed0)
     else:
         full = slot_milling(config, SLOT_X, base.axial_depth, base.axial_depth, feed_rate=feed0)
+        # A full-width slot: the whole half circle is engaged, whatever the config's
+        # operation says (its radial depth is that of the thesis's later passes).
+        base = dataclasses.replace(base, radial_depth=base.tool.diameter)
     end = _cut_segment(full, scenario.pass_index)
     a_pt, b_pt = full.points[end - 1], full.points[end]
     direction = (b_pt - a_pt) / np.linalg.norm(b_pt - a_pt)
@@ -268,7 +272,7 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
         forces0 = np.asarray(op.clamp_forces_by_pass[scenario.pass_index], dtype=float)
     else:
         forces0 = np.array([e.force for e in config.clamps], dtype=float)
-    clamp_fn = _clamp_schedule(scenario.clamp_ramp, clamps, forces0)
+    clamp_fn = _clamp_schedule(scenario.ramps, clamps, forces0)
 
     try:
         k_w = math.inf
@@ -293,11 +297,12 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
         return force * scale, torque * scale, timeline.tip(times) + offset
 
     truth = model.simulate(1.0 / SAMPLE_RATE, samples, wrench,
-                           clamp_fn if scenario.clamp_ramp else None)
+                           clamp_fn if scenario.ramps else None)
     _check(scenario, truth)
 
     # Sensors.
-    rng = np.random.default_rng([seed, zlib.crc32(scenario.name.encode())])
+    key = scenario.noise_key or scenario.name
+    rng = np.random.default_rng([seed, zlib.crc32(key.encode())])
     dyn = config.sensors['dynamometer'].rotation
     f_peak = float(np.abs(truth.force).max())
     g_peak = float(np.abs(truth.torque).max())
@@ -317,7 +322,8 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     acc = acc + bias + (rng.normal(0.0, sigma_a, acc.shape) if sigma_a > 0 else 0.0)
 
     position_time = np.arange(int(round(duration * POSITION_RATE))) / POSITION_RATE
-    clamp_time = np.arange(int(round(duration * CLAMP_RATE))) / CLAMP_RATE
+    rate = scenario.clamp_rate
+    clamp_time = np.arange(int(round(duration * rate))) / rate
     noise = {'force_sigma_N': sigma_f, 'torque_sigma_N_m': sigma_g,
              'force_sigma_of_peak': FORCE_NOISE, 'accel_sigma_m_s2': sigma_a,
              'accel_sigma_of_peak': ACCEL_NOISE, 'accel_bias_m_s2': bias.tolist(),
@@ -385,21 +391,22 @@ def _mass_at(config: FixtureConfig, full: ToolPath, row: int) -> MassState:
     return MassState.from_schedule(schedule, len(schedule) - 1)
 
 
-def _clamp_schedule(ramp: ClampRamp | None, names: list[str],
+def _clamp_schedule(ramps: tuple[ClampRamp, ...], names: list[str],
                     forces: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """(times) -> (k, C) clamp normal forces [N]."""
-    index = None
-    if ramp is not None:
+    """(times) -> (k, C) clamp normal forces [N]: each ramp takes its clamp linearly from
+    its initial force to the ramp's between the ramp's two times."""
+    index = []
+    for ramp in ramps:
         if ramp.clamp not in names:
             raise SynthError(f'clamp ramp: no clamp {ramp.clamp!r} (clamps: {", ".join(names)})')
-        index = names.index(ramp.clamp)
+        index.append(names.index(ramp.clamp))
 
     def schedule(times: np.ndarray) -> np.ndarray:
         times = np.atleast_1d(np.asarray(times, dtype=float))
         out = np.tile(forces, (times.size, 1))
-        if index is not None:
+        for ramp, i in zip(ramps, index, strict=True):
             w = np.clip((times - ramp.start) / (ramp.end - ramp.start), 0.0, 1.0)
-            out[:, index] = forces[index] + (ramp.force - forces[index]) * w
+            out[:, i] = forces[i] + (ramp.force - forces[i]) * w
         return out
     return schedule
 
@@ -509,7 +516,7 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
                  'max_friction_utilisation': float(util[:, i].max()),
                  'slip_distance_m': float(truth.slip_distance[-1, i])}
                 for i, (name, e) in enumerate(zip(names, run.config.elements, strict=True))]
-    ramp = sc.clamp_ramp
+    ramps = sc.ramps
     st = model.settings
     clamps = [e.name for e in run.config.clamps]
     return {
@@ -517,16 +524,16 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
         'scenario': sc.name,
         'description': sc.summary,
         'bag': bag.name,
-        'config': f'fixture_nodes/config/{sc.config}',
+        'config': scenario_config_name(sc),
+        'config_source': f'fixture_nodes/config/{sc.config}',
         'config_name': run.config.name,
         'seed': run.seed,
         'start_stamp_ns': start_ns,
         'duration_s': run.duration,
         'clamp_forces_N': dict(zip(clamps, (float(f) for f in run.clamp_values[0]),
                                    strict=True)),
-        'clamp_force_ramp': (None if ramp is None else {
-            'clamp': ramp.clamp, 'start_s': ramp.start, 'end_s': ramp.end,
-            'force_N': ramp.force}),
+        'clamp_force_ramp': [{'clamp': r.clamp, 'start_s': r.start, 'end_s': r.end,
+                              'force_N': r.force} for r in ramps] or None,
         'friction': model.friction,
         'operation': run.operation,
         'mass_properties': {'mass_kg': run.mass.mass,
@@ -535,7 +542,7 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
         'topics': {topic: {'count': count} for topic, count in counts.items()},
         'sample_rates_Hz': {'wrench_batch': SAMPLE_RATE, 'accel_batch': SAMPLE_RATE,
                             'batch_samples': BATCH, 'tool_position': POSITION_RATE,
-                            'clamp_state': CLAMP_RATE},
+                            'clamp_state': sc.clamp_rate},
         'frames': {'wrench_batch': run.config.sensors['dynamometer'].frame_id,
                    'accel_batch': run.config.sensors['accelerometer'].frame_id,
                    'tool_position': FIXTURE_FRAME},
@@ -565,7 +572,8 @@ def generate(scenario: Scenario, out: pathlib.Path, duration: float | None = Non
     Refuses to overwrite either; leaves neither behind when writing fails."""
     bag = out / scenario.name
     side = out / f'{scenario.name}.yaml'
-    for p in (bag, side):
+    config_file = out / scenario_config_name(scenario)
+    for p in (bag, side, config_file):
         if p.exists():
             raise SynthError(f'{p} exists; remove it or choose another --out')
     run = run_scenario(scenario, duration, seed)
@@ -574,11 +582,56 @@ def generate(scenario: Scenario, out: pathlib.Path, duration: float | None = Non
         counts = write_bag(run, bag)
         data = _plain(sidecar(run, bag, counts))
         side.write_text(yaml.safe_dump(data, sort_keys=False, width=99))
+        config_file.write_text(scenario_config_text(scenario, run))
     except BaseException:
         shutil.rmtree(bag, ignore_errors=True)
         side.unlink(missing_ok=True)
+        config_file.unlink(missing_ok=True)
         raise
     return run, bag, data
+
+
+def scenario_config_name(scenario: Scenario) -> str:
+    """The file name of the predictor's config beside the bag."""
+    return f'{scenario.name}.config.yaml'
+
+
+# The fixture-config keys of the interface contract (shared/spec/interfaces.md).
+CONTRACT_KEYS = ('name', 'gravity', 'materials', 'workpiece', 'friction', 'element_types',
+                 'elements', 'sensors')
+
+
+def scenario_config_text(scenario: Scenario, run: SynthRun) -> str:
+    """The fixture config the bag is replayed with: the bundled config of the scenario with
+    the physical values of the cell that was "recorded" (its friction, clamp forces at the
+    start and the truth's modal damping), and with only the contract's keys (plus
+    model.damping_ratio) for a ``contract_only`` scenario."""
+    source = config_dir() / scenario.config
+    doc = yaml.load(source.read_text(), Loader=config_load._Loader)  # noqa: S506
+    doc['name'] = f'{doc.get("name", "fixture")}-{scenario.name}'
+    doc.setdefault('friction', {})['static'] = float(run.truth_model.friction)
+    forces = iter(float(f) for f in run.clamp_values[0])
+    for element in doc['elements']:
+        if element.get('role') == 'clamp':
+            element['force'] = next(forces)
+    model = dict(doc.get('model') or {})
+    model['damping_ratio'] = float(run.truth_model.settings.damping_ratio)
+    if scenario.contract_only:
+        doc = {k: doc[k] for k in CONTRACT_KEYS if k in doc}
+        model = {'damping_ratio': model['damping_ratio']}
+    shape = doc['workpiece']['shape']
+    if 'mesh' in shape:        # relative to the config file: keep it findable from bags/
+        shape['mesh'] = str((source.parent / shape['mesh']).resolve())
+    doc['model'] = model
+    header = (f'# Fixture config of the synthetic scenario {scenario.name!r}, written by '
+              f'fixture-cell synth from\n# fixture_nodes/config/{scenario.config}: '
+              f'the physical values of the simulated cell\n# (friction, clamp forces at '
+              'the start, the modal damping of the truth)'
+              + (';\n# only the keys of the interface contract, plus model.damping_ratio.'
+                 if scenario.contract_only else '.') + '\n')
+    text = header + yaml.safe_dump(_plain(doc), sort_keys=False, width=99)
+    config_load.parse_config(yaml.safe_load(text), source=f'<{scenario.name} config>')
+    return text
 
 
 def _plain(value):

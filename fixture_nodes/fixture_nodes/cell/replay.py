@@ -12,76 +12,158 @@ ground truth."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import math
 import pathlib
 import shutil
 import sys
 import tempfile
 import time
 
+import numpy as np
 import rclpy
 from rclpy.context import Context
 from rosbags.rosbag2 import Reader
 
-from fixture_msgs.msg import AccelBatch, ContactMargins, WorkpieceMotionBatch
-from fixture_nodes.analysis.replay_check import _summarise, check, ReplayResult
+from fixture_nodes.analysis.replay_check import (
+    check,
+    outputs_from,
+    ReplayOutputs,
+    ReplayResult,
+    summarise,
+)
 from fixture_nodes.analysis.report import format_report
+from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer
 from fixture_nodes.bag.recorder import Recorder
 from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar, resolve_config
+from fixture_nodes.cell.offline import offline_outputs, run_offline
 from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
+from fixture_nodes.model.stream.inputs import stamp_ns
 from fixture_nodes.plotting import margins_stem, pyplot, save
 from fixture_nodes.resources import default_params, ROOT
-from fixture_nodes.ros import CellNode, ERROR, stamp_to_seconds
+from fixture_nodes.ros import CellNode, ERROR
+from fixture_nodes.ros.graph import private_domain
 
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
            '/cell/contacts/margins', '/cell/fixture/state', '/cell/workpiece/mass_properties',
            '/cell/accelerometer/comparison', '/diagnostics']
+WRENCH = '/cell/dynamometer/wrench_batch'
+ACCEL = '/cell/accelerometer/accel_batch'
 
 
-def _bag_info(bag: pathlib.Path) -> tuple[int, int, float, float | None]:
-    """(wrench samples, wrench batches, duration [s], first stamp [s]) of the bag."""
-    from fixture_msgs.msg import WrenchBatch
-    batches = _read_messages(bag, '/cell/dynamometer/wrench_batch', WrenchBatch)
-    if not batches:
-        return 0, 0, 0.0, None
-    t_first = stamp_to_seconds(batches[0].header.stamp)
-    last = batches[-1]
-    t_last = stamp_to_seconds(last.header.stamp) + len(last.force_x) * last.sample_period
-    return sum(len(b.force_x) for b in batches), len(batches), t_last - t_first, t_first
+class ReplayError(RuntimeError):
+    """A replay that cannot give a result; the message says why in one line."""
 
 
-def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
-           out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
-           timeout: float = 300.0, progress=None, log_level: str = 'fatal',
-           nodes=MONITORING, mre_level: int | None = None) -> ReplayResult:
-    """Replay ``bag`` through the node suite; see the module docstring. The nodes log at
-    ``log_level`` (default: only fatal; their diagnostics are recorded and reported).
-    ``mre_level`` overrides the dynamics node's (thesis Table 5.5; 5: FE compliance);
-    default: the sidecar's ``predictor.mre_level``, else cell_params.yaml."""
+@dataclasses.dataclass(frozen=True)
+class BagInputs:
+    """What a bag holds for a replay: wrench samples and batches, data duration [s], first
+    sample [ns], topics, and the measured acceleration per sample stamp [us]."""
+
+    samples: int
+    batches: int
+    duration: float
+    first: int | None
+    topics: frozenset[str]
+    measured: dict
+
+
+def bag_inputs(bag: pathlib.Path) -> BagInputs:
+    """Read the wrench and accelerometer topics of ``bag`` (rosbags; BagError-like
+    ReplayError naming the file when it cannot be read)."""
+    store = fixture_typestore()
+    samples = batches = 0
+    first = last = None
+    measured = {}
+    try:
+        with Reader(bag) as reader:
+            topics = frozenset(c.topic for c in reader.connections)
+            conns = [c for c in reader.connections if c.topic in (WRENCH, ACCEL)]
+            if not conns:
+                return BagInputs(0, 0, 0.0, None, topics, {})
+            for conn, _, raw in reader.messages(connections=conns):
+                msg = store.deserialize_cdr(raw, conn.msgtype)
+                t0 = stamp_ns(msg.header.stamp)
+                if conn.topic == WRENCH:
+                    n = len(msg.force_x)
+                    samples += n
+                    batches += 1
+                    first = t0 if first is None else min(first, t0)
+                    end = t0 + int(round(n * msg.sample_period * 1e9))
+                    last = end if last is None else max(last, end)
+                else:
+                    a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
+                    for j, row in enumerate(a):
+                        measured[int(round((t0 + j * msg.sample_period * 1e9) * 1e-3))] = row
+    except Exception as exc:     # noqa: BLE001 - rosbags raises many kinds; one line
+        raise ReplayError(f'{bag}: cannot read the bag: {type(exc).__name__}: {exc}') from None
+    duration = 0.0 if first is None else (last - first) * 1e-9
+    return BagInputs(samples, batches, duration, first, topics, measured)
+
+
+def replay_inputs(bag: str | pathlib.Path, config=None, mre_level: int | None = None):
+    """(bag path, config path, mre level) of a replay: the config and the level from the
+    bag's sidecar unless given."""
     bag = pathlib.Path(bag)
     sidecar = find_sidecar(bag)
     if config is None:
         if sidecar is None:
-            raise ValueError(f'{bag}: no sidecar; give the fixture config')
+            raise ReplayError(f'{bag}: no sidecar; give the fixture config')
         config = resolve_config(load_sidecar(sidecar)['config'], sidecar.parent)
     if mre_level is None and sidecar is not None:
         # A bag whose truth has an elastic part says so: replay it at MRE5.
         mre_level = (load_sidecar(sidecar).get('predictor') or {}).get('mre_level')
+    return bag, pathlib.Path(config), mre_level
+
+
+def expected_streams(topics, geometry: bool) -> tuple[str, ...]:
+    """The state streams an exact replay of a bag with ``topics`` waits for."""
+    out = []
+    if '/cell/tool/position' in topics:
+        out.append('tool_position')
+        if geometry and '/cell/tool/path' in topics:
+            out.append('mass_properties')
+    if '/cell/clamps/state' in topics:
+        out.append('clamp_state')
+    return tuple(out)
+
+
+def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
+           out_dir: str | pathlib.Path | None = None, criterion: str | None = None,
+           timeout: float = 600.0, stall: float = 20.0, progress=None,
+           log_level: str = 'fatal', nodes=MONITORING, mre_level: int | None = None,
+           rate: float | None = None, record_inputs: bool = True,
+           keep: bool = False) -> ReplayResult:
+    """Replay ``bag`` through the node suite on a private ROS graph (its own domain id,
+    discovery on this host only); see the module docstring.
+
+    ``rate`` None plays as fast as the nodes take it (lossless), a number plays at that
+    real-time factor with /clock. The nodes run exact (every batch waits for the state
+    streams the bag has), so the outputs do not depend on the speed. The outputs are
+    recorded to ``out_dir`` (MCAP, log time = data time; with ``record_inputs`` the bag's
+    own topics too, so measured and predicted line up in one file). Raises ReplayError
+    with the reason in one line when the nodes cannot start or stop giving outputs for
+    ``stall`` [s]. ``keep`` returns the ReplayOutputs in ``result.outputs``."""
+    bag, config, mre_level = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
-    samples_in, n_batches, duration, t_first = _bag_info(bag)
-    context = Context()
-    rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
-                     log_level], context=context)
-    # A replay is exact: batches stamped after a clamp or mass change use its solution. No
-    # workpiece mesh: nobody looks at it, and its first boolean over a long path (ch3-last-
-    # pass: ~7,800 increments) held the one executor thread for ~20 s.
-    overrides = {'dynamics': {'hold_for_solve': True}, 'geometry': {'mesh_period': 0.0}}
+    info = bag_inputs(bag)
+    if WRENCH not in info.topics:
+        raise ReplayError(f'{bag}: no {WRENCH} topic: nothing to predict from')
+    if info.batches == 0:
+        raise ReplayError(f'{bag}: {WRENCH} has no messages')
+    expected = expected_streams(info.topics, 'geometry' in nodes)
+    overrides = {
+        # Exact: every batch waits for the state streams of the bag. No workpiece mesh:
+        # nobody looks at it, and its first boolean over a long path held the executor.
+        'dynamics': {'exact': True, 'expected_inputs': list(expected) or ['']},
+        'stability': {'exact': True},
+        'geometry': {'mesh_period': 0.0}}
     if criterion:
-        overrides['stability'] = {'criterion': criterion}
+        overrides['stability']['criterion'] = criterion
     if mre_level is not None:
         overrides['dynamics']['mre_level'] = int(mre_level)
-    cell = Cell(str(config), nodes, context=context, overrides=overrides)
     scratch = None
     if out_dir is None:
         scratch = tempfile.TemporaryDirectory(prefix='fixture-replay-')
@@ -91,89 +173,182 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
         if output_bag.exists():
             shutil.rmtree(output_bag)
         output_bag.parent.mkdir(parents=True, exist_ok=True)
-    # The recorder's node joins the cell's executor: one thread serves everything.
-    recorder_node = CellNode('replay_recorder', context=context,
-                             start_parameter_services=False)
-    recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1)
-    cell.executor.add_node(recorder_node)
-    recorder.start()
-    cell.start()
-    wall = float('nan')
     try:
+        with private_domain() as domain:
+            wall = _run(bag, config, info, nodes, overrides, output_bag, domain, log_level,
+                        rate, record_inputs, timeout, stall, progress)
+        outputs = read_outputs(output_bag)
+        outputs.notices.extend(wall[1])
+        result = summarise(bag, cfg, outputs, info.measured, info.samples, info.duration,
+                           info.first, wall[0], None if scratch else output_bag,
+                           rejected_samples=wall[2])
+        if keep:
+            result.outputs = outputs
+        return result
+    finally:
+        if scratch is not None:
+            scratch.cleanup()
+
+
+def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rate,
+         record_inputs, timeout, stall, progress):
+    """The replay on a private context; returns (wall time [s], rejections, rejected
+    samples)."""
+    context = Context()
+    rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
+                     log_level], context=context, domain_id=domain)
+    cell = recorder = recorder_node = None
+    try:
+        cell = Cell(str(config), nodes, context=context, overrides=overrides)
         dyn = cell.node('dynamics_node')
         stab = cell.node('stability_node')
+        for node in (dyn, stab):
+            if node.core is None:       # fail loudly: the node's own reason, one line
+                raise ReplayError(f'{node.get_name()}: {node.diagnostics.message}')
+        recorder_node = CellNode('replay_recorder', context=context,
+                                 start_parameter_services=False)
+        recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1,
+                            log_time='header')
+        cell.executor.add_node(recorder_node)
+        recorder.start()
+        cell.start()
         deadline = time.monotonic() + 30.0
-        while time.monotonic() < deadline and not (
-                dyn.model is not None and dyn.motion_pub.get_subscription_count() >= 2
-                and stab.pub.get_subscription_count() >= 1
-                and {'/cell/workpiece/motion_batch', '/cell/contacts/margins'}
-                <= recorder.counts.keys()):
+        while not (dyn.motion_pub.get_subscription_count() >= 1
+                   and stab.pub.get_subscription_count() >= 1
+                   and {'/cell/workpiece/motion_batch', '/cell/contacts/margins'}
+                   <= recorder.counts.keys()):
+            if time.monotonic() > deadline:
+                raise ReplayError('the nodes and the recorder did not connect within 30 s')
             time.sleep(0.02)
         # The latched tool path first, so that the schedule exists before the positions.
-        player = BagPlayer(bag, topics=['/cell/tool/path'], fast=True, clock=False,
-                           context=context)
-        try:
-            has_path = bool(player.topics)
-            if has_path:
-                player.play()
-        finally:
-            player.close()
         geo_node = next((n for n in cell.nodes if n.get_name() == 'geometry_node'), None)
-        deadline = time.monotonic() + timeout
-        while has_path and geo_node is not None and time.monotonic() < deadline and \
-                geo_node.tracker is None and geo_node.diagnostics.level != ERROR:
-            time.sleep(0.05)
-        with Reader(bag) as reader:
-            rest = sorted({c.topic for c in reader.connections} - {'/cell/tool/path'})
+        if '/cell/tool/path' in info.topics and geo_node is not None:
+            player = BagPlayer(bag, topics=['/cell/tool/path'], fast=True, clock=False,
+                               context=context)
+            try:
+                player.play()
+            finally:
+                player.close()
+            deadline = time.monotonic() + timeout
+            while geo_node.tracker is None:
+                if geo_node.diagnostics.level == ERROR:
+                    raise ReplayError(f'geometry_node: {geo_node.diagnostics.message}')
+                if time.monotonic() > deadline:
+                    raise ReplayError(f'geometry_node: no removal schedule within {timeout:g} s')
+                time.sleep(0.05)
         # Only the topics that a node of the cell takes (the player waits for a subscriber).
         taken = {sub.topic_name for node in cell.nodes for sub in node.subscriptions}
-        rest = [t for t in rest if t in taken]
-        player = BagPlayer(bag, topics=rest, fast=True, wait_for_subscribers=1,
-                           wait_timeout=30.0, clock=False, progress=progress, context=context)
+        rest = sorted(t for t in info.topics - {'/cell/tool/path'} if t in taken)
+        player = BagPlayer(bag, topics=rest, fast=rate is None, rate=rate or 1.0,
+                           wait_for_subscribers=1, wait_timeout=30.0, clock=rate is not None,
+                           progress=progress, context=context)
         try:
             player.wait_for_matches()
             t0 = time.monotonic()           # replay time: from the first message published
-            player.play()
+            stats = player.play()
         finally:
             player.close()
-        windows = n_batches // max(1, stab.window_batches)
+        sent = stats.published.get(WRENCH, 0)
+        # Until every batch has been taken and every output recorded; a pause of more than
+        # `stall` seconds without progress is an error, not a wait for the timeout.
         deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and (
-                recorder.counts.get('/cell/workpiece/motion_batch', 0) < n_batches
-                or recorder.counts.get('/cell/contacts/margins', 0) < windows):
+        last, last_change = None, time.monotonic()
+        while True:
+            state = (dyn.received.get(WRENCH, 0), dyn.published_motion,
+                     recorder.counts.get('/cell/workpiece/motion_batch', 0),
+                     stab.published_windows, recorder.counts.get('/cell/contacts/margins', 0))
+            done = (state[0] >= sent and dyn.core.pending == 0 and state[1] == state[2]
+                    and stab.core.idle and state[3] == state[4])
+            if done:
+                break
+            now = time.monotonic()
+            if state != last:
+                last, last_change = state, now
+            if recorder.error:
+                raise ReplayError(recorder.error)
+            if now - last_change > stall or now > deadline:
+                raise ReplayError(
+                    f'the replay stopped making progress ({state[0]} of {sent} wrench batches '
+                    f'taken, {state[2]} motion batches and {state[4]} margin windows '
+                    f'recorded); dynamics_node: {dyn.diagnostics.message}; stability_node: '
+                    f'{stab.diagnostics.message}')
             time.sleep(0.002)
         wall = time.monotonic() - t0
         time.sleep(0.1)                      # diagnostics and the last comparisons
+        if record_inputs:
+            copy_inputs(bag, recorder)
+        rejections = list(dyn.rejections)
+        return wall, rejections, dyn.rejected_samples
     finally:
-        recorder.stop()
-        cell.stop()
-        recorder_node.destroy_node()
+        if recorder is not None:
+            recorder.stop()
+        if cell is not None:
+            cell.stop()
+        if recorder_node is not None:
+            recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)
-    outputs = _read_outputs(output_bag)
-    measured = _read_messages(bag, '/cell/accelerometer/accel_batch', AccelBatch)
-    result = _summarise(bag, cfg, outputs['margins'], outputs['motion_samples'], samples_in,
-                        outputs['predicted'], measured, t_first,
-                        None if scratch else output_bag, wall, duration)
-    if scratch is not None:
-        scratch.cleanup()
-    return result
 
 
-def _read_messages(bag: pathlib.Path, topic: str, cls) -> list:
-    from rclpy.serialization import deserialize_message
+def copy_inputs(bag: pathlib.Path, recorder: Recorder) -> None:
+    """Write the bag's own messages into the replay's output bag, at log time = their
+    header stamp (data time), beside the outputs."""
+    store = fixture_typestore()
     with Reader(bag) as reader:
-        conns = [c for c in reader.connections if c.topic == topic]
-        return [deserialize_message(bytes(raw), cls)
-                for _, _, raw in reader.messages(connections=conns)]
+        for conn, t_ns, raw in reader.messages():
+            log = t_ns
+            first = store.fielddefs.get(conn.msgtype, ((), [('', (None, ''))]))[1][0][1]
+            if getattr(first[0], 'name', '') == 'NAME' and first[1] == 'std_msgs/msg/Header':
+                order = 'little' if raw[1] == 1 else 'big'
+                log = (int.from_bytes(raw[4:8], order, signed=True) * 1_000_000_000
+                       + int.from_bytes(raw[8:12], order)) or t_ns
+            recorder.write_raw(conn.topic, conn.msgtype, bytes(raw), log,
+                               getattr(conn.ext, 'offered_qos_profiles', []))
 
 
-def _read_outputs(bag: pathlib.Path) -> dict:
-    margins = _read_messages(bag, '/cell/contacts/margins', ContactMargins)
-    margins.sort(key=lambda m: stamp_to_seconds(m.header.stamp))
-    motion = _read_messages(bag, '/cell/workpiece/motion_batch', WorkpieceMotionBatch)
-    return {'margins': margins, 'motion_samples': sum(len(m.dx) for m in motion),
-            'predicted': _read_messages(bag, '/cell/accelerometer/predicted_batch',
-                                        AccelBatch)}
+def read_outputs(bag: pathlib.Path) -> ReplayOutputs:
+    """The suite's outputs recorded in ``bag``, in data-time order."""
+    store = fixture_typestore()
+    motion, predicted, windows, states = [], {}, [], []
+    with Reader(bag) as reader:
+        conns = [c for c in reader.connections if c.topic in (
+            '/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
+            '/cell/contacts/margins', '/cell/fixture/state')]
+        for conn, _, raw in reader.messages(connections=conns):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            stamp = stamp_ns(msg.header.stamp)
+            if conn.topic == '/cell/workpiece/motion_batch':
+                motion.append((stamp, float(msg.sample_period), np.column_stack(
+                    (msg.dx, msg.dy, msg.dz, msg.rx, msg.ry, msg.rz))))
+            elif conn.topic == '/cell/accelerometer/predicted_batch':
+                predicted[stamp] = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
+            elif conn.topic == '/cell/contacts/margins':
+                windows.append((stamp_ns(msg.window_start), stamp, np.asarray(msg.liftoff),
+                                np.asarray(msg.slip), np.asarray(msg.status)))
+            else:
+                states.append((stamp, np.asarray(msg.natural_frequencies)))
+    return outputs_from(motion, predicted, windows, states)
+
+
+def replay_offline(bag: str | pathlib.Path, config=None, criterion: str | None = None,
+                   mre_level: int | None = None, keep: bool = False) -> ReplayResult:
+    """The same as :func:`replay`, through the stream cores directly (no ROS): at least
+    100x real time; the outputs equal the ROS replay's."""
+    bag, config, mre_level = replay_inputs(bag, config, mre_level)
+    cfg = load_config(config)
+    info = bag_inputs(bag)
+    if WRENCH not in info.topics or info.batches == 0:
+        raise ReplayError(f'{bag}: no {WRENCH} messages: nothing to predict from')
+    if mre_level == 5:
+        raise ReplayError('--offline does not run MRE5 (the FE compliance runs in the '
+                          'dynamics node); replay it through ROS')
+    out = run_offline(bag, cfg, criterion=criterion,
+                      mre_level=4 if mre_level is None else int(mre_level))
+    outputs = offline_outputs(out)
+    result = summarise(bag, cfg, outputs, info.measured, info.samples, info.duration,
+                       info.first, out.wall_time, None, rejected_samples=out.rejected_samples)
+    if keep:
+        result.outputs = outputs
+    return result
 
 
 def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.Path]:
@@ -225,8 +400,16 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
     parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
                         help='material-removal effects in the predictor (thesis Table 5.5; '
                         '5: with the FE workpiece compliance); default: cell_params.yaml')
+    parser.add_argument('--offline', action='store_true',
+                        help='run the stream cores directly, without ROS (the same outputs, '
+                        'at least 100x real time)')
+    parser.add_argument('--rate', type=float, metavar='F',
+                        help='play at F x real time with /clock (default: as fast as the '
+                        'nodes take it); the outputs are the same')
     parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
     args = parser.parse_args(argv)
+    if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+        parser.error(f'--rate must be a finite number > 0, got {args.rate}')
     failed = 0
     for bag in args.bags:
         bag = pathlib.Path(bag)
@@ -235,9 +418,12 @@ def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell valid
             print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
             return 2
         try:
-            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal',
-                            mre_level=args.mre_level)
-        except (OSError, ValueError) as exc:
+            if args.offline:
+                result = replay_offline(bag, args.config, mre_level=args.mre_level)
+            else:
+                result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal',
+                                mre_level=args.mre_level, rate=args.rate)
+        except (OSError, ValueError, ReplayError) as exc:
             print(f'{prog}: error: {exc}', file=sys.stderr)
             return 2
         print(format_report(result))

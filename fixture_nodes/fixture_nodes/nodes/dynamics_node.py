@@ -1,35 +1,28 @@
 """dynamics_node: measured cutting wrench -> predicted workpiece motion (thesis eq. 3.8).
 
-Subscribes ``/cell/dynamometer/wrench_batch`` (fixture_msgs/WrenchBatch) and
-``/cell/dynamometer/wrench`` (geometry_msgs/WrenchStamped), ``/cell/workpiece/mass_properties``
-(latched), ``/cell/clamps/state`` and ``/cell/tool/position``. Publishes one
-``/cell/workpiece/motion_batch`` and one ``/cell/accelerometer/predicted_batch`` per input
-batch, and ``/cell/fixture/state`` (latched) whenever the static solution changes.
+A thin adapter around :class:`fixture_nodes.model.stream.DynamicsStream`, which holds the
+physics and the time semantics (every state change applies from its stamp; see its
+docstring). Subscribes ``/cell/dynamometer/wrench_batch`` and ``/cell/dynamometer/wrench``,
+``/cell/clamps/state``, ``/cell/workpiece/mass_properties``, ``/cell/tool/position`` and,
+at MRE5, ``/cell/tool/path``. Publishes one ``/cell/workpiece/motion_batch`` and one
+``/cell/accelerometer/predicted_batch`` per input batch (same stamp), and
+``/cell/fixture/state`` whenever the static solution changes, stamped with the data time
+from which it applies.
 
-The static model and [K] are re-solved in a worker thread when clamp forces or mass
-properties change; the stream keeps flowing with the previous matrices until the new ones
-are ready (with ``hold_for_solve``, as in a replay, the batches stamped after the change
-wait for them), and the integrator's state carries over.
-
-The torque arm of the wrench (eq. 3.9) is taken about the machining point M(t), which
-follows the reported tool tip (the config's operation gives M's offset from the tip,
-thesis Fig. 3.5); a batch that ends more than ``position_wait`` after the latest tool
-position waits for the positions (a fast replay delivers them late), unless they stop for
-0.5 s or stay behind for 5 s.
-Without tool positions: the mass properties' machining point, the config's
-``operation.machining_point`` or the CG. All physics is :mod:`fixture_nodes.model`.
+Live (``exact: false``) a batch waits at most ``reorder_window`` [s] of data time for the
+state streams to pass its last sample; a replay (``exact: true``) waits until every stream
+of ``expected_inputs`` has, so that its outputs do not depend on the replay's speed. A
+message that cannot be used is a WARN naming the topic, the field and the reason; the node
+goes on with the next one.
 
 ``mre_level`` (thesis Section 5.5) chooses which effects of material removal the predictor
-includes, 0 (none) to 5 (all, with the workpiece's FE compliance). At MRE5 the compliance
-of the uncut part is computed at start-up, and that of the part along ``/cell/tool/path``
-(every ``fe_every_passes`` passes or ``fe_removed_fraction_step`` of removed volume) in a
-worker thread; each level applies once the part has lost that much volume. Results are
-cached on disk by geometry hash.
+includes, 0 (none) to 5 (all, with the workpiece's FE compliance: computed at start-up for
+the uncut part and in a worker thread for the part along ``/cell/tool/path``; cached on
+disk by geometry hash).
 """
 
 from __future__ import annotations
 
-from collections import deque
 import math
 import threading
 import time
@@ -47,11 +40,9 @@ from fixture_msgs.msg import (
 )
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model import compliance, mre
-from fixture_nodes.model.machining.machining_point import MachiningPointTrack
-from fixture_nodes.model.machining.milling import MillingCondition
-from fixture_nodes.model.mechanics import dynamics
 from fixture_nodes.model.mechanics.statics import StaticModelError
-from fixture_nodes.model.mechanics.system import FixtureModel, MassState
+from fixture_nodes.model.mechanics.system import MassState
+from fixture_nodes.model.stream import DynamicsStream, inputs, MotionOutput, STREAMS
 from fixture_nodes.ros import (
     CellNode,
     declare,
@@ -63,19 +54,17 @@ from fixture_nodes.ros import (
     LATCHED,
     load_node_config,
     LOSSLESS,
+    ns_to_stamp,
     OK,
-    on_set,
     run_node,
-    seconds_to_stamp,
-    stamp_to_seconds,
+    STATE,
     STREAM,
     toolpath_from_msg,
     WARN,
 )
 
-GAP_TOLERANCE = 0.25     # a batch this many periods early or late is out of sequence
-POSITION_PATIENCE = 0.5  # [s] wall time without a new tool position before batches go on
-POSITION_MAX_WAIT = 5.0  # [s] wall time a batch waits for late-stamped positions at most
+# The core's notice levels (0, 1, 2) as DiagnosticStatus levels.
+LEVELS = {0: OK, 1: WARN, 2: ERROR}
 
 
 class DynamicsNode(CellNode):
@@ -84,24 +73,42 @@ class DynamicsNode(CellNode):
         super().__init__('dynamics_node', **kwargs)
         self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
                                    read_only=True)
-        self.damping_ratio = declare(self, 'damping_ratio', -1.0,
-                                     'modal damping ratio; < 0: the config value',
-                                     low=-1.0, high=1.0)
+        self.damping_ratio = declare(
+            self, 'damping_ratio', -1.0, 'modal damping ratio; < 0 (default): the fixture '
+            "config's model.damping_ratio", read_only=True)
+        self.exact = declare(self, 'exact', False, 'replay: each wrench batch waits until '
+                             'every stream of expected_inputs has passed it (outputs do not '
+                             'depend on the replay speed); live: at most reorder_window',
+                             read_only=True)
+        self.expected = declare(self, 'expected_inputs', [''], 'exact mode: the state '
+                                f'streams to wait for ({", ".join(STREAMS)})', read_only=True)
+        self.reorder_window = declare(
+            self, 'reorder_window', 0.05, 'live: longest wait [s] of data time for the state '
+            'streams (tool position, clamp state, mass properties) to pass a batch',
+            low=0.0, high=10.0, read_only=True)
+        self.input_patience = declare(
+            self, 'input_patience', 0.25, 'exact: wall time [s] without any input after '
+            'which the waiting batches go out (the end of a replay)', low=0.01, high=60.0,
+            read_only=True)
         self.single_sample_period = declare(
             self, 'single_sample_period', 0.0,
             'sample period [s] of /cell/dynamometer/wrench; 0: from the stamps', low=0.0,
-            high=1.0)
-        self.max_gap = declare(self, 'max_gap', 0.05,
-                               'longest gap [s] bridged by interpolation; longer: restart '
-                               'from rest', low=0.0, high=10.0)
-        self.position_wait = declare(
-            self, 'position_wait', 0.05, 'a wrench batch that ends more than this [s] after '
-            'the latest tool position waits for the positions (a replay delivers them late)',
-            low=0.0, high=10.0)
-        self.hold_for_solve = declare(
-            self, 'hold_for_solve', False, 'wrench batches stamped after a clamp or mass '
-            'change wait for its static solution (exact replays); false: the stream goes on '
-            'with the previous matrices until the new ones are ready (live, lowest latency)')
+            high=1.0, read_only=True)
+        self.max_gap = declare(self, 'max_gap', 0.05, 'longest gap [s] bridged by '
+                               'interpolation; longer: restart from rest', low=0.0,
+                               high=10.0, read_only=True)
+        self.resync_jump = declare(self, 'resync_jump', 1.0, 'a stamp jump [s] backwards, or '
+                                   'forwards by more than this, starts a new stream segment '
+                                   'from rest', low=1e-3, high=1e6, read_only=True)
+        self.clamp_resolution = declare(self, 'clamp_resolution', 0.5, 'clamp force changes '
+                                        'up to this [N] do not re-solve the static model',
+                                        low=0.0, high=1e4, read_only=True)
+        self.min_period = declare(self, 'min_sample_period', inputs.SAMPLE_PERIOD_RANGE[0],
+                                  'shortest plausible sample period [s]', low=1e-9, high=1.0,
+                                  read_only=True)
+        self.max_period = declare(self, 'max_sample_period', inputs.SAMPLE_PERIOD_RANGE[1],
+                                  'longest plausible sample period [s]', low=1e-9, high=10.0,
+                                  read_only=True)
         self.mre_level = declare(self, 'mre_level', 4, 'material-removal effects in the '
                                  'predictor, thesis Table 5.5: 0 none .. 4 all but the '
                                  'workpiece compliance, 5 with the FE compliance',
@@ -119,84 +126,193 @@ class DynamicsNode(CellNode):
         self.fe_mesh_size = declare(self, 'fe_mesh_size', 0.0, 'MRE5: largest FE element '
                                     '[m]; 0: an eighth of the smallest part edge',
                                     low=0.0, high=1.0, read_only=True)
-        on_set(self, {'damping_ratio': lambda v: None if -1.0 <= v <= 1.0 else 'in [-1, 1]'})
+        self.diagnostics = Diagnostics(self, 'workpiece dynamics')
+        self.core: DynamicsStream | None = None
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
+        self._lock = threading.Lock()
         self._fe_thread = None
         self._fe_pending = None
         self._fe_running = False
-        self.diagnostics = Diagnostics(self, 'workpiece dynamics')
-        self._lock = threading.Lock()
-        self.model = None
-        self.integrators: dict[float, dynamics.StreamingIntegrator] = {}
-        self.next_stamp = None          # expected stamp of the next sample [s]
-        self.machining_point = None
-        self._pending = None            # (clamp forces, mass state) waiting to be solved
-        self._solving = False
-        self._requests: list[tuple[int, float]] = []   # (id, stamp [s]) not yet solved
-        self._request_id = 0
-        self._single = []               # buffered single WrenchStamped samples
         self._closing = False
-        # Wrench batches waiting for positions or a solve: (message, monotonic arrival [s]).
-        self._deferred: deque = deque()
-        self._last_position_wall = 0.0
+        self._last_input = time.monotonic()
+        self._last_wrench = time.monotonic()
+        self._armed = False
+        self.received: dict[str, int] = {}      # messages per input topic
+        self.rejected: dict[str, int] = {}      # messages refused per input topic
+        self.rejections: list[str] = []         # why (the first 1000)
+        self.rejected_samples = 0               # wrench samples refused
+        self.published_motion = 0
+        self._core_rejected = 0
         self.config = load_node_config(self, self.config_path, self.diagnostics)
         if self.config is None:
             return
         cfg = self.config
-        self.dyn_frame = cfg.sensors['dynamometer'].frame_id
-        self.dyn_rotation = cfg.sensors['dynamometer'].rotation
+        self.clamp_names = [e.name for e in cfg.clamps]
+        self.initial_state = MassState.initial(cfg)
         acc = cfg.sensors.get('accelerometer')
         self.acc_frame = acc.frame_id if acc else None
-        self.acc_rotation = acc.rotation if acc else None
-        self.acc_position = acc.position if acc else None
-        if cfg.operation is not None and cfg.operation.machining_point is not None:
-            self.machining_point = cfg.operation.machining_point
-        self.track = None               # M(t) from the tool positions (needs the operation)
-        if cfg.operation is not None:
-            try:
-                self.track = MachiningPointTrack(MillingCondition.from_operation(cfg.operation))
-            except ValueError as exc:
-                self.get_logger().info(f'machining point from the mass properties only: {exc}')
-        self.clamp_names = [e.name for e in cfg.clamps]
-        self.clamp_forces = np.array([e.force for e in cfg.clamps], dtype=float)
-        self.mass_state = MassState.initial(cfg)
-        self.initial_state = self.mass_state
         if self.mre_level == 5 and not self._initial_compliance():
             self.config = None
             return
-
+        expected = tuple(e for e in self.expected if e)
+        damping = None if self.damping_ratio < 0 else self.damping_ratio
+        try:
+            self.core = DynamicsStream(
+                cfg, damping_ratio=damping, mre_level=self.mre_level, exact=self.exact,
+                reorder_window=self.reorder_window, max_gap=self.max_gap,
+                resync_jump=self.resync_jump, clamp_resolution=self.clamp_resolution,
+                expected=expected, workpiece_stiffness=self._workpiece_stiffness)
+        except (StaticModelError, ValueError) as exc:
+            self.diagnostics.set(ERROR, f'no valid static solution of the config '
+                                 f'{cfg.name!r}: {exc}')
+            self.config = None
+            return
+        self.period_range = (self.min_period, self.max_period)
+        self.model = self.core.model
         self.motion_pub = self.create_publisher(WorkpieceMotionBatch,
                                                 '/cell/workpiece/motion_batch', STREAM)
         self.accel_pub = self.create_publisher(AccelBatch, '/cell/accelerometer/predicted_batch',
                                                STREAM)
-        self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', LATCHED)
-        # The state topics first: the executor serves ready subscriptions in this order, so
-        # a clamp change or tool position is seen before a wrench batch of the same instant.
+        self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', STATE)
         self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
-                                 self.on_mass_properties, LATCHED)
-        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, STREAM)
-        if self.track is not None:
-            self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
-                                     LOSSLESS)
-            self.create_timer(0.05, self._release_deferred)
+                                 self.on_mass_properties, STATE)
+        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, LOSSLESS)
+        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
+                                 LOSSLESS)
         if self.mre_level == 5:
             self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
                                  LOSSLESS)
         self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
                                  LOSSLESS)
-        self._solved = self.create_guard_condition(self._drain)   # the worker wakes us
-        # The first solution is needed before anything else: solve it here.
-        self._solve(self.clamp_forces, self.mass_state)
+        self.create_timer(max(0.01, min(self.reorder_window, self.input_patience) / 2),
+                          self.on_tick)
+        self._fe_done = self.create_guard_condition(self._after_fe)
+        f = self.model.natural_frequencies
+        self.diagnostics.set(OK, f'static solution of the uncut part: residual '
+                             f'{self.model.static.residual:.1e} N, lowest natural frequency '
+                             f'{f[0]:.1f} Hz, MRE{self.model.mre_level} '
+                             f'({mre.MRE_LEVELS[self.model.mre_level]}), damping '
+                             f'{self.model.damping_ratio:g} '
+                             f'({"parameter" if damping is not None else "fixture config"})',
+                             log=False)
 
     def destroy_node(self) -> None:
-        with self._lock:                # the worker must not publish on a destroyed node
+        with self._lock:
             self._closing = True
         # An FE level in progress finishes (seconds); the rest are cancelled. A thread left
         # running into interpreter shutdown crashes it inside the native libraries.
         if self._fe_thread is not None:
             self._fe_thread.join(timeout=120.0)
         super().destroy_node()
+
+    # --- inputs ------------------------------------------------------------------------
+
+    def on_batch(self, msg: WrenchBatch) -> None:
+        self._input('/cell/dynamometer/wrench_batch', lambda: self.core.add_wrench(
+            inputs.wrench_batch(msg, self.config, self.period_range)), wrench=True,
+            samples=len(msg.force_x))
+
+    def on_single(self, msg: WrenchStamped) -> None:
+        def add():
+            stamp, values = inputs.single_wrench(msg, self.config)
+            self.core.add_single(stamp, values, self.single_sample_period or None)
+        self._input('/cell/dynamometer/wrench', add, wrench=True)
+
+    def on_clamps(self, msg: ClampState) -> None:
+        self._input('/cell/clamps/state', lambda: self.core.add_clamps(
+            *inputs.clamp_state(msg, self.clamp_names)))
+
+    def on_mass_properties(self, msg: MassProperties) -> None:
+        self._input('/cell/workpiece/mass_properties', lambda: self.core.add_mass(
+            *inputs.mass_properties(msg)))
+
+    def on_position(self, msg: PointStamped) -> None:
+        self._input('/cell/tool/position', lambda: self.core.add_position(
+            *inputs.tool_position(msg)))
+
+    def _input(self, topic: str, add, wrench: bool = False, samples: int = 0) -> None:
+        self.received[topic] = self.received.get(topic, 0) + 1
+        try:
+            add()
+        except inputs.InputError as exc:
+            self._reject(topic, f'{topic} message {self.received[topic]} rejected: {exc}',
+                         samples)
+            return
+        now = time.monotonic()
+        self._last_input, self._armed = now, False
+        if wrench:
+            self._last_wrench = now
+        self._publish(self.core.poll())
+
+    def _reject(self, topic: str, text: str, samples: int = 0) -> None:
+        self.rejected[topic] = self.rejected.get(topic, 0) + 1
+        self.rejected_samples += samples
+        if len(self.rejections) < 1000:
+            self.rejections.append(text)
+        self.diagnostics.set(WARN, text, rejected=sum(self.rejected.values()))
+
+    def on_tick(self) -> None:
+        """Batches that wait for state streams that have stopped: live, once the wrench
+        stream has paused for the reorder window; exact, after ``input_patience`` without
+        any input, seen on two ticks in a row (a tick that the executor serves before
+        queued messages does not count)."""
+        if self.core is None or not self.core.pending:
+            return
+        now = time.monotonic()
+        if self.exact:
+            if now - self._last_input < self.input_patience:
+                return
+            if not self._armed:
+                self._armed = True
+                return
+        elif now - self._last_wrench < self.reorder_window:
+            return
+        self._armed = False
+        self._publish(self.core.poll(flush=True))
+
+    # --- outputs -----------------------------------------------------------------------
+
+    def _publish(self, outputs: list) -> None:
+        for out in outputs:
+            if isinstance(out, MotionOutput):
+                self._publish_motion(out)
+            else:
+                self.model = out.model
+                self.state_pub.publish(fixture_state_msg(out.model, ns_to_stamp(out.stamp)))
+                f = out.model.natural_frequencies
+                self.diagnostics.values.update(
+                    natural_frequencies_Hz=str(np.round(f, 2).tolist()),
+                    clamp_forces_N=str(np.round(out.model.clamp_forces, 1).tolist()),
+                    mass_kg=f'{out.model.mass_state.mass:.4f}',
+                    damping_ratio=f'{out.model.damping_ratio:g}',
+                    state_since_s=f'{out.stamp * 1e-9:.6f}')
+        for notice in self.core.take_notices():
+            if notice.key == 'wrench_rejected':
+                self._reject('/cell/dynamometer/wrench_batch', notice.text)
+            else:
+                self.diagnostics.set(LEVELS[notice.level], notice.text)
+        self.rejected_samples += self.core.rejected_samples - self._core_rejected
+        self._core_rejected = self.core.rejected_samples
+
+    def _publish_motion(self, out: MotionOutput) -> None:
+        stamp = ns_to_stamp(out.stamp)
+        msg = WorkpieceMotionBatch(sample_period=out.period)
+        msg.header.stamp = stamp
+        msg.header.frame_id = FIXTURE_FRAME
+        q = out.motion
+        msg.dx, msg.dy, msg.dz, msg.rx, msg.ry, msg.rz = (float_array(q[:, j])
+                                                          for j in range(6))
+        msg.fixture_state_stamp = ns_to_stamp(out.state_stamp)
+        self.motion_pub.publish(msg)
+        self.published_motion += 1
+        if out.accelerometer is not None:
+            pred = AccelBatch(sample_period=out.period)
+            pred.header.stamp = stamp
+            pred.header.frame_id = self.acc_frame
+            a = out.accelerometer
+            pred.accel_x, pred.accel_y, pred.accel_z = (float_array(a[:, j]) for j in range(3))
+            self.accel_pub.publish(pred)
 
     # --- workpiece compliance (MRE5) -----------------------------------------------------
 
@@ -215,6 +331,12 @@ class DynamicsNode(CellNode):
                              f'{k.min() / 1e6:.0f}-{k.max() / 1e6:.0f} N/um')
         return True
 
+    def _workpiece_stiffness(self, mass_state: MassState):
+        if self.compliance is None:
+            return math.inf
+        removed = 1.0 - mass_state.mass / self.initial_state.mass
+        return self.compliance.at_fraction(removed)
+
     def on_path(self, msg: ToolPathMsg) -> None:
         try:
             path = toolpath_from_msg(msg)
@@ -226,6 +348,8 @@ class DynamicsNode(CellNode):
             if self._fe_running:
                 return                  # the worker takes the latest path when it is done
             self._fe_running = True
+        if self.exact:
+            self.core.blocked = True    # a replay waits for the levels of its path
         self._fe_thread = threading.Thread(target=self._fe_worker, daemon=True)
         self._fe_thread.start()
 
@@ -236,8 +360,10 @@ class DynamicsNode(CellNode):
                 path, self._fe_pending = self._fe_pending, None
                 if path is None or self._closing:
                     self._fe_running = False
-                    return
+                    break
             self._path_compliance(path)
+        if not self._closing:
+            self._fe_done.trigger()
 
     def _path_compliance(self, path) -> None:
         try:
@@ -257,277 +383,12 @@ class DynamicsNode(CellNode):
         self.diagnostics.set(OK, f'MRE5: FE compliance at {len(levels.rows)} levels of '
                              f'{path.operation_id!r} (removed fractions '
                              f'{", ".join(f"{f:.2f}" for f in levels.removed_fraction)})')
-        self.request_solve()
 
-    def _workpiece_stiffness(self, mass_state: MassState):
-        if self.compliance is None:
-            return math.inf
-        removed = 1.0 - mass_state.mass / self.initial_state.mass
-        return self.compliance.at_fraction(removed)
-
-    # --- re-solving the static model ----------------------------------------------------
-
-    def request_solve(self, clamp_forces=None, mass_state=None, stamp: float = 0.0) -> None:
-        """Re-solve with new clamp forces and/or mass properties in the worker thread; the
-        change applies from ``stamp`` [s] on (see ``hold_for_solve``)."""
-        with self._lock:
-            forces = self.clamp_forces if clamp_forces is None else clamp_forces
-            mass = self.mass_state if mass_state is None else mass_state
-            self.clamp_forces, self.mass_state = forces, mass
-            self._request_id += 1
-            self._requests.append((self._request_id, stamp))
-            self._pending = (forces, mass, self._request_id)
-            if self._solving:
-                return                   # the worker picks up the latest request
-            self._solving = True
-        threading.Thread(target=self._worker, daemon=True).start()
-
-    def _worker(self) -> None:
-        while True:
-            with self._lock:
-                job, self._pending = self._pending, None
-                if job is None:
-                    self._solving = False
-                    return
-            forces, mass, request = job
-            self._solve(forces, mass)
-            with self._lock:            # every request up to this one is answered
-                self._requests = [r for r in self._requests if r[0] > request]
-                if self._closing:
-                    return
-            self._solved.trigger()
-
-    def _solve(self, clamp_forces, mass_state) -> None:
-        damping = None if self.damping_ratio < 0 else self.damping_ratio
-        try:
-            previous = self.model.static if self.model is not None else None
-            model = FixtureModel(self.config, clamp_forces=clamp_forces, mass_state=mass_state,
-                                 damping_ratio=damping, warm_start=previous,
-                                 mre_level=self.mre_level, initial_state=self.initial_state,
-                                 workpiece_stiffness=self._workpiece_stiffness(mass_state))
-        except (StaticModelError, ValueError) as exc:
-            self.diagnostics.set(ERROR, f'static model failed, keeping the previous solution: '
-                                 f'{exc}')
-            return
-        with self._lock:
-            if self._closing:
-                return
-            self.model = model
-            for integ in self.integrators.values():
-                integ.set_system(model.mass_matrix, model.velocity_matrix,
-                                 model.stiffness_matrix)
-            self.state_pub.publish(fixture_state_msg(model, self.get_clock().now().to_msg()))
-        f = model.natural_frequencies
-        self.diagnostics.set(OK, f'static solution: residual {model.static.residual:.1e} N, '
-                             f'lowest natural frequency {f[0]:.1f} Hz, MRE{model.mre_level} '
-                             f'({mre.MRE_LEVELS[model.mre_level]})',
-                             natural_frequencies_Hz=np.round(f, 2).tolist(),
-                             clamp_forces_N=np.round(model.clamp_forces, 1).tolist(),
-                             mass_kg=round(model.mass_state.mass, 4))
-
-    def on_clamps(self, msg: ClampState) -> None:
-        if self.model is None:
-            return
-        forces = dict(zip(msg.name, msg.force, strict=False))
-        missing = [n for n in self.clamp_names if n not in forces]
-        unknown = [n for n in msg.name if n not in self.clamp_names]
-        if missing or unknown or len(msg.name) != len(msg.force):
-            self.diagnostics.set(WARN, f'clamp state ignored: missing {missing}, unknown '
-                                 f'{unknown}')
-            return
-        new = np.array([forces[n] for n in self.clamp_names], dtype=float)
-        if not np.all(np.isfinite(new)) or np.any(new < 0):
-            self.diagnostics.set(WARN, f'clamp state ignored: forces must be finite and >= 0 N, '
-                                 f'got {new.tolist()}')
-            return
-        if np.allclose(new, self.clamp_forces, rtol=1e-4, atol=0.5):
-            return
-        self.request_solve(clamp_forces=new, stamp=stamp_to_seconds(msg.header.stamp))
-
-    def on_mass_properties(self, msg: MassProperties) -> None:
-        if self.model is None:
-            return
-        values = np.array([msg.mass, *msg.inertia, msg.mass_rate, *msg.inertia_rate])
-        if msg.header.frame_id not in ('', FIXTURE_FRAME) or not np.all(np.isfinite(values)) \
-                or msg.mass <= 0:
-            self.diagnostics.set(WARN, f'mass properties ignored (frame '
-                                 f'{msg.header.frame_id!r}, mass {msg.mass})')
-            return
-        c = msg.center_of_mass
-        state = MassState(float(msg.mass), np.array([c.x, c.y, c.z]),
-                          np.asarray(msg.inertia, dtype=float).reshape(3, 3),
-                          float(msg.mass_rate),
-                          np.asarray(msg.inertia_rate, dtype=float).reshape(3, 3))
-        m = np.array([msg.machining_point.x, msg.machining_point.y, msg.machining_point.z])
-        if np.all(np.isfinite(m)):
-            self.machining_point = m
-        current = self.mass_state
-        if (state.mass == current.mass and np.array_equal(state.inertia, current.inertia)
-                and state.mass_rate == current.mass_rate
-                and np.array_equal(state.inertia_rate, current.inertia_rate)
-                and np.array_equal(state.center_of_mass, current.center_of_mass)):
-            return                      # only M moved with the tool: nothing to re-solve
-        self.request_solve(mass_state=state, stamp=stamp_to_seconds(msg.header.stamp))
-
-    def on_position(self, msg: PointStamped) -> None:
-        p = np.array([msg.point.x, msg.point.y, msg.point.z])
-        if msg.header.frame_id not in ('', FIXTURE_FRAME) or not np.all(np.isfinite(p)):
-            self.diagnostics.set(WARN, f'tool position ignored (frame {msg.header.frame_id!r}, '
-                                 f'{p.tolist()} m)')
-            return
-        if not self.track.add(stamp_to_seconds(msg.header.stamp), p):
-            self.diagnostics.set(WARN, 'tool position ignored: stamp not after the previous one')
-            return
-        self._last_position_wall = time.monotonic()
-        self._drain()
-
-    def _waits_for_positions(self, msg: WrenchBatch) -> bool:
-        """The batch ends more than ``position_wait`` after the latest tool position."""
-        return self.track is not None and len(self.track) > 0 and \
-            self._end(msg) - self.track.times[-1] > self.position_wait
-
-    def _waits(self, msg: WrenchBatch, positions: bool = True) -> bool:
-        """Whether a batch must wait: for tool positions or, with ``hold_for_solve``, for a
-        static solution requested at or before its last sample."""
-        if positions and self._waits_for_positions(msg):
-            return True
-        if self.hold_for_solve:
-            end = self._end(msg)
-            with self._lock:
-                return any(stamp <= end for _, stamp in self._requests)
-        return False
-
-    def _drain(self, positions: bool = True) -> None:
-        """Process the waiting batches, in order, as far as they are ready."""
-        while self._deferred and not self._waits(self._deferred[0][0], positions):
-            self._process(self._deferred.popleft()[0])
-
-    def _release_deferred(self) -> None:
-        """Timer: batches waiting for tool positions go on with M extrapolated when no
-        position has come for POSITION_PATIENCE, or the first has waited POSITION_MAX_WAIT
-        (positions that keep coming with stamps behind the wrench's: a clock offset)."""
-        if not self._deferred:
-            return
-        head, arrival = self._deferred[0]
-        now = time.monotonic()
-        if self._waits_for_positions(head) and (
-                now - self._last_position_wall > POSITION_PATIENCE
-                or now - arrival > POSITION_MAX_WAIT):
-            self.diagnostics.set(WARN, f'no tool position within {self.position_wait:g} s of '
-                                 f'the wrench stream (latest at {self.track.times[-1]:.3f} s): '
-                                 f'batches go on with the machining point extrapolated')
-            self._drain(positions=False)
-
-    @staticmethod
-    def _end(msg: WrenchBatch) -> float:
-        """Time [s] of the last sample of a wrench batch."""
-        return stamp_to_seconds(msg.header.stamp) + (len(msg.force_x) - 1) * msg.sample_period
-
-    # --- the stream ---------------------------------------------------------------------
-
-    def on_single(self, msg: WrenchStamped) -> None:
-        f, t = msg.wrench.force, msg.wrench.torque
-        self._single.append((stamp_to_seconds(msg.header.stamp), [f.x, f.y, f.z],
-                             [t.x, t.y, t.z], msg.header.frame_id))
-        if len(self._single) < 2:
-            return
-        # Process the previous sample now that its period is known.
-        (t0, force, torque, frame), (t1, *_rest) = self._single[0], self._single[1]
-        self._single = self._single[1:]
-        dt = self.single_sample_period or (t1 - t0)
-        batch = WrenchBatch(sample_period=float(dt), force_x=[force[0]], force_y=[force[1]],
-                            force_z=[force[2]], torque_x=[torque[0]], torque_y=[torque[1]],
-                            torque_z=[torque[2]])
-        batch.header.frame_id = frame
-        batch.header.stamp = seconds_to_stamp(t0)
-        self.on_batch(batch)
-
-    def on_batch(self, msg: WrenchBatch) -> None:
-        if self.model is None:
-            return
-        if self._deferred or self._waits(msg):
-            self._deferred.append((msg, time.monotonic()))   # in order once it is ready
-            self._drain()
-            return
-        self._process(msg)
-
-    def _process(self, msg: WrenchBatch) -> None:
-        n = len(msg.force_x)
-        dt = float(msg.sample_period)
-        reason = None
-        if msg.header.frame_id not in (self.dyn_frame, FIXTURE_FRAME):
-            reason = (f'wrench batch from undeclared frame {msg.header.frame_id!r} rejected '
-                      f'(config: {self.dyn_frame!r} or {FIXTURE_FRAME!r})')
-        elif n == 0 or len(msg.force_y) != n or len(msg.force_z) != n:
-            reason = 'wrench batch with empty or unequal force arrays rejected'
-        elif not dt > 0:
-            reason = f'wrench batch with sample_period {dt} rejected'
-        if reason is None:
-            force = np.column_stack((msg.force_x, msg.force_y, msg.force_z))
-            torque = None
-            if len(msg.torque_x):
-                if not len(msg.torque_x) == len(msg.torque_y) == len(msg.torque_z) == n:
-                    reason = 'wrench batch with torque arrays of the wrong length rejected'
-                else:
-                    torque = np.column_stack((msg.torque_x, msg.torque_y, msg.torque_z))
-            if reason is None and (not np.all(np.isfinite(force))
-                                   or (torque is not None and not np.all(np.isfinite(torque)))):
-                reason = 'wrench batch with NaN/inf samples rejected'
-        stamp = stamp_to_seconds(msg.header.stamp)
-        first_interval = None
-        if reason is None and self.next_stamp is not None:
-            gap = stamp - self.next_stamp
-            if gap < -GAP_TOLERANCE * dt:
-                reason = (f'out-of-order wrench batch rejected: stamp {stamp:.6f} s is before '
-                          f'the expected {self.next_stamp:.6f} s')
-            elif gap > GAP_TOLERANCE * dt:
-                if gap > self.max_gap:
-                    self.diagnostics.set(WARN, f'gap of {gap:.3f} s in the wrench stream: '
-                                         f'prediction restarted from rest')
-                    for integ in self.integrators.values():
-                        integ.reset()
-                else:
-                    first_interval = gap + dt
-        if reason is not None:
-            self.diagnostics.set(WARN, reason)
-            return
-        if self.dyn_frame != FIXTURE_FRAME and msg.header.frame_id == self.dyn_frame:
-            force = force @ self.dyn_rotation.T
-            if torque is not None:
-                torque = torque @ self.dyn_rotation.T
-        with self._lock:
-            model = self.model
-            integ = self.integrators.get(dt)
-            if integ is None:
-                integ = dynamics.StreamingIntegrator(dt)
-                integ.set_system(model.mass_matrix, model.velocity_matrix,
-                                 model.stiffness_matrix)
-                self.integrators[dt] = integ
-            if self.track is not None and len(self.track):
-                point = self.track.at(stamp + dt * np.arange(n))
-            elif self.machining_point is not None:
-                point = self.machining_point
-            else:
-                point = model.mass_state.center_of_mass
-            load = model.generalized_force(force, torque, point)
-            q, v, a = integ.step(load, first_interval)
-        self.next_stamp = stamp + n * dt
-        out = WorkpieceMotionBatch(sample_period=dt)
-        out.header.stamp = msg.header.stamp
-        out.header.frame_id = FIXTURE_FRAME
-        out.dx, out.dy, out.dz, out.rx, out.ry, out.rz = (float_array(q[:, j]) for j in range(6))
-        self.motion_pub.publish(out)
-        if self.acc_position is not None:
-            acc = dynamics.accelerometer_acceleration(self.acc_position,
-                                                      model.mass_state.center_of_mass, v, a)
-            acc = acc @ self.acc_rotation               # fixture -> accelerometer frame
-            pred = AccelBatch(sample_period=dt)
-            pred.header.stamp = msg.header.stamp
-            pred.header.frame_id = self.acc_frame
-            pred.accel_x, pred.accel_y, pred.accel_z = (float_array(acc[:, j]) for j in range(3))
-            self.accel_pub.publish(pred)
-        if self.diagnostics.level == WARN and 'rejected' in self.diagnostics.message:
-            self.diagnostics.set(OK, 'wrench stream accepted again', log=False)
+    def _after_fe(self) -> None:
+        """On the executor: the new levels apply from the next sample."""
+        self.core.compliance_changed()
+        self.core.blocked = False
+        self._publish(self.core.poll())
 
 
 def main(args=None) -> None:

@@ -3,10 +3,12 @@
 Subscribes ``/cell/tool/path`` (fixture_msgs/ToolPath, transient local) and
 ``/cell/tool/position`` (geometry_msgs/PointStamped, tool tip in ``fixture``); publishes
 ``/cell/workpiece/mass_properties`` (fixture_msgs/MassProperties, transient local, when the
-schedule row changes), a throttled ``/cell/workpiece/mesh`` (visualization_msgs/Marker,
-TRIANGLE_LIST) and ``/diagnostics``. The schedule of mass properties is computed once per
-path in a worker thread (cached on disk, so a restarted node resumes without recomputing);
-all geometry is :mod:`fixture_nodes.model.machining.geometry`.
+schedule row changes and every ``heartbeat`` s of data time, stamped with the tool position
+that reached the row, with the engagement of the increment being cut), a throttled
+``/cell/workpiece/mesh`` (visualization_msgs/Marker, TRIANGLE_LIST) and ``/diagnostics``.
+The schedule of mass properties is computed once per path in a worker thread (cached on
+disk, so a restarted node resumes without recomputing); the tracking is
+:class:`fixture_nodes.model.stream.geometry.GeometryStream`.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining.solids import GeometryError
-from fixture_nodes.model.machining.tracking import ScheduleTracker
+from fixture_nodes.model.stream import inputs
+from fixture_nodes.model.stream.geometry import GeometryStream
 from fixture_nodes.ros import (
     CellNode,
     declare,
@@ -33,9 +36,11 @@ from fixture_nodes.ros import (
     load_node_config,
     LOSSLESS,
     mass_properties_msg,
+    ns_to_stamp,
     OK,
     on_set,
     run_node,
+    STATE,
     toolpath_from_msg,
     WARN,
 )
@@ -68,6 +73,10 @@ class GeometryNode(CellNode):
         self.mesh_period = declare(self, 'mesh_period', 2.0,
                                    'seconds between mesh markers; 0: no mesh', low=0.0,
                                    high=3600.0)
+        self.heartbeat = declare(self, 'heartbeat', 0.05, 'the mass properties are published '
+                                 'again after this much data time [s] without a new row, so '
+                                 'that consumers know how far they are known; 0: on change '
+                                 'only', low=0.0, high=3600.0, read_only=True)
         self.cache_dir = declare(self, 'cache_dir', '',
                                  'schedule cache directory (empty: $FIXTURE_CELL_CACHE or '
                                  '~/.cache/fixture-cell)')
@@ -81,8 +90,8 @@ class GeometryNode(CellNode):
         self._lock = threading.Lock()
         self.path = None
         self.schedule = None
-        self.tracker = None
-        self.pending_position = None
+        self.tracker = None             # the GeometryStream of the current path
+        self.pending_positions: list = []   # positions received before the schedule
         self.last_row = None
         self._solid = None
         self._solid_row = 0
@@ -92,7 +101,7 @@ class GeometryNode(CellNode):
         self._path_digest = None
 
         self.mass_pub = self.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
-                                              LATCHED)
+                                              STATE)
         self.mesh_pub = self.create_publisher(Marker, '/cell/workpiece/mesh', LATCHED)
         self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
@@ -111,7 +120,7 @@ class GeometryNode(CellNode):
             if p.name == 'max_distance':
                 self.max_distance = p.value
                 if self.tracker is not None:
-                    self.tracker.max_distance = p.value
+                    self.tracker.tracker.max_distance = p.value
             elif p.name == 'mesh_period':
                 self.mesh_period = p.value
                 self._reset_mesh_timer()
@@ -170,35 +179,37 @@ class GeometryNode(CellNode):
         with self._lock:
             self.path = path
             self.schedule = schedule
-            self.tracker = ScheduleTracker(schedule, self.max_distance)
+            self.tracker = GeometryStream(schedule, path.tool.diameter, self.max_distance,
+                                          self.heartbeat)
             self._solid = geo.initial_solid(self.config)
             self._solid_row = 0
             self._tool_points = geo.tool_points(path.tool, self.facet_tolerance)
             self.last_row = 0
-            self._publish_row(0, self.get_clock().now().to_msg())
-            pending, self.pending_position = self.pending_position, None
-        if pending is not None:
-            self.on_position(pending)
+            pending, self.pending_positions = self.pending_positions, []
+        for stamp, p in pending:                # in order, as if they had come now
+            self._track(stamp, p)
 
     # --- tool position -> row ----------------------------------------------------------
 
     def on_position(self, msg: PointStamped) -> None:
-        p = np.array([msg.point.x, msg.point.y, msg.point.z])
-        if msg.header.frame_id not in ('', FIXTURE_FRAME):
-            self.diagnostics.set(WARN, f'tool position in frame {msg.header.frame_id!r} '
-                                 f'ignored (expected {FIXTURE_FRAME!r})')
+        try:
+            stamp, p = inputs.tool_position(msg)
+        except inputs.InputError as exc:
+            self.diagnostics.set(WARN, f'/cell/tool/position rejected: {exc}')
             return
-        if not np.all(np.isfinite(p)):
-            self.diagnostics.set(WARN, 'tool position with NaN/inf ignored')
-            return
-        with self._lock:        # one writer at a time: rows are published in order
+        with self._lock:
             if self.tracker is None:
-                self.pending_position = msg
+                if len(self.pending_positions) < 1_000_000:
+                    self.pending_positions.append((stamp, p))
                 return
-            row, distance = self.tracker.update(p)
-            if distance <= self.max_distance and row != self.last_row:
-                self.last_row = row
-                self._publish_row(row, msg.header.stamp)
+        self._track(stamp, p)
+
+    def _track(self, stamp: int, p: np.ndarray) -> None:
+        with self._lock:        # one writer at a time: rows are published in order
+            rows, distance = self.tracker.add_position(stamp, p)
+            for r in rows:
+                self.last_row = r.row
+                self._publish_row(r.row, ns_to_stamp(r.stamp), r.engagement)
         if distance > self.max_distance:
             self.diagnostics.set(WARN, f'tool position {np.round(p * 1e3, 2).tolist()} mm is '
                                  f'{distance * 1e3:.1f} mm from the path: not used',
@@ -206,9 +217,9 @@ class GeometryNode(CellNode):
         elif self.diagnostics.level == WARN and 'from the path' in self.diagnostics.message:
             self.diagnostics.set(OK, 'tool back on the path')
 
-    def _publish_row(self, row: int, stamp) -> None:
+    def _publish_row(self, row: int, stamp, engagement) -> None:
         s = self.schedule
-        self.mass_pub.publish(mass_properties_msg(s, row, stamp))
+        self.mass_pub.publish(mass_properties_msg(s, row, stamp, engagement))
         self.diagnostics.values.update(row=str(row), pass_index=str(int(s.pass_index[row])),
                                        removed_fraction=f'{s.removed_fraction[row]:.5f}',
                                        mass_kg=f'{s.mass[row]:.4f}')

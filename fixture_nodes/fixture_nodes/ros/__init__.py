@@ -7,6 +7,7 @@ from fixture_nodes.ros.convert import (
     fixture_state_msg,
     float_array,
     mass_properties_msg,
+    ns_to_stamp,
     seconds_to_stamp,
     stamp_to_seconds,
     static_from_fixture_state,
@@ -31,12 +32,13 @@ from fixture_nodes.ros.params import (
 from fixture_nodes.ros.qos import (
     LATCHED,
     LOSSLESS,
+    STATE,
     STREAM,
 )
 
 __all__ = [
     'CellNode', 'declare', 'Diagnostics', 'ERROR', 'FIXTURE_FRAME', 'fixture_state_msg',
-    'float_array', 'LATCHED', 'load_node_config', 'LOSSLESS', 'mass_properties_msg', 'OK',
-    'on_set', 'run_node', 'seconds_to_stamp', 'stamp_to_seconds', 'static_from_fixture_state',
-    'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
+    'float_array', 'LATCHED', 'load_node_config', 'LOSSLESS', 'mass_properties_msg',
+    'ns_to_stamp', 'OK', 'on_set', 'run_node', 'seconds_to_stamp', 'STATE', 'stamp_to_seconds',
+    'static_from_fixture_state', 'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
 ]

@@ -7,7 +7,7 @@ import array
 import math
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point, Quaternion
+from geometry_msgs.msg import Point, Quaternion, Vector3
 import numpy as np
 
 from fixture_msgs.msg import MassProperties
@@ -27,6 +27,12 @@ def float_array(values) -> array.array:
     out = array.array('d')
     out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
     return out
+
+
+def ns_to_stamp(t: int) -> Time:
+    """Integer nanoseconds of data time as a builtin_interfaces/Time."""
+    sec, nanosec = divmod(int(t), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def stamp_to_seconds(stamp: Time) -> float:
@@ -71,8 +77,10 @@ def toolpath_to_msg(path: ToolPath) -> ToolPathMsg:
     return msg
 
 
-def mass_properties_msg(schedule, row: int, stamp: Time) -> MassProperties:
-    """MassProperties of one geometry schedule row."""
+def mass_properties_msg(schedule, row: int, stamp: Time,
+                        engagement=(math.nan, math.nan, math.nan)) -> MassProperties:
+    """MassProperties of one geometry schedule row, with the ``engagement`` offset [m]
+    (feed frame) of the increment being cut."""
     msg = MassProperties()
     msg.header.stamp = stamp
     msg.header.frame_id = FIXTURE_FRAME
@@ -92,6 +100,8 @@ def mass_properties_msg(schedule, row: int, stamp: Time) -> MassProperties:
     msg.machining_point = Point(x=float(m[0]), y=float(m[1]), z=float(m[2]))
     msg.time_from_start = float(schedule.time[row])
     msg.increment = int(row)
+    msg.engagement_offset = Vector3(x=float(engagement[0]), y=float(engagement[1]),
+                                    z=float(engagement[2]))
     return msg
 
 
@@ -120,6 +130,9 @@ def fixture_state_msg(model, stamp: Time):
     msg.center_of_mass = Point(x=float(c[0]), y=float(c[1]), z=float(c[2]))
     msg.mass = float(model.mass_state.mass)
     msg.friction = float(model.friction)
+    msg.mean_pressure_ratio = model.mean_pressure_ratio.tolist()
+    msg.peak_pressure_ratio = model.peak_pressure_ratio.tolist()
+    msg.damping_ratio = float(model.damping_ratio)
     return msg
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 
@@ -9,7 +11,12 @@ from fixture_nodes.ros.diagnostics import Diagnostics, ERROR
 
 
 class CellNode(Node):
-    """A Node with lean QoS-event handling, for the nodes on the stream's path.
+    """The base node of the suite: lean QoS-event handling, and a guard around every
+    subscription and timer callback.
+
+    Guard: an unexpected exception in a callback is an ERROR on /diagnostics naming the
+    topic (or timer) and the exception; that message is dropped and the node goes on. A
+    node survives every message.
 
     rclpy gives every publisher and subscription two default event handlers (incompatible
     QoS and type), each a waitable that the executor visits on every spin: with ~40 of
@@ -31,8 +38,33 @@ class CellNode(Node):
                     f'{event.last_policy_kind}); nothing is received from it')
             event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
                                                          use_default_callbacks=False)
-        return super().create_subscription(msg_type, topic, callback, qos_profile, *args,
+        return super().create_subscription(msg_type, topic, self.guarded(callback, topic),
+                                           qos_profile, *args,
                                            event_callbacks=event_callbacks, **kwargs)
+
+    def create_timer(self, timer_period_sec, callback, *args, **kwargs):
+        return super().create_timer(timer_period_sec,
+                                    self.guarded(callback, f'timer {callback.__name__}'),
+                                    *args, **kwargs)
+
+    def guarded(self, callback, what: str):
+        """``callback`` that reports and drops an unexpected exception instead of raising
+        it into the executor (which would stop every node it serves)."""
+        @functools.wraps(callback)      # rclpy reads the signature (message info or not)
+        def call(*args):
+            try:
+                return callback(*args)
+            except Exception as exc:   # noqa: BLE001 - the guard of last resort
+                self.callback_errors = getattr(self, 'callback_errors', 0) + 1
+                text = (f'{what}: message dropped after an internal error '
+                        f'{type(exc).__name__}: {exc}')
+                diagnostics = getattr(self, 'diagnostics', None)
+                if diagnostics is not None:
+                    diagnostics.set(ERROR, text, callback_errors=self.callback_errors)
+                else:
+                    self.get_logger().error(text)
+                return None
+        return call
 
 
 def run_node(node_class, args=None, threads: int = 1) -> None:

@@ -21,3 +21,11 @@ STREAM = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
 LOSSLESS = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_ALL,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+
+
+# State topics whose every message counts (mass properties, fixture state: each applies
+# from its stamp): latched for late joiners, and a deep history so that a burst of changes
+# is not collapsed to the last one before a slow reader has it.
+STATE = QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST,
+                   reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -315,7 +315,7 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
         if 'yield_limit' in node and not isinstance(node['yield_limit'], bool):
             r.fail('model.yield_limit', f'expected true or false, got {node["yield_limit"]!r}')
         model = ModelOptions(
-            yield_limit=node.get('yield_limit', True),
+            yield_limit=node.get('yield_limit', False),
             criterion=r.choice(node.get('criterion', 'thesis'), 'model.criterion', CRITERIA),
             damping_ratio=r.number(node.get('damping_ratio', 0.0), 'model.damping_ratio',
                                    0.0, 1.0))

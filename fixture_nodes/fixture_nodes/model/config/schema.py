@@ -4,6 +4,7 @@ optional ``operation`` and ``model`` sections). SI units throughout."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import pathlib
 from typing import Any
@@ -146,7 +147,7 @@ class SensorMount:
     rotation_rpy: np.ndarray         # [rad] roll, pitch, yaw of the sensor frame in fixture
     position: np.ndarray | None = None  # [m] mounting point (accelerometer)
 
-    @property
+    @functools.cached_property
     def rotation(self) -> np.ndarray:
         """3x3 rotation taking sensor-frame vectors to the fixture frame (REP 103 RPY)."""
         return Rotation.from_euler('xyz', self.rotation_rpy).as_matrix()
@@ -184,7 +185,10 @@ CRITERIA = ('thesis', 'force')
 class ModelOptions:
     """Choices of the physics model (optional ``model`` section of the config)."""
 
-    yield_limit: bool = True         # enforce eq. 3.18 in the static model
+    # Enforce eq. 3.18 in the static model. Off by default: as printed (P <= S_y pi a^2) it
+    # allows ~250 N per contact with the thesis's tips, whose own clamp forces give mean
+    # contact pressures of 2.8-3.2 S_y, so the thesis cannot have enforced it.
+    yield_limit: bool = False
     criterion: str = 'thesis'        # stability criterion form: 'thesis' (3.1) or 'force'
     damping_ratio: float = 0.0       # modal damping ratio zeta (the thesis neglects damping)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import math
 
 import numpy as np
 
@@ -85,3 +86,62 @@ class MachiningPointTrack:
             ahead = np.minimum(times[late] - self.times[-1], self.max_extrapolation)
             point[late] = self.tips[-1] + self.offsets[-1] + ahead[:, None] * velocity
         return point
+
+
+def arc_centre_offset(diameter: float, radial_depth: float, side: float,
+                      axial_mid: float) -> np.ndarray:
+    """M - tool tip [m] in the tool's feed frame (x feed, y tool axis x feed, z tool axis):
+    the centre of the engaged arc at mid axial depth (thesis Fig. 3.5).
+
+    ``side`` < 0: the material is on the -y side of the tool (down milling with a
+    clockwise spindle), > 0: on the +y side (up milling), 0: a full slot. ``axial_mid`` is
+    the height of mid axial depth above the tip [m]. The engaged arc spans the immersion
+    angles of :attr:`MillingCondition.engagement`; its centre is on the cutting circle at
+    the middle angle.
+    """
+    r = diameter / 2.0
+    ratio = 1.0 - 2.0 * min(max(radial_depth, 0.0), diameter) / diameter
+    sweep = math.acos(max(-1.0, min(1.0, ratio)))
+    mid = math.pi - sweep / 2.0 if side < 0 else sweep / 2.0
+    if side == 0:
+        mid = math.pi / 2.0
+    return np.array([r * math.sin(mid), r * math.cos(mid), axial_mid])
+
+
+def engagement_from_chip(diameter: float, chip_centre: np.ndarray, start: np.ndarray,
+                         end: np.ndarray, tool_axis: np.ndarray | None = None
+                         ) -> np.ndarray:
+    """The Fig. 3.5 offset of M from the tool tip (feed frame, see
+    :func:`arc_centre_offset`) of a straight cut from ``start`` to ``end`` (tool tip [m])
+    that removed material with centroid ``chip_centre`` [m]; NaN when the move is too
+    short to have a direction.
+
+    Along a straight cut the removed material is a band across the feed, bounded on one
+    side by the cutting circle (|y| = r) and on the other by the wall the previous pass
+    left, so its centroid lies mid-band: y_c = -r + a_e / 2 with the material on the -y
+    side, r - a_e / 2 on the +y side. This inverts it for the radial depth a_e; the
+    centroid's height above the tip is mid axial depth. No operation section needed: the
+    engagement comes from the removal itself.
+    """
+    a = np.array([0.0, 0.0, 1.0]) if tool_axis is None else np.asarray(tool_axis, float)
+    move = np.asarray(end, dtype=float) - np.asarray(start, dtype=float)
+    move = move - np.dot(move, a) * a
+    length = float(np.linalg.norm(move))
+    if not length > 1e-9 or not np.all(np.isfinite(chip_centre)):
+        return np.full(3, np.nan)
+    f = move / length
+    c = np.cross(a, f)
+    rel = np.asarray(chip_centre, dtype=float) - np.asarray(start, dtype=float)
+    y, z = float(rel @ c), float(rel @ a)
+    r = diameter / 2.0
+    if abs(y) < 1e-3 * r:
+        return arc_centre_offset(diameter, diameter, 0.0, z)
+    radial = 2.0 * (r - abs(y))
+    return arc_centre_offset(diameter, radial, math.copysign(1.0, y), z)
+
+
+def feed_frame(direction: np.ndarray, tool_axis: np.ndarray) -> np.ndarray:
+    """(3, 3) columns: feed f, a x f, tool axis a (fixture frame)."""
+    a = np.asarray(tool_axis, dtype=float)
+    f = np.asarray(direction, dtype=float)
+    return np.column_stack((f, np.cross(a, f), a))

@@ -134,7 +134,7 @@ class MillingCondition:
         mid = 0.5 * (st + ex)
         r = self.tool.diameter / 2.0
         local = np.array([r * math.sin(mid), r * math.cos(mid), 0.5 * self.axial_depth])
-        return self.frame() @ local
+        return self.frame() @ local     # the same as machining_point.arc_centre_offset
 
 
 def _chip(condition: MillingCondition, times: np.ndarray, slices: int):

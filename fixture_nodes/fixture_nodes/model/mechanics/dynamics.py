@@ -91,7 +91,7 @@ def generalized_force(force: np.ndarray, torque: np.ndarray | None,
                          [-r_m[1], r_m[0], 0.0]])
         moment = force @ skew.T
     else:
-        moment = np.cross(r_m, force)
+        moment = _cross(np.broadcast_to(r_m, force.shape), force)
     if torque is not None and np.size(torque):
         moment = moment + np.atleast_2d(torque)
     return np.hstack((force, moment))

@@ -123,6 +123,21 @@ class FixtureModel:
         return self.modes.frequencies
 
     @property
+    def mean_pressure_ratio(self) -> np.ndarray:
+        """(n,) mean Hertz pressure P / (pi a^2) over the workpiece yield strength S_y (the
+        quantity eq. 3.18 bounds by 1); NaN without S_y. First yield is near 1.1 (peak
+        1.5 x mean at about 1.6 S_y), fully plastic indentation near 3."""
+        limit = np.asarray(self.law.yield_force, dtype=float)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ratio = np.cbrt(self.static.normal_force / limit)
+        return np.where(np.isfinite(limit), ratio, np.nan)
+
+    @property
+    def peak_pressure_ratio(self) -> np.ndarray:
+        """(n,) peak Hertz pressure 1.5 P / (pi a^2) over S_y; NaN without S_y."""
+        return 1.5 * self.mean_pressure_ratio
+
+    @property
     def velocity_matrix(self) -> np.ndarray:
         """[dM/dt] + [C], the coefficient of q' in eq. 3.8."""
         return self.mass_rate_matrix + self.damping_matrix

@@ -1,0 +1,175 @@
+"""Offline replay: a bag through the stream cores directly, without ROS.
+
+The same computation the nodes do (:mod:`fixture_nodes.model.stream`), on the bag's
+messages read with rosbags in their recorded order: the geometry stream turns tool
+positions into mass properties, the dynamics stream turns the wrench and the states into
+motion, predicted acceleration and fixture states, the stability stream turns those into
+margin windows. Since every output follows the data's stamps, the result equals the ROS
+replay's at any speed (``fixture-cell validate --offline``; tested on every committed bag).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+import time
+
+import numpy as np
+from rosbags.rosbag2 import Reader
+
+from fixture_nodes.analysis.replay_check import outputs_from
+from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.model.config import FixtureConfig, Tool
+from fixture_nodes.model.machining.geometry import cached_schedule
+from fixture_nodes.model.machining.toolpath import ToolPath
+from fixture_nodes.model.stream import inputs
+from fixture_nodes.model.stream.dynamics import DynamicsStream, MotionOutput, StateOutput
+from fixture_nodes.model.stream.geometry import GeometryStream, mass_input
+from fixture_nodes.model.stream.stability import (
+    criteria_builder,
+    FixtureStateData,
+    MarginWindow,
+    StabilityStream,
+)
+
+TOPICS = {
+    'wrench_batch': '/cell/dynamometer/wrench_batch',
+    'wrench': '/cell/dynamometer/wrench',
+    'accel': '/cell/accelerometer/accel_batch',
+    'position': '/cell/tool/position',
+    'clamps': '/cell/clamps/state',
+    'path': '/cell/tool/path',
+}
+
+
+@dataclasses.dataclass
+class StreamOutputs:
+    """What the suite computed from a bag, in data time (ROS replay or offline)."""
+
+    motion: list[MotionOutput]
+    states: list[StateOutput] | list
+    windows: list[MarginWindow]
+    notices: list
+    wall_time: float = 0.0
+    rejected_samples: int = 0
+
+
+def toolpath_from_message(msg) -> ToolPath:
+    """The model's ToolPath from a ToolPath message read by rosbags or rclpy."""
+    t = msg.tool
+    path = ToolPath(operation_id=msg.operation_id,
+                    tool=Tool(t.id, t.diameter, t.flute_length, t.corner_radius, t.flutes,
+                              t.helix_angle),
+                    spindle_speed=msg.spindle_speed, feed_rate=msg.feed_rate,
+                    x=np.asarray(msg.x, dtype=float), y=np.asarray(msg.y, dtype=float),
+                    z=np.asarray(msg.z, dtype=float),
+                    time_from_start=np.asarray(msg.time_from_start, dtype=float),
+                    pass_index=np.asarray(msg.pass_index, dtype=np.uint32),
+                    cutting=np.asarray(msg.cutting, dtype=bool))
+    path.validate()
+    return path
+
+
+def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
+                criterion: str | None = None, window: float = 0.01,
+                damping_ratio: float | None = None, mre_level: int = 4,
+                max_distance: float = 0.005, heartbeat: float = 0.05,
+                increment: float | None = None, facet_tolerance: float = 5e-5,
+                cache_dir=None) -> StreamOutputs:
+    """Replay ``bag`` through the stream cores (see the module docstring)."""
+    t0 = time.perf_counter()
+    store = fixture_typestore()
+    expected = []
+    reader = Reader(pathlib.Path(bag))
+    reader.open()       # once: parsing the metadata costs more than a second's data
+    topics = {c.topic for c in reader.connections}
+    if TOPICS['position'] in topics:
+        expected.append('tool_position')
+    if TOPICS['clamps'] in topics:
+        expected.append('clamp_state')
+    if TOPICS['path'] in topics and TOPICS['position'] in topics:
+        expected.append('mass_properties')
+    dyn = DynamicsStream(config, damping_ratio=damping_ratio, mre_level=mre_level, exact=True,
+                         expected=tuple(expected))
+    stab = StabilityStream(len(config.elements),
+                           criteria_builder(config, criterion or config.model.criterion),
+                           window=window, exact=True)
+    geo: GeometryStream | None = None
+    pending_positions: list = []
+    out = StreamOutputs([], [], [], [])
+    clamp_names = [e.name for e in config.clamps]
+
+    def feed(outputs):
+        for o in outputs:
+            if isinstance(o, StateOutput):
+                out.states.append(o)
+                stab.add_state(o.stamp, FixtureStateData.of_model(o.model))
+            else:
+                out.motion.append(o)
+                stab.add_motion(inputs.Samples(o.stamp, o.period, o.motion), o.state_stamp)
+        out.windows.extend(stab.poll())
+
+    def position(stamp, tip):
+        rows, _ = geo.add_position(stamp, tip)
+        for r in rows:
+            dyn.add_mass(r.stamp, mass_input(geo.schedule, r.row, r.engagement))
+        dyn.add_position(stamp, tip)
+
+    try:
+        for conn, _, raw in reader.messages():
+            topic = conn.topic
+            if topic not in TOPICS.values() or topic == TOPICS['accel']:
+                continue
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            try:
+                if topic == TOPICS['wrench_batch']:
+                    dyn.add_wrench(inputs.wrench_batch(msg, config))
+                elif topic == TOPICS['wrench']:
+                    stamp, values = inputs.single_wrench(msg, config)
+                    dyn.add_single(stamp, values, None)
+                elif topic == TOPICS['position']:
+                    stamp, tip = inputs.tool_position(msg)
+                    if geo is None and 'mass_properties' in expected:
+                        pending_positions.append((stamp, tip))   # the path comes first
+                        continue
+                    if geo is not None:
+                        position(stamp, tip)
+                    else:
+                        dyn.add_position(stamp, tip)
+                elif topic == TOPICS['clamps']:
+                    dyn.add_clamps(*inputs.clamp_state(msg, clamp_names))
+                elif topic == TOPICS['path']:
+                    path = toolpath_from_message(msg)
+                    schedule, _ = cached_schedule(config, path, increment, facet_tolerance,
+                                                  cache_dir)
+                    geo = GeometryStream(schedule, path.tool.diameter, max_distance,
+                                         heartbeat)
+                    for stamp, tip in pending_positions:
+                        position(stamp, tip)
+                    pending_positions.clear()
+            except inputs.InputError as exc:
+                out.notices.append(f'{topic}: {exc}')
+                if topic == TOPICS['wrench_batch']:
+                    out.rejected_samples += len(msg.force_x)
+                continue
+            feed(dyn.poll())
+    finally:
+        reader.close()
+    feed(dyn.poll(flush=True))
+    out.windows.extend(stab.poll(flush=True))
+    out.notices.extend(n.text for n in dyn.take_notices() + stab.take_notices()
+                       if n.key in ('wrench_rejected',))
+    out.rejected_samples += dyn.rejected_samples
+    out.wall_time = time.perf_counter() - t0
+    return out
+
+
+def offline_outputs(out: StreamOutputs):
+    """The ReplayOutputs of an offline run (the same arrays a ROS replay records)."""
+    motion = [(m.stamp, m.period, m.motion) for m in out.motion]
+    predicted = {m.stamp: m.accelerometer for m in out.motion if m.accelerometer is not None}
+    windows = [(w.start, w.end, w.liftoff, w.slip, w.status) for w in out.windows]
+    states = [(s.stamp, s.model.natural_frequencies) for s in out.states]
+    outputs = outputs_from(motion, predicted, windows, states)
+    outputs.notices.extend(out.notices)
+    return outputs

@@ -1,0 +1,247 @@
+"""The stability stream core: predicted workpiece motion and fixture states in, contact
+margins (eq. 3.1) per window of data time out.
+
+Windows are ``window`` [s] of data time on a grid fixed in absolute time, with their
+boundaries half a sample before each multiple of ``window``, so a window holds the same
+samples whatever the batches were (a replay that joins batches gives the same margins).
+A window is evaluated as soon as its last sample is in. Each sample is checked with the
+static solution in force at its stamp (the latest fixture state stamped at or before it):
+a state change inside a window splits it, and the window reports the worst values of both
+parts. A motion batch names the fixture state it was computed with
+(``fixture_state_stamp``); it waits until that state is known.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import dataclasses
+import heapq
+
+import numpy as np
+
+from fixture_nodes.model.config import FixtureConfig
+from fixture_nodes.model.mechanics.stability import (
+    CRITERIA,
+    LIFTOFF,
+    SLIP,
+    StabilityCriteria,
+    STICK,
+)
+from fixture_nodes.model.mechanics.statics import StaticSolution
+from fixture_nodes.model.stream.dynamics import Notice, WARN
+from fixture_nodes.model.stream.inputs import Samples
+from fixture_nodes.model.stream.timeline import NEVER, Timeline
+
+
+@dataclasses.dataclass(frozen=True)
+class FixtureStateData:
+    """What the criteria (3.1) need of a fixture state: the static solution, the composite
+    stiffness (n, 3) [N/m], the CG [m] about which the motion is taken, and mu_s."""
+
+    static: StaticSolution
+    stiffness: np.ndarray
+    center_of_mass: np.ndarray
+    friction: float
+
+    @classmethod
+    def of_model(cls, model) -> FixtureStateData:
+        """From a :class:`~fixture_nodes.model.mechanics.system.FixtureModel`."""
+        return cls(model.static, model.local_stiffness, model.mass_state.center_of_mass,
+                   float(model.friction))
+
+
+def criteria_builder(config: FixtureConfig, criterion: str
+                     ) -> Callable[[FixtureStateData], StabilityCriteria]:
+    """The function that makes the criteria of ``criterion`` form for a fixture state."""
+    if criterion not in CRITERIA:
+        raise ValueError(f'criterion must be one of {", ".join(CRITERIA)}, got {criterion!r}')
+
+    def build(state: FixtureStateData) -> StabilityCriteria:
+        return StabilityCriteria(config.configuration_matrix(state.center_of_mass),
+                                 state.static, state.stiffness, state.friction, criterion)
+    return build
+
+
+@dataclasses.dataclass(frozen=True)
+class MarginWindow:
+    """Worst lift-off and macro-slip values of one window, per contact (config order)."""
+
+    start: int                  # [ns] first sample
+    end: int                    # [ns] last sample
+    liftoff: np.ndarray         # (n,) [m] > 0: lift-off
+    slip: np.ndarray            # (n,) [N] > 0: macro-slip
+    status: np.ndarray          # (n,) uint8 STICK, SLIP or LIFTOFF
+    liftoff_time: np.ndarray    # (n,) int64 [ns] of the worst lift-off sample
+    slip_time: np.ndarray       # (n,) int64 [ns] of the worst slip sample
+    samples: int
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.status == STICK))
+
+
+class _Window:
+    def __init__(self, index: int, n: int):
+        self.index = index
+        self.start = NEVER
+        self.end = NEVER
+        self.samples = 0
+        self.liftoff = np.full(n, -np.inf)
+        self.slip = np.full(n, -np.inf)
+        self.liftoff_time = np.zeros(n, dtype=np.int64)
+        self.slip_time = np.zeros(n, dtype=np.int64)
+
+    def add(self, stamps: np.ndarray, liftoff: np.ndarray, slip: np.ndarray) -> None:
+        if self.samples == 0:
+            self.start = int(stamps[0])
+        self.end = int(stamps[-1])
+        self.samples += len(stamps)
+        cols = np.arange(liftoff.shape[1])
+        li, si = np.argmax(liftoff, axis=0), np.argmax(slip, axis=0)
+        lv, sv = liftoff[li, cols], slip[si, cols]
+        better = lv > self.liftoff
+        self.liftoff = np.where(better, lv, self.liftoff)
+        self.liftoff_time = np.where(better, stamps[li], self.liftoff_time)
+        better = sv > self.slip
+        self.slip = np.where(better, sv, self.slip)
+        self.slip_time = np.where(better, stamps[si], self.slip_time)
+
+    def result(self) -> MarginWindow:
+        status = np.where(self.liftoff > 0, LIFTOFF, np.where(self.slip > 0, SLIP, STICK))
+        return MarginWindow(self.start, self.end, self.liftoff, self.slip,
+                            status.astype(np.uint8), self.liftoff_time, self.slip_time,
+                            self.samples)
+
+
+class StabilityStream:
+    """See the module docstring. ``criteria(state)`` builds the
+    :class:`StabilityCriteria` of a state added with :meth:`add_state` (so that a new
+    criterion form can rebuild them)."""
+
+    def __init__(self, n_contacts: int, criteria: Callable[[object], StabilityCriteria],
+                 window: float = 0.01, exact: bool = False, reorder_window: float = 0.05,
+                 resync_jump: float = 1.0):
+        if not window > 0:
+            raise ValueError(f'window must be > 0 s, got {window}')
+        self.n = n_contacts
+        self.build = criteria
+        self.window = int(round(window * 1e9))
+        self.exact = exact
+        self.reorder = int(round(reorder_window * 1e9))
+        self.resync = int(round(resync_jump * 1e9))
+        self.states: Timeline = Timeline()
+        self.notices: list[Notice] = []
+        self._criteria: dict[int, tuple[object, StabilityCriteria]] = {}   # id(state) ->
+        self._carry: list[MarginWindow] = []
+        self._pending: list = []
+        self._seq = 0
+        self._data_now = NEVER
+        self._next: int | None = None
+        self._current: _Window | None = None
+
+    @property
+    def idle(self) -> bool:
+        """Nothing waits and no window is open."""
+        return not self._pending and self._current is None
+
+    def set_criteria(self, criteria: Callable[[object], StabilityCriteria]) -> None:
+        """Use another criterion form from the next sample on."""
+        self.build = criteria
+        self._criteria.clear()
+
+    def add_state(self, stamp: int, state: object) -> None:
+        self.states.add(stamp, state)
+
+    def add_motion(self, samples: Samples, state_stamp: int | None = None) -> None:
+        if self._data_now != NEVER and abs(samples.stamp - self._data_now) > self.resync:
+            self._notice(WARN, 'clock_jump', f'motion stream stamp jumped by '
+                         f'{(samples.stamp - self._data_now) * 1e-9:+.3f} s: new segment')
+            self._carry += self.poll(flush=True)
+            self.states.restart()
+            self._next = None
+            self._data_now = NEVER
+        heapq.heappush(self._pending, (samples.stamp, self._seq, samples, state_stamp))
+        self._seq += 1
+        self._data_now = max(self._data_now, samples.end)
+
+    def poll(self, flush: bool = False) -> list[MarginWindow]:
+        out, self._carry = self._carry, []
+        while self._pending:
+            stamp, _, samples, state_stamp = self._pending[0]
+            if not (flush or self._state_known(samples, state_stamp)):
+                break
+            heapq.heappop(self._pending)
+            self._process(samples, out)
+        if flush and not self._pending and self._current is not None:
+            out.append(self._close())
+        return out
+
+    def _state_known(self, samples: Samples, state_stamp: int | None) -> bool:
+        if state_stamp is not None:
+            if any(s == state_stamp for s in reversed(self.states.stamps)):
+                return True
+        elif self.states.seen and self.states.at(samples.stamp) is not None:
+            return True
+        if not self.exact and self._data_now >= samples.end + self.reorder:
+            self._notice(WARN, 'no_state', f'motion batch stamped {samples.stamp * 1e-9:.6f} '
+                         f's evaluated without its fixture state (stamped '
+                         f'{(state_stamp or 0) * 1e-9:.6f} s), which has not arrived')
+            return True
+        return False
+
+    def _process(self, samples: Samples, out: list) -> None:
+        stamps = samples.sample_stamps()
+        if self._next is not None and samples.stamp - self._next > samples.period_ns * 0.25 \
+                and self._current is not None:
+            out.append(self._close())       # a gap ends the window
+        half = int(round(samples.period_ns / 2))
+        index = (stamps + half) // self.window
+        q = samples.values
+        # Runs of one window and one state.
+        breaks = set(np.flatnonzero(np.diff(index)) + 1)
+        for s, _ in self.states.between(int(stamps[0]), int(stamps[-1])):
+            breaks.add(int(np.searchsorted(stamps, s, side='left')))
+        bounds = [0] + sorted(b for b in breaks if 0 < b < len(stamps)) + [len(stamps)]
+        for i0, i1 in zip(bounds[:-1], bounds[1:], strict=True):
+            k = int(index[i0])
+            if self._current is not None and self._current.index != k:
+                out.append(self._close())
+            if self._current is None:
+                self._current = _Window(k, self.n)
+            criteria = self._criteria_at(int(stamps[i0]))
+            if criteria is None:
+                self._notice(WARN, 'no_state', 'motion samples before any fixture state: '
+                             'not evaluated')
+                continue
+            liftoff, slip = criteria.values(q[i0:i1])
+            self._current.add(stamps[i0:i1], liftoff, slip)
+        self._next = samples.next
+        # The window is complete when the next sample would belong to the next one.
+        if self._current is not None and (samples.next + half) // self.window != \
+                self._current.index:
+            out.append(self._close())
+
+    def _criteria_at(self, stamp: int) -> StabilityCriteria | None:
+        state = self.states.at(stamp)
+        if state is None:
+            return None
+        cached = self._criteria.get(id(state))
+        if cached is None or cached[0] is not state:
+            cached = self._criteria[id(state)] = (state, self.build(state))
+        return cached[1]
+
+    def _close(self) -> MarginWindow:
+        window, self._current = self._current, None
+        if len(self.states) > 64:
+            self.states.forget(window.start)
+            live = {id(s) for s in self.states.values} | {id(self.states.initial)}
+            self._criteria = {k: v for k, v in self._criteria.items() if k in live}
+        return window.result()
+
+    def _notice(self, level: int, key: str, text: str) -> None:
+        self.notices.append(Notice(level, key, text))
+
+    def take_notices(self) -> list[Notice]:
+        notices, self.notices = self.notices, []
+        return notices
+
