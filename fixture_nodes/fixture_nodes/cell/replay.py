@@ -32,7 +32,7 @@ from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.plotting import margins_stem, pyplot, save
 from fixture_nodes.resources import default_params, ROOT
-from fixture_nodes.ros import CellNode, ERROR, stamp_to_seconds
+from fixture_nodes.ros import ERROR, LeanNode, stamp_to_seconds
 
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
            '/cell/contacts/margins', '/cell/fixture/state', '/cell/workpiece/mass_properties',
@@ -92,7 +92,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
             shutil.rmtree(output_bag)
         output_bag.parent.mkdir(parents=True, exist_ok=True)
     # The recorder's node joins the cell's executor: one thread serves everything.
-    recorder_node = CellNode('replay_recorder', context=context,
+    recorder_node = LeanNode('replay_recorder', context=context,
                              start_parameter_services=False)
     recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1)
     cell.executor.add_node(recorder_node)

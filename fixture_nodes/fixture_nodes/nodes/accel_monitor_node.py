@@ -15,16 +15,13 @@ from collections import deque
 import numpy as np
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
-from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     LOSSLESS,
     OK,
     on_set,
-    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
@@ -37,9 +34,7 @@ AXES = 'xyz'
 class AccelMonitorNode(CellNode):
 
     def __init__(self, **kwargs):
-        super().__init__('accel_monitor_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('accel_monitor_node', 'accelerometer comparison', **kwargs)
         self.window = declare(self, 'window', 0.5, 'running RMS window [s]', low=1e-3,
                               high=3600.0)
         self.warn_relative_error = declare(self, 'warn_relative_error', 0.5,
@@ -47,18 +42,14 @@ class AccelMonitorNode(CellNode):
                                            high=100.0)
         on_set(self, {'window': lambda v: None if v > 0 else 'must be > 0'})
         self.add_on_set_parameters_callback(self._apply)
-        self.diagnostics = Diagnostics(self, 'accelerometer comparison')
         self.frame = None
-        try:
-            if not self.config_path:
-                raise ConfigError('parameter fixture_config is not set')
-            acc = load_config(self.config_path).sensors.get('accelerometer')
-            if acc is None:
-                raise ConfigError('the config declares no accelerometer')
-            self.frame = acc.frame_id
-        except ConfigError as exc:
-            self.diagnostics.set(ERROR, f'no accelerometer: {exc}')
+        config = self.load_fixture_config()
+        if config is None:
             return
+        if 'accelerometer' not in config.sensors:
+            self.diagnostics.set(ERROR, 'no accelerometer: the config declares none')
+            return
+        self.frame = config.sensors['accelerometer'].frame_id
         self.measured: deque = deque()      # (t [s], dt, (N, 3)) not yet paired
         self.predicted: deque = deque()
         # Paired samples in chunks (one per matched batch pair) with their sums of squares:
@@ -146,8 +137,7 @@ class AccelMonitorNode(CellNode):
                                  **values)
 
 
-def main(args=None) -> None:
-    run_node(AccelMonitorNode, args)
+main = AccelMonitorNode.main
 
 
 if __name__ == '__main__':

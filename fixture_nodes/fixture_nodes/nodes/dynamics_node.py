@@ -55,17 +55,14 @@ from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
     float_array,
     LATCHED,
-    load_node_config,
     LOSSLESS,
     OK,
     on_set,
-    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
@@ -81,9 +78,7 @@ POSITION_MAX_WAIT = 5.0  # [s] wall time a batch waits for late-stamped position
 class DynamicsNode(CellNode):
 
     def __init__(self, **kwargs):
-        super().__init__('dynamics_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('dynamics_node', 'workpiece dynamics', **kwargs)
         self.damping_ratio = declare(self, 'damping_ratio', -1.0,
                                      'modal damping ratio; < 0: the config value',
                                      low=-1.0, high=1.0)
@@ -124,7 +119,6 @@ class DynamicsNode(CellNode):
         self._fe_thread = None
         self._fe_pending = None
         self._fe_running = False
-        self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self._lock = threading.Lock()
         self.model = None
         self.integrators: dict[float, dynamics.StreamingIntegrator] = {}
@@ -139,7 +133,7 @@ class DynamicsNode(CellNode):
         # Wrench batches waiting for positions or a solve: (message, monotonic arrival [s]).
         self._deferred: deque = deque()
         self._last_position_wall = 0.0
-        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        self.config = self.load_fixture_config()
         if self.config is None:
             return
         cfg = self.config
@@ -530,8 +524,7 @@ class DynamicsNode(CellNode):
             self.diagnostics.set(OK, 'wrench stream accepted again', log=False)
 
 
-def main(args=None) -> None:
-    run_node(DynamicsNode, args)
+main = DynamicsNode.main
 
 
 if __name__ == '__main__':

@@ -26,16 +26,13 @@ from fixture_nodes.model.machining.tracking import ScheduleTracker
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     LATCHED,
-    load_node_config,
     LOSSLESS,
     mass_properties_msg,
     OK,
     on_set,
-    run_node,
     toolpath_from_msg,
     WARN,
 )
@@ -51,11 +48,10 @@ def _non_negative(value) -> str | None:
 
 class GeometryNode(CellNode):
 
+    executor_threads = 2       # the mesh timer has its own callback group
+
     def __init__(self, **kwargs):
-        super().__init__('geometry_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '',
-                                   'fixture configuration YAML (shared/spec schema)',
-                                   read_only=True)
+        super().__init__('geometry_node', 'material removal', **kwargs)
         self.increment = declare(self, 'increment', 0.0,
                                  'longest cut removed at once [m]; 0: the tool diameter',
                                  low=0.0, high=1.0)
@@ -74,9 +70,7 @@ class GeometryNode(CellNode):
         on_set(self, {'increment': _non_negative, 'facet_tolerance': _positive,
                       'max_distance': _positive, 'mesh_period': _non_negative})
         self.add_on_set_parameters_callback(self._apply_parameters)
-        self.diagnostics = Diagnostics(self, 'material removal')
-
-        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        self.config = self.load_fixture_config()
 
         self._lock = threading.Lock()
         self.path = None
@@ -261,8 +255,7 @@ class GeometryNode(CellNode):
             pass
 
 
-def main(args=None) -> None:
-    run_node(GeometryNode, args, threads=2)
+main = GeometryNode.main
 
 
 if __name__ == '__main__':

@@ -20,14 +20,11 @@ from fixture_nodes.model.mechanics.stability import CRITERIA, LIFTOFF, SLIP, Sta
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     LATCHED,
-    load_node_config,
     LOSSLESS,
     OK,
     on_set,
-    run_node,
     seconds_to_stamp,
     stamp_to_seconds,
     static_from_fixture_state,
@@ -42,9 +39,7 @@ ERROR_INTERVAL = 0.1    # [s] shortest time between two different UNSTABLE messa
 class StabilityNode(CellNode):
 
     def __init__(self, **kwargs):
-        super().__init__('stability_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('stability_node', 'contact stability', **kwargs)
         self.criterion = declare(self, 'criterion', '',
                                  'thesis (eq. 3.1 as written) or force (actual contact '
                                  'forces); empty: the config value')
@@ -55,7 +50,6 @@ class StabilityNode(CellNode):
             f'must be one of {", ".join(CRITERIA)} or empty',
             'window_batches': lambda v: None if isinstance(v, int) and v >= 1 else 'must be >= 1'})
         self.add_on_set_parameters_callback(self._apply)
-        self.diagnostics = Diagnostics(self, 'contact stability')
         self.criteria = None
         self._state_msg = None
         self._window = []
@@ -63,7 +57,7 @@ class StabilityNode(CellNode):
         self._last_unstable = ()
         self._since = 0.0
         self._last_error = -1e9         # monotonic time of the last UNSTABLE message
-        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        self.config = self.load_fixture_config()
         if self.config is None:
             return
         self.names = [e.name for e in self.config.elements]
@@ -158,8 +152,7 @@ class StabilityNode(CellNode):
         self.diagnostics.set(ERROR, f'UNSTABLE: {events} (since t = {self._since:.4f} s)',
                              unstable_windows=self.unstable_windows, **values)
 
-def main(args=None) -> None:
-    run_node(StabilityNode, args)
+main = StabilityNode.main
 
 
 if __name__ == '__main__':

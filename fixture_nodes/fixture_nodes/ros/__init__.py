@@ -21,7 +21,7 @@ from fixture_nodes.ros.diagnostics import (
 )
 from fixture_nodes.ros.node import (
     CellNode,
-    load_node_config,
+    LeanNode,
     run_node,
 )
 from fixture_nodes.ros.params import (
@@ -36,7 +36,7 @@ from fixture_nodes.ros.qos import (
 
 __all__ = [
     'CellNode', 'declare', 'Diagnostics', 'ERROR', 'FIXTURE_FRAME', 'fixture_state_msg',
-    'float_array', 'LATCHED', 'load_node_config', 'LOSSLESS', 'mass_properties_msg', 'OK',
+    'float_array', 'LATCHED', 'LeanNode', 'LOSSLESS', 'mass_properties_msg', 'OK',
     'on_set', 'run_node', 'seconds_to_stamp', 'stamp_to_seconds', 'static_from_fixture_state',
     'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
 ]
