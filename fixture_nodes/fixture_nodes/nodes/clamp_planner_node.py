@@ -13,18 +13,19 @@ Dynamic clamping: when the tool enters pass k the node plans pass k + 1 in its w
 thread and publishes ``/cell/clamps/setpoints`` while the tool is still on pass k. When
 the tool leaves the cutting move of pass k, the cutting coefficients are fitted by least
 squares to the forces measured on the last ``fit_passes`` passes
-(:func:`fixture_nodes.model.machining.milling.fit_measured_forces`, tooth phase estimated per
-segment), published latched on ``/cell/clamps/cutting_coefficients``
+(:func:`fixture_nodes.model.machining.coefficient_fit.fit_measured_forces`, tooth phase
+estimated per segment), published latched on ``/cell/clamps/cutting_coefficients``
 (fixture_msgs/CuttingCoefficients; the preset before any cut), and pass k + 1 is planned
 again with them. The loads of later passes use the last accepted fit; a fit whose
 residual exceeds ``max_fit_residual`` or whose coefficients are not positive is reported
 (WARN) and not used. ``recorded_bag`` / ``recorded_pass``: plan that pass on the wrench
 recorded in a bag (e.g. the same pass of a part cut before) instead of the force model.
+Which pass is cut and the steady-cut segments of the fit are
+:mod:`fixture_nodes.model.clamping.passes`; this module translates.
 """
 
 from __future__ import annotations
 
-import collections
 import dataclasses
 import math
 import queue
@@ -33,7 +34,6 @@ import threading
 from geometry_msgs.msg import PointStamped
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from rclpy.node import Node
 from rclpy.task import Future
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
@@ -42,45 +42,37 @@ from fixture_msgs.srv import RecommendClamps
 from fixture_nodes.bag.io import read_recorded_force
 from fixture_nodes.model.clamping import (
     ClampProblem,
+    ForceSegmentCollector,
     optimize_clamps,
     pass_load,
+    PassEvents,
+    PassTracker,
 )
-from fixture_nodes.model.config import ConfigError, load_config
 from fixture_nodes.model.machining import geometry as geo
-from fixture_nodes.model.machining.coefficient_fit import (
-    fit_measured_forces,
-    ForceSegment,
-    steady_cut,
-)
+from fixture_nodes.model.machining.coefficient_fit import fit_measured_forces
 from fixture_nodes.model.machining.milling import MillingCondition
 from fixture_nodes.model.machining.solids import GeometryError
-from fixture_nodes.model.machining.tracking import ScheduleTracker
 from fixture_nodes.ros import (
+    CellNode,
     declare,
-    Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     LATCHED,
     OK,
     on_set,
-    run_node,
     stamp_to_seconds,
     STREAM,
     toolpath_from_msg,
     WARN,
 )
 
-STEADY_FRACTION = 0.8      # a steady-cut segment has >= this x the pass's high RMS force
-SEGMENT_TEETH = 4          # consecutive batches are joined to >= this many tooth periods
-TRACK_DISTANCE = 0.005     # [m] tool positions farther from the path are not used
 
+class ClampPlannerNode(CellNode):
 
-class ClampPlannerNode(Node):
+    executor_threads = 2       # the service has its own callback group
 
     def __init__(self, **kwargs):
-        super().__init__('clamp_planner_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('clamp_planner_node', 'clamp planning', **kwargs)
         declare(self, 'method', 'ray', 'ray (fast) or pso (thesis reference)')
         declare(self, 'liftoff_margin', 0.0, 'safety margin [m]', low=0.0, high=1e-3)
         declare(self, 'slip_margin', 0.0, 'safety margin [N]', low=0.0, high=1e5)
@@ -100,15 +92,14 @@ class ClampPlannerNode(Node):
         self.recorded_pass = declare(self, 'recorded_pass', 1,
                                      'pass that recorded_bag recorded', low=1, read_only=True)
         on_set(self, {'method': lambda v: None if v in ('ray', 'pso') else 'ray or pso'})
-        self.diagnostics = Diagnostics(self, 'clamp planning')
-        self.config = None
+        self.config = self.load_fixture_config()
+        if self.config is None:
+            return
         try:
-            if not self.config_path:
-                raise ConfigError('parameter fixture_config is not set')
-            self.config = load_config(self.config_path)
             self.condition = MillingCondition.from_operation(self.config.operation)
-        except (ConfigError, ValueError, AttributeError) as exc:
+        except (ValueError, AttributeError) as exc:
             self.diagnostics.set(ERROR, f'cannot plan: {exc}')
+            self.config = None
             return
         self.dyn_frame = self.config.sensors['dynamometer'].frame_id \
             if 'dynamometer' in self.config.sensors else FIXTURE_FRAME
@@ -123,14 +114,14 @@ class ClampPlannerNode(Node):
                 return
         self.path = None
         self.schedule = None
-        self.tracker = None
-        self.current_pass = 0
-        self.current_segment = -1
+        # Of the current path (None before the first): the pass and move the tool is on,
+        # and the forces measured on each pass. Both are replaced, under the lock, by a new
+        # path; the worker thread reads them too.
+        self.tracker: PassTracker | None = None
+        self.forces: ForceSegmentCollector | None = None
         self._version = 0              # coefficient version, bumped by each accepted fit
         self._planned: dict[int, int] = {}
         self._lock = threading.Lock()
-        # Measured force per pass: list of [t0, dt, segment, force (n, 3)] (joined batches).
-        self._measured: dict[int, list] = collections.defaultdict(list)
         self._tasks: queue.Queue = queue.Queue()
         self.setpoints_pub = self.create_publisher(ClampSetpoints, '/cell/clamps/setpoints',
                                                    LATCHED)
@@ -164,79 +155,66 @@ class ClampPlannerNode(Node):
         def build():
             try:
                 schedule = geo.build_schedule(self.config, path, increment=1.0)
-                tracker = ScheduleTracker(schedule, TRACK_DISTANCE)
             except GeometryError as exc:
                 self.diagnostics.set(ERROR, f'tool path refused: {exc}')
                 return
             with self._lock:        # a new operation: its passes start again at 1
-                self.path, self.schedule, self.tracker = path, schedule, tracker
-                self.current_pass, self.current_segment = 0, -1
-                self._measured.clear()
+                self.path, self.schedule = path, schedule
+                self.tracker = PassTracker(path, schedule)
+                self.forces = ForceSegmentCollector(path, self.condition)
             self._tasks.put(('new path', 0))
             self.diagnostics.set(OK, f'schedule of {int(schedule.pass_index.max())} passes '
                                  'ready')
         threading.Thread(target=build, daemon=True).start()
 
     def on_mass_properties(self, msg: MassProperties) -> None:
-        self._enter_pass(int(msg.pass_index))
+        with self._lock:
+            if self.tracker is None:
+                return
+            events = self.tracker.pass_reported(msg.pass_index)
+        self._queue(events)
 
     def on_position(self, msg: PointStamped) -> None:
         if msg.header.frame_id not in ('', FIXTURE_FRAME):
             return
-        p = np.array([msg.point.x, msg.point.y, msg.point.z])
-        if self.tracker is None or not np.all(np.isfinite(p)):
-            return
         with self._lock:
-            row, distance = self.tracker.update(p)
-            if distance > TRACK_DISTANCE:
+            if self.tracker is None:
                 return
-            s = self.schedule
-            ahead = min(row + 1, len(s) - 1)       # the increment being cut
-            segment, pass_index = int(s.segment[ahead]), int(s.pass_index[ahead])
-            previous = self.current_segment
-            self.current_segment = segment
-        if previous >= 0 and segment != previous and self.path.cutting[previous] \
-                and not self.path.cutting[segment]:
-            # The cutting move of a pass is over: fit its forces, re-plan the next pass.
-            self._tasks.put(('fit', int(self.path.pass_index[previous])))
-        self._enter_pass(pass_index)
+            events = self.tracker.tool_at(np.array([msg.point.x, msg.point.y, msg.point.z]))
+        self._queue(events)
 
     def on_wrench(self, msg: WrenchBatch) -> None:
-        n, dt = len(msg.force_x), float(msg.sample_period)
-        if self.current_segment < 0 or self.path is None or \
-                not self.path.cutting[self.current_segment]:
-            return
-        if msg.header.frame_id not in (self.dyn_frame, FIXTURE_FRAME) or not dt > 0 or \
-                n == 0 or len(msg.force_y) != n or len(msg.force_z) != n:
+        with self._lock:
+            move = self.tracker.cutting_move if self.tracker is not None else None
+            forces = self.forces
+        if move is None:
+            return                  # only the forces of cutting moves are fitted
+        n = len(msg.force_x)
+        if msg.header.frame_id not in (self.dyn_frame, FIXTURE_FRAME) or \
+                len(msg.force_y) != n or len(msg.force_z) != n:
             self.diagnostics.set(WARN, 'wrench batch refused for the coefficient fit '
-                                 f'(frame {msg.header.frame_id!r}, {n} samples, dt {dt:g})')
+                                 f'(frame {msg.header.frame_id!r}, {n} samples)')
             return
         force = np.column_stack((msg.force_x, msg.force_y, msg.force_z))
-        if not np.all(np.isfinite(force)):
-            return
         if msg.header.frame_id != FIXTURE_FRAME:
             force = force @ self.dyn_rotation.T
-        t0 = stamp_to_seconds(msg.header.stamp)
-        segment = self.current_segment
-        pass_index = int(self.path.pass_index[segment])
-        runs = self._measured[pass_index]
-        last = runs[-1] if runs else None
-        if last is not None and last[2] == segment and abs(last[1] - dt) < 1e-3 * dt and \
-                abs(last[0] + last[3].shape[0] * dt - t0) < 0.5 * dt and \
-                last[3].shape[0] * dt < SEGMENT_TEETH * self.condition.tooth_period:
-            last[3] = np.vstack((last[3], force))
-        else:
-            runs.append([t0, dt, segment, force])
+        try:
+            with self._lock:
+                forces.add(move, stamp_to_seconds(msg.header.stamp), float(msg.sample_period),
+                           force)
+        except ValueError as exc:
+            self.diagnostics.set(WARN, f'wrench batch refused for the coefficient fit: {exc}')
 
     # --- planning ------------------------------------------------------------------------
 
-    def _enter_pass(self, pass_index: int) -> None:
-        """The tool is on ``pass_index`` (from its position or the geometry node's mass
-        properties, which may lag: passes only move forward)."""
-        if pass_index <= self.current_pass:
-            return
-        self.current_pass = pass_index
-        self._tasks.put(('plan', pass_index + 1))
+    def _queue(self, events: PassEvents) -> None:
+        """The worker's tasks for what the tool did: when the cutting move of a pass is
+        over, fit its forces (and re-plan the next pass); when the tool enters pass k, plan
+        pass k + 1."""
+        if events.cut_left is not None:
+            self._tasks.put(('fit', events.cut_left))
+        if events.entered is not None:
+            self._tasks.put(('plan', events.entered + 1))
 
     def _work(self) -> None:
         """Worker thread: fits and plans in order, off the executor."""
@@ -265,34 +243,13 @@ class ClampPlannerNode(Node):
             return
         self.setpoints_pub.publish(sp)
 
-    def fit_segments_of(self, passes: list[int]) -> list[ForceSegment]:
-        """The steady-cut force segments of ``passes`` (fixture frame): per pass, the joined
-        batches that :func:`steady_cut` keeps, at most ``fit_segments_per_pass``."""
-        segments = []
-        for p in passes:
-            runs = [r for r in self._measured.get(p, []) if r[3].shape[0] >= 8]
-            if not runs:
-                continue
-            pick = steady_cut([r[3] for r in runs], self._p('fit_segments_per_pass'),
-                              STEADY_FRACTION)
-            for i in pick:
-                t0, dt, seg, force = runs[i]
-                a, b = self.path.points[seg - 1], self.path.points[seg]
-                direction = (b - a) / np.linalg.norm(b - a)
-                condition = dataclasses.replace(self.condition, feed_direction=direction)
-                segments.append(ForceSegment(condition, t0 + np.arange(force.shape[0]) * dt,
-                                             force, p))
-        return segments
-
     def _fit(self, pass_index: int) -> bool:
         """Fit the coefficients to the passes cut up to ``pass_index``; True if accepted."""
         if not self._p('fit_coefficients'):
             return False
-        done = sorted(p for p in list(self._measured) if p <= pass_index)
-        passes = done[-self._p('fit_passes'):]
-        for p in done[:-self._p('fit_passes')]:
-            self._measured.pop(p, None)            # older passes are not fitted again
-        segments = self.fit_segments_of(passes)
+        with self._lock:
+            segments = [] if self.forces is None else self.forces.segments_for_fit(
+                pass_index, self._p('fit_passes'), self._p('fit_segments_per_pass'))
         if not segments:
             self.diagnostics.set(WARN, f'no steady-cut forces measured on pass {pass_index}: '
                                  'coefficients not fitted')
@@ -367,7 +324,8 @@ class ClampPlannerNode(Node):
             else None
         upper = np.asarray(request.upper_bound, dtype=float) if len(request.upper_bound) \
             else None
-        passes = [int(p) for p in request.pass_index] or [self.current_pass + 1]
+        current = self.tracker.current_pass if self.tracker is not None else 0
+        passes = [int(p) for p in request.pass_index] or [current + 1]
         if self.config is None:
             response.success, response.message = False, 'no fixture config'
             return response
@@ -394,8 +352,7 @@ class ClampPlannerNode(Node):
         return response
 
 
-def main(args=None) -> None:
-    run_node(ClampPlannerNode, args, threads=2)
+main = ClampPlannerNode.main
 
 
 if __name__ == '__main__':

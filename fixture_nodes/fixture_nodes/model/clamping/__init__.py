@@ -1,6 +1,15 @@
 """Clamp force planning (thesis Ch. 7): the problem of one pass, PSO and the ray-boundary
-search."""
+search, and the passes of dynamic clamping (which pass is cut, its measured forces)."""
 
+from fixture_nodes.model.clamping.passes import (
+    ForceSegmentCollector,
+    MIN_SEGMENT_SAMPLES,
+    PassEvents,
+    PassTracker,
+    SEGMENT_TEETH,
+    STEADY_FRACTION,
+    TRACK_DISTANCE,
+)
 from fixture_nodes.model.clamping.plan import (
     optimize_clamps,
 )
@@ -22,6 +31,8 @@ from fixture_nodes.model.clamping.ray import (
 )
 
 __all__ = [
-    'ClampPlan', 'ClampProblem', 'Evaluation', 'LIFTOFF_SCALE', 'optimize_clamps',
-    'particle_swarm', 'pass_load', 'PassLoad', 'ray_search', 'RecordedForce', 'SLIP_SCALE',
+    'ClampPlan', 'ClampProblem', 'Evaluation', 'ForceSegmentCollector', 'LIFTOFF_SCALE',
+    'MIN_SEGMENT_SAMPLES', 'optimize_clamps', 'particle_swarm', 'pass_load', 'PassEvents',
+    'PassLoad', 'PassTracker', 'ray_search', 'RecordedForce', 'SEGMENT_TEETH', 'SLIP_SCALE',
+    'STEADY_FRACTION', 'TRACK_DISTANCE',
 ]
