@@ -1,6 +1,11 @@
 """Comparisons that need the truth or a replay's outputs: thesis Table 5.5 (MRE levels),
-replay checks against the ground truth, and reports. Pure Python (no rclpy)."""
+replay checks against the ground truth, and reports; and the live comparison of the
+measured and predicted accelerometer signal. Pure Python (no rclpy)."""
 
+from fixture_nodes.analysis.accel_comparison import (
+    AccelComparator,
+    ComparisonWindow,
+)
 from fixture_nodes.analysis.mre_table import (
     compare_levels,
     LevelComparison,
@@ -16,6 +21,6 @@ from fixture_nodes.analysis.report import (
 )
 
 __all__ = [
-    'check', 'compare_levels', 'Event', 'format_report', 'KIND_NAMES', 'LevelComparison',
-    'ReplayResult',
+    'AccelComparator', 'check', 'compare_levels', 'ComparisonWindow', 'Event', 'format_report',
+    'KIND_NAMES', 'LevelComparison', 'ReplayResult',
 ]

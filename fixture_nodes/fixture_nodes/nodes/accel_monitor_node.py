@@ -6,15 +6,15 @@ Subscribes ``/cell/accelerometer/accel_batch`` (measured) and
 ``/cell/accelerometer/comparison`` (fixture_msgs/AccelComparison): RMS of each axis,
 measured and predicted, the RMS of the difference and the relative error. WARN on
 ``/diagnostics`` when the relative error of an axis exceeds ``warn_relative_error``.
+The comparison is :class:`fixture_nodes.analysis.accel_comparison.AccelComparator`.
 """
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
+from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
 from fixture_nodes.ros import (
     CellNode,
     declare,
@@ -41,7 +41,7 @@ class AccelMonitorNode(CellNode):
                                            'WARN above this relative RMS error', low=0.0,
                                            high=100.0)
         on_set(self, {'window': lambda v: None if v > 0 else 'must be > 0'})
-        self.add_on_set_parameters_callback(self._apply)
+        self.add_post_set_parameters_callback(self._apply)
         self.frame = None
         config = self.load_fixture_config()
         if config is None:
@@ -50,81 +50,52 @@ class AccelMonitorNode(CellNode):
             self.diagnostics.set(ERROR, 'no accelerometer: the config declares none')
             return
         self.frame = config.sensors['accelerometer'].frame_id
-        self.measured: deque = deque()      # (t [s], dt, (N, 3)) not yet paired
-        self.predicted: deque = deque()
-        # Paired samples in chunks (one per matched batch pair) with their sums of squares:
-        # (t (k,), sum m^2 (3,), sum p^2 (3,), sum (m - p)^2 (3,)).
-        self.chunks: deque = deque()
+        self.comparator = AccelComparator(self.window)
         self.pub = self.create_publisher(AccelComparison, '/cell/accelerometer/comparison',
                                          STREAM)
         self.create_subscription(AccelBatch, '/cell/accelerometer/accel_batch',
-                                 lambda m: self.on_batch(m, self.measured), LOSSLESS)
+                                 lambda m: self.on_batch(m, self.comparator.add_measured),
+                                 LOSSLESS)
         self.create_subscription(AccelBatch, '/cell/accelerometer/predicted_batch',
-                                 lambda m: self.on_batch(m, self.predicted), LOSSLESS)
+                                 lambda m: self.on_batch(m, self.comparator.add_predicted),
+                                 LOSSLESS)
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
-    def _apply(self, params):
-        from rcl_interfaces.msg import SetParametersResult
+    def _apply(self, params) -> None:
+        """Post-set: the validated values take effect."""
         for p in params:
             if p.name in ('window', 'warn_relative_error'):
                 setattr(self, p.name, p.value)
-        return SetParametersResult(successful=True)
+            if p.name == 'window' and self.frame is not None:
+                self.comparator.window = p.value
 
-    def on_batch(self, msg: AccelBatch, queue: deque) -> None:
-        a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
+    def on_batch(self, msg: AccelBatch, add) -> None:
         if msg.header.frame_id != self.frame:
             self.diagnostics.set(WARN, f'accelerometer batch in frame {msg.header.frame_id!r} '
                                  f'ignored (config: {self.frame!r})')
             return
-        if a.size == 0 or not np.all(np.isfinite(a)) or not msg.sample_period > 0:
-            self.diagnostics.set(WARN, 'accelerometer batch with no samples, NaN or a bad '
-                                 'sample period ignored')
+        n = len(msg.accel_x)
+        try:
+            if len(msg.accel_y) != n or len(msg.accel_z) != n:
+                raise ValueError('accel_x, accel_y and accel_z differ in length')
+            a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
+            result = add(stamp_to_seconds(msg.header.stamp), float(msg.sample_period), a)
+        except ValueError as exc:
+            self.diagnostics.set(WARN, f'accelerometer batch ignored: {exc}')
             return
-        t = stamp_to_seconds(msg.header.stamp) + msg.sample_period * np.arange(len(a))
-        queue.append((t, float(msg.sample_period), a))
-        self._pair()
+        if result is not None:
+            self._publish(result)
 
-    def _pair(self) -> None:
-        """Match samples of the two streams by time; drop unmatched older ones."""
-        paired = False
-        while self.measured and self.predicted:
-            tm, dtm, am = self.measured[0]
-            tp, _, ap = self.predicted[0]
-            im = np.round((tp - tm[0]) / dtm).astype(int)
-            ok = (im >= 0) & (im < len(tm))
-            ok[ok] &= np.abs(tm[im[ok]] - tp[ok]) <= 0.5 * dtm
-            if np.any(ok):
-                m, p = am[im[ok]], ap[ok]
-                self.chunks.append((tp[ok], m * m, p * p, (m - p) ** 2))
-                paired = True
-            # Whichever batch ends first is done.
-            if tm[-1] <= tp[-1]:
-                self.measured.popleft()
-            else:
-                self.predicted.popleft()
-        if paired:
-            self._publish()
-
-    def _publish(self) -> None:
-        t_end = self.chunks[-1][0][-1]
-        start = t_end - self.window
-        while self.chunks and self.chunks[0][0][-1] < start:
-            self.chunks.popleft()
-        first = self.chunks[0]
-        if first[0][0] < start:                 # trim the oldest chunk to the window
-            keep = first[0] >= start
-            self.chunks[0] = tuple(a[keep] for a in first)
-        count = sum(len(c[0]) for c in self.chunks)
-        sums = [sum(c[k].sum(axis=0) for c in self.chunks) for k in (1, 2, 3)]
-        rms_m, rms_p, rms_e = (np.sqrt(v / count) for v in sums)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
-        out = AccelComparison(window=float(self.window), samples=count,
-                              rms_measured=rms_m.tolist(), rms_predicted=rms_p.tolist(),
-                              rms_error=rms_e.tolist(), relative_error=rel.tolist())
-        out.header.stamp = seconds_to_stamp(float(t_end))
+    def _publish(self, c: ComparisonWindow) -> None:
+        out = AccelComparison(window=float(c.window), samples=c.samples,
+                              rms_measured=c.rms_measured.tolist(),
+                              rms_predicted=c.rms_predicted.tolist(),
+                              rms_error=c.rms_error.tolist(),
+                              relative_error=c.relative_error.tolist())
+        out.header.stamp = seconds_to_stamp(c.end)
         out.header.frame_id = self.frame
         self.pub.publish(out)
+        rel = c.relative_error
         worst = int(np.argmax(rel))
         values = {f'relative_error_{a}': f'{r:.3f}' for a, r in zip(AXES, rel, strict=True)}
         if rel[worst] > self.warn_relative_error:

@@ -1,0 +1,149 @@
+"""The live accelerometer comparison (analysis.accel_comparison): pairing by stamp, the
+running window, RMS, error and relative error against closed forms."""
+
+import math
+
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+
+from fixture_nodes.analysis.accel_comparison import AccelComparator
+
+DT = 1e-4                    # [s] 10 kHz
+F = 250.0                    # [Hz] a whole number of periods in 0.1 s
+T0 = 1000.0                  # [s] stamps of the first sample
+
+
+def signal(t, amplitude=(1.0, 2.0, 3.0), phase=(0.0, 0.0, 0.0)):
+    """(n, 3) [m/s^2]: a sine per axis, of ``amplitude`` and ``phase`` [rad]."""
+    return np.asarray(amplitude) * np.sin(2 * math.pi * F * t[:, None] + np.asarray(phase))
+
+
+def batches(start, stop, size, offset=0.0, **kw):
+    """[(t0, (n, 3))] of the signal over samples start..stop in batches of ``size``,
+    stamped ``offset`` [s] later than the sample times."""
+    out = []
+    for k in range(start, stop, size):
+        t = T0 + (k + np.arange(min(size, stop - k))) * DT
+        out.append((t[0] + offset, signal(t, **kw)))
+    return out
+
+
+def feed(comparator, measured, predicted, interleave=True):
+    """Both streams into the comparator; the last comparison."""
+    last = None
+    if interleave:               # batch by batch, alternating
+        order = []
+        for i in range(max(len(measured), len(predicted))):
+            if i < len(measured):
+                order.append((comparator.add_measured, measured[i]))
+            if i < len(predicted):
+                order.append((comparator.add_predicted, predicted[i]))
+    else:
+        order = ([(comparator.add_predicted, b) for b in predicted]
+                 + [(comparator.add_measured, b) for b in measured])
+    for add, (t0, a) in order:
+        result = add(t0, DT, a)
+        last = result if result is not None else last
+    return last
+
+
+def test_samples_are_paired_by_stamp_not_by_batch():
+    # The prediction itself as the measurement, in batches of another size and offset.
+    c = AccelComparator(window=1.0)
+    last = feed(c, batches(30, 730, 70), batches(0, 800, 100))
+    assert last.samples == 700
+    assert_allclose(last.rms_measured, last.rms_predicted, rtol=1e-12)
+    assert np.all(last.rms_error == 0) and np.all(last.relative_error == 0)
+    assert last.end == pytest.approx(T0 + 729 * DT, abs=1e-9)
+
+
+def test_rms_and_relative_error_have_their_closed_forms():
+    # Measured a sin, predicted b sin over whole periods: RMS a / sqrt 2, b / sqrt 2; error
+    # |a - b| / sqrt 2; relative |a - b| / a. Axis z: predicted 90 degrees late.
+    c = AccelComparator(window=0.1)
+    a, b = np.array([1.0, 2.0, 3.0]), np.array([1.1, 1.0, 3.0])
+    measured = batches(0, 1000, 100, amplitude=a)
+    predicted = batches(0, 1000, 100, amplitude=b, phase=(0.0, 0.0, -math.pi / 2))
+    last = feed(c, measured, predicted)
+    # Within 0.1 s of the last pair: all 1000 samples (25 periods less one sample).
+    assert last.samples == 1000 and last.window == 0.1
+    assert_allclose(last.rms_measured, a / math.sqrt(2), rtol=2e-3)
+    assert_allclose(last.rms_predicted, b / math.sqrt(2), rtol=2e-3)
+    # z: a sin + a cos = a sqrt 2 sin(x + 45 deg), RMS a.
+    expect_error = np.array([0.1 / math.sqrt(2), 1.0 / math.sqrt(2), 3.0])
+    assert_allclose(last.rms_error, expect_error, rtol=2e-3)
+    assert_allclose(last.relative_error, expect_error / (a / math.sqrt(2)), rtol=2e-3)
+
+
+def test_the_window_keeps_the_latest_samples():
+    c = AccelComparator(window=0.02)
+    last = feed(c, batches(0, 1000, 100), batches(0, 1000, 100))
+    # Pairs stamped within 0.02 s of the last one: 200 periods back plus the last itself.
+    assert last.samples == 201
+    c.window = 0.05
+    t = T0 + (1000 + np.arange(100)) * DT
+    c.add_measured(t[0], DT, signal(t))
+    assert c.add_predicted(t[0], DT, signal(t)).samples == 301     # what was left, grown
+
+
+def test_each_prediction_pairs_with_the_measured_sample_within_half_a_period():
+    # Measured stamps 0.4 periods late: every predicted sample finds its own.
+    near = feed(AccelComparator(window=1.0), batches(0, 200, 100, offset=0.4 * DT),
+                batches(0, 200, 100))
+    assert near.samples == 200
+    assert_allclose(near.rms_error, 0.0, atol=1e-12)
+    # 0.6 periods late: the nearest is the sample before (0.4 periods early); the first
+    # predicted sample has none.
+    late = feed(AccelComparator(window=1.0), batches(0, 200, 100, offset=0.6 * DT),
+                batches(0, 200, 100))
+    assert late.samples == 199
+    shift = 2 * math.pi * F * DT                          # one sample of phase [rad]
+    assert_allclose(late.rms_error, np.array([1.0, 2.0, 3.0]) * 2 * math.sin(shift / 2)
+                    / math.sqrt(2), rtol=0.05)
+    # A gap in the measured stream: the predictions in it are not paired.
+    gap = feed(AccelComparator(window=1.0), batches(0, 100, 100) + batches(150, 250, 100),
+               batches(0, 250, 50))
+    assert gap.samples == 200
+
+
+def test_arrival_order_of_the_two_streams_does_not_matter():
+    measured, predicted = batches(30, 730, 70, amplitude=(1, 1, 1)), batches(0, 800, 100)
+    together = feed(AccelComparator(0.05), measured, predicted)
+    apart = feed(AccelComparator(0.05), measured, predicted, interleave=False)
+    assert together.samples == apart.samples and together.end == apart.end
+    assert_allclose(together.rms_error, apart.rms_error, rtol=1e-12)
+
+
+def test_unmatched_samples_are_dropped():
+    c = AccelComparator(window=1.0)
+    # A measured batch that ends before the prediction starts is never paired.
+    (t0, a), = batches(0, 100, 100)
+    assert c.add_measured(t0, DT, a) is None
+    (t0, a), = batches(200, 300, 100)
+    assert c.add_predicted(t0, DT, a) is None
+    (t0, a), = batches(200, 300, 100)
+    assert c.add_measured(t0, DT, a).samples == 100
+
+
+def test_a_measured_signal_of_zero_has_an_infinite_relative_error():
+    c = AccelComparator(window=1.0)
+    (t0, a), = batches(0, 100, 100)
+    c.add_predicted(t0, DT, a)
+    last = c.add_measured(t0, DT, np.zeros_like(a))
+    assert np.all(np.isinf(last.relative_error))
+    assert_allclose(last.rms_error, last.rms_predicted, rtol=1e-12)
+
+
+@pytest.mark.parametrize('dt, accel, reason', [
+    (DT, np.zeros((0, 3)), 'got'),
+    (DT, np.ones((10, 2)), 'got'),
+    (DT, np.full((10, 3), np.nan), 'NaN'),
+    (0.0, np.ones((10, 3)), 'sample period'),
+])
+def test_bad_batches_are_refused_with_a_reason(dt, accel, reason):
+    c = AccelComparator(window=1.0)
+    with pytest.raises(ValueError, match=reason):
+        c.add_measured(T0, dt, accel)
+    (t0, a), = batches(0, 100, 100)
+    assert c.add_predicted(t0, DT, a) is None       # nothing was queued
