@@ -231,3 +231,35 @@ def test_toolpath_file_round_trip(ch3, tmp_path):
     (tmp_path / 'bad.yaml').write_text('x: [0, 1]\n')
     with pytest.raises(ValueError, match="missing key 'tool'"):
         tp.ToolPath.load(tmp_path / 'bad.yaml')
+
+
+def test_tracker_advance_reports_only_later_rows(ch3):
+    path = tp.step_milling(ch3, 0.0254, 0.005, 0.0127, 0.005)
+    schedule = geo.build_schedule(ch3, path, increment=1.0)
+    tracker = ScheduleTracker(schedule, max_distance=0.002)
+    mid = path.points[2] * 0.5 + path.points[1] * 0.5
+    assert tracker.advance(path.points[1]) == (1, 0.0)
+    assert tracker.advance(mid)[0] is None                  # still on row 1's successor
+    assert tracker.advance(path.points[2])[0] == 2
+    assert tracker.advance(path.points[1])[0] is None       # behind: no row, none back
+    row, distance = tracker.advance(path.points[3] + [0.0, 0.0, 0.01])
+    assert row is None and distance == pytest.approx(0.01) and tracker.row == 2
+
+
+def test_in_process_workpiece_is_the_schedule_solid(ch3):
+    path = tp.step_milling(ch3, 0.0254, 0.005, 0.0127, 0.005)     # increments of D
+    pts = geo.tool_points(path.tool, 5e-5)
+    rows = frozenset({3, 8, 20})
+    schedule, solids = geo.build_schedule(ch3, path, solids_at=rows)
+    assert len(schedule) > 21 and schedule.segment[8] == schedule.segment[3] == 2
+    part = geo.InProcessWorkpiece(ch3, schedule, pts)
+    for row in sorted(rows):
+        solid = part.cut_to(row)
+        # Volume of the schedule (from the chips) and of build_schedule's solid.
+        assert solid.volume() == pytest.approx(schedule.volume[row], rel=1e-9)
+        assert solid.volume() == pytest.approx(solids[row].volume(), rel=1e-9)
+    last = len(schedule) - 1
+    assert part.cut_to(last).volume() == pytest.approx(schedule.volume[last], rel=1e-9)
+    # Back to an earlier row: from the blank again.
+    assert part.cut_to(8).volume() == pytest.approx(schedule.volume[8], rel=1e-9)
+    assert part.row == 8

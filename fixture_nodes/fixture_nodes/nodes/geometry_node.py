@@ -6,7 +6,8 @@ Subscribes ``/cell/tool/path`` (fixture_msgs/ToolPath, transient local) and
 schedule row changes), a throttled ``/cell/workpiece/mesh`` (visualization_msgs/Marker,
 TRIANGLE_LIST) and ``/diagnostics``. The schedule of mass properties is computed once per
 path in a worker thread (cached on disk, so a restarted node resumes without recomputing);
-all geometry is :mod:`fixture_nodes.model.machining.geometry`.
+all geometry is :mod:`fixture_nodes.model.machining.geometry` (the schedule, the part as
+cut), the row the tool is on :class:`fixture_nodes.model.machining.tracking.ScheduleTracker`.
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ class GeometryNode(CellNode):
                                  '~/.cache/fixture-cell)')
         on_set(self, {'increment': _non_negative, 'facet_tolerance': _positive,
                       'max_distance': _positive, 'mesh_period': _non_negative})
-        self.add_on_set_parameters_callback(self._apply_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
         self.config = self.load_fixture_config()
 
         self._lock = threading.Lock()
@@ -78,8 +79,7 @@ class GeometryNode(CellNode):
         self.tracker = None
         self.pending_position = None
         self.last_row = None
-        self._solid = None
-        self._solid_row = 0
+        self._workpiece = None          # the part as cut, for the mesh
         self._mesh_row = None
         self._mesh_thread = None
         self._build_thread = None
@@ -99,8 +99,8 @@ class GeometryNode(CellNode):
 
     # --- parameters --------------------------------------------------------------------
 
-    def _apply_parameters(self, params):
-        from rcl_interfaces.msg import SetParametersResult
+    def _apply_parameters(self, params) -> None:
+        """Post-set: the validated values take effect."""
         for p in params:
             if p.name == 'max_distance':
                 self.max_distance = p.value
@@ -109,7 +109,6 @@ class GeometryNode(CellNode):
             elif p.name == 'mesh_period':
                 self.mesh_period = p.value
                 self._reset_mesh_timer()
-        return SetParametersResult(successful=True)
 
     def _reset_mesh_timer(self) -> None:
         if self._mesh_timer is not None:
@@ -165,9 +164,8 @@ class GeometryNode(CellNode):
             self.path = path
             self.schedule = schedule
             self.tracker = ScheduleTracker(schedule, self.max_distance)
-            self._solid = geo.initial_solid(self.config)
-            self._solid_row = 0
-            self._tool_points = geo.tool_points(path.tool, self.facet_tolerance)
+            self._workpiece = geo.InProcessWorkpiece(
+                self.config, schedule, geo.tool_points(path.tool, self.facet_tolerance))
             self.last_row = 0
             self._publish_row(0, self.get_clock().now().to_msg())
             pending, self.pending_position = self.pending_position, None
@@ -189,8 +187,8 @@ class GeometryNode(CellNode):
             if self.tracker is None:
                 self.pending_position = msg
                 return
-            row, distance = self.tracker.update(p)
-            if distance <= self.max_distance and row != self.last_row:
+            row, distance = self.tracker.advance(p)
+            if row is not None:
                 self.last_row = row
                 self._publish_row(row, msg.header.stamp)
         if distance > self.max_distance:
@@ -226,17 +224,11 @@ class GeometryNode(CellNode):
         with self._lock:
             if schedule is not self.schedule:
                 return
-            solid, solid_row, tool = self._solid, self._solid_row, self._tool_points
-        if row < solid_row:                 # start from the blank
-            solid, solid_row = geo.initial_solid(self.config), 0
-        for r in range(solid_row + 1, row + 1):
-            if schedule.removed_volume[r] > 0:
-                solid = solid - geo.tool_sweep(tool, schedule.position[r - 1],
-                                               schedule.position[r])
+            workpiece = self._workpiece
+        solid = workpiece.cut_to(row)       # one mesh thread at a time (publish_mesh)
         with self._lock:
             if schedule is not self.schedule:      # a new path meanwhile
                 return
-            self._solid, self._solid_row = solid, row
         self._mesh_row = row
         mesh = solid.to_mesh()
         verts = np.asarray(mesh.vert_properties)[:, :3]

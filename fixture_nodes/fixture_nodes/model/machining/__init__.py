@@ -21,6 +21,7 @@ from fixture_nodes.model.machining.geometry import (
     CACHE_VERSION,
     cached_schedule,
     FIELDS,
+    InProcessWorkpiece,
     Schedule,
 )
 from fixture_nodes.model.machining.machining_point import (
@@ -58,7 +59,7 @@ __all__ = [
     'build_schedule', 'cache_path', 'cache_root', 'CACHE_VERSION', 'cached_schedule',
     'check_fixture_collisions', 'CLEARANCE', 'CoefficientFit', 'CuttingCoefficients',
     'element_solids', 'EMPTY_VOLUME', 'estimate_tooth_shift', 'FIELDS', 'fit_coefficients',
-    'fit_measured_forces', 'ForceSegment', 'GeometryError', 'initial_solid',
+    'fit_measured_forces', 'ForceSegment', 'GeometryError', 'initial_solid', 'InProcessWorkpiece',
     'MachiningPointTrack', 'milling_forces', 'MillingCondition', 'Moments', 'pocketing',
     'PRESETS', 'principal_axes', 'RAPID_RATE', 'Schedule', 'ScheduleTracker', 'slot_milling',
     'steady_cut', 'step_milling', 'to_trimesh', 'tool_points', 'tool_sweep', 'ToolPath',

@@ -236,3 +236,34 @@ def cached_schedule(config: FixtureConfig, path: ToolPath, increment: float | No
     schedule = build_schedule(config, path, increment, facet_tolerance)
     schedule.save(file)
     return schedule, False
+
+
+class InProcessWorkpiece:
+    """The workpiece as cut up to a row of a removal schedule, kept as a solid and advanced
+    incrementally (for the mesh of the part as cut so far).
+
+    Going to a later row subtracts, for every row in between that removed material, the
+    sweep of the tool (``tool_points``, :func:`tool_points`) from the previous row's
+    position to its own; the sweeps of a segment's increments add up to the segment's
+    sweep, so the solid is the schedule's. Going to an earlier row starts again from the
+    blank. Not thread-safe: one caller at a time.
+    """
+
+    def __init__(self, config: FixtureConfig, schedule: Schedule, tool_points: np.ndarray):
+        self.config = config
+        self.schedule = schedule
+        self.tool_points = tool_points
+        self.row = 0
+        self.solid = initial_solid(config)
+
+    def cut_to(self, row: int):
+        """The solid (manifold3d.Manifold) after schedule row ``row``."""
+        if row < self.row:
+            self.row, self.solid = 0, initial_solid(self.config)
+        s = self.schedule
+        for r in range(self.row + 1, row + 1):
+            if s.removed_volume[r] > 0:
+                self.solid = self.solid - tool_sweep(self.tool_points, s.position[r - 1],
+                                                     s.position[r])
+        self.row = row
+        return self.solid

@@ -62,3 +62,10 @@ class ScheduleTracker:
             self.row = max(self.row, int(np.searchsorted(self.schedule.arc_length, self.s,
                                                          side='right')) - 1)
         return self.row, float(best)
+
+    def advance(self, position: np.ndarray) -> tuple[int | None, float]:
+        """:meth:`update`, reporting progress only: (the row completed at ``position`` if
+        it is a later one than before, else None; the distance [m] from the path)."""
+        before = self.row
+        row, distance = self.update(position)
+        return (row if row != before else None), distance
