@@ -479,12 +479,17 @@ def test_restarted_dynamics_node_resumes_with_the_next_batch(ros_context):
 @pytest.mark.parametrize('module, cls', [('dynamics_node', 'DynamicsNode'),
                                          ('stability_node', 'StabilityNode'),
                                          ('geometry_node', 'GeometryNode'),
-                                         ('accel_monitor_node', 'AccelMonitorNode')])
+                                         ('accel_monitor_node', 'AccelMonitorNode'),
+                                         ('clamp_planner_node', 'ClampPlannerNode')])
 def test_node_without_config_stays_up_and_says_why(ros_context, tmp_path, module, cls):
     import importlib
 
     from rclpy.parameter import Parameter
-    node_cls = getattr(importlib.import_module(f'fixture_nodes.nodes.{module}'), cls)
+
+    from fixture_nodes.ros import CellNode
+    node_module = importlib.import_module(f'fixture_nodes.nodes.{module}')
+    node_cls = getattr(node_module, cls)
+    assert issubclass(node_cls, CellNode) and node_module.main == node_cls.main
     node = node_cls(context=ros_context)
     assert node.diagnostics.level == DiagnosticStatus.ERROR
     assert 'fixture_config' in node.diagnostics.message
