@@ -43,7 +43,7 @@ from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stream.inputs import stamp_ns
 from fixture_nodes.plotting import margins_stem, pyplot, save
 from fixture_nodes.resources import default_params, ROOT
-from fixture_nodes.ros import CellNode, ERROR
+from fixture_nodes.ros import ERROR, LeanNode
 from fixture_nodes.ros.graph import private_domain
 
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
@@ -205,7 +205,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         for node in (dyn, stab):
             if node.core is None:       # fail loudly: the node's own reason, one line
                 raise ReplayError(f'{node.get_name()}: {node.diagnostics.message}')
-        recorder_node = CellNode('replay_recorder', context=context,
+        recorder_node = LeanNode('replay_recorder', context=context,
                                  start_parameter_services=False)
         recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1,
                             log_time='header')

@@ -46,17 +46,14 @@ from fixture_nodes.model.stream import DynamicsStream, inputs, MotionOutput, STR
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
     float_array,
     LATCHED,
-    load_node_config,
     LOSSLESS,
     ns_to_stamp,
     OK,
-    run_node,
     STATE,
     STREAM,
     toolpath_from_msg,
@@ -70,9 +67,7 @@ LEVELS = {0: OK, 1: WARN, 2: ERROR}
 class DynamicsNode(CellNode):
 
     def __init__(self, **kwargs):
-        super().__init__('dynamics_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('dynamics_node', 'workpiece dynamics', **kwargs)
         self.damping_ratio = declare(
             self, 'damping_ratio', -1.0, 'modal damping ratio; < 0 (default): the fixture '
             "config's model.damping_ratio", read_only=True)
@@ -126,7 +121,6 @@ class DynamicsNode(CellNode):
         self.fe_mesh_size = declare(self, 'fe_mesh_size', 0.0, 'MRE5: largest FE element '
                                     '[m]; 0: an eighth of the smallest part edge',
                                     low=0.0, high=1.0, read_only=True)
-        self.diagnostics = Diagnostics(self, 'workpiece dynamics')
         self.core: DynamicsStream | None = None
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
         self._lock = threading.Lock()
@@ -143,7 +137,7 @@ class DynamicsNode(CellNode):
         self.rejected_samples = 0               # wrench samples refused
         self.published_motion = 0
         self._core_rejected = 0
-        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        self.config = self.load_fixture_config()
         if self.config is None:
             return
         cfg = self.config
@@ -391,8 +385,7 @@ class DynamicsNode(CellNode):
         self._publish(self.core.poll())
 
 
-def main(args=None) -> None:
-    run_node(DynamicsNode, args)
+main = DynamicsNode.main
 
 
 if __name__ == '__main__':

@@ -23,14 +23,11 @@ from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateD
 from fixture_nodes.ros import (
     CellNode,
     declare,
-    Diagnostics,
     ERROR,
     FIXTURE_FRAME,
-    load_node_config,
     LOSSLESS,
     ns_to_stamp,
     OK,
-    run_node,
     STATE,
     static_from_fixture_state,
     STREAM,
@@ -44,9 +41,7 @@ ERROR_INTERVAL = 0.1    # [s] shortest wall time between two different UNSTABLE 
 class StabilityNode(CellNode):
 
     def __init__(self, **kwargs):
-        super().__init__('stability_node', **kwargs)
-        self.config_path = declare(self, 'fixture_config', '', 'fixture configuration YAML',
-                                   read_only=True)
+        super().__init__('stability_node', 'contact stability', **kwargs)
         self.criterion = declare(self, 'criterion', '',
                                  'thesis (eq. 3.1 as written) or force (actual contact '
                                  'forces); empty: the config value')
@@ -65,7 +60,6 @@ class StabilityNode(CellNode):
         # Validate first, apply after (rclpy calls on-set callbacks newest first).
         self.add_on_set_parameters_callback(self._validate)
         self.add_post_set_parameters_callback(self._apply)
-        self.diagnostics = Diagnostics(self, 'contact stability')
         self.core: StabilityStream | None = None
         self.unstable_windows = 0
         self.published_windows = 0
@@ -73,7 +67,7 @@ class StabilityNode(CellNode):
         self._since = 0.0
         self._last_error = -1e9         # monotonic time of the last UNSTABLE message
         self._last_input = time.monotonic()
-        self.config = load_node_config(self, self.config_path, self.diagnostics)
+        self.config = self.load_fixture_config()
         if self.config is None:
             return
         self.names = [e.name for e in self.config.elements]
@@ -199,8 +193,7 @@ class StabilityNode(CellNode):
                              unstable_windows=self.unstable_windows, **values)
 
 
-def main(args=None) -> None:
-    run_node(StabilityNode, args)
+main = StabilityNode.main
 
 
 if __name__ == '__main__':
