@@ -96,7 +96,6 @@ def suite(ros_context):
     probe = Probe(ros_context)
     cell.executor.add_node(probe.node)
     cell.start()
-    assert wait(lambda: probe.states), 'no FixtureState'
     dyn = cell.node('dynamics_node')
     # Every link of the graph matched before anything is sent (volatile topics).
     assert wait(lambda: probe.wrench.get_subscription_count() >= 1
@@ -104,9 +103,6 @@ def suite(ros_context):
                 and dyn.accel_pub.get_subscription_count() >= 2
                 and cell.node('stability_node').pub.get_subscription_count() >= 1
                 and probe.measured.get_subscription_count() >= 1)
-    # The stability node drops motion before it has the (latched) fixture state: the probe
-    # having it does not mean the stability node has it yet.
-    assert wait(lambda: cell.node('stability_node').criteria is not None)
     yield cell, probe
     cell.stop()
     probe.node.destroy_node()
@@ -133,6 +129,10 @@ def test_motion_and_margins_equal_the_library(suite):
     assert_allclose(m.slip, lib.slip, rtol=1e-9)
     assert list(m.status) == lib.status.tolist()
     assert m.header.stamp.sec == 1000 and m.window_start.nanosec == int(round(0.02 * 1e9))
+    # The fixture state is stamped with the data time from which it applies (the first
+    # sample), and every motion batch names it.
+    assert probe.states[0].header.stamp == batches[0].header.stamp
+    assert all(m.fixture_state_stamp == batches[0].header.stamp for m in probe.motion)
     # Stamps and frames of the outputs follow the inputs.
     assert probe.motion[5].header.stamp == batches[5].header.stamp
     assert probe.accel[5].header.frame_id == 'accelerometer'
@@ -178,10 +178,12 @@ def _bad_batch(config, case):
 
 
 @pytest.mark.parametrize('case, reason', [
-    ('nan', 'NaN/inf samples'), ('inf', 'NaN/inf samples'),
-    ('backwards', 'out-of-order wrench batch'), ('repeat', 'out-of-order wrench batch'),
-    ('unequal', 'unequal force arrays'), ('torque', 'torque arrays of the wrong length'),
-    ('period', 'sample_period 0.0'), ('frame', "undeclared frame 'bogus'")])
+    ('nan', 'force_x: NaN/inf at sample 0'), ('inf', 'force_z: NaN/inf at sample 0'),
+    ('backwards', 'were processed: rejected'), ('repeat', 'were processed: rejected'),
+    ('unequal', 'force_y: 50 samples, force_x has 100'),
+    ('torque', 'torque_z: 7 samples, torque_x has 100'),
+    ('period', 'sample_period: 0.0 s is outside the plausible range'),
+    ('frame', "undeclared frame 'bogus'")])
 def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, case, reason):
     cell, probe = suite
     config = load_config(CH3)
@@ -193,6 +195,7 @@ def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, cas
     assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
     warns = ' | '.join(probe.messages(DiagnosticStatus.WARN))
     assert reason in warns and 'rejected' in warns, warns
+    assert cell.node('dynamics_node').rejected_samples == BATCH
     # The rejected batch left no trace: the motion is the library's for the good ones.
     model = FixtureModel(config)
     q_lib = model.integrator(DT).step(
@@ -203,158 +206,145 @@ def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, cas
     assert cell.node('dynamics_node').context.ok()
 
 
-def test_stability_window_of_several_batches(ros_context):
-    """window_batches = 3: one ContactMargins per three motion batches, the worst values over
-    their 300 samples; a window of 0 batches is refused by the on-set validation."""
+def test_stability_windows_of_data_time_and_the_criterion_parameter(ros_context):
+    """window = 30 ms: windows on a grid of 30 ms of data time, whatever the batches, the
+    worst values over their samples; an unknown criterion is refused and not applied (the
+    node validates first, applies after), a known one applies to the next windows."""
     from rclpy.parameter import Parameter
     config = load_config(CH3)
     cell = Cell(str(CH3), ('dynamics', 'stability'), context=ros_context,
-                overrides={'stability': {'window_batches': 3}})
+                overrides={'stability': {'window': 0.03}})
     probe = Probe(ros_context)
     cell.executor.add_node(probe.node)
     cell.start()
     try:
         stab = cell.node('stability_node')
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
-                    and stab.pub.get_subscription_count() >= 1 and stab.criteria is not None)
+                    and stab.pub.get_subscription_count() >= 1)
         batches, force = wrench_batches(config, 7)
         for msg in batches:
             probe.wrench.publish(msg)
-        assert wait(lambda: len(probe.motion) == 7 and len(probe.margins) == 2)
-        time.sleep(0.2)
-        assert len(probe.margins) == 2                 # batch 6 waits for two more
         model = FixtureModel(config)
         q = model.integrator(DT).step(
             model.generalized_force(force, None, config.operation.machining_point))[0]
-        for k, m in enumerate(probe.margins):
-            lib = model.criteria().evaluate(q[300 * k:300 * (k + 1)])
+        t_ns = np.round((T0 + np.arange(len(q)) * DT) * 1e9).astype(np.int64)
+        cell_of = (t_ns + 50_000) // 30_000_000
+        complete = [c for c in np.unique(cell_of)
+                    if (t_ns[-1] + 150_000) // 30_000_000 > c]   # the last one is open
+        assert wait(lambda: len(probe.margins) == len(complete))
+        time.sleep(0.1)
+        for m, c in zip(probe.margins, complete, strict=True):
+            rows = cell_of == c
+            lib = model.criteria().evaluate(q[rows])
             assert_allclose(m.liftoff, lib.liftoff, rtol=1e-9)
             assert_allclose(m.slip, lib.slip, rtol=1e-9)
-            assert m.window_start == batches[3 * k].header.stamp
-            assert m.header.stamp == seconds_to_stamp(T0 + (300 * k + 299) * DT)
-        result = stab.set_parameters([Parameter('window_batches', value=0)])[0]
-        assert not result.successful and stab.window_batches == 3
+            assert m.window_start == seconds_to_stamp(t_ns[rows][0] * 1e-9)
+        result = stab.set_parameters([Parameter('criterion', value='bogus')])[0]
+        assert not result.successful and 'bogus' in result.reason
+        assert stab.criterion == '' and stab.context.ok()
+        assert stab.set_parameters([Parameter('criterion', value='force')])[0].successful
+        assert stab.criterion == 'force'
+        assert not stab.set_parameters([Parameter('window', value=0.0)])[0].successful
     finally:
         cell.stop()
         probe.node.destroy_node()
 
 
-def test_clamp_change_resolves_without_stalling(suite):
+def test_a_clamp_change_applies_from_its_stamp(suite):
+    """A clamp state stamped at the first sample, sent before the wrench: the whole stream
+    is predicted with the new forces, and the fixture state says so from that stamp."""
     cell, probe = suite
-    first = probe.states[-1]
-    msg = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
-    probe.clamps.publish(msg)
-    assert wait(lambda: len(probe.states) >= 2 and probe.states[-1].clamp_force[0] == 9000.0)
-    new = probe.states[-1]
-    assert np.all(np.array(new.natural_frequencies) > np.array(first.natural_frequencies))
-    assert_allclose(new.normal_force[6:], [9000.0, 8000.0])
+    config = load_config(CH3)
+    clamp = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
+    clamp.header.stamp = seconds_to_stamp(T0)
+    probe.clamps.publish(clamp)
+    batches, force = wrench_batches(config, 5)
+    for msg in batches:
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.motion) == 5)
+    assert [s.header.stamp for s in probe.states] == [batches[0].header.stamp]
+    assert_allclose(probe.states[0].clamp_force, [9000.0, 8000.0])
+    first = FixtureModel(config)
+    model = FixtureModel(config, clamp_forces=[9000.0, 8000.0], warm_start=first.static)
+    assert np.all(np.array(probe.states[0].natural_frequencies) > first.natural_frequencies)
+    q_lib = model.integrator(DT).step(
+        model.generalized_force(force, None, config.operation.machining_point))[0]
+    q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
+                        for m in probe.motion])
+    assert_allclose(q_node, q_lib, rtol=0, atol=1e-12 * np.abs(q_lib).max())
     probe.clamps.publish(ClampState(name=['C1', 'C9'], force=[1.0, 2.0]))
-    assert wait(lambda: any('clamp state ignored' in m for m in probe.messages()))
+    assert wait(lambda: any("unknown ['C9']" in m for m in probe.messages()))
 
 
-def test_machining_point_follows_the_tool_positions(ros_context):
-    """The wrench's torque arm is about M(t) = tool tip + offset (eq. 3.9, Fig. 3.5); a batch
-    ahead of the tool positions waits for them (position_wait, 50 ms)."""
-    import dataclasses
+def test_machining_point_follows_the_tool_and_the_engagement(ros_context):
+    """The wrench's torque arm is about M(t) = tool tip + the engagement offset of the
+    increment being cut (eq. 3.9, Fig. 3.5), from the tool positions and the mass
+    properties: no operation section needed. Until an engagement is known, M is the tool
+    tip, with a WARN saying so."""
+    from geometry_msgs.msg import PointStamped, Vector3
 
-    from geometry_msgs.msg import PointStamped
+    from fixture_msgs.msg import MassProperties
+    from fixture_nodes.model.mechanics.system import MassState
     config = load_config(CH3)
     cell = Cell(str(CH3), ('dynamics',), context=ros_context)
     probe = Probe(ros_context)
     positions = probe.node.create_publisher(PointStamped, '/cell/tool/position', DEEP)
+    mass_pub = probe.node.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
+                                           DEEP_LATCHED)
     cell.executor.add_node(probe.node)
     cell.start()
     try:
         dyn = cell.node('dynamics_node')
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
                     and positions.get_subscription_count() >= 1
+                    and mass_pub.get_subscription_count() >= 1
                     and dyn.motion_pub.get_subscription_count() >= 1)
-        feed, speed = np.array([1.0, 0.0, 0.0]), 0.2        # across the config's feed
+        feed, speed = np.array([1.0, 0.0, 0.0]), 0.2        # along +X
         tip0 = np.array([-0.05, 0.1, 0.14])
+        engagement = np.array([0.009, -0.009, 0.0025])     # feed frame
 
         def tip(t):
             return tip0 + np.outer(speed * (np.asarray(t) - T0), feed)
 
-        def send_position(t):
+        for k in range(0, 51):                               # 250 Hz over 0.2 s
             msg = PointStamped()
+            t = T0 + 0.004 * k
             msg.header.stamp, msg.header.frame_id = seconds_to_stamp(t), 'fixture'
             msg.point.x, msg.point.y, msg.point.z = (float(v) for v in tip([t])[0])
             positions.publish(msg)
-
-        send_position(T0)
-        send_position(T0 + 0.004)
-        assert wait(lambda: len(dyn.track) == 2)
-        batches, force = wrench_batches(config, 10)
-        for msg in batches:
+        batches, force = wrench_batches(config, 20)
+        for msg in batches[:5]:
             probe.wrench.publish(msg)
-        # Batches 0-4 end within 50 ms of the last position; 5-9 wait for the positions.
-        assert wait(lambda: len(probe.motion) == 5 and len(dyn._deferred) == 5)
-        time.sleep(0.1)
-        assert len(probe.motion) == 5
-        for k in range(2, 26):                                   # 250 Hz up to 0.1 s
-            send_position(T0 + 0.004 * k)
-        assert wait(lambda: len(probe.motion) == 10)
+        assert wait(lambda: len(probe.motion) == 5)
+        assert any('tool tip until the geometry model reports the engagement' in m
+                   for m in probe.messages(DiagnosticStatus.WARN))
+        state = MassState.initial(config)
+        mp = MassProperties(mass=state.mass, inertia=state.inertia.ravel().tolist())
+        mp.header.frame_id = 'fixture'
+        mp.header.stamp = seconds_to_stamp(T0 + 0.05)
+        c = state.center_of_mass
+        mp.center_of_mass.x, mp.center_of_mass.y, mp.center_of_mass.z = (float(v) for v in c)
+        mp.engagement_offset = Vector3(x=engagement[0], y=engagement[1], z=engagement[2])
+        mass_pub.publish(mp)
+        mp.header.stamp = seconds_to_stamp(T0 + 0.25)       # the heartbeat beyond the data
+        mass_pub.publish(mp)
+        for msg in batches[5:]:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.motion) == 20)
         assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
-        cond = MillingCondition.from_operation(config.operation)
-        offset = dataclasses.replace(cond, feed_direction=feed).machining_point_offset()
         t = T0 + np.arange(len(force)) * DT
+        a = np.array([0.0, 0.0, 1.0])
+        offset = feed * engagement[0] + np.cross(a, feed) * engagement[1] + a * engagement[2]
+        m = tip(t)
+        m[500:] += offset                                    # from the stamp of the message
         model = FixtureModel(config)
-        q_lib = model.integrator(DT).step(
-            model.generalized_force(force, None, tip(t) + offset))[0]
+        q_lib = model.integrator(DT).step(model.generalized_force(force, None, m))[0]
         q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
                             for m in probe.motion])
         assert_allclose(q_node, q_lib, rtol=0, atol=1e-9 * np.abs(q_lib).max())
-        # The config's fixed machining point would give a different motion.
         q_fixed = model.integrator(DT).step(
             model.generalized_force(force, None, config.operation.machining_point))[0]
         assert np.abs(q_fixed - q_lib).max() > 1e-3 * np.abs(q_lib).max()
-        # Positions that stop: the next batches wait 0.5 s, then go on with a WARN.
-        for msg in wrench_batches(config, 20)[0][10:]:
-            probe.wrench.publish(msg)
-        assert wait(lambda: len(probe.motion) == 20)
-        assert any('no tool position within 0.05 s' in m
-                   for m in probe.messages(DiagnosticStatus.WARN))
-    finally:
-        cell.stop()
-        probe.node.destroy_node()
-
-
-def test_hold_for_solve_applies_a_clamp_change_from_its_stamp(ros_context):
-    """With hold_for_solve (as in a replay) the batches stamped after a clamp change wait for
-    its static solution, so the result does not depend on how fast the worker is."""
-    config = load_config(CH3)
-    cell = Cell(str(CH3), ('dynamics',), context=ros_context,
-                overrides={'dynamics': {'hold_for_solve': True}})
-    probe = Probe(ros_context)
-    cell.executor.add_node(probe.node)
-    cell.start()
-    try:
-        dyn = cell.node('dynamics_node')
-        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
-                    and probe.clamps.get_subscription_count() >= 1
-                    and dyn.motion_pub.get_subscription_count() >= 1)
-        clamp = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
-        clamp.header.stamp = seconds_to_stamp(T0)
-        probe.clamps.publish(clamp)
-        assert wait(lambda: dyn.clamp_forces[0] == 9000.0)   # requested, maybe not solved
-        batches, force = wrench_batches(config, 5)
-        for msg in batches:
-            probe.wrench.publish(msg)
-        assert wait(lambda: len(probe.motion) == 5)
-        assert_allclose(dyn.model.clamp_forces, [9000.0, 8000.0])
-        model = FixtureModel(config, clamp_forces=[9000.0, 8000.0])
-        q_lib = model.integrator(DT).step(
-            model.generalized_force(force, None, config.operation.machining_point))[0]
-        q_node = np.vstack([np.column_stack((m.dx, m.dy, m.dz, m.rx, m.ry, m.rz))
-                            for m in probe.motion])
-        # Equal up to the static solver's tolerance (the node warm-starts it), and far from
-        # the motion with the previous clamp forces.
-        scale = np.abs(q_lib).max()
-        assert_allclose(q_node, q_lib, rtol=0, atol=1e-3 * scale)
-        old = FixtureModel(config)
-        q_old = old.integrator(DT).step(
-            old.generalized_force(force, None, config.operation.machining_point))[0]
-        assert np.abs(q_old - q_lib).max() > 0.05 * scale
     finally:
         cell.stop()
         probe.node.destroy_node()
@@ -395,7 +385,12 @@ def test_accel_monitor_pairs_by_stamp(suite):
 
 def test_latched_state_reaches_late_joiners(ros_context):
     cell = Cell(str(CH3), ('dynamics',), context=ros_context).start()
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
     try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1)
+        probe.wrench.publish(wrench_batches(load_config(CH3), 1)[0][0])
+        assert wait(lambda: probe.states)
         late = rclpy.create_node('late', context=ros_context)
         got = []
         late.create_subscription(FixtureState, '/cell/fixture/state', got.append, LATCHED)
@@ -411,6 +406,7 @@ def test_latched_state_reaches_late_joiners(ros_context):
         late.destroy_node()
     finally:
         cell.stop()
+        probe.node.destroy_node()
 
 
 def test_gaps_are_bridged_or_restart_the_prediction(suite):
@@ -434,7 +430,7 @@ def test_gaps_are_bridged_or_restart_the_prediction(suite):
     integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
     expect = integ.step(load)[0]
     assert_allclose(np.vstack(q[7:9]), expect, atol=1e-12 * np.abs(expect).max())
-    assert dyn.next_stamp == pytest.approx(T0 + 3400 * DT)
+    assert dyn.core._next == round((T0 + 3400 * DT) * 1e9)
 
 
 @pytest.mark.parametrize('mass, frame', [(float('nan'), 'fixture'), (-3.0, 'fixture'),
@@ -447,8 +443,9 @@ def test_bad_mass_properties_are_ignored(suite, mass, frame):
     msg = MassProperties(mass=mass)
     msg.header.frame_id = frame
     pub.publish(msg)
-    assert wait(lambda: any('mass properties ignored' in m for m in probe.messages()))
-    assert cell.node('dynamics_node').model.mass_state.mass == pytest.approx(72.9)
+    assert wait(lambda: any('mass_properties message 1 rejected' in m
+                            for m in probe.messages()))
+    assert cell.node('dynamics_node').core.model.mass_state.mass == pytest.approx(72.9)
 
 
 def test_restarted_dynamics_node_resumes_with_the_next_batch(ros_context):

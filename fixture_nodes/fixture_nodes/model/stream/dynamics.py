@@ -173,16 +173,15 @@ class DynamicsStream:
             self.add_wrench(Samples(held[0], (stamp - held[0]) * 1e-9, held[1][None, :], True))
 
     def add_position(self, stamp: int, tip: np.ndarray) -> None:
-        self._check_late('tool_position', stamp)
-        self.positions.add(stamp, np.asarray(tip, dtype=float))
+        self.positions.add(self._check_late('tool_position', stamp),
+                           np.asarray(tip, dtype=float))
 
     def add_clamps(self, stamp: int, forces: np.ndarray) -> None:
-        self._check_late('clamp_state', stamp)
-        self.clamps.add(stamp, np.asarray(forces, dtype=float))
+        self.clamps.add(self._check_late('clamp_state', stamp),
+                        np.asarray(forces, dtype=float))
 
     def add_mass(self, stamp: int, mass: MassInput) -> None:
-        self._check_late('mass_properties', stamp)
-        self.mass.add(stamp, mass)
+        self.mass.add(self._check_late('mass_properties', stamp), mass)
 
     def compliance_changed(self) -> None:
         """The workpiece stiffness function gives new values (MRE5 levels of a new path):
@@ -462,17 +461,22 @@ class DynamicsStream:
 
     # --- bookkeeping -------------------------------------------------------------------
 
-    def _check_late(self, name: str, stamp: int) -> None:
-        if self._processed != NEVER and stamp < self._processed:
-            lateness = (self._processed - stamp) * 1e-9
-            if lateness * 1e9 > self.resync:
-                return                  # another time base: the wrench stream resyncs
-            count, worst = self.late.get(name, (0, 0.0))
-            self.late[name] = (count + 1, max(worst, lateness))
-            self._notice(WARN, f'late_{name}', f'{name} stamped {stamp * 1e-9:.6f} s arrived '
-                         f'{lateness:.3f} s after the samples it applies to were processed '
-                         f'(reorder window {self.reorder * 1e-9:g} s); it applies from the '
-                         f'next sample on ({count + 1} late so far)')
+    def _check_late(self, name: str, stamp: int) -> int:
+        """The stamp a state value is kept at: its own, or, when it arrives after the
+        samples it applies to were processed, the next sample's (with a WARN saying by
+        how much it was late)."""
+        if self._processed == NEVER or stamp > self._processed:
+            return stamp
+        lateness = (self._processed - stamp) * 1e-9
+        if lateness * 1e9 > self.resync:
+            return stamp                # another time base: the wrench stream resyncs
+        count, worst = self.late.get(name, (0, 0.0))
+        self.late[name] = (count + 1, max(worst, lateness))
+        self._notice(WARN, f'late_{name}', f'{name} stamped {stamp * 1e-9:.6f} s arrived '
+                     f'{lateness:.3f} s after the samples it applies to were processed '
+                     f'(reorder window {self.reorder * 1e-9:g} s); it applies from the '
+                     f'next sample on ({count + 1} late so far)')
+        return self._next if self._next is not None else self._processed + 1
 
     def _restart(self, stamp: int, reason: str) -> None:
         """A clock jump: finish the old segment, then start from rest in the new one."""
