@@ -78,19 +78,22 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
         'L5 lifts off', 'deng2006_ch3.yaml', 'step', 1, duration=1.5, min_duration=0.7,
         feed_per_tooth=0.15e-3, feed_step=(0.6, 0.5e-3), expect=('liftoff', 'L5')),
     Scenario(
-        'clamp-slip', 'Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N '
-        '(0.3-0.6 s) and slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0,
-        min_duration=0.6, clamp_forces=(3000.0, 3000.0, 3000.0, 3000.0), friction=0.25,
-        clamp_ramp=ClampRamp('C4', 0.3, 0.6, 300.0), expect=('slip', 'C4')),
+        'clamp-slip', 'Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N in '
+        '50 ms (0.30-0.35 s; clamp state at 100 Hz) and slips', 'deng2006_ch6_layout1.yaml',
+        'slot', 1, duration=1.0, min_duration=0.6,
+        clamp_forces=(3000.0, 3000.0, 3000.0, 3000.0), friction=0.25,
+        clamp_ramp=ClampRamp('C4', 0.30, 0.35, 300.0), clamp_rate=100.0,
+        expect=('slip', 'C4')),
     Scenario(
-        'stable', 'Ch. 6 layout 1 slot, mu 0.25, generous 8000 N clamps: nothing lifts off '
-        'or slips', 'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        'stable', 'Ch. 6 layout 1, side milling of the +X edge (12.7 mm radial depth), mu '
+        '0.25, generous 8000 N clamps: nothing lifts off or slips',
+        'deng2006_ch6_layout1.yaml', 'step', 1, duration=1.0, min_duration=0.2,
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
         expect=('stable', None), clamp_model='spring'),
     Scenario(
         'stable-contract', 'the stable scenario with a contract-only config (no operation '
         'section): the machining point from the tool positions and the removal',
-        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        'deng2006_ch6_layout1.yaml', 'step', 1, duration=1.0, min_duration=0.2,
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
         expect=('stable', None), clamp_model='spring', contract_only=True,
         noise_key='stable'),
@@ -100,21 +103,16 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
         feed_per_tooth=0.15e-3, feed_step=(0.6, 0.5e-3), expect=('liftoff', 'L5'),
         contract_only=True, noise_key='liftoff'),
     Scenario(
-        'clamp-drop', 'Ch. 3 pass 1 at 0.08 mm/tooth, both clamps lose pressure to 1.5 kN at '
-        '1.5 s (a hydraulic failure; clamp state at 100 Hz): stable before, unstable after',
-        'deng2006_ch3.yaml', 'step', 1, duration=2.0, min_duration=1.7,
-        feed_per_tooth=0.08e-3, clamp_ramp=(ClampRamp('C1', 1.5 - 1e-6, 1.5, 1500.0),
-                                            ClampRamp('C2', 1.5 - 1e-6, 1.5, 1500.0)),
-        clamp_rate=100.0, noise_key='clamp-drop'),
-    Scenario(
-        'clamp-hold', 'the clamp-drop scenario without the drop (the same measured inputs up '
-        'to 1.5 s): stable throughout', 'deng2006_ch3.yaml', 'step', 1, duration=2.0,
-        min_duration=1.7, feed_per_tooth=0.08e-3, expect=('stable', None), clamp_rate=100.0,
-        noise_key='clamp-drop'),
+        'clamp-drop', 'the stable scenario with hydraulic clamps: C4 loses its pressure '
+        '(8000 -> 300 N) at 0.5 s, a hose failure; clamp state at 100 Hz: stable before, '
+        'unstable after', 'deng2006_ch6_layout1.yaml', 'step', 1, duration=1.0,
+        min_duration=0.6, clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25,
+        clamp_ramp=ClampRamp('C4', 0.5 - 1e-6, 0.5, 300.0), clamp_rate=100.0,
+        expect=('slip', 'C4')),
     Scenario(
         'stable-fe', 'the stable scenario with an elastic part (FE workpiece compliance in '
         'the truth; replayed with the predictor at MRE5), at 0.06 mm/tooth',
-        'deng2006_ch6_layout1.yaml', 'slot', 1, duration=1.0, min_duration=0.2,
+        'deng2006_ch6_layout1.yaml', 'step', 1, duration=1.0, min_duration=0.2,
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25, feed_per_tooth=0.06e-3,
         expect=('stable', None), clamp_model='spring', workpiece_compliance=True),
 )}

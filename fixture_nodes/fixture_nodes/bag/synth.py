@@ -629,17 +629,19 @@ def scenario_config_text(scenario: Scenario, run: SynthRun) -> str:
               'the start, the modal damping of the truth)'
               + (';\n# only the keys of the interface contract, plus model.damping_ratio.'
                  if scenario.contract_only else '.') + '\n')
-    text = header + yaml.safe_dump(_plain(doc), sort_keys=False, width=99)
-    config_load.parse_config(yaml.safe_load(text), source=f'<{scenario.name} config>')
+    text = header + yaml.safe_dump(_plain(doc, keys=None), sort_keys=False, width=99)
+    config_load.parse_config(yaml.load(text, Loader=config_load._Loader),  # noqa: S506
+                             source=f'<{scenario.name} config>')
     return text
 
 
-def _plain(value):
-    """numpy scalars and arrays inside ``value`` as plain Python (for YAML)."""
+def _plain(value, keys=str):
+    """numpy scalars and arrays inside ``value`` as plain Python (for YAML); mapping keys
+    through ``keys`` (None: as they are)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {(k if keys is None else keys(k)): _plain(v, keys) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, keys) for v in value]
     if isinstance(value, np.ndarray):
         return _plain(value.tolist())
     if isinstance(value, np.bool_):

@@ -11,6 +11,7 @@ replay's at any speed (``fixture-cell validate --offline``; tested on every comm
 from __future__ import annotations
 
 import dataclasses
+import math
 import pathlib
 import time
 
@@ -19,9 +20,11 @@ from rosbags.rosbag2 import Reader
 
 from fixture_nodes.analysis.replay_check import outputs_from
 from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.model import compliance
 from fixture_nodes.model.config import FixtureConfig, Tool
 from fixture_nodes.model.machining.geometry import cached_schedule
 from fixture_nodes.model.machining.toolpath import ToolPath
+from fixture_nodes.model.mechanics.system import MassState
 from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.dynamics import DynamicsStream, MotionOutput, StateOutput
 from fixture_nodes.model.stream.geometry import GeometryStream, mass_input
@@ -75,8 +78,13 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
                 damping_ratio: float | None = None, mre_level: int = 4,
                 max_distance: float = 0.005, heartbeat: float = 0.05,
                 increment: float | None = None, facet_tolerance: float = 5e-5,
-                cache_dir=None) -> StreamOutputs:
-    """Replay ``bag`` through the stream cores (see the module docstring)."""
+                cache_dir=None, fe_options=None, fe_every_passes: int = 0,
+                fe_fraction_step: float = 0.1) -> StreamOutputs:
+    """Replay ``bag`` through the stream cores (see the module docstring). The keyword
+    defaults are the nodes' parameter defaults; MRE5 computes the FE compliance of the
+    uncut part and of the part along the tool path, as the dynamics node does."""
+    if fe_options is None:
+        fe_options = compliance.FEOptions(patch_radius=0.005)
     t0 = time.perf_counter()
     store = fixture_typestore()
     expected = []
@@ -89,8 +97,18 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
         expected.append('clamp_state')
     if TOPICS['path'] in topics and TOPICS['position'] in topics:
         expected.append('mass_properties')
+    fe = None                   # MRE5: the FE compliance, as the dynamics node computes it
+    initial = MassState.initial(config)
+    if mre_level == 5:
+        fe = {'levels': compliance.initial_compliance(config, fe_options)}
+
+    def stiffness(state):
+        if fe is None:
+            return math.inf
+        return fe['levels'].at_fraction(1.0 - state.mass / initial.mass)
+
     dyn = DynamicsStream(config, damping_ratio=damping_ratio, mre_level=mre_level, exact=True,
-                         expected=tuple(expected))
+                         expected=tuple(expected), workpiece_stiffness=stiffness)
     stab = StabilityStream(len(config.elements),
                            criteria_builder(config, criterion or config.model.criterion),
                            window=window, exact=True)
@@ -140,6 +158,11 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
                     dyn.add_clamps(*inputs.clamp_state(msg, clamp_names))
                 elif topic == TOPICS['path']:
                     path = toolpath_from_message(msg)
+                    if fe is not None:
+                        fe['levels'] = compliance.compliance_for_path(
+                            config, path, fe_every_passes or None, fe_fraction_step or None,
+                            fe_options)
+                        dyn.compliance_changed()
                     schedule, _ = cached_schedule(config, path, increment, facet_tolerance,
                                                   cache_dir)
                     geo = GeometryStream(schedule, path.tool.diameter, max_distance,

@@ -338,9 +338,6 @@ def replay_offline(bag: str | pathlib.Path, config=None, criterion: str | None =
     info = bag_inputs(bag)
     if WRENCH not in info.topics or info.batches == 0:
         raise ReplayError(f'{bag}: no {WRENCH} messages: nothing to predict from')
-    if mre_level == 5:
-        raise ReplayError('--offline does not run MRE5 (the FE compliance runs in the '
-                          'dynamics node); replay it through ROS')
     out = run_offline(bag, cfg, criterion=criterion,
                       mre_level=4 if mre_level is None else int(mre_level))
     outputs = offline_outputs(out)
