@@ -1,0 +1,161 @@
+"""Options shared by several commands and the checks of command-line values.
+
+A value that cannot be used raises :class:`UsageError` (``fixture-cell`` exits 2 with the
+reason on one line); a bound on a number is checked while parsing (:class:`Positive`,
+:class:`NonNegative`: argparse's usage and ``OPTION must be > 0``, exit 2)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from fixture_nodes.model.config import FixtureConfig
+from fixture_nodes.model.machining.milling import MillingCondition, PRESETS
+from fixture_nodes.model.mechanics.system import FixtureModel
+
+
+class UsageError(ValueError):
+    """A command-line value that cannot be used; exit 2 with the reason."""
+
+
+class _Bound(argparse.Action):
+    """Store a number that satisfies :meth:`ok`, else stop as ``parser.error`` does."""
+
+    requirement = ''
+
+    def ok(self, value: float) -> bool:
+        raise NotImplementedError
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values, option_string: str | None = None) -> None:
+        if not self.ok(values):
+            parser.error(f'{option_string or self.dest} must be {self.requirement}')
+        setattr(namespace, self.dest, values)
+
+
+class Positive(_Bound):
+    """An option whose value must be > 0 (NaN is refused)."""
+
+    requirement = '> 0'
+
+    def ok(self, value: float) -> bool:
+        return value > 0
+
+
+class NonNegative(_Bound):
+    """An option whose value must be >= 0 (NaN is refused)."""
+
+    requirement = '>= 0'
+
+    def ok(self, value: float) -> bool:
+        return value >= 0
+
+
+def floats(text: str, count: int | None, what: str) -> np.ndarray:
+    """Comma-separated finite numbers (``count`` of them unless None) of option ``what``."""
+    try:
+        values = np.array([float(v) for v in text.split(',')])
+    except ValueError:
+        raise UsageError(f'{what}: expected comma-separated numbers, got {text!r}') from None
+    if count is not None and values.size != count:
+        raise UsageError(f'{what}: expected {count} values, got {values.size}')
+    if not np.all(np.isfinite(values)):
+        raise UsageError(f'{what}: values must be finite')
+    return values
+
+
+def add_model_options(p: argparse.ArgumentParser) -> None:
+    """CONFIG and the options of the fixture model and of the operation (analyze,
+    harmonic, clamps)."""
+    p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
+    p.add_argument('--clamp-forces', metavar='F1,F2,...',
+                   help='clamp forces [N] in config order (default: the config values)')
+    p.add_argument('--mu', type=float, help='static friction coefficient (default: config)')
+    p.add_argument('--criterion', choices=['thesis', 'force'],
+                   help='stability criterion form (default: config model.criterion)')
+    p.add_argument('--damping-ratio', type=float, help='modal damping ratio (default: config)')
+    p.add_argument('--no-yield-limit', action='store_true',
+                   help='do not enforce the contact yield limit (eq. 3.18)')
+    g = p.add_argument_group('operation (defaults from the config operation section)')
+    g.add_argument('--rpm', type=float, help='spindle speed [rev/min]')
+    g.add_argument('--feed-per-tooth', type=float, metavar='M', help='[m]')
+    g.add_argument('--radial-depth', type=float, metavar='M', help='a_e [m]')
+    g.add_argument('--axial-depth', type=float, metavar='M', help='a_p [m]')
+    g.add_argument('--mode', choices=['up', 'down'], help='up or down milling')
+    g.add_argument('--feed-direction', metavar='X,Y,Z', help='unit vector, fixture frame')
+    g.add_argument('--machining-point', metavar='X,Y,Z', help='point M [m], fixture frame')
+    g.add_argument('--preset', choices=sorted(PRESETS), help='cutting coefficient preset')
+    p.add_argument('--json', action='store_true', help='machine-readable output (see README)')
+    p.add_argument('--plot', metavar='FILE.png', help='write the plot')
+
+
+def model(args: argparse.Namespace, config: FixtureConfig) -> FixtureModel:
+    """The fixture model of ``config`` with the model options applied."""
+    clamps = None
+    if args.clamp_forces:
+        clamps = floats(args.clamp_forces, len(config.clamps), '--clamp-forces')
+    return FixtureModel(config, clamp_forces=clamps, friction=args.mu,
+                        criterion=args.criterion, damping_ratio=args.damping_ratio,
+                        yield_limit=False if args.no_yield_limit else None)
+
+
+def condition(args: argparse.Namespace, config: FixtureConfig) -> MillingCondition | None:
+    """The milling condition of the config's operation with the operation options applied;
+    None when the config has no operation and no option asks for one."""
+    op = config.operation
+    if op is None and args.rpm is None:
+        return None
+    if op is None:
+        raise UsageError('the config has no operation section; give one in the config')
+    overrides = dict(
+        spindle_speed=args.rpm * 2 * math.pi / 60 if args.rpm else None,
+        feed_per_tooth=args.feed_per_tooth, radial_depth=args.radial_depth,
+        axial_depth=args.axial_depth, milling_mode=args.mode,
+        feed_direction=floats(args.feed_direction, 3, '--feed-direction')
+        if args.feed_direction else None,
+        coefficients=PRESETS[args.preset] if args.preset else None)
+    try:
+        return MillingCondition.from_operation(op, **overrides)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def machining_point(args: argparse.Namespace, config: FixtureConfig) -> np.ndarray:
+    """Point M [m]: ``--machining-point``, else the config's operation.machining_point."""
+    if args.machining_point:
+        return floats(args.machining_point, 3, '--machining-point')
+    if config.operation is not None and config.operation.machining_point is not None:
+        return config.operation.machining_point
+    raise UsageError('no machining point: give --machining-point X,Y,Z [m] or '
+                     'operation.machining_point in the config')
+
+
+def add_fe_options(parser: argparse.ArgumentParser) -> None:
+    """The FE options of the workpiece compliance (thesis Section 5.4)."""
+    parser.add_argument('--mesh-size', type=float, help='largest FE element [m] (default: '
+                        'an eighth of the smallest part edge)')
+    parser.add_argument('--patch-radius', type=float, default=0.005,
+                        help="radius [m] of a contact's FE load/support patch (default 0.005)")
+    parser.add_argument('--order', type=int, choices=[1, 2], default=1,
+                        help='FE element order: 1 linear (default), 2 quadratic tetrahedra')
+
+
+def fe_options(args: argparse.Namespace):
+    """:class:`FEOptions` of the FE options; unusable values are a :class:`UsageError`."""
+    from fixture_nodes.model.compliance import ComplianceError, FEOptions
+    try:
+        return FEOptions(mesh_size=args.mesh_size, patch_radius=args.patch_radius,
+                         order=args.order)
+    except ComplianceError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def load_path(text: str):
+    """The tool path in file ``text`` (``fixture-cell toolpath``); unreadable: UsageError."""
+    from fixture_nodes.model.machining.toolpath import ToolPath
+    try:
+        return ToolPath.load(text)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f'{text}: {exc}') from None
