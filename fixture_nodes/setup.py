@@ -25,7 +25,7 @@ setup(
     entry_points={
         'console_scripts': [
             'fixture-cell = fixture_nodes.cli:main',
-            'bag_player = fixture_nodes.bag.player:play_main',
+            'bag_player = fixture_nodes.cli.bag_player:main',
             'geometry_node = fixture_nodes.nodes.geometry_node:main',
             'dynamics_node = fixture_nodes.nodes.dynamics_node:main',
             'stability_node = fixture_nodes.nodes.stability_node:main',

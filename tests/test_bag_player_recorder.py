@@ -27,7 +27,8 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer, player_qos
-from fixture_nodes.bag.recorder import record_main, Recorder
+from fixture_nodes.bag.recorder import Recorder
+from fixture_nodes.cli import main
 
 from msgsamples import message_class, plain, sample
 
@@ -71,7 +72,7 @@ def write_bag(path: pathlib.Path, topics: dict[str, str], n: int, span: float,
 
 
 def player_cmd(*args: str) -> list[str]:
-    return [sys.executable, '-m', 'fixture_nodes.bag.player', *args]
+    return [sys.executable, '-m', 'fixture_nodes.cli.bag_player', *args]
 
 
 def spin_until(executor, done, timeout: float) -> bool:
@@ -233,10 +234,10 @@ def test_recorder_writes_what_was_published(ros_node, tmp_path):
 def test_recorder_refuses_an_existing_output(tmp_path, capsys):
     out = tmp_path / 'exists'
     out.mkdir()
-    assert record_main(['-o', str(out), '--topics', '/x', '--quiet']) == 1
+    assert main(['record', '-o', str(out), '--topics', '/x', '--quiet']) == 1
     err = capsys.readouterr().err
     assert str(out) in err and 'exists' in err and len(err.strip().splitlines()) == 1
-    assert record_main(['-o', str(tmp_path / 'new')]) == 2   # --topics or --all required
+    assert main(['record', '-o', str(tmp_path / 'new')]) == 2   # --topics or --all required
 
 
 @pytest.mark.parametrize('target', ['dir', 'file', 'missing'])
@@ -343,7 +344,7 @@ def test_recorder_closes_the_bag_on_sigint(ros_node, tmp_path):
     pub = node.create_publisher(message_class('geometry_msgs/msg/PointStamped'), '/sig/p',
                                 RELIABLE)
     proc = subprocess.Popen(
-        [sys.executable, '-m', 'fixture_nodes.bag.recorder', '-o', str(out), '--topics', '/sig/p',
+        [sys.executable, '-m', 'fixture_nodes.cli', 'record', '-o', str(out), '--topics', '/sig/p',
          '--discovery-period', '0.1'],
         env=dict(os.environ), text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:

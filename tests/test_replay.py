@@ -7,7 +7,8 @@ import sys
 import numpy as np
 import pytest
 
-from fixture_nodes.cell.replay import check, find_sidecar, load_sidecar, replay
+from fixture_nodes.analysis.replay_check import check
+from fixture_nodes.cell.replay import find_sidecar, load_sidecar, replay
 
 from conftest import ROOT
 
@@ -95,7 +96,7 @@ def test_truncated_bag_plays_up_to_the_damage(tmp_path):
     data = src.read_bytes()
     cut = tmp_path / 'cut.mcap'
     cut.write_bytes(data[:len(data) * 3 // 4])
-    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag.player', str(cut),
+    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.cli.bag_player', str(cut),
                            '--as-fast-as-possible', '--quiet'], capture_output=True,
                           text=True, timeout=120)
     assert proc.returncode == 1

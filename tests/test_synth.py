@@ -11,6 +11,7 @@ import yaml
 
 from fixture_nodes.bag import synth
 from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.cli import main
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.model.mechanics import dynamics
@@ -239,21 +240,21 @@ def test_sidecar_parses_and_names_the_events(generated, name):
 
 
 def test_cli_lists_refuses_to_overwrite_and_checks_arguments(generated, capsys, tmp_path):
-    assert synth.synth_main(['--list']) == 0
+    assert main(['synth', '--list']) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in lines] == list(synth.SCENARIOS)
     _, bag, _ = generated['stable']
-    assert synth.synth_main(['--scenario', 'stable', '--out', str(bag.parent)]) == 1
+    assert main(['synth', '--scenario', 'stable', '--out', str(bag.parent)]) == 1
     assert 'exists' in capsys.readouterr().err
-    assert synth.synth_main(['--scenario', 'nonesuch']) == 2
-    assert synth.synth_main(['--scenario', 'liftoff', '--duration', '0.3',
-                             '--out', str(tmp_path)]) == 2
+    assert main(['synth', '--scenario', 'nonesuch']) == 2
+    assert main(['synth', '--scenario', 'liftoff', '--duration', '0.3',
+                '--out', str(tmp_path)]) == 2
     assert 'too short' in capsys.readouterr().err
-    assert synth.synth_main(['--scenario', 'stable', '--duration', '0.205',
-                             '--out', str(tmp_path)]) == 2
+    assert main(['synth', '--scenario', 'stable', '--duration', '0.205',
+                '--out', str(tmp_path)]) == 2
     assert not any(tmp_path.iterdir())
-    assert synth.synth_main(['--scenario', 'stable', '--duration', '0.2',
-                             '--out', str(tmp_path)]) == 0
+    assert main(['synth', '--scenario', 'stable', '--duration', '0.2',
+                '--out', str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert 'events: none (stable)' in out and synth.TOPIC_WRENCH in out
     assert (tmp_path / 'stable' / 'metadata.yaml').is_file()

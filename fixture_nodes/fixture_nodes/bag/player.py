@@ -5,22 +5,18 @@ publishers of the recorded types; ``/clock`` (rosgraph_msgs/Clock) follows the b
 Modes: real time (default), ``--rate FACTOR``, ``--as-fast-as-possible`` (reliable, deep
 history, paced by subscriber acknowledgements so reliable subscribers lose nothing).
 
-Usable in-process (:class:`BagPlayer`) and as the ``bag_player`` / ``fixture-cell play``
-command (:func:`play_main`).
+Usable in-process (:class:`BagPlayer`); the ``bag_player`` and ``fixture-cell play``
+commands are :mod:`fixture_nodes.cli.bags`.
 """
 
-import argparse
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 import dataclasses
 import importlib
 import pathlib
-import signal
-import sys
 import threading
 import time
 from typing import Any, TextIO
 
-import rclpy
 from rclpy.context import Context
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -337,6 +333,12 @@ class BagPlayer(Node):
                                                reliability=ReliabilityPolicy.RELIABLE))
 
     @property
+    def damage(self) -> str | None:
+        """What was wrong with a damaged MCAP file whose readable part was played (one
+        line); None for a whole bag."""
+        return self._reader.damage if isinstance(self._reader, DamagedMcap) else None
+
+    @property
     def topics(self) -> list[str]:
         """The bag topics being played."""
         return list(self._publishers_by_topic)
@@ -511,12 +513,6 @@ class BagPlayer(Node):
             self.destroy_node()
 
 
-def _stopper(player: BagPlayer) -> Callable[[int, Any], None]:
-    def handler(signum: int, frame: Any) -> None:
-        player.stop()
-    return handler
-
-
 def summary(stats: PlayStats) -> str:
     """One line: messages, topics, bag time [s], wall time [s]."""
     state = ', interrupted' if stats.interrupted else ''
@@ -524,99 +520,3 @@ def summary(stats: PlayStats) -> str:
     topics = f'{len(stats.published)} topic' + ('' if len(stats.published) == 1 else 's')
     return (f'{PROG}: played {stats.total} messages on {topics}, '
             f'{stats.bag_time:.3f} s of bag time in {stats.elapsed:.3f} s{loops}{state}')
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The player's options (shared by ``bag_player`` and ``fixture-cell play``)."""
-    parser.add_argument('bag', help='rosbag2 bag: directory, .mcap or .db3 file')
-    speed = parser.add_mutually_exclusive_group()
-    speed.add_argument('--rate', type=float, default=1.0, metavar='FACTOR',
-                       help='playback speed factor (default 1: real time)')
-    speed.add_argument('--as-fast-as-possible', action='store_true',
-                       help='no timing: publish as fast as reliable subscribers acknowledge')
-    parser.add_argument('--topics', nargs='+', metavar='TOPIC',
-                        help='play only these topics (default: all)')
-    parser.add_argument('--start-offset', type=float, default=0.0, metavar='SEC',
-                        help='skip this much bag time at the start [s]')
-    parser.add_argument('--duration', type=float, metavar='SEC',
-                        help='play only this much bag time [s]')
-    parser.add_argument('--loop', action='store_true', help='play again and again')
-    parser.add_argument('--wait-for-subscribers', type=int, default=0, metavar='N',
-                        help='before playing, wait until every publisher (with /clock) has '
-                             'N matched subscriptions (default 0)')
-    parser.add_argument('--wait-timeout', type=float, metavar='SEC',
-                        help='give up (exit 1) after waiting this long for subscribers')
-    parser.add_argument('--clock-rate', type=float, default=100.0, metavar='HZ',
-                        help='/clock ticks per wall second between messages (default 100)')
-    parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
-    parser.add_argument('--quiet', action='store_true', help='no progress line, no summary')
-
-
-def _check(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
-    if not args.rate > 0.0:
-        parser.error('--rate must be > 0')
-    if args.start_offset < 0.0:
-        parser.error('--start-offset must be >= 0')
-    if args.duration is not None and not args.duration > 0.0:
-        parser.error('--duration must be > 0')
-    if args.wait_for_subscribers < 0:
-        parser.error('--wait-for-subscribers must be >= 0')
-    if args.clock_rate < 0.0:
-        parser.error('--clock-rate must be >= 0')
-
-
-def run(args: argparse.Namespace, *, out: TextIO | None = None,
-        err: TextIO | None = None) -> int:
-    """Play with parsed options; 0 on success or interruption, 1 on a bad bag."""
-    out = out or sys.stdout
-    err = err or sys.stderr
-    context = Context()
-    rclpy.init(args=[PROG], context=context)
-    player = None
-    handlers: dict[int, Any] = {}
-    try:
-        try:
-            player = BagPlayer(
-                args.bag, topics=args.topics, rate=args.rate, fast=args.as_fast_as_possible,
-                wait_for_subscribers=args.wait_for_subscribers, wait_timeout=args.wait_timeout,
-                start_offset=args.start_offset, duration=args.duration, loop=args.loop,
-                clock=not args.no_clock, clock_rate=args.clock_rate,
-                progress=None if args.quiet else err, context=context)
-            if not player.topics:
-                raise BagError(f'{args.bag}: no playable topics')
-            for signum in (signal.SIGINT, signal.SIGTERM):
-                handlers[signum] = signal.signal(signum, _stopper(player))
-            stats = player.play()
-            if isinstance(player._reader, DamagedMcap):
-                raise BagError(player._reader.damage)
-        except BagError as exc:
-            err.write(f'{PROG}: error: {exc}\n')
-            return 1
-        if not args.quiet:
-            out.write(summary(stats) + '\n')
-            out.flush()
-        return 0
-    except KeyboardInterrupt:   # before the handlers were installed
-        return 0
-    finally:
-        for signum, handler in handlers.items():
-            signal.signal(signum, handler)
-        if player is not None:
-            player.close()
-        rclpy.shutdown(context=context)
-
-
-def play_main(argv: list[str] | None = None, *, prog: str = PROG) -> int:
-    """Entry point of ``bag_player`` (and ``fixture-cell play``); returns the exit code."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
-    add_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-        _check(parser, args)
-    except SystemExit as exc:   # --help (0) or a usage error (2)
-        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
-    return run(args)
-
-
-if __name__ == '__main__':
-    sys.exit(play_main())

@@ -5,20 +5,16 @@ transient-local durability); every connection carries the full message definitio
 :func:`fixture_nodes.bag.io.fixture_typestore` and the publishers' offered QoS profiles.
 The log time of a message is its receive time [ns since the epoch].
 
-Usable in-process (:class:`Recorder`) and as ``fixture-cell record`` (:func:`record_main`).
+Usable in-process (:class:`Recorder`); ``fixture-cell record`` is :mod:`fixture_nodes.cli.bags`.
 """
 
-import argparse
 from collections.abc import Sequence
 import datetime
 import pathlib
-import signal
-import sys
 import threading
 import time
 from typing import Any, TextIO
 
-import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -282,85 +278,3 @@ class Recorder:
 def default_output() -> str:
     """rosbag2's default bag name: rosbag2_YYYY_MM_DD-HH_MM_SS."""
     return datetime.datetime.now().strftime('rosbag2_%Y_%m_%d-%H_%M_%S')
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The recorder's options (shared by ``fixture-cell record``)."""
-    which = parser.add_mutually_exclusive_group(required=True)
-    which.add_argument('--topics', nargs='+', metavar='TOPIC', help='topics to record')
-    which.add_argument('--all', action='store_true',
-                       help='every topic discovered (except /rosout, /parameter_events)')
-    parser.add_argument('-o', '--output', metavar='DIR',
-                        help='bag directory to create (default rosbag2_<date>-<time>)')
-    parser.add_argument('--duration', type=float, metavar='SEC',
-                        help='stop after this many seconds (default: at SIGINT/SIGTERM)')
-    parser.add_argument('--discovery-period', type=float, default=0.5, metavar='SEC',
-                        help='how often new topics are looked for [s] (default 0.5)')
-    parser.add_argument('--quiet', action='store_true', help='no summary')
-
-
-def run(args: argparse.Namespace, *, out: TextIO | None = None,
-        err: TextIO | None = None) -> int:
-    """Record with parsed options until SIGINT/SIGTERM or ``--duration``; exit code."""
-    out = out or sys.stdout
-    err = err or sys.stderr
-    output = pathlib.Path(args.output or default_output())
-    if output.exists():
-        err.write(f'{PROG}: error: {output}: exists already, not overwriting\n')
-        return 1
-    stop = threading.Event()
-
-    def handler(signum: int, frame: Any) -> None:
-        stop.set()
-
-    handlers = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    context = Context()
-    rclpy.init(args=[PROG], context=context)
-    node = Node('recorder', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    recorder = Recorder(output, args.topics, all_topics=args.all, node=node,
-                        discovery_period=args.discovery_period, log=err)
-    try:
-        try:
-            recorder.start()
-        except RecorderError as exc:
-            err.write(f'{PROG}: error: {exc}\n')
-            return 1
-        if not args.quiet:
-            what = 'all topics' if args.all else ' '.join(args.topics)
-            err.write(f'{PROG}: recording {what} to {output} (Ctrl-C to stop)\n')
-            err.flush()
-        deadline = None if args.duration is None else time.monotonic() + args.duration
-        while not stop.is_set() and (deadline is None or time.monotonic() < deadline):
-            executor.spin_once(timeout_sec=0.05)
-    finally:
-        recorder.stop()
-        for signum, previous in handlers.items():
-            signal.signal(signum, previous)
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown(context=context)
-    if not args.quiet:
-        out.write(recorder.summary() + '\n')
-        out.flush()
-    return 0
-
-
-def record_main(argv: list[str] | None = None, *, prog: str = PROG) -> int:
-    """Entry point of ``fixture-cell record``; returns the exit code."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split('\n\n')[0])
-    add_arguments(parser)
-    try:
-        args = parser.parse_args(argv)
-        if args.duration is not None and not args.duration > 0.0:
-            parser.error('--duration must be > 0')
-        if not args.discovery_period > 0.0:
-            parser.error('--discovery-period must be > 0')
-    except SystemExit as exc:   # --help (0) or a usage error (2)
-        return int(exc.code or 0) if not isinstance(exc.code, str) else 2
-    return run(args)
-
-
-if __name__ == '__main__':
-    sys.exit(record_main())

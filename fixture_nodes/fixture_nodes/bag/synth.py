@@ -26,13 +26,11 @@ piezoelectric sensor), in its frame."""
 
 from __future__ import annotations
 
-import argparse
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 import dataclasses
 import math
 import pathlib
 import shutil
-import sys
 import zlib
 
 from builtin_interfaces.msg import Time
@@ -45,7 +43,7 @@ import yaml
 from fixture_msgs.msg import AccelBatch, ClampState, WrenchBatch
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.recorder import bag_qos
-from fixture_nodes.bag.scenarios import ClampRamp, Scenario, SCENARIOS
+from fixture_nodes.bag.scenarios import ClampRamp, Scenario, SCENARIOS  # noqa: F401 (API)
 from fixture_nodes.model import compliance
 from fixture_nodes.model.config import BoxShape, FixtureConfig, load_config
 from fixture_nodes.model.machining import geometry
@@ -58,13 +56,7 @@ from fixture_nodes.model.truth import TruthModel, TruthResult, TruthSettings
 from fixture_nodes.resources import config_dir
 from fixture_nodes.ros import FIXTURE_FRAME, LATCHED, STREAM, toolpath_to_msg
 
-PROG = 'fixture-cell synth'
-
-
 SCHEMA = 'fixture-cell/synth/1'
-
-
-DEFAULT_OUT = pathlib.Path('bags') / 'generated'
 
 
 SAMPLE_RATE = 10_000.0          # [Hz] dynamometer and accelerometer
@@ -600,62 +592,3 @@ def _plain(value):
 
 def _size(path: pathlib.Path) -> int:
     return sum(f.stat().st_size for f in path.rglob('*') if f.is_file())
-
-
-def synth_main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
-    """``fixture-cell synth``: exit 0 on success, 1 when a scenario fails, 2 for bad
-    arguments."""
-    parser = argparse.ArgumentParser(
-        prog=prog, description='Simulate the truth of a scenario (nonlinear contacts, '
-                               'stick-slip friction, hydraulic clamps) and write a rosbag2 '
-                               'MCAP bag of the cell input topics plus <bag>.yaml with the '
-                               'ground truth.')
-    which = parser.add_mutually_exclusive_group(required=True)
-    which.add_argument('--scenario', action='append', choices=sorted(SCENARIOS),
-                       metavar='NAME', help='scenario to generate (repeatable; see --list)')
-    which.add_argument('--all', action='store_true', help='every scenario')
-    which.add_argument('--list', action='store_true', help='print the scenarios and exit')
-    parser.add_argument('--out', type=pathlib.Path, default=DEFAULT_OUT,
-                        help=f'output directory (default {DEFAULT_OUT}/)')
-    parser.add_argument('--duration', type=float, metavar='S',
-                        help='window [s] (default: per scenario, 1-2 s)')
-    parser.add_argument('--seed', type=int, default=0, help='sensor noise seed (default 0)')
-    try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:           # --help (0) or unusable arguments (2)
-        return int(exc.code or 0)
-    if args.list:
-        width = max(len(n) for n in SCENARIOS)
-        for sc in SCENARIOS.values():
-            print(f'{sc.name:<{width}}  {sc.duration:4.1f} s  {sc.summary}')
-        return 0
-    names = list(SCENARIOS) if args.all else list(dict.fromkeys(args.scenario))
-    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
-        print(f'{prog}: error: --duration must be > 0 s, got {args.duration}', file=sys.stderr)
-        return 2
-    for name in names:       # refuse before spending any time
-        for p in (args.out / name, args.out / f'{name}.yaml'):
-            if p.exists():
-                print(f'{prog}: error: {p} exists; remove it or choose another --out',
-                      file=sys.stderr)
-                return 1
-    for name in names:
-        try:
-            run, bag, data = generate(SCENARIOS[name], args.out, args.duration, args.seed)
-        except SynthError as exc:
-            print(f'{prog}: error: {exc}', file=sys.stderr)
-            return exc.code
-        print(f'{bag}/: {data["duration_s"]:g} s of {name}, {_size(bag) / 1e6:.2f} MB; '
-              f'ground truth in {bag.parent / (bag.name + ".yaml")}')
-        for topic, entry in data['topics'].items():
-            print(f'  {topic:<36} {entry["count"]:>6}')
-        events = data['ground_truth']['events']
-        if not events:
-            print('  events: none (stable)')
-        for e in events:
-            print(f'  event: {e["contact"]:<4} {e["kind"]:<8} at {e["time_s"]:.4f} s')
-    return 0
-
-
-if __name__ == '__main__':
-    sys.exit(synth_main())

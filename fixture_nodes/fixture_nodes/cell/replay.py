@@ -11,10 +11,8 @@ ground truth."""
 
 from __future__ import annotations
 
-import argparse
 import pathlib
 import shutil
-import sys
 import tempfile
 import time
 
@@ -23,15 +21,13 @@ from rclpy.context import Context
 from rosbags.rosbag2 import Reader
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WorkpieceMotionBatch
-from fixture_nodes.analysis.replay_check import _summarise, check, ReplayResult
-from fixture_nodes.analysis.report import format_report
+from fixture_nodes.analysis.replay_check import _summarise, ReplayResult
 from fixture_nodes.bag.player import BagPlayer
 from fixture_nodes.bag.recorder import Recorder
 from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar, resolve_config
 from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
-from fixture_nodes.plotting import margins_stem, pyplot, save
-from fixture_nodes.resources import default_params, ROOT
+from fixture_nodes.resources import default_params
 from fixture_nodes.ros import CellNode, ERROR, stamp_to_seconds
 
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
@@ -174,129 +170,3 @@ def _read_outputs(bag: pathlib.Path) -> dict:
     return {'margins': margins, 'motion_samples': sum(len(m.dx) for m in motion),
             'predicted': _read_messages(bag, '/cell/accelerometer/predicted_batch',
                                         AccelBatch)}
-
-
-def write_plots(result: ReplayResult, directory: pathlib.Path) -> list[pathlib.Path]:
-    """Margins stem plot (thesis Fig. 3.14) and time series as PNG."""
-    plt = pyplot()
-    directory.mkdir(parents=True, exist_ok=True)
-    stem = directory / 'margins.png'
-    margins_stem(stem, result.contacts, result.worst_liftoff, result.worst_slip,
-                 f'{result.config_name}: replay of {result.bag.name} (> 0 unstable)', 'worst')
-    series = directory / 'time_series.png'
-    s = result.series
-    rows = 3 if 'accel_time' in s else 2
-    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.8 * rows))
-    axes[0].sharex(axes[1])
-    for i, name in enumerate(result.contacts):
-        if len(s['time']):
-            axes[0].plot(s['time'], s['liftoff'][:, i] * 1e6, label=name, lw=0.8)
-            axes[1].plot(s['time'], s['slip'][:, i], label=name, lw=0.8)
-    axes[0].axhline(0, color='k', lw=0.8)
-    axes[1].axhline(0, color='k', lw=0.8)
-    axes[0].set_ylabel('lift-off [µm]')
-    axes[1].set_ylabel('slip [N]')
-    axes[0].legend(ncol=5, fontsize=7)
-    axes[1].set_xlabel('time since the first sample [s]')
-    if rows == 3:
-        # The last 25 ms only: at full length the two signals are a solid band.
-        t = s['accel_time']
-        last = t >= t[-1] - 0.025
-        for j, axis in enumerate('xyz'):
-            axes[2].plot(t[last] * 1e3, s['accel_predicted'][last, j], lw=1.0,
-                         label=f'predicted {axis}', color=f'C{j}')
-            axes[2].plot(t[last] * 1e3, s['accel_measured'][last, j], lw=0.8, ls='--',
-                         label=f'measured {axis}', color=f'C{j}', alpha=0.8)
-        axes[2].set_ylabel('accel [m/s²]')
-        axes[2].set_xlabel('time since the first sample [ms] (last 25 ms)')
-        axes[2].legend(fontsize=7, ncol=3)
-    save(fig, series)
-    return [stem, series]
-
-
-def validate_main(argv: list[str] | None = None, prog: str = 'fixture-cell validate') -> int:
-    parser = argparse.ArgumentParser(prog=prog, description='Replay a bag through the node '
-                                     'suite and check it against its sidecar ground truth.')
-    parser.add_argument('bags', nargs='+', metavar='BAG')
-    parser.add_argument('--config', help='fixture config (default: from the sidecar)')
-    parser.add_argument('--tolerance', type=float, default=0.02,
-                        help='allowed difference of event times [s] (default 0.02)')
-    parser.add_argument('--plots', metavar='DIR', help='write the plots here')
-    parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
-                        help='material-removal effects in the predictor (thesis Table 5.5; '
-                        '5: with the FE workpiece compliance); default: cell_params.yaml')
-    parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
-    args = parser.parse_args(argv)
-    failed = 0
-    for bag in args.bags:
-        bag = pathlib.Path(bag)
-        sidecar = find_sidecar(bag)
-        if sidecar is None and args.config is None:
-            print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
-            return 2
-        try:
-            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal',
-                            mre_level=args.mre_level)
-        except (OSError, ValueError) as exc:
-            print(f'{prog}: error: {exc}', file=sys.stderr)
-            return 2
-        print(format_report(result))
-        truth = load_sidecar(sidecar) if sidecar else {}
-        problems = check(result, truth.get('ground_truth', truth), args.tolerance)
-        if args.plots:
-            write_plots(result, pathlib.Path(args.plots) / bag.name)
-        if problems:
-            failed += 1
-            print(f'FAIL {bag.name}: ' + '; '.join(problems))
-        else:
-            print(f'PASS {bag.name}')
-    return 1 if failed else 0
-
-
-def scenario_bag(name: str) -> pathlib.Path:
-    """The bag of a synthetic scenario: committed in bags/, else generated on demand into
-    bags/generated/ with ``fixture-cell synth``."""
-    for candidate in (ROOT / 'bags' / name, ROOT / 'bags' / 'generated' / name):
-        if candidate.exists():
-            return candidate
-    from fixture_nodes.bag.synth import synth_main
-    out = ROOT / 'bags' / 'generated'
-    print(f'generating the {name!r} scenario bag into {out} (fixture-cell synth)')
-    if synth_main(['--scenario', name, '--out', str(out)]) != 0:
-        raise RuntimeError(f'fixture-cell synth --scenario {name} failed')
-    return out / name
-
-
-def demo_main(argv: list[str] | None = None, prog: str = 'fixture-cell demo') -> int:
-    parser = argparse.ArgumentParser(
-        prog=prog, description='The main job on recorded data: replay the Chapter 3 bag '
-        'through the node suite, record the outputs, print the report, write the plots.')
-    parser.add_argument('--scenario', default='ch3-first-pass',
-                        help='synthetic scenario bag (default ch3-first-pass)')
-    parser.add_argument('--bag', help='replay this bag instead (needs --config or a sidecar)')
-    parser.add_argument('--config', help='fixture config for --bag without a sidecar')
-    parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
-                        help='directory for the recorded outputs and the plots')
-    parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
-                        help='material-removal effects in the predictor (thesis Table 5.5)')
-    parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
-    args = parser.parse_args(argv)
-    bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
-    out = pathlib.Path(args.out)
-    result = replay(bag, args.config, out_dir=out / 'outputs',
-                    log_level='info' if args.verbose else 'fatal', mre_level=args.mre_level)
-    print(format_report(result))
-    for path in write_plots(result, out):
-        print(f'  wrote {path}')
-    sidecar = find_sidecar(bag)
-    if sidecar is not None:
-        truth = load_sidecar(sidecar)
-        gt = truth.get('ground_truth', truth)
-        events = gt.get('events') or []
-        print(f'  ground truth ({sidecar.name}): ' + ('; '.join(
-            f'{e["kind"]} at {e["contact"]} at t = {float(e["time_s"]):.4f} s' for e in events)
-            if events else 'stable, no event'))
-        problems = check(result, gt)
-        print('  agrees with the ground truth' if not problems else
-              '  differs from the ground truth: ' + '; '.join(problems))
-    return 0

@@ -7,11 +7,6 @@ parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to CONFIG.
 
 from __future__ import annotations
 
-import argparse
-import pathlib
-import signal
-import subprocess
-import sys
 import threading
 
 import rclpy
@@ -83,51 +78,3 @@ class Cell:
             node.destroy_node()
         if self.own_context:
             rclpy.try_shutdown(context=self.context)
-
-
-def run_main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog='fixture-cell run', description=__doc__.splitlines()[0])
-    parser.add_argument('config', metavar='CONFIG', help='fixture configuration YAML')
-    parser.add_argument('--nodes', default=','.join(NODES),
-                        help=f'comma-separated subset of {",".join(NODES)}')
-    parser.add_argument('--separate-processes', action='store_true',
-                        help='one process per node, as on a cell with several computers')
-    parser.add_argument('--use-sim-time', action='store_true', help='follow /clock (replay)')
-    parser.add_argument('--params-file', help='ROS 2 params YAML (default: cell_params.yaml)')
-    args = parser.parse_args(argv)
-    nodes = [n.strip() for n in args.nodes.split(',') if n.strip()]
-    unknown = [n for n in nodes if n not in NODES]
-    if unknown:
-        print(f'fixture-cell run: error: unknown nodes {unknown} (known: {", ".join(NODES)})',
-              file=sys.stderr)
-        return 2
-    if not pathlib.Path(args.config).is_file():
-        print(f'fixture-cell run: error: {args.config}: no such file', file=sys.stderr)
-        return 1
-    params = str(args.params_file or default_params())
-    if args.separate_processes:
-        procs = [subprocess.Popen([sys.executable, '-m', NODES[n][0], '--ros-args',
-                                   '--params-file', params,
-                                   '-p', f'fixture_config:={pathlib.Path(args.config).resolve()}',
-                                   '-p', f'use_sim_time:={str(args.use_sim_time).lower()}'])
-                 for n in nodes]
-        print(f'started {", ".join(nodes)} as processes {[p.pid for p in procs]}; Ctrl-C stops')
-        try:
-            for p in procs:
-                p.wait()
-        except KeyboardInterrupt:
-            for p in procs:
-                p.send_signal(signal.SIGINT)
-            for p in procs:
-                p.wait(timeout=10)
-        return 0
-    cell = Cell(args.config, nodes, args.use_sim_time, params)
-    print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process; Ctrl-C stops')
-    try:
-        cell.executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        cell.stop()
-    return 0
-

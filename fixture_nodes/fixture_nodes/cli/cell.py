@@ -1,0 +1,185 @@
+"""The cell commands: the node suite on recorded data (``demo``: the Chapter 3 bag, report
+and plots; ``validate``: bags against their ground truth) and live (``run``). The suite and
+the replay are :mod:`fixture_nodes.cell`; these are their command lines."""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import signal
+import subprocess
+import sys
+
+from fixture_nodes.cli.command import Command
+from fixture_nodes.resources import ROOT
+
+
+def _add_replay_options(parser: argparse.ArgumentParser, mre_help: str) -> None:
+    parser.add_argument('--mre-level', type=int, choices=range(6), metavar='0..5',
+                        help=mre_help)
+    parser.add_argument('--verbose', action='store_true', help="show the nodes' log")
+
+
+def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('--scenario', default='ch3-first-pass',
+                        help='synthetic scenario bag (default ch3-first-pass)')
+    parser.add_argument('--bag', help='replay this bag instead (needs --config or a sidecar)')
+    parser.add_argument('--config', help='fixture config for --bag without a sidecar')
+    parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
+                        help='directory for the recorded outputs and the plots')
+    _add_replay_options(parser, 'material-removal effects in the predictor (thesis Table '
+                                '5.5)')
+
+
+def scenario_bag(name: str) -> pathlib.Path:
+    """The bag of a synthetic scenario: committed in bags/, else generated on demand into
+    bags/generated/ as ``fixture-cell synth`` does."""
+    from fixture_nodes.cli.bags import synthesize
+    for candidate in (ROOT / 'bags' / name, ROOT / 'bags' / 'generated' / name):
+        if candidate.exists():
+            return candidate
+    out = ROOT / 'bags' / 'generated'
+    print(f'generating the {name!r} scenario bag into {out} (fixture-cell synth)')
+    if synthesize([name], out) != 0:
+        raise RuntimeError(f'fixture-cell synth --scenario {name} failed')
+    return out / name
+
+
+def demo(args: argparse.Namespace) -> int:
+    from fixture_nodes.analysis.replay_check import check
+    from fixture_nodes.analysis.report import format_report
+    from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
+    from fixture_nodes.cell.replay import replay
+    from fixture_nodes.plotting import replay_plots
+    bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
+    out = pathlib.Path(args.out)
+    result = replay(bag, args.config, out_dir=out / 'outputs',
+                    log_level='info' if args.verbose else 'fatal', mre_level=args.mre_level)
+    print(format_report(result))
+    for path in replay_plots(result, out):
+        print(f'  wrote {path}')
+    sidecar = find_sidecar(bag)
+    if sidecar is not None:
+        truth = load_sidecar(sidecar)
+        gt = truth.get('ground_truth', truth)
+        events = gt.get('events') or []
+        print(f'  ground truth ({sidecar.name}): ' + ('; '.join(
+            f'{e["kind"]} at {e["contact"]} at t = {float(e["time_s"]):.4f} s' for e in events)
+            if events else 'stable, no event'))
+        problems = check(result, gt)
+        print('  agrees with the ground truth' if not problems else
+              '  differs from the ground truth: ' + '; '.join(problems))
+    return 0
+
+
+def add_validate_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument('bags', nargs='+', metavar='BAG')
+    parser.add_argument('--config', help='fixture config (default: from the sidecar)')
+    parser.add_argument('--tolerance', type=float, default=0.02,
+                        help='allowed difference of event times [s] (default 0.02)')
+    parser.add_argument('--plots', metavar='DIR', help='write the plots here')
+    _add_replay_options(parser, 'material-removal effects in the predictor (thesis Table '
+                                '5.5; 5: with the FE workpiece compliance); default: '
+                                'cell_params.yaml')
+
+
+def validate(args: argparse.Namespace) -> int:
+    """PASS or FAIL per bag; exit 1 if one failed, 2 if one could not be replayed."""
+    from fixture_nodes.analysis.replay_check import check
+    from fixture_nodes.analysis.report import format_report
+    from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
+    from fixture_nodes.cell.replay import replay
+    from fixture_nodes.plotting import replay_plots
+    prog = 'fixture-cell validate'
+    failed = 0
+    for bag in args.bags:
+        bag = pathlib.Path(bag)
+        sidecar = find_sidecar(bag)
+        if sidecar is None and args.config is None:
+            print(f'{prog}: error: {bag}: no sidecar with the ground truth', file=sys.stderr)
+            return 2
+        try:
+            result = replay(bag, args.config, log_level='info' if args.verbose else 'fatal',
+                            mre_level=args.mre_level)
+        except (OSError, ValueError) as exc:
+            print(f'{prog}: error: {exc}', file=sys.stderr)
+            return 2
+        print(format_report(result))
+        truth = load_sidecar(sidecar) if sidecar else {}
+        problems = check(result, truth.get('ground_truth', truth), args.tolerance)
+        if args.plots:
+            replay_plots(result, pathlib.Path(args.plots) / bag.name)
+        if problems:
+            failed += 1
+            print(f'FAIL {bag.name}: ' + '; '.join(problems))
+        else:
+            print(f'PASS {bag.name}')
+    return 1 if failed else 0
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    from fixture_nodes.cell.suite import NODES
+    parser.add_argument('config', metavar='CONFIG', help='fixture configuration YAML')
+    parser.add_argument('--nodes', default=','.join(NODES),
+                        help=f'comma-separated subset of {",".join(NODES)}')
+    parser.add_argument('--separate-processes', action='store_true',
+                        help='one process per node, as on a cell with several computers')
+    parser.add_argument('--use-sim-time', action='store_true', help='follow /clock (replay)')
+    parser.add_argument('--params-file', help='ROS 2 params YAML (default: cell_params.yaml)')
+
+
+def run(args: argparse.Namespace) -> int:
+    """The nodes until Ctrl-C: in one process (one executor) or one process per node."""
+    from rclpy.executors import ExternalShutdownException
+
+    from fixture_nodes.cell.suite import Cell, NODES
+    from fixture_nodes.resources import default_params
+    nodes = [n.strip() for n in args.nodes.split(',') if n.strip()]
+    unknown = [n for n in nodes if n not in NODES]
+    if unknown:
+        print(f'fixture-cell run: error: unknown nodes {unknown} (known: {", ".join(NODES)})',
+              file=sys.stderr)
+        return 2
+    if not pathlib.Path(args.config).is_file():
+        print(f'fixture-cell run: error: {args.config}: no such file', file=sys.stderr)
+        return 1
+    params = str(args.params_file or default_params())
+    if args.separate_processes:
+        procs = [subprocess.Popen([sys.executable, '-m', NODES[n][0], '--ros-args',
+                                   '--params-file', params,
+                                   '-p', f'fixture_config:={pathlib.Path(args.config).resolve()}',
+                                   '-p', f'use_sim_time:={str(args.use_sim_time).lower()}'])
+                 for n in nodes]
+        print(f'started {", ".join(nodes)} as processes {[p.pid for p in procs]}; Ctrl-C stops')
+        try:
+            for p in procs:
+                p.wait()
+        except KeyboardInterrupt:
+            for p in procs:
+                p.send_signal(signal.SIGINT)
+            for p in procs:
+                p.wait(timeout=10)
+        return 0
+    cell = Cell(args.config, nodes, args.use_sim_time, params)
+    print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process; Ctrl-C stops')
+    try:
+        cell.executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        cell.stop()
+    return 0
+
+
+COMMANDS = (
+    Command('demo', 'replay the Chapter 3 bag through the nodes: report and plots',
+            'The main job on recorded data: replay the Chapter 3 bag through the node suite, '
+            'record the outputs, print the report, write the plots.',
+            add_demo_arguments, demo),
+    Command('validate', 'replay bags and check them against their ground truth',
+            'Replay a bag through the node suite and check it against its sidecar ground '
+            'truth.', add_validate_arguments, validate),
+    Command('run', 'start the node suite',
+            'Start the node suite: in one process (one executor) or as separate processes.',
+            add_run_arguments, run),
+)
