@@ -257,6 +257,49 @@ def test_truncated_or_missing_bag_is_one_line_error(tmp_path, target):
     assert lines[0].startswith('bag_player: error: ') and str(path) in lines[0]
 
 
+@pytest.mark.parametrize('argv', [
+    ['--ros-args', '-p', 'x:=1', '--', '{bag}'],
+    ['{bag}', '--ros-args', '-p', 'use_sim_time:=true', '-r', '__node:=player2'],
+    ['--as-fast-as-possible', '--ros-args', '-r', '__ns:=/cell', '--', '{bag}', '--quiet'],
+])
+def test_bag_player_takes_ros_arguments(tmp_path, argv):
+    """`bag_player` as `ros2 run` and launch call it: ROS arguments go to rclpy, not to
+    argparse (which would exit 2); a missing bag is then the usual one-line error."""
+    bag = tmp_path / 'nope.mcap'
+    proc = subprocess.run(player_cmd(*[a.format(bag=bag) for a in argv]),
+                          env=dict(os.environ), capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stderr.strip() == f'bag_player: error: {bag}: no such file or directory'
+
+
+def test_bag_player_hands_ros_arguments_to_rclpy(ros_node, tmp_path):
+    """A topic remapping given after --ros-args is applied to the player's publisher."""
+    node, executor = ros_node
+    bag = tmp_path / 'remap'
+    sent = write_bag(bag, {'/cell/tool/position': TOPICS['/cell/tool/position']}, n=20, span=0.5)
+    received: list = []
+    node.create_subscription(message_class(TOPICS['/cell/tool/position']), '/remapped/position',
+                             lambda m: received.append(plain(m)), RELIABLE)
+    proc = subprocess.Popen(
+        player_cmd(str(bag), '--as-fast-as-possible', '--no-clock', '--quiet',
+                   '--wait-for-subscribers', '1', '--wait-timeout', '30', '--ros-args', '-r',
+                   '/cell/tool/position:=/remapped/position'),
+        env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        spin_until(executor, lambda: len(received) >= 20 or proc.poll() is not None, 60.0)
+        out, err = proc.communicate(timeout=60)
+        spin_until(executor, lambda: len(received) >= 20, 10.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, err
+    assert received == sent['/cell/tool/position']
+    bad = subprocess.run(player_cmd(str(bag), '--ros-args', '-p'), env=dict(os.environ),
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and bad.stderr.startswith('bag_player: error: ROS arguments: ')
+    assert len(bad.stderr.strip().splitlines()) == 1
+
+
 def test_unknown_type_is_skipped_and_the_rest_plays(ros_node, tmp_path):
     node, executor = ros_node
     bag = tmp_path / 'unknown'
