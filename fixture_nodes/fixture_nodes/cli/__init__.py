@@ -5,7 +5,8 @@ One argparse tree: every command is a subparser with its own options, listed in
 ``COMMANDS`` (:class:`~fixture_nodes.cli.command.Command`: name, help, ``add_arguments``,
 ``run``); shared options and value checks are :mod:`~fixture_nodes.cli.options`, the text
 tables :mod:`~fixture_nodes.cli.tables`, the figures :mod:`fixture_nodes.plotting`. The model
-commands need no ROS graph; the cell and bag commands start their own ROS context.
+and study commands need no ROS graph (but ``mre --bag``); the cell and bag commands start
+their own ROS context.
 
 Exit codes: 0 ok, 1 invalid config, no static solution or a failed check, 2 unusable
 command-line values.
@@ -37,9 +38,9 @@ EPILOG = (f'{PROG} COMMAND --help shows the options of a command. Exit status: 0
 GROUPS: tuple[tuple[str, str, tuple[Command, ...]], ...] = (
     ('cell', 'the node suite on recorded or live data', cell.COMMANDS),
     ('bags', 'rosbag2 bags of the cell topics', bags.COMMANDS),
-    ('model', 'the fixture model without a ROS graph; thesis Ch. 3, 5, 7',
+    ('model', 'the fixture model and the machining, thesis Ch. 3, 5, 7',
      fixture.COMMANDS + machining.COMMANDS + compliance.COMMANDS + clamps.COMMANDS),
-    ('studies', 'parameter studies; thesis Ch. 6', studies.COMMANDS),
+    ('studies', 'parameter studies, thesis Ch. 6', studies.COMMANDS),
 )
 
 
