@@ -27,7 +27,8 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer, player_qos
-from fixture_nodes.bag.recorder import record_main, Recorder
+from fixture_nodes.bag.recorder import Recorder
+from fixture_nodes.cli import main
 
 from msgsamples import message_class, plain, sample
 
@@ -71,7 +72,7 @@ def write_bag(path: pathlib.Path, topics: dict[str, str], n: int, span: float,
 
 
 def player_cmd(*args: str) -> list[str]:
-    return [sys.executable, '-m', 'fixture_nodes.bag.player', *args]
+    return [sys.executable, '-m', 'fixture_nodes.cli.bag_player', *args]
 
 
 def spin_until(executor, done, timeout: float) -> bool:
@@ -233,10 +234,10 @@ def test_recorder_writes_what_was_published(ros_node, tmp_path):
 def test_recorder_refuses_an_existing_output(tmp_path, capsys):
     out = tmp_path / 'exists'
     out.mkdir()
-    assert record_main(['-o', str(out), '--topics', '/x', '--quiet']) == 1
+    assert main(['record', '-o', str(out), '--topics', '/x', '--quiet']) == 1
     err = capsys.readouterr().err
     assert str(out) in err and 'exists' in err and len(err.strip().splitlines()) == 1
-    assert record_main(['-o', str(tmp_path / 'new')]) == 2   # --topics or --all required
+    assert main(['record', '-o', str(tmp_path / 'new')]) == 2   # --topics or --all required
 
 
 @pytest.mark.parametrize('target', ['dir', 'file', 'missing'])
@@ -254,6 +255,49 @@ def test_truncated_or_missing_bag_is_one_line_error(tmp_path, target):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1, proc.stderr
     assert lines[0].startswith('bag_player: error: ') and str(path) in lines[0]
+
+
+@pytest.mark.parametrize('argv', [
+    ['--ros-args', '-p', 'x:=1', '--', '{bag}'],
+    ['{bag}', '--ros-args', '-p', 'use_sim_time:=true', '-r', '__node:=player2'],
+    ['--as-fast-as-possible', '--ros-args', '-r', '__ns:=/cell', '--', '{bag}', '--quiet'],
+])
+def test_bag_player_takes_ros_arguments(tmp_path, argv):
+    """`bag_player` as `ros2 run` and launch call it: ROS arguments go to rclpy, not to
+    argparse (which would exit 2); a missing bag is then the usual one-line error."""
+    bag = tmp_path / 'nope.mcap'
+    proc = subprocess.run(player_cmd(*[a.format(bag=bag) for a in argv]),
+                          env=dict(os.environ), capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stderr.strip() == f'bag_player: error: {bag}: no such file or directory'
+
+
+def test_bag_player_hands_ros_arguments_to_rclpy(ros_node, tmp_path):
+    """A topic remapping given after --ros-args is applied to the player's publisher."""
+    node, executor = ros_node
+    bag = tmp_path / 'remap'
+    sent = write_bag(bag, {'/cell/tool/position': TOPICS['/cell/tool/position']}, n=20, span=0.5)
+    received: list = []
+    node.create_subscription(message_class(TOPICS['/cell/tool/position']), '/remapped/position',
+                             lambda m: received.append(plain(m)), RELIABLE)
+    proc = subprocess.Popen(
+        player_cmd(str(bag), '--as-fast-as-possible', '--no-clock', '--quiet',
+                   '--wait-for-subscribers', '1', '--wait-timeout', '30', '--ros-args', '-r',
+                   '/cell/tool/position:=/remapped/position'),
+        env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        spin_until(executor, lambda: len(received) >= 20 or proc.poll() is not None, 60.0)
+        out, err = proc.communicate(timeout=60)
+        spin_until(executor, lambda: len(received) >= 20, 10.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, err
+    assert received == sent['/cell/tool/position']
+    bad = subprocess.run(player_cmd(str(bag), '--ros-args', '-p'), env=dict(os.environ),
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and bad.stderr.startswith('bag_player: error: ROS arguments: ')
+    assert len(bad.stderr.strip().splitlines()) == 1
 
 
 def test_unknown_type_is_skipped_and_the_rest_plays(ros_node, tmp_path):
@@ -343,7 +387,7 @@ def test_recorder_closes_the_bag_on_sigint(ros_node, tmp_path):
     pub = node.create_publisher(message_class('geometry_msgs/msg/PointStamped'), '/sig/p',
                                 RELIABLE)
     proc = subprocess.Popen(
-        [sys.executable, '-m', 'fixture_nodes.bag.recorder', '-o', str(out), '--topics', '/sig/p',
+        [sys.executable, '-m', 'fixture_nodes.cli', 'record', '-o', str(out), '--topics', '/sig/p',
          '--discovery-period', '0.1'],
         env=dict(os.environ), text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
