@@ -3,7 +3,8 @@ scenario: ch3-first-pass
 description: Ch. 3 step milling, pass 1, thesis clamp forces 7861/5527 N (Table 3.4 cut; the truth tips
   the part about Y)
 bag: ch3-first-pass
-config: fixture_nodes/config/deng2006_ch3.yaml
+config: ch3-first-pass.config.yaml
+config_source: fixture_nodes/config/deng2006_ch3.yaml
 config_name: deng2006-ch3
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -92,12 +93,12 @@ noise:
   force_sigma_N: 25.446075670460832
   torque_sigma_N_m: 0.11852157850087583
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 0.7850949594338148
+  accel_sigma_m_s2: 0.7850949579640605
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - -0.01181031129642116
-  - 0.26961716157983284
-  - -0.0711760226814619
+  - -0.011810311274311407
+  - 0.2696171610750901
+  - -0.07117602254821527
   tool_position: none
   clamp_state: none
 truth_model:
@@ -109,13 +110,14 @@ truth_model:
   internal_step_s: 1.0e-05
   slip_threshold_m: 2.0e-05
   natural_frequencies_Hz:
-  - 281.8389320618033
-  - 305.6939335586506
-  - 455.308493162679
-  - 508.21878133623017
-  - 549.7902070489971
-  - 567.3308087577178
+  - 281.8389318770584
+  - 305.6939336172449
+  - 455.30849310630657
+  - 508.21878208900574
+  - 549.7902059566701
+  - 567.3308084904758
   runout_m: 1.5e-05
+  workpiece_compliance: rigid part
 ground_truth:
   stable: false
   first_liftoff:
@@ -191,49 +193,51 @@ ground_truth:
   contacts:
   - name: L1
     role: locator
-    static_normal_force_N: 2267.1505014449117
-    min_normal_force_N: 2267.114163780854
+    static_normal_force_N: 2267.1505426696235
+    min_normal_force_N: 2267.114205005629
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 3.143934275345522e-05
+    slip_distance_m: 3.1439340150480064e-05
   - name: L2
     role: locator
-    static_normal_force_N: 2708.725708308527
-    min_normal_force_N: 2708.725708435197
-    max_friction_utilisation: 0.9920908625505952
-    slip_distance_m: 7.626157898203888e-17
+    static_normal_force_N: 2708.7256385391165
+    min_normal_force_N: 2708.7256386662298
+    max_friction_utilisation: 0.9920908658761928
+    slip_distance_m: 7.579339470403507e-17
   - name: L3
     role: locator
-    static_normal_force_N: 1614.7926743606097
-    min_normal_force_N: 1609.1911987324143
+    static_normal_force_N: 1614.7926536832397
+    min_normal_force_N: 1609.191172210063
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 7.306356918322055e-05
+    slip_distance_m: 7.306356716807705e-05
   - name: L4
     role: locator
-    static_normal_force_N: 415.99351846023006
+    static_normal_force_N: 415.99348017036834
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0050768859428576875
+    slip_distance_m: 0.005076885806196735
   - name: L5
     role: locator
-    static_normal_force_N: 398.3914626238745
+    static_normal_force_N: 398.39151900317995
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 6.507146253733897e-05
+    slip_distance_m: 6.507145422980728e-05
   - name: L6
     role: locator
-    static_normal_force_N: 399.08401844378636
+    static_normal_force_N: 399.08400076014436
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0003522253587845403
+    slip_distance_m: 0.00035222539000973676
   - name: C1
     role: clamp
     static_normal_force_N: 7861.0
     min_normal_force_N: 7861.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.00011518238648038941
+    slip_distance_m: 0.00011518238721713147
   - name: C2
     role: clamp
     static_normal_force_N: 5527.0
     min_normal_force_N: 5527.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 4.089667706338744e-06
+    slip_distance_m: 4.08966695480167e-06
+predictor:
+  mre_level: 4

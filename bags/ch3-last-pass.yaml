@@ -2,7 +2,8 @@ schema: fixture-cell/synth/1
 scenario: ch3-last-pass
 description: Ch. 3 step milling, pass 600 on the cut part, thesis clamp forces 5546/5055 N
 bag: ch3-last-pass
-config: fixture_nodes/config/deng2006_ch3.yaml
+config: ch3-last-pass.config.yaml
+config_source: fixture_nodes/config/deng2006_ch3.yaml
 config_name: deng2006-ch3
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -53,18 +54,18 @@ operation:
 mass_properties:
   mass_kg: 42.0904350000006
   center_of_mass_m:
-  - -0.016983089572488137
-  - 1.324574061997284e-17
-  - -0.0549874671644511
+  - -0.016983089572488116
+  - 0.0
+  - -0.05498746716445112
   inertia_kg_m2:
-  - 0.5037056450137741
-  - 4.8284229472938e-18
-  - 0.09255423230358624
-  - 4.8284229472938e-18
-  - 0.5408840937780369
-  - -8.170251582819448e-17
-  - 0.09255423230358624
-  - -8.170251582819448e-17
+  - 0.5037056450137738
+  - 1.1315830779725425e-20
+  - 0.0925542323035862
+  - 1.1315830779725425e-20
+  - 0.5408840937780366
+  - 0.0
+  - 0.0925542323035862
+  - 0.0
   - 0.6685349737642597
 topics:
   /cell/tool/path:
@@ -91,12 +92,12 @@ noise:
   force_sigma_N: 25.446072069020484
   torque_sigma_N_m: 0.11852157850087583
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 1.1083884874621097
+  accel_sigma_m_s2: 1.1083884781515096
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - -0.0244327018811495
-  - 0.2446114260321166
-  - -0.0018661655860752243
+  - -0.02443270167591179
+  - 0.24461142397735045
+  - -0.001866165570399203
   tool_position: none
   clamp_state: none
 truth_model:
@@ -108,13 +109,14 @@ truth_model:
   internal_step_s: 1.0e-05
   slip_threshold_m: 2.0e-05
   natural_frequencies_Hz:
-  - 472.49914527173456
-  - 488.8978818397369
-  - 563.5209478669207
-  - 571.0456005885974
-  - 601.8894572346923
-  - 654.0312610048184
+  - 472.49914529875014
+  - 488.89788183829126
+  - 563.5209479205051
+  - 571.0456003735337
+  - 601.8894566107095
+  - 654.0312613678317
   runout_m: 1.5e-05
+  workpiece_compliance: rigid part
 ground_truth:
   stable: false
   first_liftoff:
@@ -176,49 +178,51 @@ ground_truth:
   contacts:
   - name: L1
     role: locator
-    static_normal_force_N: 1358.6319911807532
-    min_normal_force_N: 1358.6319911876087
+    static_normal_force_N: 1358.6320050240702
+    min_normal_force_N: 1358.632005031237
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 5.3531326994553584e-08
+    slip_distance_m: 5.3531322222085575e-08
   - name: L2
     role: locator
-    static_normal_force_N: 1672.589410902749
-    min_normal_force_N: 1672.5894109377919
-    max_friction_utilisation: 0.9999999999470925
-    slip_distance_m: 4.8716041170147016e-18
+    static_normal_force_N: 1672.5893783142903
+    min_normal_force_N: 1672.5893783497672
+    max_friction_utilisation: 0.9999999999477979
+    slip_distance_m: 4.854134062477582e-18
   - name: L3
     role: locator
-    static_normal_force_N: 1857.1427140625217
-    min_normal_force_N: 1857.1427141347042
+    static_normal_force_N: 1857.1427292597998
+    min_normal_force_N: 1857.142729332457
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 4.86385235131104e-05
+    slip_distance_m: 4.863852359785567e-05
   - name: L4
     role: locator
-    static_normal_force_N: 281.7039746469062
+    static_normal_force_N: 281.7039958599666
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.007819736040082792
+    slip_distance_m: 0.007819735569357321
   - name: L5
     role: locator
-    static_normal_force_N: 284.5117321899287
+    static_normal_force_N: 284.5117227688015
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0012097477674203143
+    slip_distance_m: 0.0012097477489921371
   - name: L6
     role: locator
-    static_normal_force_N: 274.6045065579848
-    min_normal_force_N: 93.5205993916613
+    static_normal_force_N: 274.6044919704544
+    min_normal_force_N: 93.52058385896586
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0031653337872366077
+    slip_distance_m: 0.0031653340743650867
   - name: C1
     role: clamp
     static_normal_force_N: 5546.0
     min_normal_force_N: 5546.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 5.022162014746865e-05
+    slip_distance_m: 5.022162038862139e-05
   - name: C2
     role: clamp
     static_normal_force_N: 5055.0
     min_normal_force_N: 5055.0
-    max_friction_utilisation: 0.9772292848775911
-    slip_distance_m: 7.4242749148778e-18
+    max_friction_utilisation: 0.9772292906211761
+    slip_distance_m: 7.4150603086998e-18
+predictor:
+  mre_level: 4

@@ -1,8 +1,10 @@
 schema: fixture-cell/synth/1
 scenario: clamp-slip
-description: Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N (0.3-0.6 s) and slips
+description: Ch. 6 layout 1 slot, mu 0.25, 3000 N; C4 loses pressure to 300 N in 50 ms (0.30-0.35 s;
+  clamp state at 100 Hz) and slips
 bag: clamp-slip
-config: fixture_nodes/config/deng2006_ch6_layout1.yaml
+config: clamp-slip.config.yaml
+config_source: fixture_nodes/config/deng2006_ch6_layout1.yaml
 config_name: deng2006-ch6-layout1
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -13,9 +15,9 @@ clamp_forces_N:
   C3: 3000.0
   C4: 3000.0
 clamp_force_ramp:
-  clamp: C4
+- clamp: C4
   start_s: 0.3
-  end_s: 0.6
+  end_s: 0.35
   force_N: 300.0
 friction: 0.25
 operation:
@@ -33,7 +35,7 @@ operation:
   feed_per_tooth_m: 0.00016666667
   feed_rate_m_s: 0.09999999711108494
   feed_step: null
-  radial_depth_m: 0.0127
+  radial_depth_m: 0.0254
   axial_depth_m: 0.005
   milling_mode: down
   feed_direction:
@@ -44,8 +46,8 @@ operation:
   runout_m: 1.5e-05
   runout_angle_rad: 0.3
   machining_point_offset_m:
-  - -0.008980256121069152
-  - -0.008980256121069154
+  - 7.776507174585693e-19
+  - -0.0127
   - 0.0025
   tool_tip_at_start_m:
   - 0.0
@@ -82,27 +84,27 @@ topics:
   /cell/tool/position:
     count: 250
   /cell/clamps/state:
-    count: 10
+    count: 100
 sample_rates_Hz:
   wrench_batch: 10000.0
   accel_batch: 10000.0
   batch_samples: 100
   tool_position: 250.0
-  clamp_state: 10.0
+  clamp_state: 100.0
 frames:
   wrench_batch: dynamometer
   accel_batch: accelerometer
   tool_position: fixture
 noise:
   force_sigma_N: 8.996750206090363
-  torque_sigma_N_m: 0.04140800054331836
+  torque_sigma_N_m: 0.06389819825478776
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 1.0650421012994555
+  accel_sigma_m_s2: 0.5131095433859965
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - 0.465157063998447
-  - 0.2745271717810249
-  - 0.11158984511546752
+  - 0.2241005575458521
+  - 0.1322600407887582
+  - 0.053761080809717726
   tool_position: none
   clamp_state: none
 truth_model:
@@ -114,99 +116,95 @@ truth_model:
   internal_step_s: 1.0e-05
   slip_threshold_m: 2.0e-05
   natural_frequencies_Hz:
-  - 762.7278944876267
-  - 792.1995837080273
-  - 800.569526879328
-  - 989.0547816012196
-  - 1110.3948846324784
-  - 1136.9922172952142
+  - 762.7278948581464
+  - 792.1995844098363
+  - 800.5695277851969
+  - 989.0547828322754
+  - 1110.394885902066
+  - 1136.9922183923343
   runout_m: 1.5e-05
+  workpiece_compliance: rigid part
 ground_truth:
   stable: false
   first_liftoff: null
   first_slip:
     contact: C4
-    time_s: 0.47678
+    time_s: 0.34146
   events:
   - contact: C4
     kind: slip
-    time_s: 0.47678
-    stamp_ns: 1700000000476780000
+    time_s: 0.34146
+    stamp_ns: 1700000000341460000
     stamp:
       sec: 1700000000
-      nanosec: 476780000
+      nanosec: 341460000
   - contact: L2
     kind: slip
-    time_s: 0.4918
-    stamp_ns: 1700000000491800000
+    time_s: 0.34896
+    stamp_ns: 1700000000348960000
     stamp:
       sec: 1700000000
-      nanosec: 491800000
-  - contact: C1
-    kind: slip
-    time_s: 0.58688
-    stamp_ns: 1700000000586880000
-    stamp:
-      sec: 1700000000
-      nanosec: 586880000
+      nanosec: 348960000
   contacts:
   - name: L1
     role: locator
-    static_normal_force_N: 1232.2015387227661
-    min_normal_force_N: 1197.390913158554
+    static_normal_force_N: 1232.201533083485
+    min_normal_force_N: 1165.7059772377786
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.2931614695239112e-05
+    slip_distance_m: 1.0119243797601332e-05
   - name: L2
     role: locator
-    static_normal_force_N: 1199.9030857868986
-    min_normal_force_N: 160.62477000629715
+    static_normal_force_N: 1199.9030680526587
+    min_normal_force_N: 122.10450769197298
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0009697090258946038
+    slip_distance_m: 0.001761767676694815
   - name: L3
     role: locator
-    static_normal_force_N: 1972.7554869438716
-    min_normal_force_N: 1568.7523341622887
+    static_normal_force_N: 1972.7554814349012
+    min_normal_force_N: 1571.5136648378993
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.3848576016313559e-05
+    slip_distance_m: 1.2234367104164738e-05
   - name: L4
     role: locator
-    static_normal_force_N: 623.5832548428067
-    min_normal_force_N: 623.5013860091966
+    static_normal_force_N: 623.5832637848175
+    min_normal_force_N: 623.5792448877118
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 7.350540550392337e-06
+    slip_distance_m: 7.5099216000781586e-06
   - name: L5
     role: locator
-    static_normal_force_N: 500.3370766883436
-    min_normal_force_N: 500.337076692267
+    static_normal_force_N: 500.33710743686277
+    min_normal_force_N: 500.33710744086216
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.394745455339491e-06
+    slip_distance_m: 1.920329324911269e-06
   - name: L6
     role: locator
-    static_normal_force_N: 621.5695037688807
-    min_normal_force_N: 621.5695037762297
+    static_normal_force_N: 621.5695165826568
+    min_normal_force_N: 620.8480302522352
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.3138579017810578e-05
+    slip_distance_m: 1.0498406932130994e-05
   - name: C1
     role: clamp
     static_normal_force_N: 3000.0
     min_normal_force_N: 3000.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.1785356520914606e-05
+    slip_distance_m: 1.662434840897884e-05
   - name: C2
     role: clamp
     static_normal_force_N: 3000.0
     min_normal_force_N: 3000.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 3.472918968706186e-06
+    slip_distance_m: 2.9467853812069637e-06
   - name: C3
     role: clamp
     static_normal_force_N: 3000.0
     min_normal_force_N: 3000.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.5089110570016665e-05
+    slip_distance_m: 1.3181387532376179e-05
   - name: C4
     role: clamp
     static_normal_force_N: 3000.0
     min_normal_force_N: 300.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.001743015848985103
+    slip_distance_m: 0.001560479356854082
+predictor:
+  mre_level: 4

@@ -2,7 +2,8 @@ schema: fixture-cell/synth/1
 scenario: liftoff
 description: 'Ch. 3 pass 1 at 0.15 mm/tooth, feed override to 0.5 mm/tooth at 0.6 s: L5 lifts off'
 bag: liftoff
-config: fixture_nodes/config/deng2006_ch3.yaml
+config: liftoff.config.yaml
+config_source: fixture_nodes/config/deng2006_ch3.yaml
 config_name: deng2006-ch3
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -94,12 +95,12 @@ noise:
   force_sigma_N: 21.586585354214627
   torque_sigma_N_m: 0.10165539113075267
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 0.6160254446466079
+  accel_sigma_m_s2: 0.6160254439019377
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - 0.6219398484141817
-  - -0.4070274207454845
-  - 0.08478549091828093
+  - 0.621939847662362
+  - -0.4070274202534574
+  - 0.08478549081578966
   tool_position: none
   clamp_state: none
 truth_model:
@@ -111,13 +112,14 @@ truth_model:
   internal_step_s: 1.0e-05
   slip_threshold_m: 2.0e-05
   natural_frequencies_Hz:
-  - 281.8389320618033
-  - 305.6939335586506
-  - 455.308493162679
-  - 508.21878133623017
-  - 549.7902070489971
-  - 567.3308087577178
+  - 281.8389318770584
+  - 305.6939336172449
+  - 455.30849310630657
+  - 508.21878208900574
+  - 549.7902059566701
+  - 567.3308084904758
   runout_m: 1.5e-05
+  workpiece_compliance: rigid part
 ground_truth:
   stable: false
   first_liftoff:
@@ -172,49 +174,51 @@ ground_truth:
   contacts:
   - name: L1
     role: locator
-    static_normal_force_N: 2267.1505014449117
-    min_normal_force_N: 2267.149559487079
+    static_normal_force_N: 2267.1505426696235
+    min_normal_force_N: 2267.1496007120068
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.3831530695318792e-05
+    slip_distance_m: 1.3831528743269542e-05
   - name: L2
     role: locator
-    static_normal_force_N: 2708.725708308527
-    min_normal_force_N: 2708.725708435197
-    max_friction_utilisation: 0.7150885114214774
-    slip_distance_m: 1.1651599831375358e-17
+    static_normal_force_N: 2708.7256385391165
+    min_normal_force_N: 2708.7256386662298
+    max_friction_utilisation: 0.7150884924768917
+    slip_distance_m: 1.1641091021080726e-17
   - name: L3
     role: locator
-    static_normal_force_N: 1614.7926743606097
-    min_normal_force_N: 1590.2506446495856
+    static_normal_force_N: 1614.7926536832397
+    min_normal_force_N: 1590.2506163457788
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 4.948262534837531e-05
+    slip_distance_m: 4.948262406232512e-05
   - name: L4
     role: locator
-    static_normal_force_N: 415.99351846023006
-    min_normal_force_N: 80.23162930006313
+    static_normal_force_N: 415.99348017036834
+    min_normal_force_N: 80.23163133207066
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.0009237221740002278
+    slip_distance_m: 0.0009237221317667086
   - name: L5
     role: locator
-    static_normal_force_N: 398.3914626238745
+    static_normal_force_N: 398.39151900317995
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8419834291567418e-05
+    slip_distance_m: 1.8419834689840697e-05
   - name: L6
     role: locator
-    static_normal_force_N: 399.08401844378636
+    static_normal_force_N: 399.08400076014436
     min_normal_force_N: 0.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 0.002573145482310663
+    slip_distance_m: 0.0025731458721191328
   - name: C1
     role: clamp
     static_normal_force_N: 7861.0
     min_normal_force_N: 7861.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 7.370227819304421e-05
+    slip_distance_m: 7.370227945208054e-05
   - name: C2
     role: clamp
     static_normal_force_N: 5527.0
     min_normal_force_N: 5527.0
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 3.631725148530812e-06
+    slip_distance_m: 3.631724696796669e-06
+predictor:
+  mre_level: 4

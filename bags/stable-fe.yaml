@@ -3,7 +3,8 @@ scenario: stable-fe
 description: the stable scenario with an elastic part (FE workpiece compliance in the truth; replayed
   with the predictor at MRE5), at 0.06 mm/tooth
 bag: stable-fe
-config: fixture_nodes/config/deng2006_ch6_layout1.yaml
+config: stable-fe.config.yaml
+config_source: fixture_nodes/config/deng2006_ch6_layout1.yaml
 config_name: deng2006-ch6-layout1
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -16,7 +17,7 @@ clamp_forces_N:
 clamp_force_ramp: null
 friction: 0.25
 operation:
-  path: slot
+  path: step
   pass_index: 1
   tool:
     id: carbide-em-25.4mm-3fl-30deg
@@ -45,7 +46,7 @@ operation:
   - -0.008980256121069154
   - 0.0025
   tool_tip_at_start_m:
-  - 0.0
+  - 0.15
   - 0.1644999999119995
   - 0.035
   lead_in_s: 0.05
@@ -94,12 +95,12 @@ noise:
   force_sigma_N: 4.9307432038484125
   torque_sigma_N_m: 0.024419124576007954
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 0.779656458114482
+  accel_sigma_m_s2: 0.7863189132528838
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - 0.25569888306042665
-  - 0.35478336202882593
-  - 0.31946416634133906
+  - 0.25788392535642646
+  - 0.35781511814239014
+  - 0.3221941067585883
   tool_position: none
   clamp_state: none
 truth_model:
@@ -128,62 +129,62 @@ ground_truth:
   - name: L1
     role: locator
     static_normal_force_N: 3168.761421666272
-    min_normal_force_N: 3168.528820965101
+    min_normal_force_N: 3157.682414782237
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.0974165244681177e-06
+    slip_distance_m: 2.064176148087455e-06
   - name: L2
     role: locator
     static_normal_force_N: 3104.6260174253825
-    min_normal_force_N: 3018.4463634120825
+    min_normal_force_N: 2989.3541949382716
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 4.830640205187892e-06
+    slip_distance_m: 4.488467184832114e-06
   - name: L3
     role: locator
     static_normal_force_N: 5093.449449172384
-    min_normal_force_N: 5093.437686146709
+    min_normal_force_N: 5093.436090256469
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.101334535544787e-06
+    slip_distance_m: 1.8695601599734997e-06
   - name: L4
     role: locator
     static_normal_force_N: 1671.1176799837838
-    min_normal_force_N: 1656.4920894169
+    min_normal_force_N: 1644.7017737254923
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8285086539807611e-06
+    slip_distance_m: 2.2424898720118727e-06
   - name: L5
     role: locator
     static_normal_force_N: 1347.0744140862928
-    min_normal_force_N: 1347.062021657194
+    min_normal_force_N: 1347.055115328509
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 8.426173206328529e-07
+    slip_distance_m: 5.810500433113135e-07
   - name: L6
     role: locator
     static_normal_force_N: 1680.7831667637963
-    min_normal_force_N: 1680.7725643608871
+    min_normal_force_N: 1680.7760920524054
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.344311200407622e-06
+    slip_distance_m: 1.037549605979798e-06
   - name: C1
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7765.2806588847525
+    min_normal_force_N: 7775.490276282238
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8873157032930832e-06
+    slip_distance_m: 2.0536552087098713e-06
   - name: C2
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7792.938370510138
+    min_normal_force_N: 7803.339137783104
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8310880008131353e-06
+    slip_distance_m: 2.0136555284511394e-06
   - name: C3
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7873.078859644527
+    min_normal_force_N: 7840.30380567204
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.3128382105959495e-06
+    slip_distance_m: 1.9822142249251673e-06
   - name: C4
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7892.537388234387
+    min_normal_force_N: 7875.130715138385
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 3.2471420660257266e-06
+    slip_distance_m: 2.9580722621337055e-06
 predictor:
   mre_level: 5

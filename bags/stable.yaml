@@ -1,8 +1,10 @@
 schema: fixture-cell/synth/1
 scenario: stable
-description: 'Ch. 6 layout 1 slot, mu 0.25, generous 8000 N clamps: nothing lifts off or slips'
+description: 'Ch. 6 layout 1, side milling of the +X edge (12.7 mm radial depth), mu 0.25, generous 8000
+  N clamps: nothing lifts off or slips'
 bag: stable
-config: fixture_nodes/config/deng2006_ch6_layout1.yaml
+config: stable.config.yaml
+config_source: fixture_nodes/config/deng2006_ch6_layout1.yaml
 config_name: deng2006-ch6-layout1
 seed: 0
 start_stamp_ns: 1700000000000000000
@@ -15,7 +17,7 @@ clamp_forces_N:
 clamp_force_ramp: null
 friction: 0.25
 operation:
-  path: slot
+  path: step
   pass_index: 1
   tool:
     id: carbide-em-25.4mm-3fl-30deg
@@ -44,7 +46,7 @@ operation:
   - -0.008980256121069154
   - 0.0025
   tool_tip_at_start_m:
-  - 0.0
+  - 0.15
   - 0.16769999985555423
   - 0.035
   lead_in_s: 0.05
@@ -93,12 +95,12 @@ noise:
   force_sigma_N: 8.996750206090363
   torque_sigma_N_m: 0.04140800054331836
   force_sigma_of_peak: 0.01
-  accel_sigma_m_s2: 0.6963966742118944
+  accel_sigma_m_s2: 0.6606680590997255
   accel_sigma_of_peak: 0.01
   accel_bias_m_s2:
-  - -0.5433021021231277
-  - -0.3081485865955473
-  - -0.5013003146292192
+  - -0.515428000457784
+  - -0.29233903055438615
+  - -0.475581113690665
   tool_position: none
   clamp_state: none
 truth_model:
@@ -110,13 +112,14 @@ truth_model:
   internal_step_s: 1.0e-05
   slip_threshold_m: 2.0e-05
   natural_frequencies_Hz:
-  - 1004.8651026858012
-  - 1015.0585685936538
-  - 1050.0811442123122
-  - 1296.5142183466394
-  - 1332.2796644396462
-  - 1404.4879316428687
+  - 1004.8651015380398
+  - 1015.0585680184172
+  - 1050.0811437405798
+  - 1296.5142181015558
+  - 1332.2796632834845
+  - 1404.4879329522544
   runout_m: 1.5e-05
+  workpiece_compliance: rigid part
 ground_truth:
   stable: true
   first_liftoff: null
@@ -125,61 +128,63 @@ ground_truth:
   contacts:
   - name: L1
     role: locator
-    static_normal_force_N: 3168.7614407169076
-    min_normal_force_N: 3159.888598651137
+    static_normal_force_N: 3168.761421666272
+    min_normal_force_N: 3155.61512041696
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.9749453242600215e-06
+    slip_distance_m: 2.832026787536321e-06
   - name: L2
     role: locator
-    static_normal_force_N: 3104.625931118658
-    min_normal_force_N: 3007.3916694223826
+    static_normal_force_N: 3104.6260174253825
+    min_normal_force_N: 2953.002130402402
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 5.593204909649436e-06
+    slip_distance_m: 5.383084919379451e-06
   - name: L3
     role: locator
-    static_normal_force_N: 5093.449402224355
-    min_normal_force_N: 5093.406353679516
+    static_normal_force_N: 5093.449449172384
+    min_normal_force_N: 5093.385014301496
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.64139123193606e-06
+    slip_distance_m: 2.340176894127848e-06
   - name: L4
     role: locator
-    static_normal_force_N: 1671.1177540111184
-    min_normal_force_N: 1645.0273268970086
+    static_normal_force_N: 1671.1176799837838
+    min_normal_force_N: 1624.9735262543045
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.561080133060639e-06
+    slip_distance_m: 2.134060602209365e-06
   - name: L5
     role: locator
-    static_normal_force_N: 1347.0743011348056
-    min_normal_force_N: 1347.0743011930908
-    max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 4.1705697603605654e-07
+    static_normal_force_N: 1347.0744140862928
+    min_normal_force_N: 1347.0744141445784
+    max_friction_utilisation: 1.0
+    slip_distance_m: 5.349828130685901e-07
   - name: L6
     role: locator
-    static_normal_force_N: 1680.783390134341
-    min_normal_force_N: 1680.783390232146
+    static_normal_force_N: 1680.7831667637963
+    min_normal_force_N: 1680.7831668616006
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8567817540113676e-06
+    slip_distance_m: 1.7075489064035484e-06
   - name: C1
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7611.982446239635
+    min_normal_force_N: 7620.80646077599
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.3748088346019945e-06
+    slip_distance_m: 2.31132870774186e-06
   - name: C2
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7690.432845556609
+    min_normal_force_N: 7697.244074272973
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 1.8546622972115047e-06
+    slip_distance_m: 1.9706136479052558e-06
   - name: C3
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7866.451423449304
+    min_normal_force_N: 7796.958752561205
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 2.8719790264175836e-06
+    slip_distance_m: 2.8305858041616073e-06
   - name: C4
     role: clamp
     static_normal_force_N: 8000.0
-    min_normal_force_N: 7868.0902872036595
+    min_normal_force_N: 7858.644608826757
     max_friction_utilisation: 1.0000000000000002
-    slip_distance_m: 3.969856261285537e-06
+    slip_distance_m: 3.788124307180842e-06
+predictor:
+  mre_level: 4

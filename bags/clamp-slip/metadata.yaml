@@ -9,11 +9,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 996000000
-    message_count: 461
+    message_count: 551
     path: clamp-slip.mcap
     starting_time:
       nanoseconds_since_epoch: 1700000000000000000
-  message_count: 461
+  message_count: 551
   relative_file_paths:
   - clamp-slip.mcap
   ros_distro: rosbags
@@ -113,7 +113,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/PointStamped
       type_description_hash: 
         RIHS01_4c0296af86e01e562e9e0405d138a01537247580076c58ea38d7923ac1045897
-  - message_count: 10
+  - message_count: 100
     topic_metadata:
       name: /cell/clamps/state
       offered_qos_profiles:

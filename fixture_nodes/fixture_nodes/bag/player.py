@@ -361,7 +361,8 @@ class BagPlayer(Node):
         return pubs + ([self._clock_pub] if self._clock_pub is not None else [])
 
     def wait_for_matches(self) -> bool:
-        """Wait until every publisher has ``wait_for_subscribers`` matched subscriptions.
+        """Wait until every publisher of a bag topic has ``wait_for_subscribers`` matched
+        subscriptions (/clock is not waited for: it may have no subscriber).
 
         Returns False on timeout or stop.
         """
@@ -371,7 +372,7 @@ class BagPlayer(Node):
         deadline = None if self.wait_timeout is None else time.monotonic() + self.wait_timeout
         shown = False
         while not self._stop.is_set():
-            short = [p.topic_name for p in self._all_publishers()
+            short = [p.topic_name for p in self._publishers_by_topic.values()
                      if p.get_subscription_count() < n]
             if not short:
                 if shown:

@@ -256,7 +256,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
             if done:
                 break
             now = time.monotonic()
-            if state != last:
+            if state != last or dyn.busy:       # an FE level being computed is progress
                 last, last_change = state, now
             if recorder.error:
                 raise ReplayError(recorder.error)

@@ -191,6 +191,11 @@ class DynamicsNode(CellNode):
                              f'({"parameter" if damping is not None else "fixture config"})',
                              log=False)
 
+    @property
+    def busy(self) -> bool:
+        """An FE computation (MRE5) is running: batches may wait for it."""
+        return self._fe_running
+
     def destroy_node(self) -> None:
         with self._lock:
             self._closing = True
