@@ -138,7 +138,14 @@ def test_replayed_bag_gives_the_schedule_mass_properties(ros_context, tmp_path, 
         masses = [m.mass for m in h.mass]
         assert np.all(np.diff(masses) <= 1e-12)             # material only goes away
         rows = [m.increment for m in h.mass]
-        assert np.all(np.diff(rows) > 0)                    # on change, never backwards
+        assert np.all(np.diff(rows) >= 0)                   # never backwards
+        # Stamped with the positions that reached them (data time), in order; a row again
+        # only as the heartbeat, at least 0.05 s of data time after the last message.
+        stamps = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                           for m in h.mass])
+        assert np.all(np.diff(stamps) > 0) and stamps[0] >= T0 * 1e-9
+        again = np.flatnonzero(np.diff(rows) == 0)
+        assert np.all(np.diff(stamps)[again] >= 0.05 - 1e-9)
         # The far position was reported and not used.
         assert any(s.level == DiagnosticStatus.WARN and 'from the path: not used' in s.message
                    for s in h.diag), {(s.level, s.message) for s in h.diag}

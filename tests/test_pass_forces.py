@@ -156,7 +156,8 @@ def test_coefficients_fitted_to_a_synthetic_bag(bag):
 
     from conftest import ROOT
     side = yaml.safe_load((ROOT / 'bags' / f'{bag}.yaml').read_text())
-    config = load_config(ROOT / side['config'])
+    from fixture_nodes.bag.sidecar import bag_config
+    config = load_config(bag_config(ROOT / 'bags' / bag))
     cond = MillingCondition.from_operation(
         config.operation, feed_direction=np.array(side['operation']['feed_direction']))
     record = read_recorded_force(ROOT / 'bags' / bag, config)

@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+from rosbags.rosbag2 import Reader
 
 from fixture_nodes.analysis.replay_check import check
 from fixture_nodes.cell.replay import find_sidecar, load_sidecar, replay
@@ -82,6 +83,7 @@ def test_validate_cli_pass_and_fail(tmp_path):
     import yaml
     bag = tmp_path / 'clamp-slip'
     shutil.copytree(BAGS / 'clamp-slip', bag)
+    shutil.copy(BAGS / 'clamp-slip.config.yaml', tmp_path)
     side = load_sidecar(find_sidecar(BAGS / 'clamp-slip'))
     side['ground_truth'] = {'stable': True, 'events': []}
     (tmp_path / 'clamp-slip.yaml').write_text(yaml.safe_dump(side))
@@ -114,8 +116,8 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     (3.27), every sample predicted, the fixture state equal to the library's MRE5 model,
     the prediction within 10 % of the measured RMS acceleration; at MRE4 (rigid part) the
     same bag is missed by far more."""
-    from fixture_msgs.msg import FixtureState
-    from fixture_nodes.cell.replay import _read_messages, resolve_config
+    from fixture_nodes.bag.io import fixture_typestore
+    from fixture_nodes.bag.sidecar import bag_config
     from fixture_nodes.model import compliance
     from fixture_nodes.model.config import load_config
     from fixture_nodes.model.mechanics.system import FixtureModel
@@ -126,8 +128,12 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     r = replay(bag, out_dir=tmp_path / 'out')
     assert r.samples_out == r.samples_in > 5000
     assert check(r, truth['ground_truth']) == []
-    states = _read_messages(tmp_path / 'out', '/cell/fixture/state', FixtureState)
-    cfg = load_config(resolve_config(truth['config'], sidecar.parent))
+    store = fixture_typestore()
+    with Reader(tmp_path / 'out') as reader:
+        conns = [c for c in reader.connections if c.topic == '/cell/fixture/state']
+        states = [store.deserialize_cdr(raw, c.msgtype)
+                  for c, _, raw in reader.messages(connections=conns)]
+    cfg = load_config(bag_config(bag))
     k_w = compliance.initial_compliance(cfg).stiffness[0]      # from the disk cache now
     first = states[0]
     rigid = FixtureModel(cfg, clamp_forces=first.clamp_force)

@@ -18,13 +18,14 @@ from fixture_nodes.model.mechanics import dynamics
 from fixture_nodes.model.mechanics.system import FixtureModel
 from fixture_nodes.model.truth import sampled_input, TruthModel, TruthSettings
 
-from conftest import CONFIG_DIR, ROOT
+from conftest import CONFIG_DIR
 
 CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 CH6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
 # Short windows that still show what each scenario is about [s].
 DURATIONS = {'ch3-first-pass': 0.2, 'ch3-last-pass': 0.2, 'liftoff': 0.7,
-             'clamp-slip': 0.6, 'stable': 0.4, 'stable-fe': 0.4}
+             'clamp-slip': 0.6, 'stable': 0.4, 'stable-fe': 0.4, 'stable-contract': 0.4,
+             'liftoff-contract': 0.7, 'clamp-drop': 0.6}
 TOPICS = {synth.TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
           synth.TOPIC_WRENCH: 'fixture_msgs/msg/WrenchBatch',
           synth.TOPIC_ACCEL: 'fixture_msgs/msg/AccelBatch',
@@ -148,6 +149,14 @@ def test_stable_has_no_event_and_the_others_name_theirs(generated):
     ramp = synth.SCENARIOS['clamp-slip'].clamp_ramp
     assert ramp.start < slip['first_slip']['time_s'] < ramp.end
     assert slip['first_liftoff'] is None
+    drop = generated['clamp-drop'][2]['ground_truth']
+    before = [e for e in drop['events'] if e['time_s'] < 0.5 - 1e-6]
+    assert before == [] and drop['first_slip']['contact'] == 'C4'
+    # The contract-only copies: the same measured data, a config with the contract's keys.
+    for name in ('stable', 'liftoff'):
+        base, copy = generated[name][0], generated[f'{name}-contract'][0]
+        np.testing.assert_array_equal(base.wrench, copy.wrench)
+        np.testing.assert_array_equal(base.accel, copy.accel)
 
 
 def test_a_scenario_whose_truth_disagrees_with_its_name_is_refused():
@@ -217,7 +226,7 @@ def test_sidecar_parses_and_names_the_events(generated, name):
     side = bag.parent / f'{bag.name}.yaml'
     data = yaml.safe_load(side.read_text())
     assert data['schema'] == 'fixture-cell/synth/1' and data['scenario'] == name
-    assert data['bag'] == bag.name and (ROOT / data['config']).is_file()
+    assert data['bag'] == bag.name and (bag.parent / data['config']).is_file()
     assert data['duration_s'] == DURATIONS[name] and data['seed'] == 3
     assert set(data['clamp_forces_N']) == {e.name for e in run.config.clamps}
     truth = data['truth_model']

@@ -14,9 +14,8 @@ import pathlib
 
 import numpy as np
 
-from fixture_nodes.bag import find_sidecar, load_sidecar, read_wrench
+from fixture_nodes.bag import bag_config, find_sidecar, load_sidecar, read_wrench
 from fixture_nodes.model import load_config, milling_forces, MillingCondition
-from fixture_nodes.resources import config_dir
 
 bag = pathlib.Path(__file__).resolve().parents[2] / 'bags' / 'ch3-first-pass'
 sidecar = load_sidecar(find_sidecar(bag))
@@ -30,7 +29,7 @@ assert frame == sidecar['frames']['wrench_batch']
 assert len(t) == round(rate * sidecar['duration_s'])
 
 # The cutting condition the bag was made with: the config's operation and the runout.
-config = load_config(config_dir() / pathlib.Path(sidecar['config']).name)
+config = load_config(bag_config(bag))
 op = sidecar['operation']
 condition = MillingCondition.from_operation(config.operation, runout=op['runout_m'],
                                             runout_angle=op['runout_angle_rad'])

@@ -15,12 +15,14 @@ from fixture_nodes.bag.scenarios import (
     Scenario,
 )
 from fixture_nodes.bag.sidecar import (
+    bag_config,
     find_sidecar,
     load_sidecar,
     resolve_config,
 )
 
 __all__ = [
+    'bag_config',
     'ClampRamp', 'find_sidecar', 'fixture_msgs_share', 'fixture_typestore',
     'interface_definitions', 'load_sidecar', 'PACKAGE', 'read_recorded_force', 'read_wrench',
     'resolve_config', 'Scenario',

@@ -24,6 +24,14 @@ def load_sidecar(path: pathlib.Path) -> dict:
     return data
 
 
+def bag_config(bag: pathlib.Path) -> pathlib.Path:
+    """The fixture config a bag's sidecar names (beside the sidecar, or bundled)."""
+    sidecar = find_sidecar(pathlib.Path(bag))
+    if sidecar is None:
+        raise FileNotFoundError(f'{bag}: no sidecar ({pathlib.Path(bag).name}.yaml)')
+    return resolve_config(load_sidecar(sidecar)['config'], sidecar.parent)
+
+
 def resolve_config(name: str, base: pathlib.Path) -> pathlib.Path:
     """A config path from a sidecar: as given, beside the sidecar, or a bundled config."""
     for candidate in (pathlib.Path(name), base / name, ROOT / name,

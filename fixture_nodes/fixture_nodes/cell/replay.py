@@ -31,7 +31,7 @@ from fixture_nodes.analysis.replay_check import (
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer
 from fixture_nodes.bag.recorder import Recorder
-from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar, resolve_config
+from fixture_nodes.bag.sidecar import bag_config, find_sidecar, load_sidecar
 from fixture_nodes.cell.offline import offline_outputs, run_offline
 from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
@@ -105,7 +105,7 @@ def replay_inputs(bag: str | pathlib.Path, config=None, mre_level: int | None = 
     if config is None:
         if sidecar is None:
             raise ReplayError(f'{bag}: no sidecar; give the fixture config')
-        config = resolve_config(load_sidecar(sidecar)['config'], sidecar.parent)
+        config = bag_config(bag)
     if mre_level is None and sidecar is not None:
         # A bag whose truth has an elastic part says so: replay it at MRE5.
         mre_level = (load_sidecar(sidecar).get('predictor') or {}).get('mre_level')

@@ -24,9 +24,10 @@ class GraphError(RuntimeError):
 
 
 def localhost_only() -> None:
-    """Discovery on this host only (ROS 2 Jazzy; the older variable for Humble)."""
+    """Discovery on this host only (ROS 2 Jazzy's ROS_AUTOMATIC_DISCOVERY_RANGE; the older
+    ROS_LOCALHOST_ONLY is deprecated there and overrides it, so it is removed)."""
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ['ROS_LOCALHOST_ONLY'] = '1'
+    os.environ.pop('ROS_LOCALHOST_ONLY', None)
 
 
 @contextlib.contextmanager
