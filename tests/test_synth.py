@@ -72,7 +72,8 @@ def test_every_scenario_writes_a_bag_with_the_input_topics(generated, name):
     assert counts == {synth.TOPIC_PATH: 1, synth.TOPIC_WRENCH: batches,
                       synth.TOPIC_ACCEL: batches,
                       synth.TOPIC_POSITION: int(round(duration * synth.POSITION_RATE)),
-                      synth.TOPIC_CLAMPS: int(round(duration * synth.CLAMP_RATE))}
+                      synth.TOPIC_CLAMPS: int(round(duration
+                                                    * synth.SCENARIOS[name].clamp_rate))}
     assert {t: e['count'] for t, e in data['topics'].items()} == counts
     assert synth._size(bag) < 5e6
     # Header stamps are the bag time; batches are stamped at their first sample.

@@ -175,7 +175,8 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
                 if topic == TOPICS['wrench_batch']:
                     out.rejected_samples += len(msg.force_x)
                 continue
-            feed(dyn.poll())
+            if dyn.pending >= 40:       # larger runs: fewer, longer numpy calls
+                feed(dyn.poll())
     finally:
         reader.close()
     feed(dyn.poll(flush=True))

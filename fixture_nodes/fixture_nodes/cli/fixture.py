@@ -39,15 +39,17 @@ def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
 def _static_json(model) -> dict:
     st = model.static
     contacts = []
-    for e, p, q, d, k, fu, yu in zip(model.config.elements, st.normal_force,
-                                     st.tangential_force, st.contact_deformation,
-                                     model.local_stiffness, st.friction_utilisation,
-                                     st.yield_utilisation, strict=True):
+    for e, p, q, d, k, fu, yu, pm in zip(model.config.elements, st.normal_force,
+                                         st.tangential_force, st.contact_deformation,
+                                         model.local_stiffness, st.friction_utilisation,
+                                         st.yield_utilisation, model.mean_pressure_ratio,
+                                         strict=True):
         contacts.append({
             'name': e.name, 'role': e.role, 'normal_force_N': float(p),
             'tangential_force_N': q.tolist(), 'deformation_m': d.tolist(),
             'stiffness_N_per_m': k.tolist(), 'friction_utilisation': float(fu),
-            'yield_utilisation': float(yu)})
+            'yield_utilisation': float(yu), 'mean_pressure_ratio': float(pm),
+            'peak_pressure_ratio': 1.5 * float(pm)})
     return {'residual_N': st.residual, 'relative_residual': st.relative_residual,
             'applied_load_N': st.applied_load, 'iterations': st.iterations,
             'complementary_energy_J': st.complementary_energy, 'contacts': contacts}

@@ -76,8 +76,12 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('--criterion', choices=['thesis', 'force'],
                    help='stability criterion form (default: config model.criterion)')
     p.add_argument('--damping-ratio', type=float, help='modal damping ratio (default: config)')
-    p.add_argument('--no-yield-limit', action='store_true',
-                   help='do not enforce the contact yield limit (eq. 3.18)')
+    limit = p.add_mutually_exclusive_group()
+    limit.add_argument('--yield-limit', action='store_true',
+                       help='enforce the contact yield limit P <= S_y pi a^2 (eq. 3.18; off '
+                       'by default: the thesis cannot have enforced it, docs/mechanics.md)')
+    limit.add_argument('--no-yield-limit', action='store_true',
+                       help='do not enforce it (the default unless the config says so)')
     g = p.add_argument_group('operation (defaults from the config operation section)')
     g.add_argument('--rpm', type=float, help='spindle speed [rev/min]')
     g.add_argument('--feed-per-tooth', type=float, metavar='M', help='[m]')
@@ -98,7 +102,8 @@ def model(args: argparse.Namespace, config: FixtureConfig) -> FixtureModel:
         clamps = floats(args.clamp_forces, len(config.clamps), '--clamp-forces')
     return FixtureModel(config, clamp_forces=clamps, friction=args.mu,
                         criterion=args.criterion, damping_ratio=args.damping_ratio,
-                        yield_limit=False if args.no_yield_limit else None)
+                        yield_limit=(True if getattr(args, 'yield_limit', False) else
+                                     False if args.no_yield_limit else None))
 
 
 def condition(args: argparse.Namespace, config: FixtureConfig) -> MillingCondition | None:

@@ -87,19 +87,27 @@ def static_solution(model) -> list[str]:
         '  contact frame: z = inward normal; deformations from eq. 3.10, stiffness eq. 3.27',
         f'  {"name":<6} {"P [N]":>9} {"Qx [N]":>9} {"Qy [N]":>9} {"|Q|/muP":>8} '
         f'{"dx [um]":>8} {"dy [um]":>8} {"dz [um]":>8} {"kx":>7} {"ky":>7} {"kz [N/um]":>9}'
-        f' {"p/S_y":>6}']
-    for e, p, q, d, k, fu, yu in zip(model.config.elements, st.normal_force,
-                                     st.tangential_force, st.contact_deformation,
-                                     model.local_stiffness, st.friction_utilisation,
-                                     st.yield_utilisation, strict=True):
+        f' {"pm/Sy":>6} {"p0/Sy":>6}']
+    mean, peak = model.mean_pressure_ratio, model.peak_pressure_ratio
+    for e, p, q, d, k, fu, pm, p0 in zip(model.config.elements, st.normal_force,
+                                         st.tangential_force, st.contact_deformation,
+                                         model.local_stiffness, st.friction_utilisation,
+                                         mean, peak, strict=True):
         lines.append(f'  {e.name:<6} {p:9.1f} {q[0]:9.1f} {q[1]:9.1f} {fu:8.3f} '
                      f'{d[0] * 1e6:8.2f} {d[1] * 1e6:8.2f} {d[2] * 1e6:8.2f} '
-                     f'{k[0] / 1e6:7.1f} {k[1] / 1e6:7.1f} {k[2] / 1e6:9.1f} {yu:6.2f}')
-    if not model.yield_limit:
-        worst = int(np.argmax(st.yield_utilisation))
-        lines.append(f'  note: yield limit (eq. 3.18) not enforced (model.yield_limit: false); '
-                     f'worst mean contact pressure P/(pi a^2) = '
-                     f'{st.yield_utilisation[worst]:.2f} S_y at {model.names[worst]}')
+                     f'{k[0] / 1e6:7.1f} {k[1] / 1e6:7.1f} {k[2] / 1e6:9.1f} {pm:6.2f} '
+                     f'{p0:6.2f}')
+    lines.append('  pm, p0: mean P/(pi a^2) and peak 1.5 P/(pi a^2) Hertz pressure over S_y; '
+                 'eq. 3.18 ' + ('enforced (pm <= 1)' if model.yield_limit else
+                                'not enforced (model.yield_limit: false, the default)'))
+    if np.any(np.isfinite(mean)):
+        worst = int(np.nanargmax(mean))
+        if mean[worst] > 3.0:
+            lines.append(f'  WARNING: {model.names[worst]}: pm = {mean[worst]:.2f} S_y > 3: '
+                         f'fully plastic indentation, outside the Hertz contact model')
+        elif mean[worst] > 1.1:
+            lines.append(f'  warning: {model.names[worst]}: pm = {mean[worst]:.2f} S_y > 1.1: '
+                         f'above first yield (Hertz is approximate there)')
     freqs = ', '.join(f'{f:.1f}' for f in model.natural_frequencies)
     lines.append(f'natural frequencies [Hz]: {freqs}')
     return lines

@@ -44,6 +44,7 @@ OK, WARN, ERROR = 0, 1, 2
 GAP_TOLERANCE = 0.25         # a batch this many periods early or late is out of sequence
 MAX_EXTRAPOLATION = 0.05     # [s] the tool tip is extrapolated at most this far
 STREAMS = ('tool_position', 'clamp_state', 'mass_properties')
+MAX_RUN = 4096               # samples integrated at once at most
 
 
 @dataclasses.dataclass(frozen=True)
@@ -197,7 +198,20 @@ class DynamicsStream:
         out, self._carry = self._carry, []
         while self._pending and not self.blocked and (
                 flush or self._ready(self._pending[0][2])):
-            self._process(heapq.heappop(self._pending)[2], out)
+            run = [heapq.heappop(self._pending)[2]]
+            # Consecutive ready batches are integrated in one go (fewer, larger numpy
+            # calls); each still gets its own output, with its own stamp.
+            size = len(run[0])
+            while self._pending and size < MAX_RUN:
+                nxt = self._pending[0][2]
+                last = run[-1]
+                if not (nxt.period == last.period and nxt.has_torque == last.has_torque
+                        and abs(nxt.stamp - last.next) <= GAP_TOLERANCE * last.period_ns
+                        and (flush or self._ready(nxt))):
+                    break
+                run.append(heapq.heappop(self._pending)[2])
+                size += len(nxt)
+            self._process(run, out)
         return out
 
     @property
@@ -217,19 +231,29 @@ class DynamicsStream:
                 return False
         return True
 
-    def _process(self, batch: Samples, out: list) -> None:
-        n, dt = len(batch), batch.period
-        stamps = batch.sample_stamps()
+    def _process(self, run: list[Samples], out: list) -> None:
+        """Integrate a run of contiguous batches (one or more) and output each batch."""
+        batch = run[0]
+        dt = batch.period
+        if len(run) == 1:
+            stamps, values = batch.sample_stamps(), batch.values
+        else:
+            stamps = np.concatenate([b.sample_stamps() for b in run])
+            values = np.vstack([b.values for b in run])
+        n = len(stamps)
+        end = run[-1].end
         first_interval = None
         if self._next is not None:
             gap = batch.stamp - self._next
             tol = GAP_TOLERANCE * batch.period_ns
             if gap < -tol:
                 self.rejected += 1
-                self.rejected_samples += n
+                self.rejected_samples += len(batch)
                 self._notice(WARN, 'wrench_rejected', f'wrench batch stamped '
                              f'{batch.stamp * 1e-9:.6f} s overlaps the previous one (expected '
                              f'{self._next * 1e-9:.6f} s): rejected')
+                if len(run) > 1:
+                    self._process(run[1:], out)
                 return
             if gap > tol:
                 if gap * 1e-9 > self.max_gap:
@@ -240,19 +264,19 @@ class DynamicsStream:
                 else:
                     first_interval = gap * 1e-9 + dt
         # Change points of the state inside the batch (after the last processed sample).
-        cuts = self._changes(self._processed, batch.end, stamps)
+        cuts = self._changes(self._processed, end, stamps)
         if self._state_stamp is None:   # a segment starts: its state is all known before it
             while cuts and cuts[0][0] == 0:
                 _, stamp, reason, applied = cuts.pop(0)
                 self._change(applied, stamp, reason, None)
             self._emit_state(batch.stamp, 'initial', out)
         points = self._machining_points(stamps)
-        force = batch.values[:, :3]
-        torque = batch.values[:, 3:6] if batch.has_torque else None
+        force = values[:, :3]
+        torque = values[:, 3:6] if batch.has_torque else None
         q, v, a = np.empty((n, 6)), np.empty((n, 6)), np.empty((n, 6))
         acc = np.empty((n, 3))
 
-        def run(i0: int, i1: int) -> None:
+        def integrate(i0: int, i1: int) -> None:
             model = self.model
             load = model.generalized_force(force[i0:i1],
                                            None if torque is None else torque[i0:i1],
@@ -264,18 +288,28 @@ class DynamicsStream:
                     self.accelerometer.position, model.mass_state.center_of_mass,
                     v[i0:i1], a[i0:i1])
 
-        i = 0
+        # Each batch's output follows the state changes before its last sample.
+        bounds = np.cumsum([0] + [len(b) for b in run])
+        state_at_end = []
+        i, k = 0, 0
         for index, stamp, reason, applied in cuts:
+            while k < len(run) and bounds[k + 1] <= index:
+                state_at_end.append(self._state_stamp)
+                k += 1
             if index > i:
-                run(i, index)
+                integrate(i, index)
                 i = index
             self._change(applied, stamp, reason, out)
         if i < n:
-            run(i, n)
+            integrate(i, n)
+        state_at_end += [self._state_stamp] * (len(run) - k)
         sensor = acc @ self.accelerometer.rotation if self.accelerometer is not None else None
         self._processed = int(stamps[-1])
-        self._next = batch.next
-        out.append(MotionOutput(batch.stamp, dt, q, v, a, sensor, self._state_stamp))
+        self._next = run[-1].next
+        states = iter(state_at_end)
+        for b, j0, j1 in zip(run, bounds[:-1], bounds[1:], strict=True):
+            out.append(MotionOutput(b.stamp, dt, q[j0:j1], v[j0:j1], a[j0:j1],
+                                    None if sensor is None else sensor[j0:j1], next(states)))
         self._forget(self._processed - 2 * 10 ** 9)
 
     def _integrator(self, dt: float, model: FixtureModel) -> dynamics.StreamingIntegrator:

@@ -91,20 +91,19 @@ class _Window:
         self.liftoff_time = np.zeros(n, dtype=np.int64)
         self.slip_time = np.zeros(n, dtype=np.int64)
 
-    def add(self, stamps: np.ndarray, liftoff: np.ndarray, slip: np.ndarray) -> None:
+    def merge(self, start: int, end: int, count: int, liftoff: np.ndarray,
+              liftoff_time: np.ndarray, slip: np.ndarray, slip_time: np.ndarray) -> None:
+        """Add the worst values of ``count`` more samples (``start`` .. ``end`` [ns])."""
         if self.samples == 0:
-            self.start = int(stamps[0])
-        self.end = int(stamps[-1])
-        self.samples += len(stamps)
-        cols = np.arange(liftoff.shape[1])
-        li, si = np.argmax(liftoff, axis=0), np.argmax(slip, axis=0)
-        lv, sv = liftoff[li, cols], slip[si, cols]
-        better = lv > self.liftoff
-        self.liftoff = np.where(better, lv, self.liftoff)
-        self.liftoff_time = np.where(better, stamps[li], self.liftoff_time)
-        better = sv > self.slip
-        self.slip = np.where(better, sv, self.slip)
-        self.slip_time = np.where(better, stamps[si], self.slip_time)
+            self.start = start
+        self.end = end
+        self.samples += count
+        better = liftoff > self.liftoff
+        self.liftoff = np.where(better, liftoff, self.liftoff)
+        self.liftoff_time = np.where(better, liftoff_time, self.liftoff_time)
+        better = slip > self.slip
+        self.slip = np.where(better, slip, self.slip)
+        self.slip_time = np.where(better, slip_time, self.slip_time)
 
     def result(self) -> MarginWindow:
         status = np.where(self.liftoff > 0, LIFTOFF, np.where(self.slip > 0, SLIP, STICK))
@@ -191,30 +190,46 @@ class StabilityStream:
 
     def _process(self, samples: Samples, out: list) -> None:
         stamps = samples.sample_stamps()
+        n_samples = len(stamps)
         if self._next is not None and samples.stamp - self._next > samples.period_ns * 0.25 \
                 and self._current is not None:
             out.append(self._close())       # a gap ends the window
         half = int(round(samples.period_ns / 2))
         index = (stamps + half) // self.window
         q = samples.values
-        # Runs of one window and one state.
-        breaks = set(np.flatnonzero(np.diff(index)) + 1)
-        for s, _ in self.states.between(int(stamps[0]), int(stamps[-1])):
-            breaks.add(int(np.searchsorted(stamps, s, side='left')))
-        bounds = [0] + sorted(b for b in breaks if 0 < b < len(stamps)) + [len(stamps)]
+        # The criteria values of every sample, by the state in force at its stamp.
+        liftoff = np.full((n_samples, self.n), -np.inf)
+        slip = np.full((n_samples, self.n), -np.inf)
+        cuts = {int(np.searchsorted(stamps, s, side='left'))
+                for s, _ in self.states.between(int(stamps[0]), int(stamps[-1]))}
+        bounds = [0] + sorted(c for c in cuts if 0 < c < n_samples) + [n_samples]
         for i0, i1 in zip(bounds[:-1], bounds[1:], strict=True):
-            k = int(index[i0])
-            if self._current is not None and self._current.index != k:
-                out.append(self._close())
-            if self._current is None:
-                self._current = _Window(k, self.n)
             criteria = self._criteria_at(int(stamps[i0]))
             if criteria is None:
                 self._notice(WARN, 'no_state', 'motion samples before any fixture state: '
                              'not evaluated')
                 continue
-            liftoff, slip = criteria.values(q[i0:i1])
-            self._current.add(stamps[i0:i1], liftoff, slip)
+            liftoff[i0:i1], slip[i0:i1] = criteria.values(q[i0:i1])
+        # The worst value and its first sample in every run of one window (reduceat).
+        starts = np.flatnonzero(np.r_[True, index[1:] != index[:-1]])
+        counts = np.diff(np.r_[starts, n_samples])
+        rows = np.arange(n_samples)[:, None]
+        worst_l = np.maximum.reduceat(liftoff, starts, axis=0)
+        worst_s = np.maximum.reduceat(slip, starts, axis=0)
+        at_l = np.minimum.reduceat(np.where(liftoff == np.repeat(worst_l, counts, axis=0),
+                                            rows, n_samples), starts, axis=0)
+        at_s = np.minimum.reduceat(np.where(slip == np.repeat(worst_s, counts, axis=0),
+                                            rows, n_samples), starts, axis=0)
+        at_l, at_s = np.minimum(at_l, n_samples - 1), np.minimum(at_s, n_samples - 1)
+        for w, k in enumerate(starts):
+            key = int(index[k])
+            if self._current is not None and self._current.index != key:
+                out.append(self._close())
+            if self._current is None:
+                self._current = _Window(key, self.n)
+            self._current.merge(int(stamps[k]), int(stamps[k + counts[w] - 1]),
+                                int(counts[w]), worst_l[w], stamps[at_l[w]], worst_s[w],
+                                stamps[at_s[w]])
         self._next = samples.next
         # The window is complete when the next sample would belong to the next one.
         if self._current is not None and (samples.next + half) // self.window != \
