@@ -188,3 +188,4 @@ ground_truth:
     slip_distance_m: 2.9580722621337055e-06
 predictor:
   mre_level: 5
+  fe_refine_size: 0.0008333333333333334

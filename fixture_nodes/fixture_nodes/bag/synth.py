@@ -554,7 +554,8 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
         'ground_truth': {'stable': truth.stable, **first, 'events': events,
                          'contacts': contacts},
         # How to replay it: the predictor level that models what the truth contains.
-        'predictor': {'mre_level': 5 if sc.workpiece_compliance else 4},
+        'predictor': ({'mre_level': 5, 'fe_refine_size': TRUTH_FE.refine_size}
+                      if sc.workpiece_compliance else {'mre_level': 4}),
     }
 
 

@@ -34,6 +34,7 @@ from fixture_nodes.bag.recorder import Recorder
 from fixture_nodes.bag.sidecar import bag_config, find_sidecar, load_sidecar
 from fixture_nodes.cell.offline import offline_outputs, run_offline
 from fixture_nodes.cell.suite import Cell, MONITORING
+from fixture_nodes.model import compliance
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.stream.inputs import stamp_ns
 from fixture_nodes.resources import default_params
@@ -98,18 +99,21 @@ def bag_inputs(bag: pathlib.Path) -> BagInputs:
 
 
 def replay_inputs(bag: str | pathlib.Path, config=None, mre_level: int | None = None):
-    """(bag path, config path, mre level) of a replay: the config and the level from the
-    bag's sidecar unless given."""
+    """(bag path, config path, mre level, FE refinement [m] or None) of a replay: the
+    config and the predictor settings from the bag's sidecar unless given."""
     bag = pathlib.Path(bag)
     sidecar = find_sidecar(bag)
     if config is None:
         if sidecar is None:
             raise ReplayError(f'{bag}: no sidecar; give the fixture config')
         config = bag_config(bag)
-    if mre_level is None and sidecar is not None:
-        # A bag whose truth has an elastic part says so: replay it at MRE5.
-        mre_level = (load_sidecar(sidecar).get('predictor') or {}).get('mre_level')
-    return bag, pathlib.Path(config), mre_level
+    predictor = (load_sidecar(sidecar).get('predictor') or {}) if sidecar else {}
+    if mre_level is None:
+        # A bag whose truth has an elastic part says so: replay it at MRE5, with the FE
+        # discretisation of the truth.
+        mre_level = predictor.get('mre_level')
+    refine = predictor.get('fe_refine_size') if mre_level == 5 else None
+    return bag, pathlib.Path(config), mre_level, refine
 
 
 def expected_streams(topics, geometry: bool) -> tuple[str, ...]:
@@ -140,7 +144,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     own topics too, so measured and predicted line up in one file). Raises ReplayError
     with the reason in one line when the nodes cannot start or stop giving outputs for
     ``stall`` [s]. ``keep`` returns the ReplayOutputs in ``result.outputs``."""
-    bag, config, mre_level = replay_inputs(bag, config, mre_level)
+    bag, config, mre_level, refine = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
     info = bag_inputs(bag)
     if WRENCH not in info.topics:
@@ -158,6 +162,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
         overrides['stability']['criterion'] = criterion
     if mre_level is not None:
         overrides['dynamics']['mre_level'] = int(mre_level)
+    if refine:
+        overrides['dynamics']['fe_refine_size'] = float(refine)
     scratch = None
     if out_dir is None:
         scratch = tempfile.TemporaryDirectory(prefix='fixture-replay-')
@@ -327,13 +333,15 @@ def replay_offline(bag: str | pathlib.Path, config=None, criterion: str | None =
                    mre_level: int | None = None, keep: bool = False) -> ReplayResult:
     """The same as :func:`replay`, through the stream cores directly (no ROS): at least
     100x real time; the outputs equal the ROS replay's."""
-    bag, config, mre_level = replay_inputs(bag, config, mre_level)
+    bag, config, mre_level, refine = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
     info = bag_inputs(bag)
     if WRENCH not in info.topics or info.batches == 0:
         raise ReplayError(f'{bag}: no {WRENCH} messages: nothing to predict from')
     out = run_offline(bag, cfg, criterion=criterion,
-                      mre_level=4 if mre_level is None else int(mre_level))
+                      mre_level=4 if mre_level is None else int(mre_level),
+                      fe_options=compliance.FEOptions(patch_radius=0.005,
+                                                      refine_size=refine or None))
     outputs = offline_outputs(out)
     result = summarise(bag, cfg, outputs, info.measured, info.samples, info.duration,
                        info.first, out.wall_time, None, rejected_samples=out.rejected_samples)

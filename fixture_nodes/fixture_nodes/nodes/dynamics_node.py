@@ -121,6 +121,9 @@ class DynamicsNode(CellNode):
         self.fe_mesh_size = declare(self, 'fe_mesh_size', 0.0, 'MRE5: largest FE element '
                                     '[m]; 0: an eighth of the smallest part edge',
                                     low=0.0, high=1.0, read_only=True)
+        self.fe_refine_size = declare(self, 'fe_refine_size', 0.0, 'MRE5: FE element size '
+                                      '[m] on the contact patches; 0: a quarter of the patch '
+                                      'radius', low=0.0, high=0.1, read_only=True)
         self.core: DynamicsStream | None = None
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
         self._lock = threading.Lock()
@@ -317,6 +320,7 @@ class DynamicsNode(CellNode):
 
     def _fe_options(self) -> compliance.FEOptions:
         return compliance.FEOptions(mesh_size=self.fe_mesh_size or None,
+                                    refine_size=self.fe_refine_size or None,
                                     patch_radius=self.fe_patch_radius)
 
     def _initial_compliance(self) -> bool:
