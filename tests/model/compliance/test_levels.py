@@ -14,7 +14,7 @@ from fixture_nodes.model.config import load_config, Material
 from fixture_nodes.model.machining import geometry, toolpath
 from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
-CONFIG = pathlib.Path(__file__).parent.parent / 'fixture_nodes' / 'config'
+CONFIG = pathlib.Path(__file__).parents[3] / 'fixture_nodes' / 'config'
 ALUMINIUM = Material('al', 70.0e9, 0.33)
 
 
