@@ -1,4 +1,10 @@
-"""Shared fixtures. rclpy tests run in-process, each with a private Context."""
+"""Shared fixtures. rclpy tests run in-process, each with a private Context.
+
+The test directories mirror the package (tests/model/mechanics/ holds the tests of
+fixture_nodes.model.mechanics, ...). Each has an __init__.py, so that test modules of the
+same name in different directories do not collide; tests/ itself is not a package and is on
+sys.path, so that every test module imports this conftest, msgsamples and lightcut by name.
+"""
 
 import os
 import pathlib
@@ -39,3 +45,16 @@ def ros_node(ros_context):
     finally:
         executor.shutdown()
         node.destroy_node()
+
+
+@pytest.fixture
+def light_config(tmp_path):
+    """The Chapter 3 fixture with a 0.1 mm/tooth cut, which clamps within range can hold
+    (the clamp planner's node and CLI tests)."""
+    from fixture_nodes.model.config import load_config
+    text = (CONFIG_DIR / 'deng2006_ch3.yaml').read_text()
+    text = text.replace('feed_per_tooth: 6.0e-4', 'feed_per_tooth: 1.0e-4')
+    path = tmp_path / 'light.yaml'
+    path.write_text(text)
+    assert load_config(path).operation.feed_per_tooth == 1e-4
+    return path

@@ -1,5 +1,5 @@
-"""The bag player and the recorder: replay to subscribers, record and read back, bad bags,
-playback rate, unknown types, QoS and clean stops on SIGINT."""
+"""The bag player: replay to subscribers, bad bags, playback rate, unknown types, QoS and a
+clean stop on SIGINT."""
 
 import os
 import pathlib
@@ -9,10 +9,7 @@ import sys
 import threading
 import time
 
-from mcap.reader import make_reader
-from mcap_ros2.decoder import DecoderFactory
 import pytest
-import rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from rosbags.interfaces import (
@@ -23,12 +20,12 @@ from rosbags.interfaces import (
     QosReliability,
     QosTime,
 )
-from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer, player_qos
-from fixture_nodes.bag.recorder import record_main, Recorder
 
+from conftest import ROOT
 from msgsamples import message_class, plain, sample
 
 T0 = 1_700_000_000_000_000_000   # [ns] bag start time
@@ -45,6 +42,7 @@ LATCHED = Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TR
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED_SUB = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+BAGS = ROOT / 'bags'
 
 
 def write_bag(path: pathlib.Path, topics: dict[str, str], n: int, span: float,
@@ -168,77 +166,6 @@ def test_qos_from_yaml_offers():
     assert player_qos('/x', 'not: [valid').durability == DurabilityPolicy.VOLATILE
 
 
-def test_recorder_writes_what_was_published(ros_node, tmp_path):
-    node, executor = ros_node
-    out = tmp_path / 'rec'
-    names = {'/rec/wrench_batch': 'fixture_msgs/msg/WrenchBatch',
-             '/rec/accel_batch': 'fixture_msgs/msg/AccelBatch',
-             '/rec/tool_path': 'fixture_msgs/msg/ToolPath',
-             '/rec/position': 'geometry_msgs/msg/PointStamped',
-             '/rec/clamps': 'fixture_msgs/msg/ClampState'}
-    pubs = {t: node.create_publisher(message_class(m), t,
-                                     LATCHED_SUB if t == '/rec/tool_path' else RELIABLE)
-            for t, m in names.items()}
-    sent: dict[str, list] = {t: [] for t in names}
-    # Published before the recorder exists: only transient-local durability brings it in.
-    latched = sample(names['/rec/tool_path'], seed=7)
-    pubs['/rec/tool_path'].publish(latched)
-    sent['/rec/tool_path'].append(plain(latched))
-    before = time.time_ns()
-    recorder = Recorder(out, list(names), context=node.context, discovery_period=0.1)
-    recorder.start()
-    try:
-        assert spin_until(executor, lambda: all(p.get_subscription_count() >= 1
-                                                for p in pubs.values()), 20.0)
-        for k in range(5):
-            for i, (topic, msgtype) in enumerate(names.items()):
-                if topic == '/rec/tool_path' and k:
-                    continue
-                msg = sample(msgtype, seed=100 * i + k + 1)
-                if topic != '/rec/tool_path':
-                    pubs[topic].publish(msg)
-                    sent[topic].append(plain(msg))
-        expected = {t: len(v) for t, v in sent.items()}
-        assert spin_until(executor, lambda: recorder.counts == expected, 20.0), recorder.counts
-    finally:
-        counts = recorder.stop()
-    after = time.time_ns()
-    assert counts == expected
-    assert recorder.stop() == counts   # idempotent
-    assert '/rec/position' in recorder.summary()
-    assert (out / 'metadata.yaml').is_file()
-
-    store = fixture_typestore()
-    got: dict[str, list] = {t: [] for t in names}
-    with Reader(out) as reader:
-        for conn in reader.connections:
-            assert conn.msgtype == names[conn.topic]
-            durability = conn.ext.offered_qos_profiles[0].durability
-            assert (durability == QosDurability.TRANSIENT_LOCAL) == (conn.topic ==
-                                                                     '/rec/tool_path')
-        for conn, stamp, raw in reader.messages():
-            assert before - 10**9 <= stamp <= after   # receive time as log time
-            got[conn.topic].append(plain(store.deserialize_cdr(raw, conn.msgtype)))
-    assert got == sent
-
-    decoded: dict[str, list] = {t: [] for t in names}
-    with recorder.bag_file.open('rb') as f:
-        reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        for schema, channel, _, msg in reader.iter_decoded_messages():
-            assert schema.name == names[channel.topic]
-            decoded[channel.topic].append(plain(msg))
-    assert decoded == sent
-
-
-def test_recorder_refuses_an_existing_output(tmp_path, capsys):
-    out = tmp_path / 'exists'
-    out.mkdir()
-    assert record_main(['-o', str(out), '--topics', '/x', '--quiet']) == 1
-    err = capsys.readouterr().err
-    assert str(out) in err and 'exists' in err and len(err.strip().splitlines()) == 1
-    assert record_main(['-o', str(tmp_path / 'new')]) == 2   # --topics or --all required
-
-
 @pytest.mark.parametrize('target', ['dir', 'file', 'missing'])
 def test_truncated_or_missing_bag_is_one_line_error(tmp_path, target):
     bag = tmp_path / 'cut'
@@ -337,36 +264,6 @@ def test_player_stops_cleanly_on_sigint(tmp_path):
     assert 'interrupted' in out and 'played' in out
 
 
-def test_recorder_closes_the_bag_on_sigint(ros_node, tmp_path):
-    node, executor = ros_node
-    out = tmp_path / 'sig'
-    pub = node.create_publisher(message_class('geometry_msgs/msg/PointStamped'), '/sig/p',
-                                RELIABLE)
-    proc = subprocess.Popen(
-        [sys.executable, '-m', 'fixture_nodes.bag.recorder', '-o', str(out), '--topics', '/sig/p',
-         '--discovery-period', '0.1'],
-        env=dict(os.environ), text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    try:
-        assert spin_until(executor, lambda: pub.get_subscription_count() >= 1, 30.0)
-        msgs = [sample('geometry_msgs/msg/PointStamped', seed=k) for k in range(5)]
-        for msg in msgs:
-            pub.publish(msg)
-        assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=10))
-        time.sleep(0.5)   # let the recorder's executor run the callbacks
-        proc.send_signal(signal.SIGINT)
-        stdout, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-    assert proc.returncode == 0, err
-    assert 'Traceback' not in err
-    assert '/sig/p' in stdout and 'recorded 5 messages' in stdout
-    store = fixture_typestore()
-    with Reader(out) as reader:
-        got = [plain(store.deserialize_cdr(raw, c.msgtype)) for c, _, raw in reader.messages()]
-    assert got == [plain(m) for m in msgs]
-
-
 def test_sqlite3_bag_plays(ros_context, tmp_path):
     bag = tmp_path / 'sq'
     write_bag(bag, {'/cell/clamps/state': TOPICS['/cell/clamps/state']}, n=4, span=0.01,
@@ -377,3 +274,20 @@ def test_sqlite3_bag_plays(ros_context, tmp_path):
     finally:
         player.close()
 
+
+def test_truncated_bag_plays_up_to_the_damage(tmp_path):
+    # Cut the two-chunk Chapter 3 bag at 3/4: the first chunk is whole and is played.
+    src = BAGS / 'ch3-first-pass' / 'ch3-first-pass.mcap'
+    data = src.read_bytes()
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[:len(data) * 3 // 4])
+    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag.player', str(cut),
+                           '--as-fast-as-possible', '--quiet'], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 1
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(cut) in lines[0], proc.stderr
+    import re
+    match = re.search(r'playing the (\d+) messages before the damage .* after bag time '
+                      r'([\d.]+) s', lines[0])
+    assert match and int(match.group(1)) > 100 and float(match.group(2)) > 0.5

@@ -1,4 +1,5 @@
-"""Synthetic bags: the truth model and `fixture-cell synth` (fixture_nodes.bag.synth)."""
+"""Synthetic bags (fixture_nodes.bag.synth): the bags, their sidecars, and `fixture-cell
+synth`."""
 
 import dataclasses
 
@@ -11,16 +12,10 @@ import yaml
 
 from fixture_nodes.bag import synth
 from fixture_nodes.bag.io import fixture_typestore
-from fixture_nodes.model.config import load_config
-from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.model.mechanics import dynamics
-from fixture_nodes.model.mechanics.system import FixtureModel
-from fixture_nodes.model.truth import sampled_input, TruthModel, TruthSettings
 
-from conftest import CONFIG_DIR, ROOT
+from conftest import ROOT
 
-CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
-CH6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
 # Short windows that still show what each scenario is about [s].
 DURATIONS = {'ch3-first-pass': 0.2, 'ch3-last-pass': 0.2, 'liftoff': 0.7,
              'clamp-slip': 0.6, 'stable': 0.4, 'stable-fe': 0.4}
@@ -54,9 +49,6 @@ def read_bag(bag):
 
 def stamp_ns(msg):
     return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-
-
-# --- (a) bags -------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize('name', sorted(synth.SCENARIOS))
@@ -128,9 +120,6 @@ def test_sensor_streams_are_the_truth_plus_the_stated_noise(generated):
     assert_allclose(clamps, [[7861.0, 5527.0]] * len(clamps))
 
 
-# --- (b) the scenarios do what their names say ------------------------------------------
-
-
 def test_stable_has_no_event_and_the_others_name_theirs(generated):
     stable = generated['stable'][2]['ground_truth']
     assert stable['stable'] is True and stable['events'] == []
@@ -153,61 +142,6 @@ def test_a_scenario_whose_truth_disagrees_with_its_name_is_refused():
     wrong = dataclasses.replace(synth.SCENARIOS['ch3-first-pass'], expect=('stable', None))
     with pytest.raises(synth.SynthError, match='expected no lift-off or slip.*L5 liftoff'):
         synth.run_scenario(wrong, 0.2)
-
-
-# --- (c) rest and (d) the linear limit ---------------------------------------------------
-
-
-@pytest.mark.parametrize('clamp_model', ['hydraulic', 'spring'])
-@pytest.mark.parametrize('path', [CH3, CH6])
-def test_truth_at_rest_stays_at_the_static_equilibrium(path, clamp_model):
-    model = TruthModel(load_config(path), settings=TruthSettings(clamp_model=clamp_model))
-    result = model.simulate(1e-4, 201)
-    static = model.static
-    scale = static.normal_force.max()
-    assert np.abs(result.normal_force - static.normal_force).max() <= 1e-6 * scale
-    assert np.abs(result.tangential_force - static.tangential_force).max() <= 1e-6 * scale
-    assert np.abs(result.motion).max() < 1e-12
-    assert result.events == [] and np.abs(result.slip_distance).max() < 1e-12
-
-
-def _small_cut(config, dt, n, peak=20.0):
-    cond = MillingCondition.from_operation(config.operation)     # no runout
-    force, torque = milling_forces(cond, np.arange(n) * dt)
-    scale = peak / np.abs(force).max()
-    return force * scale, torque * scale, config.operation.machining_point
-
-
-def test_truth_agrees_with_the_linear_predictor_for_a_small_force():
-    # Same damping, no runout, friction high enough that no static contact is on its cone
-    # and spring clamps (the predictor's [K] has their normal stiffness): only the contact
-    # nonlinearity is left, which a 20 N force barely excites.
-    config = load_config(CH3)
-    dt, n, mu, zeta = 1e-4, 1001, 5.0, 0.04
-    force, torque, point = _small_cut(config, dt, n)
-    predictor = FixtureModel(config, friction=mu, damping_ratio=zeta)
-    q_lin = predictor.integrator(dt).step(predictor.generalized_force(force, torque, point))[0]
-    truth = TruthModel(config, friction=mu,
-                       settings=TruthSettings(damping_ratio=zeta, clamp_model='spring'))
-    assert_allclose(truth.natural_frequencies, predictor.natural_frequencies, rtol=1e-9)
-    result = truth.simulate(dt, n, sampled_input(dt, force, torque, point))
-    assert result.events == []
-    error = np.abs(result.motion - q_lin).max(axis=0) / np.abs(q_lin).max(axis=0)
-    assert error.max() < 0.02, error
-    # Hydraulic clamps are not the predictor's springs: much softer, visibly different...
-    hydraulic = TruthModel(config, friction=mu, settings=TruthSettings(damping_ratio=zeta))
-    q_h = hydraulic.simulate(dt, n, sampled_input(dt, force, torque, point)).motion
-    assert (np.abs(q_h - q_lin).max(axis=0) / np.abs(q_lin).max(axis=0)).max() > 0.1
-    # ...but the same as the linear model without the clamps' normal stiffness.
-    integ = dynamics.StreamingIntegrator(dt)
-    integ.set_system(hydraulic.mass_matrix, hydraulic.damping_matrix,
-                     hydraulic.stiffness_matrix)
-    q_hl = integ.step(dynamics.generalized_force(force, torque, point,
-                                                 hydraulic.mass_state.center_of_mass))[0]
-    assert (np.abs(q_h - q_hl).max(axis=0) / np.abs(q_hl).max(axis=0)).max() < 0.02
-
-
-# --- (e) sidecar and CLI ----------------------------------------------------------------
 
 
 @pytest.mark.parametrize('name', sorted(synth.SCENARIOS))

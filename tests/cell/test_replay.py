@@ -1,9 +1,6 @@
 """The committed synthetic bags replayed through the real nodes over rclpy, checked against
 their sidecars' ground truth (fixture_nodes.cell.replay, `fixture-cell validate`)."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -70,43 +67,6 @@ def test_stable_run_never_flagged(results):
     assert check(r, truth_of(BAGS / 'stable')) == []
 
 
-def test_validate_cli_pass_and_fail(tmp_path):
-    ok = subprocess.run([sys.executable, '-m', 'fixture_nodes.cli', 'validate',
-                         str(BAGS / 'clamp-slip')], capture_output=True, text=True, timeout=300)
-    assert ok.returncode == 0, ok.stdout[-2000:] + ok.stderr[-2000:]
-    assert 'PASS clamp-slip' in ok.stdout
-    # The same bag against a sidecar claiming a stable run must fail.
-    import shutil
-
-    import yaml
-    bag = tmp_path / 'clamp-slip'
-    shutil.copytree(BAGS / 'clamp-slip', bag)
-    side = load_sidecar(find_sidecar(BAGS / 'clamp-slip'))
-    side['ground_truth'] = {'stable': True, 'events': []}
-    (tmp_path / 'clamp-slip.yaml').write_text(yaml.safe_dump(side))
-    bad = subprocess.run([sys.executable, '-m', 'fixture_nodes.cli', 'validate', str(bag)],
-                         capture_output=True, text=True, timeout=300)
-    assert bad.returncode == 1 and 'FAIL clamp-slip: stable scenario flagged' in bad.stdout
-
-
-def test_truncated_bag_plays_up_to_the_damage(tmp_path):
-    # Cut the two-chunk Chapter 3 bag at 3/4: the first chunk is whole and is played.
-    src = BAGS / 'ch3-first-pass' / 'ch3-first-pass.mcap'
-    data = src.read_bytes()
-    cut = tmp_path / 'cut.mcap'
-    cut.write_bytes(data[:len(data) * 3 // 4])
-    proc = subprocess.run([sys.executable, '-m', 'fixture_nodes.bag.player', str(cut),
-                           '--as-fast-as-possible', '--quiet'], capture_output=True,
-                          text=True, timeout=120)
-    assert proc.returncode == 1
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and str(cut) in lines[0], proc.stderr
-    import re
-    match = re.search(r'playing the (\d+) messages before the damage .* after bag time '
-                      r'([\d.]+) s', lines[0])
-    assert match and int(match.group(1)) > 100 and float(match.group(2)) > 0.5
-
-
 def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     """MRE5 through the nodes, on the bag whose truth has an elastic part (its sidecar asks
     for MRE5): the FE compliance of the part at start-up, in series with the contacts
@@ -137,14 +97,3 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     rigid_run = replay(bag, mre_level=4)
     miss = np.abs(rigid_run.rms_predicted / rigid_run.rms_measured - 1.0)
     assert miss.min() > 0.3
-
-
-def test_mre_table_on_a_recorded_bag(capsys):
-    """`fixture-cell mre --bag`: Table 5.5 on recorded data, one replay per level."""
-    import json
-
-    from fixture_nodes.cli import main
-    assert main(['mre', '--bag', str(BAGS / 'stable-fe'), '--json']) == 0
-    err = np.abs(np.array(json.loads(capsys.readouterr().out)['error_percent']))
-    assert err.shape == (6, 3)
-    assert np.all(err[5] < 10.0) and np.all(err[4] > 30.0)

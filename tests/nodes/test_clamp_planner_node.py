@@ -1,6 +1,7 @@
-"""clamp_planner_node end to end over rclpy: setpoints for the next pass published while
-the tool is still on the current one, cutting coefficients fitted to the forces measured
-on the pass cut and used for the next pass, and a pass planned on recorded forces."""
+"""clamp_planner_node over rclpy: the RecommendClamps service; setpoints for the next pass
+published while the tool is still on the current one, cutting coefficients fitted to the
+forces measured on the pass cut and used for the next pass, and a pass planned on
+recorded forces."""
 
 import dataclasses
 import threading
@@ -12,38 +13,110 @@ import pytest
 import rclpy
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
-from rclpy.serialization import serialize_message
-from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, WrenchBatch
 from fixture_msgs.srv import RecommendClamps
-from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.io import read_recorded_force as read_recorded
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining.milling import CuttingCoefficients as Coefficients
-from fixture_nodes.model.machining.milling import milling_forces, MillingCondition, PRESETS
+from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.model.machining.toolpath import step_milling
 from fixture_nodes.nodes.clamp_planner_node import ClampPlannerNode
 from fixture_nodes.ros import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
 
-from conftest import CONFIG_DIR
-
-RATE, BATCH = 10_000.0, 100
-# A softer cut than the preset (the light Ch. 3 cut at the preset is near the clamps' limit).
-TRUTH = Coefficients(*(PRESETS['al7075_t6_carbide'].as_array()
-                       * np.array([0.8, 0.9, 0.8, 1.2, 0.8, 1.5])))
+from lightcut import BATCH, library_plan, RATE, TRUTH, write_wrench_bag
 
 
 @pytest.fixture
-def light_config(tmp_path):
-    # The Chapter 3 fixture with a 0.1 mm/tooth cut, which clamps within range can hold.
-    text = (CONFIG_DIR / 'deng2006_ch3.yaml').read_text()
-    text = text.replace('feed_per_tooth: 6.0e-4', 'feed_per_tooth: 1.0e-4')
-    path = tmp_path / 'light.yaml'
-    path.write_text(text)
-    return path
+def service(ros_context, light_config):
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(light_config))])
+    client_node = rclpy.create_node('client', context=ros_context)
+    client = client_node.create_client(RecommendClamps, '/cell/clamps/recommend')
+    executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
+    executor.add_node(node)
+    executor.add_node(client_node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    assert client.wait_for_service(timeout_sec=20)
+    yield client, light_config
+    executor.shutdown()
+    thread.join(timeout=5)
+    node.destroy_node()
+    client_node.destroy_node()
+
+
+def call(client, **fields):
+    future = client.call_async(RecommendClamps.Request(**fields))
+    deadline = time.monotonic() + 120
+    while not future.done() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert future.done(), 'no response'
+    return future.result()
+
+
+def test_service_returns_the_library_forces(service):
+    client, path = service
+    response = call(client, pass_index=[1], lower_bound=[1000.0, 1000.0],
+                    upper_bound=[10000.0, 10000.0])
+    assert response.success, response.message
+    (sp,) = response.setpoints
+    config = load_config(path)
+    load = pass_load(config, MillingCondition.from_operation(config.operation), 1)
+    plan = optimize_clamps(ClampProblem(config, load, np.full(2, 1000.0),
+                                        np.full(2, 10000.0), damping_ratio=0.04), 'ray')
+    assert list(sp.clamp_name) == ['C1', 'C2']
+    np.testing.assert_allclose(sp.force, plan.forces, rtol=1e-9)
+    assert sp.feasible and sp.liftoff_margin <= 0 and sp.slip_margin <= 0
+    assert sp.pass_index == 1
+
+
+def test_requests_the_planner_cannot_honour(service):
+    client, _ = service
+    beyond = call(client, pass_index=[1], upper_bound=[20000.0, 10000.0])
+    assert not beyond.success and 'above its rated force' in beyond.message
+    unknown = call(client, pass_index=[7])
+    assert not unknown.success and 'pass 7' in unknown.message
+    wrong = call(client, pass_index=[1], lower_bound=[1000.0])
+    assert not wrong.success and 'lower_bound has 1 values for 2 clamps' in wrong.message
+    impossible = call(client, pass_index=[1], upper_bound=[1500.0, 1500.0])
+    assert not impossible.success and 'no stable forces' in impossible.message
+    assert not impossible.setpoints
+
+
+def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, light_config):
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso')])
+    peer = rclpy.create_node('peer', context=ros_context)
+    seen = []
+    peer.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.append(
+        (time.monotonic(), [s.name for s in m.status])), 10)
+    client = peer.create_client(RecommendClamps, '/cell/clamps/recommend')
+    executor = SingleThreadedExecutor(context=ros_context)   # as in the Cell
+    executor.add_node(node)
+    executor.add_node(peer)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        assert client.wait_for_service(timeout_sec=20)
+        t0 = time.monotonic()
+        response = call(client, pass_index=[1], lower_bound=[1000.0, 1000.0],
+                        upper_bound=[10000.0, 10000.0])
+        t1 = time.monotonic()
+        assert response.success, response.message
+        # The PSO search takes seconds; the planner's 1 Hz diagnostics went on meanwhile.
+        during = [t for t, names in seen if t0 < t < t1 and any('clamp planning' in n
+                                                                 for n in names)]
+        assert t1 - t0 > 2.0 and len(during) >= int(t1 - t0) - 1
+    finally:
+        executor.shutdown()
+        thread.join(timeout=5)
+        node.destroy_node()
+        peer.destroy_node()
 
 
 def _start(ros_context, parameters):
@@ -69,14 +142,6 @@ def _wait(predicate, timeout=180.0, what=''):
     while not predicate():
         assert time.monotonic() < deadline, f'timed out waiting for {what}'
         time.sleep(0.02)
-
-
-def _plan(config, condition, pass_index, schedule=None, record=None):
-    lo = np.array([e.force_range[0] for e in config.clamps])
-    hi = np.array([e.force_range[1] for e in config.clamps])
-    load = pass_load(config, condition, pass_index, schedule if pass_index > 1 else None,
-                     record=record)
-    return optimize_clamps(ClampProblem(config, load, lo, hi, damping_ratio=0.04), 'ray')
 
 
 def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
@@ -118,7 +183,7 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
         assert set(on_pass) == {1}          # no position of pass 2 was ever sent
         schedule = geo.build_schedule(config, path, increment=1.0)
         early = [s for s in setpoints if s.pass_index == 2][-1]
-        preset_plan = _plan(config, condition, 2, schedule)
+        preset_plan = library_plan(config, condition, 2, schedule)
         np.testing.assert_allclose(early.force, preset_plan.forces, rtol=1e-9)
         assert early.feasible
 
@@ -153,7 +218,7 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
               what='pass 2 re-planned with the fitted coefficients')
         late = [s for s in setpoints if s.pass_index == 2][-1]
         fitted_condition = dataclasses.replace(condition, coefficients=Coefficients(*fitted))
-        fitted_plan = _plan(config, fitted_condition, 2, schedule)
+        fitted_plan = library_plan(config, fitted_condition, 2, schedule)
         np.testing.assert_allclose(late.force, fitted_plan.forces, rtol=1e-9)
         # The measured cut is about 20 % softer than the preset: the clamps may hold less.
         assert np.linalg.norm(late.force) < 0.9 * np.linalg.norm(early.force)
@@ -161,30 +226,11 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
         _stop(node, peer, executor, thread)
 
 
-def _write_wrench_bag(bag, config, condition, seconds=0.3):
-    store = fixture_typestore()
-    n = int(seconds * RATE)
-    t = np.arange(n) / RATE
-    force, torque = milling_forces(dataclasses.replace(condition, coefficients=TRUTH), t)
-    with Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
-        conn = writer.add_connection('/cell/dynamometer/wrench_batch',
-                                     'fixture_msgs/msg/WrenchBatch', typestore=store)
-        for k in range(0, n, BATCH):
-            f, g = force[k:k + BATCH], torque[k:k + BATCH]
-            msg = WrenchBatch(sample_period=1.0 / RATE, force_x=f[:, 0].tolist(),
-                              force_y=f[:, 1].tolist(), force_z=f[:, 2].tolist(),
-                              torque_x=g[:, 0].tolist(), torque_y=g[:, 1].tolist(),
-                              torque_z=g[:, 2].tolist())
-            msg.header.frame_id = config.sensors['dynamometer'].frame_id
-            msg.header.stamp = seconds_to_stamp(100.0 + t[k])
-            writer.write(conn, int((100.0 + t[k]) * 1e9), serialize_message(msg))
-
-
 def test_pass_planned_on_recorded_forces(ros_context, light_config, tmp_path):
     config = load_config(light_config)
     condition = MillingCondition.from_operation(config.operation)
     bag = tmp_path / 'recorded'
-    _write_wrench_bag(bag, config, condition)
+    write_wrench_bag(bag, config, condition)
     node, peer, executor, thread = _start(ros_context, [
         Parameter('fixture_config', value=str(light_config)),
         Parameter('recorded_bag', value=str(bag)), Parameter('recorded_pass', value=1)])
@@ -195,25 +241,9 @@ def test_pass_planned_on_recorded_forces(ros_context, light_config, tmp_path):
         _wait(future.done, what='the service')
         response = future.result()
         assert response.success, response.message
-        recorded = _plan(config, condition, 1, record=read_recorded(bag, config))
+        recorded = library_plan(config, condition, 1, record=read_recorded(bag, config))
         np.testing.assert_allclose(response.setpoints[0].force, recorded.forces, rtol=1e-9)
-        model = _plan(config, condition, 1)
+        model = library_plan(config, condition, 1)
         assert np.linalg.norm(recorded.forces) < 0.9 * np.linalg.norm(model.forces)
     finally:
         _stop(node, peer, executor, thread)
-
-
-def test_cli_plans_a_pass_on_recorded_forces(light_config, tmp_path, capsys):
-    import json
-
-    from fixture_nodes.cli import main
-    config = load_config(light_config)
-    condition = MillingCondition.from_operation(config.operation)
-    bag = tmp_path / 'recorded'
-    _write_wrench_bag(bag, config, condition)
-    assert main(['clamps', str(light_config), '--passes', 'first', '--method', 'ray',
-                 '--damping-ratio', '0.04', '--recorded-bag', str(bag), '--json']) == 0
-    (row,) = json.loads(capsys.readouterr().out)['plans']
-    assert row['part'].startswith('recorded forces of')
-    recorded = _plan(config, condition, 1, record=read_recorded(bag, config))
-    np.testing.assert_allclose(list(row['forces_N'].values()), recorded.forces, rtol=1e-9)

@@ -1,115 +1,25 @@
-"""The live node suite in-process: dynamics, stability and accelerometer monitor nodes
-against the model library, and their handling of bad input."""
+"""dynamics_node in the live suite: motion and margins equal to the library, bad input
+rejected with its reason, clamp changes, tool positions, gaps and restarts."""
 
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 import rclpy
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from fixture_msgs.msg import (
-    AccelBatch,
-    AccelComparison,
     ClampState,
-    ContactMargins,
     FixtureState,
-    WorkpieceMotionBatch,
-    WrenchBatch,
 )
 from fixture_nodes.cell.suite import Cell
 from fixture_nodes.model.config import load_config
-from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.machining.milling import MillingCondition
 from fixture_nodes.model.mechanics.system import FixtureModel
 from fixture_nodes.ros import LATCHED, seconds_to_stamp
 
-from conftest import CONFIG_DIR
-
-CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
-DT = 1e-4
-BATCH = 100
-T0 = 1000.0
-DEEP = QoSProfile(depth=10000, history=HistoryPolicy.KEEP_LAST,
-                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-DEEP_LATCHED = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-class Probe:
-    """Publishes inputs and collects every output of the suite."""
-
-    def __init__(self, context):
-        self.node = rclpy.create_node('probe', context=context)
-        self.motion, self.accel, self.margins, self.states, self.diag, self.compare = \
-            [], [], [], [], [], []
-        n = self.node
-        n.create_subscription(WorkpieceMotionBatch, '/cell/workpiece/motion_batch',
-                              self.motion.append, DEEP)
-        n.create_subscription(AccelBatch, '/cell/accelerometer/predicted_batch',
-                              self.accel.append, DEEP)
-        n.create_subscription(ContactMargins, '/cell/contacts/margins', self.margins.append,
-                              DEEP)
-        n.create_subscription(FixtureState, '/cell/fixture/state', self.states.append,
-                              DEEP_LATCHED)
-        n.create_subscription(DiagnosticArray, '/diagnostics',
-                              lambda m: self.diag.extend(m.status), DEEP)
-        n.create_subscription(AccelComparison, '/cell/accelerometer/comparison',
-                              self.compare.append, DEEP)
-        self.wrench = n.create_publisher(WrenchBatch, '/cell/dynamometer/wrench_batch', DEEP)
-        self.clamps = n.create_publisher(ClampState, '/cell/clamps/state', DEEP)
-        self.measured = n.create_publisher(AccelBatch, '/cell/accelerometer/accel_batch', DEEP)
-
-    def messages(self, level=None):
-        return [s.message for s in self.diag if level is None or s.level == level]
-
-
-def wait(predicate, timeout=20.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.01)
-    return False
-
-
-def wrench_batches(config, n_batches, scale=1.0, frame='dynamometer'):
-    cond = MillingCondition.from_operation(config.operation)
-    t = np.arange(n_batches * BATCH) * DT
-    force, _ = milling_forces(cond, t)
-    force = force * scale
-    out = []
-    for k in range(n_batches):
-        msg = WrenchBatch(sample_period=DT)
-        msg.header.frame_id = frame
-        msg.header.stamp = seconds_to_stamp(T0 + k * BATCH * DT)
-        f = force[k * BATCH:(k + 1) * BATCH]
-        msg.force_x, msg.force_y, msg.force_z = (f[:, j].tolist() for j in range(3))
-        out.append(msg)
-    return out, force
-
-
-@pytest.fixture
-def suite(ros_context):
-    cell = Cell(str(CH3), ('dynamics', 'stability', 'accel_monitor'), context=ros_context)
-    probe = Probe(ros_context)
-    cell.executor.add_node(probe.node)
-    cell.start()
-    assert wait(lambda: probe.states), 'no FixtureState'
-    dyn = cell.node('dynamics_node')
-    # Every link of the graph matched before anything is sent (volatile topics).
-    assert wait(lambda: probe.wrench.get_subscription_count() >= 1
-                and dyn.motion_pub.get_subscription_count() >= 2
-                and dyn.accel_pub.get_subscription_count() >= 2
-                and cell.node('stability_node').pub.get_subscription_count() >= 1
-                and probe.measured.get_subscription_count() >= 1)
-    # The stability node drops motion before it has the (latched) fixture state: the probe
-    # having it does not mean the stability node has it yet.
-    assert wait(lambda: cell.node('stability_node').criteria is not None)
-    yield cell, probe
-    cell.stop()
-    probe.node.destroy_node()
+from .probe import BATCH, CH3, DEEP, DT, Probe, T0, wait, wrench_batches
 
 
 def test_motion_and_margins_equal_the_library(suite):
@@ -137,23 +47,6 @@ def test_motion_and_margins_equal_the_library(suite):
     assert probe.motion[5].header.stamp == batches[5].header.stamp
     assert probe.accel[5].header.frame_id == 'accelerometer'
     assert len(probe.accel[5].accel_x) == BATCH
-
-
-def test_instability_is_an_error_naming_contact_and_time(suite):
-    cell, probe = suite
-    config = load_config(CH3)
-    batches, _ = wrench_batches(config, 6, scale=8.0)
-    for msg in batches:
-        probe.wrench.publish(msg)
-    assert wait(lambda: len(probe.margins) == 6)
-    assert not all(m.stable for m in probe.margins)
-    errors = probe.messages(DiagnosticStatus.ERROR)
-    assert wait(lambda: any(m.startswith('UNSTABLE: ') for m in
-                            probe.messages(DiagnosticStatus.ERROR)))
-    text = next(m for m in probe.messages(DiagnosticStatus.ERROR) if m.startswith('UNSTABLE'))
-    assert (' at L' in text or ' at C' in text) and '(since t = 1000.' in text
-    assert ('lift-off' in text) or ('macro-slip' in text)
-    del errors
 
 
 def _bad_batch(config, case):
@@ -201,42 +94,6 @@ def test_bad_batch_is_rejected_with_its_reason_and_the_stream_goes_on(suite, cas
                         for m in probe.motion])
     assert_allclose(q_node, q_lib, rtol=0, atol=1e-12 * np.abs(q_lib).max())
     assert cell.node('dynamics_node').context.ok()
-
-
-def test_stability_window_of_several_batches(ros_context):
-    """window_batches = 3: one ContactMargins per three motion batches, the worst values over
-    their 300 samples; a window of 0 batches is refused by the on-set validation."""
-    from rclpy.parameter import Parameter
-    config = load_config(CH3)
-    cell = Cell(str(CH3), ('dynamics', 'stability'), context=ros_context,
-                overrides={'stability': {'window_batches': 3}})
-    probe = Probe(ros_context)
-    cell.executor.add_node(probe.node)
-    cell.start()
-    try:
-        stab = cell.node('stability_node')
-        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
-                    and stab.pub.get_subscription_count() >= 1 and stab.criteria is not None)
-        batches, force = wrench_batches(config, 7)
-        for msg in batches:
-            probe.wrench.publish(msg)
-        assert wait(lambda: len(probe.motion) == 7 and len(probe.margins) == 2)
-        time.sleep(0.2)
-        assert len(probe.margins) == 2                 # batch 6 waits for two more
-        model = FixtureModel(config)
-        q = model.integrator(DT).step(
-            model.generalized_force(force, None, config.operation.machining_point))[0]
-        for k, m in enumerate(probe.margins):
-            lib = model.criteria().evaluate(q[300 * k:300 * (k + 1)])
-            assert_allclose(m.liftoff, lib.liftoff, rtol=1e-9)
-            assert_allclose(m.slip, lib.slip, rtol=1e-9)
-            assert m.window_start == batches[3 * k].header.stamp
-            assert m.header.stamp == seconds_to_stamp(T0 + (300 * k + 299) * DT)
-        result = stab.set_parameters([Parameter('window_batches', value=0)])[0]
-        assert not result.successful and stab.window_batches == 3
-    finally:
-        cell.stop()
-        probe.node.destroy_node()
 
 
 def test_clamp_change_resolves_without_stalling(suite):
@@ -360,39 +217,6 @@ def test_hold_for_solve_applies_a_clamp_change_from_its_stamp(ros_context):
         probe.node.destroy_node()
 
 
-def test_accel_monitor_pairs_by_stamp(suite):
-    cell, probe = suite
-    config = load_config(CH3)
-    batches, _ = wrench_batches(config, 8)
-    for msg in batches:
-        probe.wrench.publish(msg)
-    assert wait(lambda: len(probe.accel) == 8)
-    # The "measured" signal is the prediction itself, sent in batches of a different
-    # size and offset: the comparison must pair samples by time and find no error.
-    pred = np.vstack([np.column_stack((a.accel_x, a.accel_y, a.accel_z))
-                      for a in probe.accel])
-    for start in range(30, len(pred) - 70, 70):
-        m = AccelBatch(sample_period=DT)
-        m.header.frame_id = 'accelerometer'
-        m.header.stamp = seconds_to_stamp(T0 + start * DT)
-        m.accel_x, m.accel_y, m.accel_z = (pred[start:start + 70, j].tolist() for j in range(3))
-        probe.measured.publish(m)
-    assert wait(lambda: probe.compare and probe.compare[-1].samples >= 600)
-    last = probe.compare[-1]
-    assert max(last.relative_error) < 1e-12
-    assert_allclose(last.rms_measured, last.rms_predicted, rtol=1e-12)
-    # A wrong measured signal raises a WARN.
-    m = AccelBatch(sample_period=DT)
-    m.header.frame_id = 'accelerometer'
-    m.header.stamp = seconds_to_stamp(T0 + 800 * DT)       # the time of the next batch
-    m.accel_x = m.accel_y = m.accel_z = [-(10.0 ** 4)] * 100
-    probe.measured.publish(m)
-    probe.wrench.publish(wrench_batches(config, 9)[0][8])
-    assert wait(lambda: any('differs from the measured' in s
-                            for s in probe.messages(DiagnosticStatus.WARN))), (
-        probe.compare[-1], len(probe.accel))
-
-
 def test_latched_state_reaches_late_joiners(ros_context):
     cell = Cell(str(CH3), ('dynamics',), context=ros_context).start()
     try:
@@ -474,25 +298,3 @@ def test_restarted_dynamics_node_resumes_with_the_next_batch(ros_context):
         assert [m.header.stamp for m in probe.motion] == [b.header.stamp for b in batches]
     finally:
         probe.node.destroy_node()
-
-
-@pytest.mark.parametrize('module, cls', [('dynamics_node', 'DynamicsNode'),
-                                         ('stability_node', 'StabilityNode'),
-                                         ('geometry_node', 'GeometryNode'),
-                                         ('accel_monitor_node', 'AccelMonitorNode')])
-def test_node_without_config_stays_up_and_says_why(ros_context, tmp_path, module, cls):
-    import importlib
-
-    from rclpy.parameter import Parameter
-    node_cls = getattr(importlib.import_module(f'fixture_nodes.nodes.{module}'), cls)
-    node = node_cls(context=ros_context)
-    assert node.diagnostics.level == DiagnosticStatus.ERROR
-    assert 'fixture_config' in node.diagnostics.message
-    node.destroy_node()
-    bad = tmp_path / 'bad.yaml'
-    bad.write_text('name: x\n')
-    node = node_cls(context=ros_context,
-                    parameter_overrides=[Parameter('fixture_config', value=str(bad))])
-    assert node.diagnostics.level == DiagnosticStatus.ERROR
-    assert 'missing value' in node.diagnostics.message
-    node.destroy_node()

@@ -5,24 +5,8 @@ import numpy as np
 import pytest
 
 from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, PassLoad
-from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining.milling import MillingCondition
 from fixture_nodes.model.mechanics.system import MassState
-
-from conftest import CONFIG_DIR
-
-CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
-
-
-@pytest.fixture(scope='module')
-def problem():
-    # Chapter 3 fixture, a lighter cut (0.1 mm/tooth) that some forces within the range hold.
-    config = load_config(CH3)
-    cond = MillingCondition.from_operation(config.operation, feed_per_tooth=1e-4)
-    load = PassLoad.from_condition(1, MassState.initial(config), cond,
-                                   config.operation.machining_point)
-    return ClampProblem(config, load, np.full(2, 1000.0), np.full(2, 10000.0),
-                        damping_ratio=0.04)
 
 
 @pytest.fixture(scope='module')
@@ -50,13 +34,6 @@ def test_two_clamp_case_matches_a_dense_grid(problem, plans):
     spacing = grid[1] - grid[0]
     assert plans['ray'].objective <= best + 1e-6
     assert plans['ray'].objective >= best - np.sqrt(2) * spacing
-
-
-def test_bounds_beyond_the_rating_are_refused(problem):
-    with pytest.raises(ValueError, match='above its rated force'):
-        ClampProblem(problem.config, problem.load, np.full(2, 1000.0), np.full(2, 2e4))
-    with pytest.raises(ValueError, match='0 <= lower <= upper'):
-        ClampProblem(problem.config, problem.load, np.full(2, 5000.0), np.full(2, 4000.0))
 
 
 def test_an_impossible_pass_is_reported_with_the_limiting_contact(problem):

@@ -1,13 +1,13 @@
-"""Forces for a coming pass (issue 6, item 2): cutting coefficients fitted to measured
-forces of unknown tooth phase, and loads from recorded forces."""
+"""Cutting coefficients fitted to measured forces: with the tooth phase known, and of
+unknown tooth phase (no spindle encoder) on synthetic segments and the committed bags."""
 
 import dataclasses
+import math
 
 import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 
-from fixture_nodes.model.clamping import ClampProblem, pass_load, PassLoad, RecordedForce
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining.coefficient_fit import (
     estimate_tooth_shift,
@@ -21,9 +21,6 @@ from fixture_nodes.model.machining.milling import (
     MillingCondition,
     PRESETS,
 )
-from fixture_nodes.model.mechanics.system import MassState
-
-from conftest import CONFIG_DIR
 
 RATE = 10_000.0      # [Hz] dynamometer
 # Coefficients other than the preset, so that a fit that returned the preset would fail.
@@ -31,10 +28,25 @@ TRUTH = CuttingCoefficients(*(PRESETS['al7075_t6_carbide'].as_array()
                               * np.array([1.3, 0.8, 1.1, 1.5, 0.7, 2.0])))
 
 
-@pytest.fixture(scope='module')
-def ch7():
-    config = load_config(CONFIG_DIR / 'deng2006_ch7.yaml')
-    return config, MillingCondition.from_operation(config.operation)
+def _tool(helix=0.0, flutes=4):
+    from fixture_nodes.model.config import Tool
+    return Tool('t', 0.0254, 0.05, 0.0, flutes, helix)
+
+
+def test_cutting_coefficients_fitted_from_noisy_forces():
+    from fixture_nodes.model.machining.coefficient_fit import fit_coefficients
+    from fixture_nodes.model.machining.milling import PRESETS
+    truth = PRESETS['al7075_t6_carbide']
+    cond = MillingCondition(_tool(math.radians(30)), 300.0, 1e-4, 0.0127, 0.004, 'down',
+                            np.array([1.0, 0, 0]), coefficients=truth)
+    t = np.arange(4000) * cond.tooth_period * 8 / 4000
+    force, _ = milling_forces(cond, t)
+    noisy = force + np.random.default_rng(0).normal(scale=0.01 * np.abs(force).max(),
+                                                    size=force.shape)
+    fitted, residual = fit_coefficients(cond, t, noisy)
+    assert_allclose(fitted.as_array()[:3], truth.as_array()[:3], rtol=0.02)
+    assert_allclose(fitted.as_array()[3:5], truth.as_array()[3:5], rtol=0.1)
+    assert residual < 0.05
 
 
 def _segments(condition, truth, count=12, samples=100, noise=0.01, seed=0, speed=1.001,
@@ -105,44 +117,6 @@ def test_fit_refuses_what_it_cannot_use(ch7):
     bad = ForceSegment(cond, np.arange(5) / RATE, np.zeros((5, 3)), 2)
     with pytest.raises(ValueError, match='pass 2'):
         fit_measured_forces([bad])
-
-
-def test_recorded_load_matches_the_model_it_recorded(ch7):
-    config, cond = ch7
-    model_load = pass_load(config, cond, 1)
-    # A record: 700 samples in air, then the mechanistic force at the model's sample period.
-    dt = model_load.dt
-    n, n_air = model_load.force.shape[0], 700
-    t = np.arange(n_air + 4 * n) * dt
-    force, torque = milling_forces(cond, t - n_air * dt, slices=8)
-    force[:n_air], torque[:n_air] = 0.0, 0.0
-    load = pass_load(config, cond, 1, record=RecordedForce(t, force, torque))
-    assert load.dt == pytest.approx(dt) and load.force.shape == model_load.force.shape
-    starts = [i for i in range(len(t) - n + 1)
-              if np.array_equal(force[i:i + n], load.force)
-              and np.array_equal(torque[i:i + n], load.torque)]
-    assert starts and starts[0] >= n_air           # the window is in the cut, not in air
-    assert_allclose(load.machining_point, model_load.machining_point)
-    lo, hi = np.full(3, 1000.0), np.full(3, 6000.0)
-    forces = [6000.0, 6000.0, 6000.0]
-    a = ClampProblem(config, model_load, lo, hi, damping_ratio=0.04).evaluate(forces)
-    b = ClampProblem(config, load, lo, hi, damping_ratio=0.04).evaluate(forces)
-    # Same cut, another tooth phase at the window start (the response starts from rest).
-    assert b.slip == pytest.approx(a.slip, rel=0.1)
-    assert b.limiting == a.limiting
-
-
-def test_recorded_load_refuses_short_or_gapped_records(ch7):
-    config, cond = ch7
-    mass = MassState.initial(config)
-    t = np.arange(50) / RATE
-    with pytest.raises(ValueError, match='shorter than 4 revolutions'):
-        PassLoad.from_record(1, mass, RecordedForce(t, np.ones((50, 3))),
-                             config.operation.machining_point, cond.spindle_speed)
-    gapped = np.concatenate((t, 1.0 + t))
-    with pytest.raises(ValueError, match='not uniformly sampled'):
-        PassLoad.from_record(1, mass, RecordedForce(gapped, np.ones((100, 3))),
-                             config.operation.machining_point, cond.spindle_speed)
 
 
 @pytest.mark.parametrize('bag', ['ch3-first-pass', 'ch3-last-pass'])

@@ -6,23 +6,13 @@ import numpy as np
 from numpy.testing import assert_allclose
 import pytest
 
-from fixture_nodes.model.config import load_config, Tool
 from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining import toolpath as tp
-from fixture_nodes.model.machining.solids import _circle_count, GeometryError
-from fixture_nodes.model.machining.tracking import ScheduleTracker
+from fixture_nodes.model.machining.solids import _circle_count
 from fixture_nodes.model.mechanics.dynamics import box_inertia
 
-from conftest import CONFIG_DIR
-
-CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 RHO = 2700.0
 REL = 1e-9
-
-
-@pytest.fixture(scope='module')
-def ch3():
-    return load_config(CH3)
 
 
 def box_moments(lo, hi):
@@ -111,22 +101,6 @@ def test_pocket_volume_and_cg_closed_form(ch3):
     assert_allclose(schedule.center_of_mass[-1], expect_cg, atol=REL * 0.3)
 
 
-def test_ball_end_sweep_against_capsule():
-    # A ball-end mill (hemisphere + shank) moved horizontally by L sweeps
-    # V_tool + L x (half disc + rectangle), within the facet tolerance times its surface.
-    r, lf, length, tol = 0.005, 0.02, 0.03, 2e-5
-    tool = Tool('ball', 2 * r, lf, r, 2, 0.0)
-    pts = geo.tool_points(tool, tol)
-    sweep = geo.tool_sweep(pts, np.zeros(3), np.array([length, 0, 0]))
-    v_tool = 2 / 3 * math.pi * r ** 3 + math.pi * r * r * (lf - r)
-    exact = v_tool + length * (math.pi * r * r / 2 + 2 * r * (lf - r))
-    area = sweep.surface_area()
-    assert abs(sweep.volume() - exact) <= area * tol
-    assert sweep.volume() < exact                     # inscribed polygons: from inside
-    # The tip of the ball is at the tool position (lowest point of the sweep).
-    assert np.asarray(sweep.bounding_box())[2] == pytest.approx(0.0, abs=1e-12)
-
-
 def test_chapter3_operation_removes_about_43_percent(ch3):
     path = tp.step_milling(ch3, 0.254, 0.150, 0.0127, 0.005)
     assert int(path.pass_index.max()) == 600
@@ -155,26 +129,6 @@ def test_mass_rate_is_density_times_removal_rate(ch3):
     assert np.all(m[:, 0] < 0.15)
 
 
-def test_principal_axes_of_a_box_are_the_fixture_axes():
-    values, quat = geo.principal_axes(np.diag([3.0, 1.0, 2.0]))
-    assert_allclose(values, [1.0, 2.0, 3.0])
-    from scipy.spatial.transform import Rotation
-    axes = Rotation.from_quat(quat).as_matrix()
-    assert_allclose(np.abs(axes), [[0, 0, 1], [1, 0, 0], [0, 1, 0]], atol=1e-12)
-
-
-def test_path_into_a_fixture_element_is_refused_before_cutting(ch3):
-    # Plunge onto locator L4 (under the part at (-75, 75, -150) mm): the sweep goes through
-    # the part and into the element's tip.
-    tool = ch3.operation.tool
-    pts = np.array([[-0.075, 0.075, 0.2], [-0.075, 0.075, -0.16]])
-    path = tp.ToolPath('crash', tool, 262.0, 0.1, pts[:, 0], pts[:, 1], pts[:, 2],
-                       np.array([0.0, 4.0]), np.array([1, 1], np.uint32),
-                       np.array([False, True]))
-    with pytest.raises(GeometryError, match='segment 1 .* fixture element L4'):
-        geo.build_schedule(ch3, path)
-
-
 def test_path_outside_the_part_removes_nothing(ch3):
     path = single_pass(ch3, 0.3, 0.145)
     schedule = geo.build_schedule(ch3, path)
@@ -194,40 +148,3 @@ def test_schedule_cache(ch3, tmp_path):
     other = tp.step_milling(ch3, 0.0254, 0.010, 0.0127, 0.005)
     assert geo.cache_path(ch3, other, None, 5e-5, tmp_path) != geo.cache_path(
         ch3, path, None, 5e-5, tmp_path)
-
-
-def test_tracker_is_monotone_and_rejects_far_positions(ch3):
-    path = tp.step_milling(ch3, 0.0381, 0.005, 0.0127, 0.005)
-    schedule = geo.build_schedule(ch3, path)
-    tracker = ScheduleTracker(schedule, max_distance=0.002)
-    rows = []
-    rng = np.random.default_rng(3)
-    t = np.linspace(0, path.time_from_start[-1], 2000)
-    positions = np.column_stack([np.interp(t, path.time_from_start, c) for c in path.points.T])
-    for p in positions + rng.normal(scale=2e-4, size=positions.shape):
-        row, distance = tracker.update(p)
-        assert distance < 0.002
-        rows.append(row)
-    rows.append(tracker.update(positions[-1])[0])
-    assert np.all(np.diff(rows) >= 0)
-    assert rows[-1] == len(schedule) - 1
-    # The pass reached at each sampled time is the planned one.
-    mid = len(t) // 2
-    expected_row = np.searchsorted(schedule.time, t[mid], side='right') - 1
-    assert abs(rows[mid] - expected_row) <= 1
-    # Jitter backwards does not move back; a far position is reported and not used.
-    row, _ = tracker.update(positions[10])
-    assert row == rows[-1]
-    row, distance = tracker.update(np.array([1.0, 1.0, 1.0]))
-    assert distance > 0.5 and row == rows[-1]
-
-
-def test_toolpath_file_round_trip(ch3, tmp_path):
-    path = tp.pocketing(ch3, np.zeros(2), np.array([0.06, 0.06]), 0.01, 0.005, 0.015)
-    for name in ('p.yaml', 'p.json'):
-        path.save(tmp_path / name)
-        back = tp.ToolPath.load(tmp_path / name)
-        assert back.digest() == path.digest()
-    (tmp_path / 'bad.yaml').write_text('x: [0, 1]\n')
-    with pytest.raises(ValueError, match="missing key 'tool'"):
-        tp.ToolPath.load(tmp_path / 'bad.yaml')

@@ -1,0 +1,65 @@
+"""The clamp problem of a pass: bounds checked against the clamp ratings; loads from the
+model and from recorded forces."""
+
+
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+
+from fixture_nodes.model.clamping import (
+    ClampProblem,
+    pass_load,
+    PassLoad,
+    RecordedForce,
+)
+from fixture_nodes.model.machining.milling import (
+    milling_forces,
+)
+from fixture_nodes.model.mechanics.system import MassState
+
+RATE = 10_000.0      # [Hz] dynamometer
+
+
+def test_bounds_beyond_the_rating_are_refused(problem):
+    with pytest.raises(ValueError, match='above its rated force'):
+        ClampProblem(problem.config, problem.load, np.full(2, 1000.0), np.full(2, 2e4))
+    with pytest.raises(ValueError, match='0 <= lower <= upper'):
+        ClampProblem(problem.config, problem.load, np.full(2, 5000.0), np.full(2, 4000.0))
+
+
+def test_recorded_load_matches_the_model_it_recorded(ch7):
+    config, cond = ch7
+    model_load = pass_load(config, cond, 1)
+    # A record: 700 samples in air, then the mechanistic force at the model's sample period.
+    dt = model_load.dt
+    n, n_air = model_load.force.shape[0], 700
+    t = np.arange(n_air + 4 * n) * dt
+    force, torque = milling_forces(cond, t - n_air * dt, slices=8)
+    force[:n_air], torque[:n_air] = 0.0, 0.0
+    load = pass_load(config, cond, 1, record=RecordedForce(t, force, torque))
+    assert load.dt == pytest.approx(dt) and load.force.shape == model_load.force.shape
+    starts = [i for i in range(len(t) - n + 1)
+              if np.array_equal(force[i:i + n], load.force)
+              and np.array_equal(torque[i:i + n], load.torque)]
+    assert starts and starts[0] >= n_air           # the window is in the cut, not in air
+    assert_allclose(load.machining_point, model_load.machining_point)
+    lo, hi = np.full(3, 1000.0), np.full(3, 6000.0)
+    forces = [6000.0, 6000.0, 6000.0]
+    a = ClampProblem(config, model_load, lo, hi, damping_ratio=0.04).evaluate(forces)
+    b = ClampProblem(config, load, lo, hi, damping_ratio=0.04).evaluate(forces)
+    # Same cut, another tooth phase at the window start (the response starts from rest).
+    assert b.slip == pytest.approx(a.slip, rel=0.1)
+    assert b.limiting == a.limiting
+
+
+def test_recorded_load_refuses_short_or_gapped_records(ch7):
+    config, cond = ch7
+    mass = MassState.initial(config)
+    t = np.arange(50) / RATE
+    with pytest.raises(ValueError, match='shorter than 4 revolutions'):
+        PassLoad.from_record(1, mass, RecordedForce(t, np.ones((50, 3))),
+                             config.operation.machining_point, cond.spindle_speed)
+    gapped = np.concatenate((t, 1.0 + t))
+    with pytest.raises(ValueError, match='not uniformly sampled'):
+        PassLoad.from_record(1, mass, RecordedForce(gapped, np.ones((100, 3))),
+                             config.operation.machining_point, cond.spindle_speed)

@@ -1,0 +1,130 @@
+"""The dynamic model: modal analysis, the streaming integrator against a closed form and
+Newmark, the harmonic steady state, the accelerometer point acceleration (eq. 5.1)."""
+
+import math
+
+import numpy as np
+from numpy.testing import assert_allclose
+
+from fixture_nodes.model.mechanics import dynamics
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
+
+
+def test_single_dof_reduction():
+    # Decoupled [K], [M]: every natural frequency is sqrt(k / m) / 2 pi.
+    k = np.diag([4e7, 9e7, 1e8, 2e5, 3e5, 5e5])
+    m = np.diag([10.0, 10.0, 10.0, 0.1, 0.2, 0.3])
+    f = dynamics.modal_analysis(k, m).frequencies
+    assert_allclose(np.sort(f), np.sort(np.sqrt(np.diag(k) / np.diag(m)) / (2 * np.pi)))
+
+
+def _sdof_system():
+    k = np.diag([4e7, 9e7, 1e8, 2e5, 3e5, 5e5])
+    m = np.diag([10.0, 10.0, 10.0, 0.1, 0.2, 0.3])
+    return k, m
+
+
+def test_streaming_integrator_against_closed_form_sdof():
+    # Undamped SDOF from rest under a ramp F0 t / T: x = F0 / (k T) (t - sin(wn t) / wn).
+    # The input is linear between samples, so the integrator is exact up to rounding.
+    k, m = _sdof_system()
+    wn = math.sqrt(4e7 / 10.0)
+    f0, dt, n = 500.0, 2e-5, 4000
+    t = np.arange(n) * dt
+    load = np.zeros((n, 6))
+    load[:, 0] = f0 * t / t[-1]
+    integ = dynamics.StreamingIntegrator(dt)
+    integ.set_system(m, np.zeros((6, 6)), k)
+    q, v, a = (np.vstack(x) for x in zip(*[integ.step(load[i:i + 137])
+                                           for i in range(0, n, 137)], strict=True))
+    exact = f0 / (4e7 * t[-1]) * (t - np.sin(wn * t) / wn)
+    assert np.abs(q[:, 0] - exact).max() <= 1e-9 * np.abs(exact).max()
+    acc = f0 / (10.0 * wn * t[-1]) * np.sin(wn * t)
+    assert np.abs(a[:, 0] - acc).max() <= 1e-9 * np.abs(acc).max()
+    assert np.abs(q[:, 1:]).max() == 0.0
+
+
+def test_streaming_matches_newmark(ch3_model):
+    """The streaming integrator and Newmark-beta (Richardson-extrapolated in the step size)
+    agree to 1e-6 relative, and the batching does not change the streaming result."""
+    k, m = ch3_model.stiffness_matrix, ch3_model.mass_matrix
+    c = dynamics.modal_damping(k, m, 0.03)
+    dt = 1e-4
+    t = np.arange(300) * dt
+    load = np.column_stack([1000 * np.sin(2 * np.pi * 166.7 * t), 400 * np.cos(900 * t),
+                            200 * np.sin(2000 * t) ** 2, 30 * np.sin(1500 * t),
+                            10 * np.cos(333 * t), 20 * np.sin(2 * np.pi * 500 * t)])
+    integ = dynamics.StreamingIntegrator(dt)
+    integ.set_system(m, c, k)
+    one = integ.step(load)[0]
+    integ.reset()
+    parts = np.vstack([integ.step(load[i:i + 50])[0] for i in range(0, 300, 50)])
+    assert_allclose(parts, one, rtol=0, atol=1e-12 * np.abs(one).max())
+    coarse = dynamics.newmark(m, c, k, load, dt, substeps=40)[0]
+    fine = dynamics.newmark(m, c, k, load, dt, substeps=80)[0]
+    reference = (4 * fine - coarse) / 3
+    scale = np.abs(reference).max(axis=0)
+    assert np.all(np.abs(one - reference).max(axis=0) <= 1e-6 * scale)
+
+
+def test_streaming_piecewise_constant_matrices(ch3, ch3_model):
+    """A change of [M], [dM/dt] and [K] between batches: the state carries over exactly."""
+    ms = ch3_model.mass_state
+    later = FixtureModel(ch3, clamp_forces=[6000.0, 5000.0],
+                         mass_state=MassState(ms.mass * 0.9, ms.center_of_mass,
+                                              ms.inertia * 0.9, -2.0, ms.inertia * -0.02))
+    dt = 1e-4
+    t = np.arange(200) * dt
+    load = np.column_stack([800 * np.sin(2 * np.pi * 170 * t)] * 3 + [np.zeros(200)] * 3)
+    integ = ch3_model.integrator(dt)
+    a = integ.step(load[:100])[0]
+    integ.set_system(later.mass_matrix, later.velocity_matrix, later.stiffness_matrix)
+    b = integ.step(load[100:])[0]
+    stream = np.vstack((a, b))
+    # Newmark over the same two segments (Richardson-extrapolated). New matrices apply from
+    # the last sample of the previous batch on: the interval 99 -> 100 uses them.
+    ref = []
+    for sub in (40, 80):
+        q1, v1, _ = dynamics.newmark(ch3_model.mass_matrix, ch3_model.velocity_matrix,
+                                     ch3_model.stiffness_matrix, load[:100], dt, substeps=sub)
+        q2, _, _ = dynamics.newmark(later.mass_matrix, later.velocity_matrix,
+                                    later.stiffness_matrix, load[99:], dt, q0=q1[99],
+                                    v0=v1[99], substeps=sub)
+        ref.append(np.vstack((q1[:99], q2)))
+    reference = (4 * ref[1] - ref[0]) / 3
+    assert np.abs(stream - reference).max() <= 1e-6 * np.abs(reference).max()
+
+
+def test_harmonic_response_is_the_steady_state(ch3_model):
+    """After the transient has decayed, the integrated response equals the harmonic one."""
+    k, m = ch3_model.stiffness_matrix, ch3_model.mass_matrix
+    c = dynamics.modal_damping(k, m, 0.05)
+    w = 2 * np.pi * 200.0
+    amp = np.array([1000.0, -300.0, 200.0, 10.0, 0.0, 5.0])
+    x = dynamics.harmonic_response(k, m, c, np.array([w]), amp)[0]
+    dt = 2e-5
+    t = np.arange(60000) * dt                       # 1.2 s: transient decays (zeta = 5 %)
+    load = np.outer(np.cos(w * t), amp)
+    integ = dynamics.StreamingIntegrator(dt)
+    integ.set_system(m, c, k)
+    q = np.vstack([integ.step(load[i:i + 5000])[0] for i in range(0, t.size, 5000)])
+    steady = (np.outer(np.cos(w * t), x.real) - np.outer(np.sin(w * t), x.imag))
+    tail = slice(-5000, None)
+    assert_allclose(q[tail], steady[tail], atol=1e-4 * np.abs(x).max())
+    # periodic_response (Fourier superposition) gives the same for a one-harmonic load.
+    period = 2 * np.pi / w
+    ts = np.arange(64) * period / 64
+    periodic = dynamics.periodic_response(k, m, c, period, np.outer(np.cos(w * ts), amp))
+    assert_allclose(periodic, np.outer(np.cos(w * ts), x.real) - np.outer(np.sin(w * ts),
+                                                                          x.imag),
+                    atol=1e-9 * np.abs(x).max())
+
+
+def test_accelerometer_point_acceleration():
+    # Spin about z at w with angular acceleration alpha: a_A = alpha x r - w^2 r (eq. 5.1).
+    w, alpha = 3.0, 2.0
+    r = np.array([0.1, 0.0, 0.05])
+    vel = np.array([[0, 0, 0, 0, 0, w]], dtype=float)
+    acc = np.array([[1.0, 0, 0, 0, 0, alpha]])
+    got = dynamics.accelerometer_acceleration(r, np.zeros(3), vel, acc)[0]
+    assert_allclose(got, [1.0 - w * w * 0.1, alpha * 0.1, 0.0])

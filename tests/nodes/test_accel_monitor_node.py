@@ -1,0 +1,46 @@
+"""accel_monitor_node in the live suite: measured and predicted acceleration paired by stamp."""
+
+from diagnostic_msgs.msg import DiagnosticStatus
+import numpy as np
+from numpy.testing import assert_allclose
+
+from fixture_msgs.msg import (
+    AccelBatch,
+)
+from fixture_nodes.model.config import load_config
+from fixture_nodes.ros import seconds_to_stamp
+
+from .probe import CH3, DT, T0, wait, wrench_batches
+
+
+def test_accel_monitor_pairs_by_stamp(suite):
+    cell, probe = suite
+    config = load_config(CH3)
+    batches, _ = wrench_batches(config, 8)
+    for msg in batches:
+        probe.wrench.publish(msg)
+    assert wait(lambda: len(probe.accel) == 8)
+    # The "measured" signal is the prediction itself, sent in batches of a different
+    # size and offset: the comparison must pair samples by time and find no error.
+    pred = np.vstack([np.column_stack((a.accel_x, a.accel_y, a.accel_z))
+                      for a in probe.accel])
+    for start in range(30, len(pred) - 70, 70):
+        m = AccelBatch(sample_period=DT)
+        m.header.frame_id = 'accelerometer'
+        m.header.stamp = seconds_to_stamp(T0 + start * DT)
+        m.accel_x, m.accel_y, m.accel_z = (pred[start:start + 70, j].tolist() for j in range(3))
+        probe.measured.publish(m)
+    assert wait(lambda: probe.compare and probe.compare[-1].samples >= 600)
+    last = probe.compare[-1]
+    assert max(last.relative_error) < 1e-12
+    assert_allclose(last.rms_measured, last.rms_predicted, rtol=1e-12)
+    # A wrong measured signal raises a WARN.
+    m = AccelBatch(sample_period=DT)
+    m.header.frame_id = 'accelerometer'
+    m.header.stamp = seconds_to_stamp(T0 + 800 * DT)       # the time of the next batch
+    m.accel_x = m.accel_y = m.accel_z = [-(10.0 ** 4)] * 100
+    probe.measured.publish(m)
+    probe.wrench.publish(wrench_batches(config, 9)[0][8])
+    assert wait(lambda: any('differs from the measured' in s
+                            for s in probe.messages(DiagnosticStatus.WARN))), (
+        probe.compare[-1], len(probe.accel))
