@@ -14,10 +14,22 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / 'fixture_nodes' / 'config'
+# Test directories all of whose tests need rclpy and the built fixture_msgs (ros_ws/): their
+# tests are marked `ros` here, and so is every test that takes the ros_context fixture. A
+# ROS test elsewhere carries the mark itself. `pytest -m 'not ros'` runs the pure rest.
+ROS_DIRS = ('bag', 'cell', 'nodes', 'ros')
 
 # Keep DDS traffic of the tests on this machine and away from other ROS graphs.
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.Random(os.getpid()).randint(100, 200)))
+
+
+def pytest_collection_modifyitems(config, items):
+    ros_dirs = [pathlib.Path(__file__).parent / d for d in ROS_DIRS]
+    for item in items:
+        if ('ros_context' in getattr(item, 'fixturenames', ())
+                or any(item.path.is_relative_to(d) for d in ros_dirs)):
+            item.add_marker(pytest.mark.ros)
 
 
 @pytest.fixture

@@ -1,12 +1,15 @@
 """`fixture-cell clamps` on recorded forces."""
 
 import numpy as np
+import pytest
 
 from fixture_nodes.bag.io import read_recorded_force as read_recorded
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining.milling import MillingCondition
 
 from lightcut import library_plan, write_wrench_bag
+
+pytestmark = pytest.mark.ros        # writes its bag with rclpy and fixture_msgs
 
 
 def test_cli_plans_a_pass_on_recorded_forces(light_config, tmp_path, capsys):

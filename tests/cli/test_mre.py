@@ -1,8 +1,11 @@
 """`fixture-cell mre --bag`: Table 5.5 on recorded data."""
 
 import numpy as np
+import pytest
 
 from conftest import ROOT
+
+pytestmark = pytest.mark.ros        # replays a bag through the nodes
 
 BAGS = ROOT / 'bags'
 

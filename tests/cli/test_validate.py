@@ -3,9 +3,13 @@
 import subprocess
 import sys
 
+import pytest
+
 from fixture_nodes.cell.replay import find_sidecar, load_sidecar
 
 from conftest import ROOT
+
+pytestmark = pytest.mark.ros        # replays a bag through the nodes
 
 BAGS = ROOT / 'bags'
 
