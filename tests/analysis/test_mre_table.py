@@ -18,9 +18,11 @@ def test_mre_levels_ordered_as_table_5_5_against_a_truth(tmp_path):
     path = toolpath.pocketing(cfg, np.zeros(2), np.array([0.0889, 0.1143]), 0.0635, 0.00254,
                               0.0127)
     # Table 5.4's first, middle and last points: levels 1, 13 and 25, first straight pass.
-    # A coarser FE than the default (8 mm patches), the same for the truth, keeps the test
-    # near a minute; the truth then differs from MRE5 only by its nonlinear contacts.
-    fe = FEOptions(patch_radius=0.008)
+    # A coarse FE (8 mm patches, 4 mm elements on them, 20 mm inside), the same for the
+    # truth: the truth then differs from MRE5 only by its nonlinear contacts, and the mean
+    # errors per level are within 4 % of those with the default element sizes (a quarter of
+    # the time).
+    fe = FEOptions(patch_radius=0.008, mesh_size=0.02, refine_size=0.004)
     table = compare_levels(cfg, path, [1, 121, 241], duration=0.05, settle=0.03,
                                options=fe, truth_options=fe, cache_dir=tmp_path)
     assert table.removed_fraction[0] < 0.01 and table.removed_fraction[-1] > 0.4

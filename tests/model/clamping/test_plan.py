@@ -29,8 +29,11 @@ def test_the_two_methods_agree(plans):
 
 def test_two_clamp_case_matches_a_dense_grid(problem, plans):
     grid = np.linspace(1000.0, 10000.0, 31)
-    best = min((np.hypot(a, b) for a in grid for b in grid
-                if problem.evaluate([a, b]).feasible), default=np.inf)
+    # Grid points by increasing norm: the first stable one is the least-norm stable point
+    # of the grid (the min over all stable points, in half the evaluations).
+    points = sorted(((a, b) for a in grid for b in grid), key=lambda p: np.hypot(*p))
+    best = next((np.hypot(a, b) for a, b in points if problem.evaluate([a, b]).feasible),
+                np.inf)
     spacing = grid[1] - grid[0]
     assert plans['ray'].objective <= best + 1e-6
     assert plans['ray'].objective >= best - np.sqrt(2) * spacing

@@ -34,13 +34,14 @@ def test_cantilever_bar_against_beam_formula():
     # Timoshenko: tip deflection P L^3 / 3EI + P L / (kappa G A), kappa = 5/6.
     bending = 1.0 / (length ** 3 / (3 * e * h ** 4 / 12) + length / (5 / 6 * g * h * h))
     axial = e * h * h / length
-    k = _cantilever(order=2, size=0.01)
+    # Quadratic elements of h / 1.5: within 0.2 % of those of h / 2 (converged).
+    k = _cantilever(order=2, size=0.0133)
     # The end-face frame of the tip contact: x, y transverse, z along the bar.
     assert k[0] == pytest.approx(bending, rel=0.03)
     assert k[1] == pytest.approx(bending, rel=0.03)
     assert k[2] == pytest.approx(axial, rel=0.01)
     # Linear tetrahedra are too stiff in bending and converge from above.
-    coarse, fine = _cantilever(1, 0.005), _cantilever(1, 0.0025)
+    coarse, fine = _cantilever(1, 0.01), _cantilever(1, 0.005)
     assert coarse[0] > fine[0] > k[0]
 
 

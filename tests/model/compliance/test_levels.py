@@ -11,6 +11,11 @@ from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 from conftest import CONFIG_DIR
 
+# Coarser than the default mesh (12.7 instead of 9.5 mm elements, 2 instead of 1.25 mm on
+# the 5 mm contact patches): 40 % of the time, and the k_w drops and frequency ratios
+# asserted below move by at most 0.035 and 0.005 against the default mesh.
+FE = compliance.FEOptions(mesh_size=0.0127, refine_size=0.002)
+
 
 @pytest.fixture(scope='module')
 def pocket(tmp_path_factory):
@@ -18,10 +23,13 @@ def pocket(tmp_path_factory):
     cfg = load_config(CONFIG_DIR / 'deng2006_ch5.yaml')
     path = toolpath.pocketing(cfg, np.zeros(2), np.array([0.0889, 0.1143]), 0.0635, 0.00254,
                               0.0127)
-    schedule = geometry.build_schedule(cfg, path)
+    # One cut of the path for the schedule and the solids (compliance_schedule would cut
+    # it again without them; test_fe_results_are_cached_by_geometry lets it).
+    schedule, final = geometry.build_schedule(cfg, path, keep_solid=True)
     cache = tmp_path_factory.mktemp('fe-cache')
-    levels = compliance.compliance_schedule(cfg, path, schedule, [0, len(schedule) - 1],
-                                            cache_dir=cache)
+    levels = compliance.compliance_schedule(
+        cfg, path, schedule, [0, len(schedule) - 1], FE, cache_dir=cache,
+        solids={0: geometry.initial_solid(cfg), len(schedule) - 1: final})
     return cfg, path, schedule, levels, cache
 
 
@@ -49,7 +57,7 @@ def test_fe_results_are_cached_by_geometry(pocket):
     cfg, path, schedule, levels, cache = pocket
     files = sorted(cache.glob('compliance-*.npz'))
     assert len(files) == 2
-    again = compliance.compliance_schedule(cfg, path, schedule, [0, len(schedule) - 1],
+    again = compliance.compliance_schedule(cfg, path, schedule, [0, len(schedule) - 1], FE,
                                            cache_dir=cache)
     np.testing.assert_array_equal(again.stiffness, levels.stiffness)
     assert [r.key for r in again.results] == [r.key for r in levels.results]

@@ -60,9 +60,19 @@ def test_static_cross_check_with_second_solver(ch3):
     fixed = 3 * np.flatnonzero(mask) + 2
     b = (s[:, fixed] @ clamps + wrench) / 1e3                   # kN: S_free z + b = 0
     cons = [optimize.LinearConstraint(s[:, free], -b, -b)]
+
+    def cone_jacobian(z):                                       # d(mu P - |Q|)/dz
+        f = full(z).reshape(-1, 3)
+        jac = np.zeros((n, n, 3))
+        jac[np.arange(n), np.arange(n), 2] = ch3.friction_static
+        jac[np.arange(n), np.arange(n), :2] = -f[:, :2] / np.hypot(*f[:, :2].T)[:, None]
+        return jac.reshape(n, 3 * n)[:, free]
+
+    # The energy's gradient by finite differences (independent of the library's), the
+    # cone's exactly: five times fewer iterations than both by differences.
     cone = optimize.NonlinearConstraint(
         lambda z: ch3.friction_static * full(z).reshape(-1, 3)[:, 2]
-        - np.hypot(*full(z).reshape(-1, 3)[:, :2].T), 0.0, np.inf)
+        - np.hypot(*full(z).reshape(-1, 3)[:, :2].T), 0.0, np.inf, jac=cone_jacobian)
     bounds = optimize.Bounds([0 if k % 3 == 2 else -np.inf for k in free], np.inf)
     # Start strictly inside: the reference shrunk towards pure normal forces.
     z0 = (ref.forces / 1e3)[free]
