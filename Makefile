@@ -29,9 +29,10 @@ bench: setup
 
 lint: setup
 	@$(ENV) ruff check .
+	@$(ENV) mypy
 
 clean:
-	rm -rf ros_ws/build ros_ws/install ros_ws/log .pytest_cache
+	rm -rf ros_ws/build ros_ws/install ros_ws/log .pytest_cache .mypy_cache
 
 distclean: clean
 	rm -rf .venv

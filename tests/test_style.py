@@ -1,4 +1,5 @@
-"""The code base is ruff-clean (line length 99, single quotes; settings in pyproject.toml)."""
+"""The code base is ruff-clean (line length 99, single quotes) and the model library and
+analysis pass mypy (settings of both in pyproject.toml); `make lint` runs the same two."""
 
 import shutil
 import subprocess
@@ -12,3 +13,12 @@ def test_ruff_clean():
     result = subprocess.run([ruff, 'check', '--no-cache', str(ROOT)], capture_output=True,
                             text=True, cwd=ROOT, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_mypy_clean():
+    mypy = shutil.which('mypy')
+    assert mypy, 'mypy is not installed (requirements/python.txt)'
+    # The files and options are [tool.mypy]'s; the cache (.mypy_cache) makes a rerun fast.
+    result = subprocess.run([mypy], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert 'Success: no issues found' in result.stdout, result.stdout

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import pathlib
+from typing import Any
 
 import numpy as np
 
@@ -63,7 +64,8 @@ def _summarise(bag, cfg, margins, samples_out, samples_in, predicted, measured, 
     events = []
     for i, name in enumerate(names):
         for kind in (LIFTOFF, SLIP):
-            hits = np.flatnonzero(status[:, i] == kind) if len(status) else []
+            hits: np.ndarray | list[int] = (np.flatnonzero(status[:, i] == kind)
+                                            if len(status) else [])
             if len(hits):
                 k = int(hits[0])
                 value = lift[k, i] if kind == LIFTOFF else slip[k, i]
@@ -129,7 +131,7 @@ def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,
                                 f'{rel.max() * 100:.1f} % (> {accel_tolerance * 100:g} %)')
         return problems
     window = result.bag_duration / max(result.windows, 1)
-    firsts = [truth.get(f'first_{kind}') or next(
+    firsts: list[Any] = [truth.get(f'first_{kind}') or next(
         (e for e in events if e['kind'] == kind), None) for kind in ('liftoff', 'slip')]
     firsts = [dict(e, kind=kind) for e, kind in zip(firsts, ('liftoff', 'slip'), strict=True)
               if e]

@@ -24,7 +24,7 @@ def format_report(r: ReplayResult) -> str:
             lines.append(f'    t = {e.time:8.4f} s  {e.kind:<8} at {e.contact:<4} ({value})')
     else:
         lines.append('  no instability: every contact stuck in every window')
-    if r.rms_measured is not None:
+    if r.rms_measured is not None and r.rms_predicted is not None:   # set together
         rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
         lines.append('  RMS acceleration at the accelerometer [m/s^2] (x, y, z): measured '
                      + ', '.join(f'{v:.3f}' for v in r.rms_measured) + '; predicted '

@@ -40,7 +40,7 @@ import numpy as np
 
 from fixture_nodes.model.config import FixtureConfig
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
-from fixture_nodes.model.mechanics.statics import StaticModelError
+from fixture_nodes.model.mechanics.statics import StaticModelError, StaticSolution
 from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 LIFTOFF_SCALE = 1e-6     # [m] 1 um of lift-off weighs as much as
@@ -155,7 +155,8 @@ class ClampProblem:
         self.load = load
         self.lower = np.asarray(lower, dtype=float)
         self.upper = np.asarray(upper, dtype=float)
-        rated = np.array([e.force_range[1] for e in config.clamps])
+        # Every clamp has a force_range (load_config).
+        rated = np.array([e.force_range[1] for e in config.clamps])  # type: ignore[index]
         if self.lower.shape != rated.shape or self.upper.shape != rated.shape:
             raise ValueError(f'bounds must have {rated.size} values (one per clamp)')
         if np.any(self.upper > rated + 1e-9):
@@ -170,7 +171,7 @@ class ClampProblem:
         self.criterion = criterion
         self.damping_ratio = damping_ratio
         self.cache: dict[tuple, Evaluation] = {}
-        self._warm = None
+        self._warm: StaticSolution | None = None
 
     @property
     def evaluations(self) -> int:

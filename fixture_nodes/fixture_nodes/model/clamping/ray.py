@@ -47,7 +47,8 @@ def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
     top = problem.evaluate(o + s_hi * d)
     if not top.feasible:
         return math.inf, None
-    a = fa = None
+    a: float | None = None
+    fa: float | None = None
     b, fb, eb = s_hi, margin(top), top
     if guess is not None and s_lo < guess < s_hi:
         e = problem.evaluate(o + guess * d)
@@ -71,6 +72,7 @@ def _boundary(problem: ClampProblem, d: np.ndarray, guess: float | None = None,
         if e.feasible:
             return s_lo, e
         a, fa = s_lo, margin(e)
+    assert fa is not None                          # set with a
     side = 0
     while b - a > tolerance * b:
         if math.isfinite(fa) and fa > fb and fa < 1e6:

@@ -23,14 +23,16 @@ from __future__ import annotations
 from collections.abc import Sequence
 import dataclasses
 import os
+from typing import Literal
 
 import numpy as np
 
-from fixture_nodes.model.compliance.fe import Compliance, ComplianceError, restrained_stiffness
+from fixture_nodes.model.compliance.fe import Compliance, restrained_stiffness
 from fixture_nodes.model.compliance.mesh import initial_mesh, MAX_VOLUME_ERROR, remaining_mesh
 from fixture_nodes.model.compliance.options import (
     CACHE_VERSION,
     Cancelled,
+    ComplianceError,
     FEOptions,
     geometry_key,
 )
@@ -44,7 +46,8 @@ _MEMORY_LIMIT = 64
 
 
 def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None = None,
-                         cache_dir: str | os.PathLike | None = None) -> Compliance:
+                         cache_dir: str | os.PathLike | Literal[False] | None = None
+                         ) -> Compliance:
     """k_w [N/m] of every contact of ``config`` on the workpiece ``solid`` (a manifold3d
     Manifold: the current, partly cut workpiece), thesis Section 5.4.
 
@@ -74,7 +77,7 @@ def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None
                     return result
         except (OSError, ValueError, KeyError):
             pass                                   # unreadable: recompute and overwrite
-    from fixture_nodes.model.machining.geometry import initial_solid
+    from fixture_nodes.model.machining.solids import initial_solid
     tets = remaining_mesh(initial_mesh(config, options), solid, initial_solid(config))
     volume = float(solid.volume())
     if abs(tets.volume - volume) > MAX_VOLUME_ERROR * volume:
@@ -159,20 +162,19 @@ def compliance_schedule(config: FixtureConfig, path, schedule, rows: Sequence[in
     if solids is None:
         _, solids = build_schedule(config, path, increment, check_fixture=False,
                                    solids_at=frozenset(rows))
-    results = []
+    results: list[Compliance] = []
     for r in rows:
         if cancel is not None and cancel():
             raise Cancelled('compliance schedule cancelled')
         results.append(workpiece_compliance(config, solids[r], options, cache_dir))
-    results = tuple(results)
     return ComplianceSchedule(np.array(rows), np.asarray(schedule.removed_fraction)[rows],
-                              np.stack([r.stiffness for r in results]), results)
+                              np.stack([r.stiffness for r in results]), tuple(results))
 
 
 def initial_compliance(config: FixtureConfig, options: FEOptions | None = None,
                        cache_dir=None) -> ComplianceSchedule:
     """The one-level schedule of the uncut workpiece."""
-    from fixture_nodes.model.machining.geometry import initial_solid
+    from fixture_nodes.model.machining.solids import initial_solid
     result = workpiece_compliance(config, initial_solid(config), options, cache_dir)
     return ComplianceSchedule(np.array([0]), np.array([0.0]), result.stiffness[None],
                               (result,))

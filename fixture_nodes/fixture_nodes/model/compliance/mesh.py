@@ -74,7 +74,7 @@ def refine_surface(vertices: np.ndarray, faces: np.ndarray, target, max_passes: 
         lookup = {tuple(k): j for j, k in enumerate(chosen_keys.tolist())}
         busy = np.zeros(len(f), dtype=bool)
         new_faces, drop, new_points = [], [], []
-        face_of_edge = {}
+        face_of_edge: dict[int, list[int]] = {}
         for e_idx, k in enumerate(map(tuple, key.tolist())):
             j = lookup.get(k)
             if j is not None:
@@ -214,7 +214,7 @@ _BASE_MESHES: dict[str, TetMesh] = {}
 def initial_mesh(config: FixtureConfig, options: FEOptions) -> TetMesh:
     """Tetrahedral mesh of the uncut workpiece, refined at the contacts (cached per
     geometry and options). Its surface is the config's clean shape, not a boolean result."""
-    from fixture_nodes.model.machining.geometry import initial_solid
+    from fixture_nodes.model.machining.solids import initial_solid
     mesh = initial_solid(config).to_mesh64()
     vertices = np.ascontiguousarray(np.asarray(mesh.vert_properties, dtype=float)[:, :3])
     faces = np.asarray(mesh.tri_verts, dtype=np.int64)

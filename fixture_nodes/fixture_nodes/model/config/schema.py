@@ -137,6 +137,7 @@ class Workpiece:
     @property
     def mass(self) -> float:
         """[kg]"""
+        assert self.material.density is not None   # load_config: the workpiece has one
         return float(self.material.density) * self.volume
 
 

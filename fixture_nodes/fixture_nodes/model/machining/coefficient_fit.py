@@ -27,8 +27,9 @@ def fit_coefficients(condition: MillingCondition, times: np.ndarray, force: np.n
     solution, *_ = linalg.lstsq(basis, force.ravel())
     residual = float(np.linalg.norm(basis @ solution - force.ravel())
                      / max(np.linalg.norm(force.ravel()), 1e-300))
-    return CuttingCoefficients(*solution, source='least-squares fit to measured forces'), \
-        residual
+    ktc, krc, kac, kte, kre, kae = solution
+    return CuttingCoefficients(ktc, krc, kac, kte, kre, kae,
+                               source='least-squares fit to measured forces'), residual
 
 
 @dataclasses.dataclass(frozen=True)
@@ -152,7 +153,9 @@ def fit_measured_forces(segments: list[ForceSegment], grid: int = 24,
                      / max(np.linalg.norm(target), 1e-300))
     passes = tuple(sorted({int(s.pass_index) for s in segments}))
     label = ', '.join(str(p) for p in passes)
-    coef = CuttingCoefficients(*solution, source=f'least-squares fit to the measured forces '
+    ktc, krc, kac, kte, kre, kae = solution
+    coef = CuttingCoefficients(ktc, krc, kac, kte, kre, kae,
+                               source=f'least-squares fit to the measured forces '
                                f'of pass{"es" if len(passes) > 1 else ""} {label}')
     return CoefficientFit(coef, residual, np.array(shifts), int(target.size // 3),
                           cond_number, passes)

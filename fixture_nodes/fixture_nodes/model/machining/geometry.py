@@ -113,6 +113,7 @@ def build_schedule(config: FixtureConfig, path: ToolPath, increment: float | Non
     if keep_solid and solids_at is not None:
         raise ValueError('give keep_solid or solids_at, not both')
     path.validate()
+    assert config.workpiece.material.density is not None     # load_config: it has one
     density = float(config.workpiece.material.density)
     tool = path.tool
     step = increment or tool.diameter

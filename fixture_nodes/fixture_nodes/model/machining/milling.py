@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 
@@ -76,10 +77,10 @@ class MillingCondition:
     @classmethod
     def from_operation(cls, operation: Operation, **overrides) -> MillingCondition:
         """From the ``operation`` section of a fixture config (missing values refused)."""
-        values = dict(tool=operation.tool, spindle_speed=operation.spindle_speed,
-                      feed_per_tooth=operation.feed_per_tooth,
-                      radial_depth=operation.radial_depth, axial_depth=operation.axial_depth,
-                      milling_mode=operation.milling_mode or 'down')
+        values: dict[str, Any] = dict(
+            tool=operation.tool, spindle_speed=operation.spindle_speed,
+            feed_per_tooth=operation.feed_per_tooth, radial_depth=operation.radial_depth,
+            axial_depth=operation.axial_depth, milling_mode=operation.milling_mode or 'down')
         if operation.feed_direction is not None:
             values['feed_direction'] = operation.feed_direction
         if operation.material_preset is not None:

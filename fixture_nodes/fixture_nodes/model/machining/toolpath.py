@@ -16,9 +16,10 @@ import math
 import pathlib
 
 import numpy as np
+from numpy.typing import ArrayLike
 import yaml
 
-from fixture_nodes.model.config import FixtureConfig, Tool
+from fixture_nodes.model.config import BoxShape, FixtureConfig, Tool
 
 RAPID_RATE = 0.5        # [m/s] rapid traverse used for planned times
 CLEARANCE = 0.005       # [m] approach distance outside the part and retract height
@@ -139,7 +140,7 @@ class ToolPath:
 
 
 class _Builder:
-    def __init__(self, start: np.ndarray, feed_rate: float):
+    def __init__(self, start: ArrayLike, feed_rate: float):
         self.points = [np.asarray(start, dtype=float)]
         self.times = [0.0]
         self.passes = [0]
@@ -166,7 +167,7 @@ class _Builder:
 
 def _box(config: FixtureConfig) -> tuple[np.ndarray, np.ndarray]:
     shape = config.workpiece.shape
-    if not hasattr(shape, 'size'):
+    if not isinstance(shape, BoxShape):
         raise ValueError('tool path generators need a box workpiece (give the extents)')
     return shape.center - shape.size / 2, shape.center + shape.size / 2
 

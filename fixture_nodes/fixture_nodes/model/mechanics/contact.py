@@ -31,24 +31,26 @@ def tangential_compliance_factor(workpiece: Material, element: Material) -> floa
             + (2.0 - element.poisson_ratio) / element.shear_modulus)
 
 
-def contact_radius(normal_force, radius: float, modulus: float):
+def contact_radius(normal_force, radius: float | np.ndarray, modulus: float | np.ndarray):
     """a [m] = (3 P R / 4 E*)^(1/3), the radius of the contact region (below eq. 3.10)."""
     return np.cbrt(0.75 * np.asarray(normal_force, dtype=float) * radius / modulus)
 
 
-def hertz_deformation(normal_force, radius: float, modulus: float):
+def hertz_deformation(normal_force, radius: float | np.ndarray,
+                      modulus: float | np.ndarray):
     """Normal approach delta_z [m] = [9 P^2 / (16 R E*^2)]^(1/3) (eq. 3.10)."""
     p = np.asarray(normal_force, dtype=float)
     return np.cbrt(9.0 * p * p / (16.0 * radius * modulus ** 2))
 
 
-def hertz_stiffness(normal_force, radius: float, modulus: float):
+def hertz_stiffness(normal_force, radius: float | np.ndarray, modulus: float | np.ndarray):
     """k_zc [N/m] = dP/d(delta_z) = 1.5 (16 R E*^2 / 9)^(1/3) P^(1/3) (eq. 3.28)."""
     p = np.asarray(normal_force, dtype=float)
     return 1.5 * np.cbrt(16.0 * radius * modulus ** 2 / 9.0) * np.cbrt(p)
 
 
-def mindlin_stiffness(normal_force, radius: float, modulus: float, compliance_factor: float):
+def mindlin_stiffness(normal_force, radius: float | np.ndarray, modulus: float | np.ndarray,
+                      compliance_factor: float | np.ndarray):
     """k_xc = k_yc [N/m] = 8 a / [(2 - nu_w)/G_w + (2 - nu_f)/G_f] (eq. 3.28)."""
     return 8.0 * contact_radius(normal_force, radius, modulus) / compliance_factor
 
@@ -83,7 +85,7 @@ def element_stiffness(element_type: ElementType) -> np.ndarray:
 def composite_stiffness(*stiffnesses) -> np.ndarray:
     """Series combination k = [1/k_f + 1/k_c + 1/k_w]^-1 (eq. 3.27); inf terms drop out."""
     compliance = sum(1.0 / np.asarray(k, dtype=float) for k in stiffnesses)
-    return 1.0 / compliance
+    return np.asarray(1.0 / compliance)
 
 
 @dataclasses.dataclass(frozen=True)

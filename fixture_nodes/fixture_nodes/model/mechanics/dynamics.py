@@ -18,6 +18,7 @@ Two integrators:
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 from scipy import linalg
@@ -210,7 +211,7 @@ class StreamingIntegrator:
         if not dt > 0:
             raise ValueError(f'sample period must be > 0 s, got {dt}')
         self.dt = float(dt)
-        self._system = None
+        self._system: dict[str, Any] | None = None
         self.reset()
 
     def reset(self, state: np.ndarray | None = None) -> None:
@@ -266,6 +267,8 @@ class StreamingIntegrator:
     @property
     def eigenvalues(self) -> np.ndarray:
         """Eigenvalues of the state matrix that are integrated (one per conjugate pair)."""
+        if self._system is None:
+            raise RuntimeError('set_system() first')
         return self._system['eigenvalues']
 
     def step(self, load: np.ndarray, first_interval: float | None = None):

@@ -120,7 +120,7 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     yield_force = law.yield_force
     if not yield_limit:
         law = dataclasses.replace(law, yield_force=np.full(n, np.inf))
-    for i, force in zip(clamp_idx, clamp_forces, strict=True):
+    for i, force in zip(clamp_idx.tolist(), clamp_forces, strict=True):
         if force > law.yield_force[i]:
             raise StaticModelError(
                 f'yield exceeded at {names[i]}: clamp force {force:.1f} N is above the '
@@ -238,7 +238,7 @@ def _diagnose(configuration, clamp_idx, clamp_forces, wrench, mu, law, names, re
             row[3 * i + 2] = -mu[i] * circum
             rows.append(row)
             rhs.append(0.0)
-    bounds = []
+    bounds: list[tuple[float | None, float | None]] = []
     for k in range(3 * n):
         i, j = divmod(k, 3)
         if j != 2:

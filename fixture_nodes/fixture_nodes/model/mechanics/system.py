@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 
@@ -37,7 +38,7 @@ class MassState:
     def from_schedule(cls, schedule, row: int, rates_from: int | None = None) -> MassState:
         """The part after ``row`` of a geometry schedule; [dM/dt] from row ``rates_from``
         (a forward difference: the increment after that row), zero when None."""
-        rates = ({} if rates_from is None else
+        rates: dict[str, Any] = ({} if rates_from is None else
                  {'mass_rate': float(schedule.mass_rate[rates_from]),
                   'inertia_rate': np.array(schedule.inertia_rate[rates_from])})
         return cls(float(schedule.mass[row]), np.array(schedule.center_of_mass[row]),
@@ -51,6 +52,7 @@ class MassState:
         if isinstance(shape, BoxShape):
             return cls(wp.mass, shape.center.copy(), dynamics.box_inertia(wp.mass, shape.size))
         mesh = shape.mesh.copy()
+        assert wp.material.density is not None      # load_config: the workpiece has one
         mesh.density = float(wp.material.density)
         return cls(float(mesh.mass), np.asarray(mesh.center_mass, dtype=float),
                    np.asarray(mesh.moment_inertia, dtype=float))

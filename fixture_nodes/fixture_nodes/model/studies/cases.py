@@ -126,7 +126,9 @@ def _evaluate_case(case: dict, settings: StudySettings) -> CaseResult:
     n = len(names)
     liftoff, slip = np.full(n, -np.inf), np.full(n, -np.inf)
     lpass, spass = np.zeros(n, dtype=int), np.zeros(n, dtype=int)
-    passes, p_lift, p_slip = [], [], []
+    passes: list[int] = []
+    p_lift: list[float] = []
+    p_slip: list[float] = []
     first_freq = math.nan
     warm = None
     op = settings.operation

@@ -48,6 +48,8 @@ def slot_path(config: FixtureConfig, op: OperationSpec) -> ToolPath:
     """The slot of the spec on the config's box, in levels of the axial depth and passes
     of the radial depth (thesis Section 6.3.1, Table 6.2)."""
     o = config.operation
+    # parse_spec refuses a slot study whose configs have no operation or axial depth.
+    assert o is not None and o.axial_depth is not None
     level = o.axial_depth
     depth = op.slot_depth or level
     levels = depth / level
@@ -73,6 +75,7 @@ def _schedule(config_key: str, config: FixtureConfig, path: ToolPath) -> geo.Sch
 
 def pass_loadings(config: FixtureConfig, op: OperationSpec) -> list[PassLoading]:
     """Mass state, cutting condition and machining points of every evaluated pass."""
+    assert config.operation is not None, 'a study needs the config operation'
     cond0 = MillingCondition.from_operation(config.operation)
     if op.path == 'point':
         point = config.operation.machining_point

@@ -7,7 +7,7 @@ import dataclasses
 import itertools
 import math
 import pathlib
-from typing import Any
+from typing import Any, NoReturn
 
 import yaml
 
@@ -50,7 +50,7 @@ def parse_spec(data: Any, source: str | pathlib.Path = '<spec>',
     src = str(source)
     here = pathlib.Path(source).parent if src != '<spec>' else pathlib.Path('.')
 
-    def fail(key: str, reason: str):
+    def fail(key: str, reason: str) -> NoReturn:
         raise StudyError(f'{src}: {key}: {reason}')
 
     if not isinstance(data, dict):
@@ -174,12 +174,12 @@ def parse_spec(data: Any, source: str | pathlib.Path = '<spec>',
     settings = spec.settings()
     for i, case in enumerate(spec.cases):
         try:
-            config, _ = case_config(case, settings)
+            case_cfg, _ = case_config(case, settings)
             if operation.path == 'slot':
-                if config.operation is None or config.operation.axial_depth is None:
+                if case_cfg.operation is None or case_cfg.operation.axial_depth is None:
                     raise StudyError('operation.path slot needs the config operation '
                                      '(tool, axial and radial depth)')
-                path = slot_path(config, operation)
+                path = slot_path(case_cfg, operation)
                 _passes_wanted(operation.passes, int(path.pass_index.max()))
         except (StudyError, ConfigError, ValueError) as exc:
             raise StudyError(f'{src}: case {i + 1} ({_describe(case)}): {exc}') from None
