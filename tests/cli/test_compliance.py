@@ -9,7 +9,9 @@ def test_compliance_and_mre_cli(tmp_path, capsys, monkeypatch):
     from fixture_nodes.cli import main
     monkeypatch.setenv('FIXTURE_CELL_CACHE', str(tmp_path / 'cache'))
     ch5 = str(CONFIG_DIR / 'deng2006_ch5.yaml')
-    assert main(['compliance', ch5, '--json', '--patch-radius', '0.008']) == 0
+    # Large patches and elements (the command cannot set the patch refinement): 3 s.
+    assert main(['compliance', ch5, '--json', '--patch-radius', '0.02', '--mesh-size',
+                 '0.03']) == 0
     out = json.loads(capsys.readouterr().out)
     (level,) = out['levels']
     assert level['removed_fraction'] == 0.0 and set(level['k_w_N_per_m']) >= {'L1', 'C2'}
