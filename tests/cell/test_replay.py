@@ -4,7 +4,8 @@ their sidecars' ground truth (fixture_nodes.cell.replay, `fixture-cell validate`
 import numpy as np
 import pytest
 
-from fixture_nodes.cell.replay import check, find_sidecar, load_sidecar, replay
+from fixture_nodes.analysis.replay_check import check
+from fixture_nodes.cell.replay import find_sidecar, load_sidecar, replay
 
 from conftest import ROOT
 

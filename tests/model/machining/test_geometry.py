@@ -148,3 +148,22 @@ def test_schedule_cache(ch3, tmp_path):
     other = tp.step_milling(ch3, 0.0254, 0.010, 0.0127, 0.005)
     assert geo.cache_path(ch3, other, None, 5e-5, tmp_path) != geo.cache_path(
         ch3, path, None, 5e-5, tmp_path)
+
+
+def test_in_process_workpiece_is_the_schedule_solid(ch3):
+    path = tp.step_milling(ch3, 0.0254, 0.005, 0.0127, 0.005)     # increments of D
+    pts = geo.tool_points(path.tool, 5e-5)
+    rows = frozenset({3, 8, 20})
+    schedule, solids = geo.build_schedule(ch3, path, solids_at=rows)
+    assert len(schedule) > 21 and schedule.segment[8] == schedule.segment[3] == 2
+    part = geo.InProcessWorkpiece(ch3, schedule, pts)
+    for row in sorted(rows):
+        solid = part.cut_to(row)
+        # Volume of the schedule (from the chips) and of build_schedule's solid.
+        assert solid.volume() == pytest.approx(schedule.volume[row], rel=1e-9)
+        assert solid.volume() == pytest.approx(solids[row].volume(), rel=1e-9)
+    last = len(schedule) - 1
+    assert part.cut_to(last).volume() == pytest.approx(schedule.volume[last], rel=1e-9)
+    # Back to an earlier row: from the blank again.
+    assert part.cut_to(8).volume() == pytest.approx(schedule.volume[8], rel=1e-9)
+    assert part.row == 8
