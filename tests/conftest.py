@@ -1,4 +1,10 @@
-"""Shared fixtures. rclpy tests run in-process, each with a private Context."""
+"""Shared fixtures. rclpy tests run in-process, each with a private Context.
+
+The test directories mirror the package (tests/model/mechanics/ holds the tests of
+fixture_nodes.model.mechanics, ...). Each has an __init__.py, so that test modules of the
+same name in different directories do not collide; tests/ itself is not a package and is on
+sys.path, so that every test module imports this conftest, msgsamples and lightcut by name.
+"""
 
 import os
 import pathlib
@@ -8,10 +14,22 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / 'fixture_nodes' / 'config'
+# Test directories all of whose tests need rclpy and the built fixture_msgs (ros_ws/): their
+# tests are marked `ros` here, and so is every test that takes the ros_context fixture. A
+# ROS test elsewhere carries the mark itself. `pytest -m 'not ros'` runs the pure rest.
+ROS_DIRS = ('bag', 'cell', 'nodes', 'ros')
 
 # Keep DDS traffic of the tests on this machine and away from other ROS graphs.
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.Random(os.getpid()).randint(100, 200)))
+
+
+def pytest_collection_modifyitems(config, items):
+    ros_dirs = [pathlib.Path(__file__).parent / d for d in ROS_DIRS]
+    for item in items:
+        if ('ros_context' in getattr(item, 'fixturenames', ())
+                or any(item.path.is_relative_to(d) for d in ros_dirs)):
+            item.add_marker(pytest.mark.ros)
 
 
 @pytest.fixture
@@ -39,3 +57,16 @@ def ros_node(ros_context):
     finally:
         executor.shutdown()
         node.destroy_node()
+
+
+@pytest.fixture
+def light_config(tmp_path):
+    """The Chapter 3 fixture with a 0.1 mm/tooth cut, which clamps within range can hold
+    (the clamp planner's node and CLI tests)."""
+    from fixture_nodes.model.config import load_config
+    text = (CONFIG_DIR / 'deng2006_ch3.yaml').read_text()
+    text = text.replace('feed_per_tooth: 6.0e-4', 'feed_per_tooth: 1.0e-4')
+    path = tmp_path / 'light.yaml'
+    path.write_text(text)
+    assert load_config(path).operation.feed_per_tooth == 1e-4
+    return path

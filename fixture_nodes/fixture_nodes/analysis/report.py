@@ -31,7 +31,7 @@ def format_report(r: ReplayResult) -> str:
         lines.append(f'  rejected: {text}')
     if len(r.rejected) > 10:
         lines.append(f'  ... and {len(r.rejected) - 10} more rejected messages')
-    if r.rms_measured is not None:
+    if r.rms_measured is not None and r.rms_predicted is not None:   # set together
         rel = np.abs(r.rms_predicted - r.rms_measured) / r.rms_measured
         lines.append('  RMS acceleration at the accelerometer [m/s^2] (x, y, z): measured '
                      + ', '.join(f'{v:.3f}' for v in r.rms_measured) + '; predicted '

@@ -1,0 +1,164 @@
+"""The static model (thesis eq. 3.19): equilibrium and constraints, cross-checks with two
+other formulations, a mirror-symmetric layout, and its errors."""
+
+import numpy as np
+from numpy.testing import assert_allclose
+import pytest
+from scipy import optimize
+
+from fixture_nodes.model.mechanics.contact import (
+    contact_radius,
+    ContactLaw,
+)
+from fixture_nodes.model.mechanics.statics import (
+    complementary_energy,
+    solve_static,
+    solve_static_kkt,
+    StaticModelError,
+)
+from fixture_nodes.model.mechanics.system import FixtureModel
+
+
+def _static_inputs(config, **kw):
+    law = ContactLaw.from_config(config)
+    s = config.configuration_matrix()
+    mask = np.array([e.is_clamp for e in config.elements])
+    clamps = kw.get('clamps', np.array([e.force for e in config.clamps]))
+    weight = config.workpiece.mass * np.asarray(kw.get('gravity', config.gravity))
+    return s, law, mask, clamps, weight
+
+
+def test_static_equilibrium_and_constraints(ch3_model):
+    st = ch3_model.static
+    s = ch3_model.configuration
+    wrench = np.concatenate((ch3_model.mass_state.mass * ch3_model.config.gravity, np.zeros(3)))
+    residual = np.linalg.norm(s @ st.forces + wrench)
+    assert residual <= 1e-6 * st.applied_load
+    assert st.relative_residual <= 1e-6
+    assert np.all(st.normal_force >= 0)
+    assert np.all(st.friction_utilisation <= 1 + 1e-6)
+    assert_allclose(st.normal_force[ch3_model.clamp_mask], [7861.0, 5527.0])
+
+
+def test_static_cross_check_with_second_solver(ch3):
+    """SLSQP against scipy's trust-constr (interior point) on the same convex programme."""
+    s, law, mask, clamps, weight = _static_inputs(ch3)
+    ref = solve_static(s, law, mask, clamps, weight, ch3.friction_static, yield_limit=False)
+    n = len(ch3.elements)
+    free = np.setdiff1d(np.arange(3 * n), 3 * np.flatnonzero(mask) + 2)
+    wrench = np.concatenate((weight, np.zeros(3)))
+
+    def full(z):                                                # kN
+        f = np.zeros(3 * n)
+        f[free] = z
+        f[3 * np.flatnonzero(mask) + 2] = clamps / 1e3
+        return f
+
+    def energy(z):
+        return complementary_energy(full(z) * 1e3, law) * 1e3     # kN in, mJ out
+
+    fixed = 3 * np.flatnonzero(mask) + 2
+    b = (s[:, fixed] @ clamps + wrench) / 1e3                   # kN: S_free z + b = 0
+    cons = [optimize.LinearConstraint(s[:, free], -b, -b)]
+
+    def cone_jacobian(z):                                       # d(mu P - |Q|)/dz
+        f = full(z).reshape(-1, 3)
+        jac = np.zeros((n, n, 3))
+        jac[np.arange(n), np.arange(n), 2] = ch3.friction_static
+        jac[np.arange(n), np.arange(n), :2] = -f[:, :2] / np.hypot(*f[:, :2].T)[:, None]
+        return jac.reshape(n, 3 * n)[:, free]
+
+    # The energy's gradient by finite differences (independent of the library's), the
+    # cone's exactly: five times fewer iterations than both by differences.
+    cone = optimize.NonlinearConstraint(
+        lambda z: ch3.friction_static * full(z).reshape(-1, 3)[:, 2]
+        - np.hypot(*full(z).reshape(-1, 3)[:, :2].T), 0.0, np.inf, jac=cone_jacobian)
+    bounds = optimize.Bounds([0 if k % 3 == 2 else -np.inf for k in free], np.inf)
+    # Start strictly inside: the reference shrunk towards pure normal forces.
+    z0 = (ref.forces / 1e3)[free]
+    res = optimize.minimize(energy, z0 * 0.98 + 0.02 * np.abs(z0), method='trust-constr',
+                            constraints=[*cons, cone], bounds=bounds,
+                            options={'gtol': 1e-10, 'xtol': 1e-12, 'maxiter': 3000})
+    other = full(res.x) * 1e3
+    assert energy(res.x) == pytest.approx(ref.complementary_energy * 1e3, rel=1e-6)
+    assert_allclose(other.reshape(-1, 3)[:, 2], ref.normal_force, rtol=2e-3, atol=1.0)
+
+
+def test_static_cross_check_kkt_formulation(ch3):
+    """With friction high enough that no cone is active, Newton on the KKT conditions
+    (compatibility of deformations with a rigid-body displacement) gives the same forces."""
+    s, law, mask, clamps, weight = _static_inputs(ch3)
+    ref = solve_static(s, law, mask, clamps, weight, 5.0, yield_limit=False)
+    assert np.all(ref.friction_utilisation < 0.99)
+    forces, displacement = solve_static_kkt(s, law, mask, clamps, weight, ref.forces * 1.05)
+    assert_allclose(forces, ref.forces, rtol=1e-5, atol=1e-3 * clamps.max() * 1e-3)
+    # The multipliers are the static displacement: -[S]^T q_s is the deformation of every
+    # locator component (contact + element springs in series); normally the Hertz approach
+    # less the coupling d/dP of the Mindlin energy, g |Q|^2 / (48 a P).
+    deformation = ref.contact_deformation + ref.element_deformation
+    p = ref.normal_force
+    a = contact_radius(p, law.radius, law.modulus)
+    q2 = np.sum(ref.tangential_force ** 2, axis=1)
+    deformation[:, 2] -= law.compliance_factor * q2 / (48 * a * p)
+    d = (s.T @ displacement).reshape(-1, 3)
+    locators = ~mask
+    assert_allclose(-d[locators], deformation[locators], rtol=1e-5, atol=1e-11)
+
+
+def test_symmetric_layout_gives_symmetric_forces():
+    # A cube whose layout and loads are mirror-symmetric about the x-z plane (y -> -y):
+    # the unique optimum is symmetric too, so L_a/L_b and L_d/L_e carry equal forces.
+    data = {
+        'name': 'sym', 'gravity': [0, 0, -9.81],
+        'materials': {'al': {'density': 2700.0, 'youngs_modulus': 70.3e9,
+                             'poisson_ratio': 0.354, 'yield_strength': 5e8},
+                      'st': {'youngs_modulus': 201e9, 'poisson_ratio': 0.296}},
+        'workpiece': {'material': 'al', 'shape': {'box': {'size': [0.2, 0.2, 0.2]}}},
+        'friction': {'static': 0.3},
+        'element_types': {'t': {'material': 'st', 'tip_radius': 0.02,
+                                'body': {'shape': 'cylinder', 'diameter': 0.04,
+                                         'length': 0.03}}},
+        'elements': [
+            {'name': 'La', 'role': 'locator', 'type': 't', 'position': [0.05, 0.06, -0.1],
+             'normal': [0, 0, 1]},
+            {'name': 'Lb', 'role': 'locator', 'type': 't', 'position': [0.05, -0.06, -0.1],
+             'normal': [0, 0, 1]},
+            {'name': 'Lc', 'role': 'locator', 'type': 't', 'position': [-0.07, 0.0, -0.1],
+             'normal': [0, 0, 1]},
+            {'name': 'Ld', 'role': 'locator', 'type': 't', 'position': [-0.1, 0.05, 0.0],
+             'normal': [1, 0, 0]},
+            {'name': 'Le', 'role': 'locator', 'type': 't', 'position': [-0.1, -0.05, 0.0],
+             'normal': [1, 0, 0]},
+            {'name': 'C4', 'role': 'clamp', 'type': 't', 'position': [0.0, 0.1, 0.0],
+             'normal': [0, -1, 0], 'force': 1000.0, 'force_range': [0, 5000]},
+            {'name': 'C1', 'role': 'clamp', 'type': 't', 'position': [0.0, 0.0, 0.1],
+             'normal': [0, 0, -1], 'force': 3000.0, 'force_range': [0, 5000]},
+            {'name': 'C2', 'role': 'clamp', 'type': 't', 'position': [0.1, 0.0, 0.0],
+             'normal': [-1, 0, 0], 'force': 2000.0, 'force_range': [0, 5000]},
+            {'name': 'C3', 'role': 'clamp', 'type': 't', 'position': [0.0, -0.1, 0.0],
+             'normal': [0, 1, 0], 'force': 1000.0, 'force_range': [0, 5000]},
+        ],
+        'sensors': {'dynamometer': {'frame_id': 'dyn'}},
+        'model': {'yield_limit': False},
+    }
+    from fixture_nodes.model.config import parse_config
+    model = FixtureModel(parse_config(data))
+    p = model.static.normal_force
+    assert p[0] == pytest.approx(p[1], rel=1e-5)
+    assert p[3] == pytest.approx(p[4], rel=1e-5)
+    assert p[0] != pytest.approx(p[2], rel=1e-3)      # not trivially equal everywhere
+
+
+def test_clamps_that_cannot_hold_the_part_are_an_error(ch3):
+    # Gravity pointing away from the bottom locators: only friction at the side contacts
+    # can carry the weight, and with mu = 0.01 and 100 N clamps it cannot.
+    s, law, mask, clamps, weight = _static_inputs(ch3, clamps=np.array([100.0, 100.0]),
+                                                  gravity=[0, 0, 9.81])
+    with pytest.raises(StaticModelError, match='clamps cannot hold the workpiece'):
+        solve_static(s, law, mask, clamps, weight, 0.01, [e.name for e in ch3.elements],
+                     yield_limit=False)
+
+
+def test_yield_exceeded_is_an_error(ch3):
+    with pytest.raises(StaticModelError, match='yield exceeded at C1'):
+        FixtureModel(ch3, yield_limit=True)
