@@ -30,6 +30,7 @@ from collections.abc import Callable
 import dataclasses
 import heapq
 import math
+from typing import Any
 
 import numpy as np
 
@@ -130,6 +131,7 @@ class DynamicsStream:
         self._applied = _Applied(forces0, None)
         self._models: dict = {}
         self._integrators: dict[float, dynamics.StreamingIntegrator] = {}
+        self._integrated: dict[float, FixtureModel] = {}   # the model each one runs
         self._state_stamp: int | None = None      # stamp of the state last output
         self._m_source = ''
         self._direction: np.ndarray | None = None
@@ -283,18 +285,18 @@ class DynamicsStream:
                                            points[i0:i1])
             q[i0:i1], v[i0:i1], a[i0:i1] = self._integrator(dt, model).step(
                 load, first_interval if i0 == 0 else None)
-            if self.accelerometer is not None:
+            sensor = self.accelerometer
+            if sensor is not None and sensor.position is not None:
                 acc[i0:i1] = dynamics.accelerometer_acceleration(
-                    self.accelerometer.position, model.mass_state.center_of_mass,
-                    v[i0:i1], a[i0:i1])
+                    sensor.position, model.mass_state.center_of_mass, v[i0:i1], a[i0:i1])
 
         # Each batch's output follows the state changes before its last sample.
         bounds = np.cumsum([0] + [len(b) for b in run])
-        state_at_end = []
+        state_at_end: list[int] = []
         i, k = 0, 0
         for index, stamp, reason, applied in cuts:
             while k < len(run) and bounds[k + 1] <= index:
-                state_at_end.append(self._state_stamp)
+                state_at_end.append(self._current_state)
                 k += 1
             if index > i:
                 integrate(i, index)
@@ -302,7 +304,7 @@ class DynamicsStream:
             self._change(applied, stamp, reason, out)
         if i < n:
             integrate(i, n)
-        state_at_end += [self._state_stamp] * (len(run) - k)
+        state_at_end += [self._current_state] * (len(run) - k)
         sensor = acc @ self.accelerometer.rotation if self.accelerometer is not None else None
         self._processed = int(stamps[-1])
         self._next = run[-1].next
@@ -312,16 +314,19 @@ class DynamicsStream:
                                     None if sensor is None else sensor[j0:j1], next(states)))
         self._forget(self._processed - 2 * 10 ** 9)
 
+    @property
+    def _current_state(self) -> int:
+        """Stamp of the state in force (one is always output before the first sample)."""
+        assert self._state_stamp is not None
+        return self._state_stamp
+
     def _integrator(self, dt: float, model: FixtureModel) -> dynamics.StreamingIntegrator:
         integ = self._integrators.get(dt)
         if integ is None:
-            integ = dynamics.StreamingIntegrator(dt)
+            integ = self._integrators[dt] = dynamics.StreamingIntegrator(dt)
+        if self._integrated.get(dt) is not model:    # new matrices from here on
             integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
-            integ.model = model
-            self._integrators[dt] = integ
-        elif integ.model is not model:
-            integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
-            integ.model = model
+            self._integrated[dt] = model
         return integ
 
     # --- state changes -----------------------------------------------------------------
@@ -329,7 +334,8 @@ class DynamicsStream:
     def _changes(self, after: int, until: int, stamps: np.ndarray) -> list:
         """(sample index, stamp, reason, new state) of every change of the applied state in
         (after, until], in order; the applied state is not changed here."""
-        events = [(s, 0, f) for s, f in self.clamps.between(after, until)]
+        events: list[tuple[int, int, Any]] = [
+            (s, 0, f) for s, f in self.clamps.between(after, until)]
         events += [(s, 1, m) for s, m in self.mass.between(after, until)]
         if not events:
             return []
@@ -368,9 +374,9 @@ class DynamicsStream:
         self._state_stamp = stamp
         out.append(StateOutput(stamp, self.model, reason))
         ratio = self.model.mean_pressure_ratio
-        worst = int(np.nanargmax(ratio)) if np.any(np.isfinite(ratio)) else None
-        level = 0 if worst is None else 2 if ratio[worst] > 3.0 else 1 if ratio[worst] > 1.1 \
-            else 0
+        worst = int(np.nanargmax(ratio)) if np.any(np.isfinite(ratio)) else 0
+        level = (0 if not np.isfinite(ratio[worst]) else 2 if ratio[worst] > 3.0
+                 else 1 if ratio[worst] > 1.1 else 0)
         if level and level != self._pressure_level:
             name = self.model.names[worst]
             self._notice(WARN, 'pressure', (
@@ -471,8 +477,8 @@ class DynamicsStream:
             if norm > 1e-9:
                 last = move / norm
             dirs[k] = last
-        k = np.clip(np.searchsorted(t, s, side='right') - 1, 0, len(t) - 2)
-        direction = dirs[k]
+        interval = np.clip(np.searchsorted(t, s, side='right') - 1, 0, len(t) - 2)
+        direction = dirs[interval]
         late = s > t[-1]
         if late.any():
             velocity = (p[-1] - p[-2]) / (t[-1] - t[-2])

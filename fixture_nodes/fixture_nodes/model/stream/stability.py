@@ -247,6 +247,7 @@ class StabilityStream:
 
     def _close(self) -> MarginWindow:
         window, self._current = self._current, None
+        assert window is not None
         if len(self.states) > 64:
             self.states.forget(window.start)
             live = {id(s) for s in self.states.values} | {id(self.states.initial)}
