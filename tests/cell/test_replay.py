@@ -94,7 +94,9 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
         states = [store.deserialize_cdr(raw, c.msgtype)
                   for c, _, raw in reader.messages(connections=conns)]
     cfg = load_config(bag_config(bag))
-    k_w = compliance.initial_compliance(cfg).stiffness[0]      # from the disk cache now
+    # The truth's FE discretisation, as the sidecar asks (from the disk cache now).
+    options = compliance.FEOptions(refine_size=truth['predictor']['fe_refine_size'])
+    k_w = compliance.initial_compliance(cfg, options).stiffness[0]
     first = states[0]
     rigid = FixtureModel(cfg, clamp_forces=first.clamp_force)
     mre5 = FixtureModel(cfg, clamp_forces=first.clamp_force, workpiece_stiffness=k_w)

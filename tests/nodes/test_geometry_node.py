@@ -7,7 +7,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped
 import numpy as np
 import pytest
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
@@ -69,7 +69,7 @@ class Harness:
         self.node = GeometryNode(context=context, parameter_overrides=[
             Parameter('fixture_config', value=str(CH3)),
             Parameter('cache_dir', value=str(cache_dir)),
-            Parameter('mesh_period', value=0.2)])
+            Parameter('mesh_period', value=1.0)])
         self.sink = rclpy.create_node('sink', context=context)
         self.mass = []
         self.diag = []
@@ -83,7 +83,9 @@ class Harness:
         from visualization_msgs.msg import Marker
         self.sink.create_subscription(Marker, '/cell/workpiece/mesh', self.meshes.append,
                                       LATCHED)
-        self.executor = MultiThreadedExecutor(num_threads=3, context=context)
+        # One thread, as the cell runs it (rclpy's multi-threaded executor costs ~10 ms a
+        # callback here); the schedule and the meshes are built in the node's own threads.
+        self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
         self.executor.add_node(self.sink)
         self.thread = threading.Thread(target=self.executor.spin, daemon=True)

@@ -32,7 +32,9 @@ DEFAULT_DEPTH = 100
 FAST_DEPTH = 1000
 # Contract topics with transient-local durability, used when a bag recorded no QoS for them.
 LATCHED_TOPICS = frozenset({'/cell/tool/path', '/cell/workpiece/mass_properties'})
-FINAL_ACK_TIMEOUT = 5.0   # [s] per publisher, at the end of playback
+# [s] per publisher, at the end of playback: the subscribers' acknowledgement of the tail
+# (a busy node acknowledges late; a publisher destroyed before that loses what it holds).
+FINAL_ACK_TIMEOUT = 60.0
 
 
 class BagError(Exception):
@@ -419,13 +421,16 @@ class BagPlayer(Node):
         self._clock_pub.publish(msg)
         self._last_clock = t_ns
 
-    def _wait_acked(self, pub: Publisher, timeout: float | None) -> None:
+    def _wait_acked(self, pub: Publisher, timeout: float | None) -> bool:
         deadline = None if timeout is None else time.monotonic() + timeout
         while not self._stop.is_set():
             if pub.wait_for_all_acked(Duration(seconds=0.05)):
-                return
+                return True
             if deadline is not None and time.monotonic() > deadline:
-                return
+                self._warn(f'{pub.topic_name}: not every message was acknowledged within '
+                           f'{timeout:g} s; a subscriber may miss the last ones')
+                return False
+        return False
 
     def _messages(self) -> Iterator[tuple[Connection, int, bytes]]:
         stream = self._reader.messages(self.connections, start=self.start_ns, stop=self.end_ns)

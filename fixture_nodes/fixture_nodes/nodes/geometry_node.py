@@ -54,7 +54,9 @@ def _non_negative(value) -> str | None:
 
 class GeometryNode(CellNode):
 
-    executor_threads = 2       # the mesh timer has its own callback group
+    # One executor thread: the schedule and the mesh are built in worker threads, and
+    # rclpy's multi-threaded executor costs ~10 ms of overhead a callback.
+    executor_threads = 1
 
     def __init__(self, **kwargs):
         super().__init__('geometry_node', 'material removal', **kwargs)
