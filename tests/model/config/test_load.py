@@ -146,3 +146,20 @@ def test_mesh_workpiece(tmp_path, base):
     config = load_config(path)
     assert config.workpiece.mass == pytest.approx(72.9)
     assert np.allclose(config.workpiece_center_of_mass(), 0.0, atol=1e-12)
+
+
+def test_model_options_static_and_criterion(tmp_path, base):
+    """model.static (optional, default the exact optimum) and model.criterion take the
+    variants of the mechanics; anything else is refused with the choices."""
+    assert load_config(CH3).model.static == 'optimum'
+    base['model']['static'] = 'clamp-loads'
+    base['model']['criterion'] = 'hertz'
+    path = tmp_path / 'ok.yaml'
+    path.write_text(yaml.safe_dump(base))
+    config = load_config(path)
+    assert (config.model.static, config.model.criterion) == ('clamp-loads', 'hertz')
+    assert config.with_model(static='frictionless').model.static == 'frictionless'
+    assert config.model.static == 'clamp-loads'              # with_model makes a copy
+    base['model']['static'] = 'exact'
+    msg = refused(tmp_path, base)
+    assert 'model.static: must be one of optimum, clamp-loads, frictionless' in msg

@@ -162,3 +162,61 @@ def test_clamps_that_cannot_hold_the_part_are_an_error(ch3):
 def test_yield_exceeded_is_an_error(ch3):
     with pytest.raises(StaticModelError, match='yield exceeded at C1'):
         FixtureModel(ch3, yield_limit=True)
+
+
+def test_static_variants_fix_the_tangential_forces_they_name(ch3):
+    """clamp-loads: Q = 0 at the clamps; frictionless: Q = 0 everywhere, and for the 3-2-1
+    layout the six locator forces are the solution of equilibrium alone. Each variant adds
+    constraints to the one before, so the complementary energy can only grow."""
+    s, law, mask, clamps, weight = _static_inputs(ch3)
+    sols = {v: solve_static(s, law, mask, clamps, weight, ch3.friction_static,
+                            yield_limit=False, variant=v)
+            for v in ('optimum', 'clamp-loads', 'frictionless')}
+    for v, st in sols.items():
+        assert st.variant == v and st.relative_residual <= 1e-6
+        assert_allclose(st.normal_force[mask], clamps)
+    assert np.all(sols['clamp-loads'].tangential_force[mask] == 0)
+    assert np.any(np.abs(sols['clamp-loads'].tangential_force[~mask]) > 1.0)
+    assert np.all(sols['frictionless'].tangential_force == 0)
+    assert np.all(sols['frictionless'].friction_utilisation == 0)
+    normal_cols = 3 * np.flatnonzero(~mask) + 2
+    wrench = np.concatenate((weight, np.zeros(3)))
+    p = np.linalg.solve(s[:, normal_cols], -(s[:, 3 * np.flatnonzero(mask) + 2] @ clamps
+                                           + wrench))
+    assert_allclose(sols['frictionless'].normal_force[~mask], p, rtol=1e-6)
+    energies = [sols[v].complementary_energy for v in ('optimum', 'clamp-loads',
+                                                       'frictionless')]
+    assert energies[0] < energies[1] < energies[2]
+    # The optimum is the minimum: every contact on or inside its cone, some on it.
+    assert np.max(sols['optimum'].friction_utilisation) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_variant_that_cannot_hold_the_part_says_which(ch3):
+    """Ch. 7: without friction the locators cannot balance the top clamp C3."""
+    from fixture_nodes.model.config import load_config
+
+    from conftest import CONFIG_DIR
+    ch7 = load_config(CONFIG_DIR / 'deng2006_ch7.yaml')
+    with pytest.raises(StaticModelError, match='without friction .static variant '
+                       'frictionless.'):
+        FixtureModel(ch7, static_variant='frictionless')
+    with pytest.raises(ValueError, match='static variant must be one of optimum'):
+        FixtureModel(ch7, static_variant='exact')
+
+
+def test_stalled_slsqp_restarts_from_a_feasible_point(ch3):
+    """Ch. 3 last pass (part after pass 599), 5,546 / 5,055 N, clamp-loads: from the
+    least-squares start SLSQP stops with 'Inequality constraints incompatible'; the
+    feasible start of the linear programme finishes it."""
+    from fixture_nodes.model.machining import build_schedule, step_milling
+    from fixture_nodes.model.mechanics.system import MassState
+    op = ch3.operation
+    path = step_milling(ch3, 0.254, 0.150, stepover=op.radial_depth,
+                        depth_per_level=op.axial_depth)
+    schedule = build_schedule(ch3, path, increment=1.0)
+    state = MassState.from_schedule(schedule, schedule.pass_rows()[599])
+    model = FixtureModel(ch3, clamp_forces=[5546.0, 5055.0], mass_state=state,
+                         static_variant='clamp-loads')
+    st = model.static
+    assert st.relative_residual <= 1e-6 and np.all(st.friction_utilisation <= 1 + 1e-6)
+    assert np.all(st.tangential_force[model.clamp_mask] == 0)

@@ -33,3 +33,32 @@ def test_less_mass_raises_frequencies(ch3, ch3_model):
     lighter = MassState(ms.mass * 0.6, ms.center_of_mass, ms.inertia * 0.6)
     model = FixtureModel(ch3, mass_state=lighter)
     assert np.all(model.natural_frequencies > ch3_model.natural_frequencies)
+
+
+def test_steady_state_is_the_response_from_rest_once_the_transient_has_died(ch3):
+    """With strong damping (30 %) the response from rest settles within a few
+    revolutions; its last revolution is the periodic steady state (mean force included).
+    The two differ only by how the sampled force is interpolated (linear between samples
+    against its harmonics): second order in the sample period."""
+    from fixture_nodes.model.machining.milling import MillingCondition
+    from fixture_nodes.model.mechanics.system import simulate_operation
+    model = FixtureModel(ch3, damping_ratio=0.3)
+    condition = MillingCondition.from_operation(ch3.operation)
+    point = ch3.operation.machining_point
+    gaps = []
+    for samples in (64, 128):
+        rest = simulate_operation(model, condition, point, revolutions=6,
+                                  samples_per_tooth=samples)
+        steady = simulate_operation(model, condition, point, revolutions=6,
+                                    samples_per_tooth=samples, steady_state=True)
+        per_rev = condition.tool.flutes * samples
+        assert_allclose(steady.motion[per_rev:2 * per_rev], steady.motion[:per_rev])
+        scale = np.abs(steady.motion).max(axis=0)
+        gaps.append(np.abs(rest.motion[-per_rev:] - steady.motion[-per_rev:]).max(axis=0)
+                    / scale)
+    assert np.all(gaps[0] < 5e-3) and np.all(gaps[1] < gaps[0] / 3.5)
+    # Undamped, from rest the transient adds to the maxima: the thesis's max_t includes it.
+    bare = FixtureModel(ch3)
+    a = simulate_operation(bare, condition, point, revolutions=2).margins
+    b = simulate_operation(bare, condition, point, revolutions=2, steady_state=True).margins
+    assert not np.allclose(a.slip, b.slip)

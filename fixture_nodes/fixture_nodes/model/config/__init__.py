@@ -20,6 +20,7 @@ from fixture_nodes.model.config.schema import (
     Operation,
     ROLES,
     SensorMount,
+    STATIC_VARIANTS,
     SURFACE_TOLERANCE,
     Tool,
     UNIT_TOLERANCE,
@@ -29,6 +30,6 @@ from fixture_nodes.model.config.schema import (
 __all__ = [
     'BoxShape', 'ConfigError', 'CRITERIA', 'Element', 'ElementBody', 'ElementType',
     'FixtureConfig', 'load_config', 'Material', 'MeshShape', 'MILLING_MODES', 'ModelOptions',
-    'NORMAL_TOLERANCE', 'Operation', 'parse_config', 'ROLES', 'SensorMount', 'SURFACE_TOLERANCE',
-    'Tool', 'UNIT_TOLERANCE', 'Workpiece',
+    'NORMAL_TOLERANCE', 'Operation', 'parse_config', 'ROLES', 'SensorMount', 'STATIC_VARIANTS',
+    'SURFACE_TOLERANCE', 'Tool', 'UNIT_TOLERANCE', 'Workpiece',
 ]

@@ -34,6 +34,7 @@ from fixture_nodes.model.config.schema import (
     Operation,
     ROLES,
     SensorMount,
+    STATIC_VARIANTS,
     SURFACE_TOLERANCE,
     Tool,
     UNIT_TOLERANCE,
@@ -311,14 +312,15 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
     model = ModelOptions()
     if top.get('model') is not None:
         node = r.mapping(top['model'], 'model', required=(),
-                         optional=('yield_limit', 'criterion', 'damping_ratio'))
+                         optional=('yield_limit', 'criterion', 'damping_ratio', 'static'))
         if 'yield_limit' in node and not isinstance(node['yield_limit'], bool):
             r.fail('model.yield_limit', f'expected true or false, got {node["yield_limit"]!r}')
         model = ModelOptions(
             yield_limit=node.get('yield_limit', False),
             criterion=r.choice(node.get('criterion', 'thesis'), 'model.criterion', CRITERIA),
             damping_ratio=r.number(node.get('damping_ratio', 0.0), 'model.damping_ratio',
-                                   0.0, 1.0))
+                                   0.0, 1.0),
+            static=r.choice(node.get('static', 'optimum'), 'model.static', STATIC_VARIANTS))
 
     config = FixtureConfig(
         name=r.string(top['name'], 'name'),

@@ -179,7 +179,11 @@ class Operation:
     clamp_forces_by_pass: dict[int, tuple[float, ...]] = dataclasses.field(default_factory=dict)
 
 
-CRITERIA = ('thesis', 'force')
+# Forms of the stability criteria (3.1) (mechanics.stability) and readings of the static
+# model (3.19) (mechanics.statics); the config's vocabulary, defined here so that the
+# config stays below the mechanics in the package graph.
+CRITERIA = ('thesis', 'force', 'hertz')
+STATIC_VARIANTS = ('optimum', 'clamp-loads', 'frictionless')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -190,8 +194,12 @@ class ModelOptions:
     # allows ~250 N per contact with the thesis's tips, whose own clamp forces give mean
     # contact pressures of 2.8-3.2 S_y, so the thesis cannot have enforced it.
     yield_limit: bool = False
-    criterion: str = 'thesis'        # stability criterion form: 'thesis' (3.1) or 'force'
+    criterion: str = 'thesis'        # stability criterion form: 'thesis' (3.1), 'force', 'hertz'
     damping_ratio: float = 0.0       # modal damping ratio zeta (the thesis neglects damping)
+    # Reading of the static model (3.19): 'optimum' (exact minimum of the complementary
+    # energy), 'clamp-loads' (clamps as known normal loads, no tangential force at the
+    # clamps) or 'frictionless' (no tangential preload anywhere); docs/mechanics.md.
+    static: str = 'optimum'
 
 
 @dataclasses.dataclass(frozen=True)
@@ -226,6 +234,10 @@ class FixtureConfig:
     def normals(self) -> np.ndarray:
         """(L+C) x 3 inward normals."""
         return np.array([e.normal for e in self.elements])
+
+    def with_model(self, **changes) -> FixtureConfig:
+        """This config with ``model`` options changed, e.g. ``with_model(static=...)``."""
+        return dataclasses.replace(self, model=dataclasses.replace(self.model, **changes))
 
     def configuration_matrix(self, center_of_mass: np.ndarray | None = None) -> np.ndarray:
         """[S] (eq. 3.21) about ``center_of_mass`` [m] (default: the initial CG)."""

@@ -50,6 +50,7 @@ from fixture_nodes.model.mechanics.statics import (
     RESIDUAL_TOLERANCE,
     solve_static,
     solve_static_kkt,
+    STATIC_VARIANTS,
     StaticModelError,
     StaticSolution,
 )
@@ -70,6 +71,7 @@ __all__ = [
     'mass_rate_matrix', 'MassState', 'mindlin_stiffness', 'modal_analysis', 'modal_damping',
     'Modes', 'newmark', 'OperationResult', 'periodic_response', 'relative_radius',
     'RESIDUAL_TOLERANCE', 'simulate_operation', 'SLIP', 'solve_static', 'solve_static_kkt',
-    'StabilityCriteria', 'StaticModelError', 'StaticSolution', 'STICK', 'StreamingIntegrator',
+    'StabilityCriteria', 'STATIC_VARIANTS', 'StaticModelError', 'StaticSolution', 'STICK',
+    'StreamingIntegrator',
     'system_stiffness', 'tangential_compliance_factor', 'yield_force',
 ]

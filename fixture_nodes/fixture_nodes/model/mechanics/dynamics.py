@@ -110,16 +110,22 @@ def harmonic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarr
 
 
 def periodic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarray,
-                      period: float, load: np.ndarray) -> np.ndarray:
+                      period: float, load: np.ndarray, derivatives: bool = False):
     """Steady-state response q (N, 6) to a periodic generalised force sampled uniformly
-    over one ``period`` [s] ((N, 6), N samples), by superposing its Fourier harmonics."""
+    over one ``period`` [s] ((N, 6), N samples), by superposing its Fourier harmonics.
+    With ``derivatives`` it returns (q, q', q''), the velocity and acceleration of the
+    same harmonics (i w and -w^2 times the amplitude)."""
     n = load.shape[0]
     spectrum = np.fft.rfft(load, axis=0)
     omega = 2.0 * np.pi * np.arange(spectrum.shape[0]) / period
     response = np.empty_like(spectrum)
     for k, w in enumerate(omega):
         response[k] = np.linalg.solve(stiffness - w * w * mass + 1j * w * damping, spectrum[k])
-    return np.fft.irfft(response, n=n, axis=0)
+    q = np.fft.irfft(response, n=n, axis=0)
+    if not derivatives:
+        return q
+    return (q, np.fft.irfft(1j * omega[:, None] * response, n=n, axis=0),
+            np.fft.irfft(-(omega ** 2)[:, None] * response, n=n, axis=0))
 
 
 def newmark(mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, load: np.ndarray,

@@ -7,12 +7,28 @@ in the contact frame and delta the static deformation (eq. 3.10):
     lift-off value = max_t Delta_z(t)  [m],   > 0 is lift-off
     slip value     = max_t sqrt((k_x Delta_x)^2 + (k_y Delta_y)^2) - mu k_z |Delta_z|  [N]
 
-That is the ``'thesis'`` form, exactly as written. With Hertz contacts k_z delta_z = 1.5 P,
-so k_z |Delta_z| is not the normal force even at rest. The ``'force'`` form uses the
-actual contact forces, linearised about the static solution: N(t) = P - k_z d_z(t),
-T(t) = Q - k_t d_t(t); lift-off value = -N/k_z (the normal approach left [m], > 0 when
-the contact force would be tensile) and slip value = |T| - mu N. At rest it gives
-|Q| - mu P, the friction reserve the static model computed.
+Three forms (:data:`CRITERIA`, ``model.criterion`` in the config):
+
+- ``'thesis'``: eq. 3.1 exactly as written. With Hertz contacts k_z delta_z = 1.5 P, so
+  k_z |Delta_z| is not the normal force even at rest: a contact on the friction cone
+  (|Q| = mu P) keeps a reserve of about 0.5 mu P, and the slip term grows again once
+  Delta_z > 0 (|Delta_z|).
+- ``'force'``: the actual contact forces, linearised about the static solution:
+  N(t) = P - k_z d_z(t), T(t) = Q - k_t d_t(t); lift-off value = -N/k_z (the normal
+  approach left [m], > 0 when the contact force would be tensile), slip value
+  |T| - mu N. At rest it gives |Q| - mu P, the friction reserve the static model computed.
+  With Hertz contacts it opens at d_z = P / k_z = 2/3 delta_z (element spring aside).
+- ``'hertz'``: the normal force of the nonlinear Hertz contact (eq. 3.10) in series with
+  the element (and workpiece) springs, exact for any d_z while in contact: the approach
+  left u = u_0 - d_z with u_0 = delta_z + P e (e the linear series compliance) gives
+  N from delta_z (N/P)^(2/3) + N e = u, i.e. N = P (1 - d_z / delta_z)^(3/2) for a rigid
+  element; N = 0 once u <= 0. Lift-off value = d_z - u_0 [m] (lift-off exactly where the
+  nonlinear contact opens), slip value |T| - mu N with the tangential force linear as in
+  the force form (T = Q - k_t d_t, the Mindlin stiffness at the static load).
+
+The series compliance e is what the composite stiffness k_z (3.27) has besides the Hertz
+tangent 1.5 P / delta_z (3.28), so every form needs only the static solution and the
+composite stiffness.
 """
 
 from __future__ import annotations
@@ -21,10 +37,12 @@ import dataclasses
 
 import numpy as np
 
+from fixture_nodes.model.config import CRITERIA as _CRITERIA
 from fixture_nodes.model.mechanics.statics import StaticSolution
 
 STICK, SLIP, LIFTOFF = 0, 1, 2
-CRITERIA = ('thesis', 'force')
+CRITERIA = _CRITERIA      # the forms, the config's model.criterion
+_NEWTON_STEPS = 4          # exact normal force: relative error < 1e-12 with e P <~ 0.2 u
 
 
 @dataclasses.dataclass(frozen=True)
@@ -65,27 +83,59 @@ class StabilityCriteria:
         if criterion == 'thesis':
             delta = static.contact_deformation
             self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
-        else:   # T = Q - k d: -(k d - Q)
-            self._offset = (-static.tangential_force[:, 0], -static.tangential_force[:, 1],
+        elif criterion == 'force':     # k d - Q = -T; d_z - P / k_z = -N / k_z
+            self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             static.normal_force / k[:, 2])
+        else:
+            p = static.normal_force
+            delta_z = static.contact_deformation[:, 2]
+            with np.errstate(divide='ignore', invalid='ignore'):
+                hertz_tangent = np.where(p > 0, 1.5 * p / delta_z, np.inf)
+                series = np.maximum(1.0 / k[:, 2] - 1.0 / hertz_tangent, 0.0)   # e [m/N]
+            series = np.where(np.isfinite(series), series, 0.0)
+            self._hertz = (p, delta_z, p * series)      # P, delta_z, P e [m]
+            self.approach = delta_z + p * series        # u_0 [m]
+            self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
+                            self.approach)
 
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
         return (np.asarray(motion) @ self.configuration).reshape(len(motion), -1, 3)
 
+    def normal_force(self, motion: np.ndarray) -> np.ndarray:
+        """(N, n) contact normal force [N] the form assumes: P - k_z d_z (thesis, force
+        forms: the linearised force; 'thesis' itself uses k_z |Delta_z| instead) or the
+        exact Hertz force ('hertz')."""
+        d_z = np.asarray(motion, dtype=float) @ self._sz
+        if self.criterion == 'hertz':
+            return self._hertz_force(d_z)
+        return self.static.normal_force - self.stiffness[:, 2] * d_z
+
+    def _hertz_force(self, d_z: np.ndarray) -> np.ndarray:
+        """N [N] with delta_z s^2 + P e s^3 = u_0 - d_z, s = (N / P)^(1/3) (Newton from the
+        Hertz-only root, above the root of this convex cubic: monotone)."""
+        p, delta_z, pe = self._hertz
+        u = self.approach - d_z
+        with np.errstate(divide='ignore', invalid='ignore'):
+            s = np.sqrt(np.maximum(u, 0.0) / delta_z)
+            for _ in range(_NEWTON_STEPS):
+                s = s - (s * s * (delta_z + pe * s) - u) / (s * (2.0 * delta_z + 3.0 * pe * s))
+        return np.where((u > 0) & (p > 0), p * np.nan_to_num(s) ** 3, 0.0)
+
     def values(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lift-off [m] and slip [N] expressions at every sample: two (N, n) arrays."""
         q = np.asarray(motion, dtype=float)
         ox, oy, oz = self._offset
-        tx = q @ self._kx_sx - ox            # thesis: k_x Delta_x; force: -(T_x)
+        tx = q @ self._kx_sx - ox            # thesis: k_x Delta_x; force, hertz: -T_x
         ty = q @ self._ky_sy - oy
-        dz = q @ self._sz - oz               # thesis: Delta_z; force: -N / k_z
+        dz = q @ self._sz - oz               # thesis: Delta_z; force: -N / k_z; hertz: -u
         liftoff = dz
-        kz_mu = self.mu * self.stiffness[:, 2]
         if self.criterion == 'thesis':
-            slip = np.sqrt(tx * tx + ty * ty) - kz_mu * np.abs(dz)
+            slip = np.sqrt(tx * tx + ty * ty) - self.mu * self.stiffness[:, 2] * np.abs(dz)
+        elif self.criterion == 'force':
+            slip = np.sqrt(tx * tx + ty * ty) + self.mu * self.stiffness[:, 2] * dz
         else:
-            slip = np.sqrt(tx * tx + ty * ty) + kz_mu * dz      # |T| - mu N, N = -k_z dz
+            slip = np.sqrt(tx * tx + ty * ty) - self.mu * self._hertz_force(dz + oz)
         return liftoff, slip
 
     def evaluate(self, motion: np.ndarray) -> Margins:

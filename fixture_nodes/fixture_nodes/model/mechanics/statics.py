@@ -10,6 +10,24 @@ solution is checked against the equilibrium residual and the constraints.
 Force vector layout: contact i owns entries 3i, 3i+1, 3i+2 = (Q_xi, Q_yi, P_i) in its
 contact frame (x_i, y_i, z_i = inward normal), the forces the elements apply to the
 workpiece, the same order as the columns of [S].
+
+With friction the static problem is statically indeterminate: which tangential forces the
+contacts carry after clamping depends on how the part was seated. Three readings of
+(3.19), :data:`STATIC_VARIANTS` (``model.static`` in the config):
+
+- ``'optimum'`` (default): the exact minimum of the total complementary energy, every
+  contact free to carry friction within its cone. Physically the elastic state of a part
+  clamped without slip from zero load; the optimum shares the clamp load through friction
+  and often puts contacts on the cone (|Q| = mu P).
+- ``'clamp-loads'``: the clamps are known normal loads with no tangential force
+  (Q = 0 at every clamp, P = F_c); the locators' forces are the energy minimum under
+  those loads. Physically a clamp whose pad follows the part while it is tightened (a
+  swivel pad, or a clamp closed before the part settles), so it pushes but does not hold
+  tangentially at rest; the friction cone is still enforced at the locators.
+- ``'frictionless'``: Q = 0 at every contact: the normal forces of a part that seated
+  without friction (vibrated or lubricated into place; for a 3-2-1 layout the six locator
+  forces then follow from equilibrium alone). Friction is still there during machining:
+  the criteria (3.1) use mu_s; only the preload has no tangential part.
 """
 
 from __future__ import annotations
@@ -19,11 +37,13 @@ import dataclasses
 import numpy as np
 from scipy import optimize
 
+from fixture_nodes.model.config import STATIC_VARIANTS as _VARIANTS
 from fixture_nodes.model.mechanics.contact import ContactLaw
 
 FORCE_SCALE = 1.0e3      # N per solver unit (kN)
 ENERGY_SCALE = 1.0e3     # solver units per J (mJ)
 RESIDUAL_TOLERANCE = 1.0e-6   # equilibrium residual / applied load
+STATIC_VARIANTS = _VARIANTS   # readings of (3.19), the config's model.static
 # Smoothing of |Q| in the cone constraint [kN]; keeps its gradient finite at Q = 0.
 _CONE_EPS = 1.0e-9
 
@@ -47,6 +67,7 @@ class StaticSolution:
     iterations: int
     friction_utilisation: np.ndarray  # (n,) |Q_i| / (mu P_i), <= 1
     yield_utilisation: np.ndarray     # (n,) P_i / (S_y pi a_i^2) (eq. 3.18), <= 1 if enforced
+    variant: str = 'optimum'          # which reading of (3.19): STATIC_VARIANTS
 
     @property
     def forces(self) -> np.ndarray:
@@ -95,7 +116,7 @@ def _energy_and_gradient(x: np.ndarray, law: ContactLaw, coef=None):
 def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndarray,
                  clamp_forces: np.ndarray, weight: np.ndarray, friction: float | np.ndarray,
                  names: list[str] | None = None, x0: np.ndarray | None = None,
-                 yield_limit: bool = True) -> StaticSolution:
+                 yield_limit: bool = True, variant: str = 'optimum') -> StaticSolution:
     """Solve the static model (eq. 3.19).
 
     ``configuration`` is [S] (6 x 3n) about the CG, ``clamp_mask`` (n,) marks the clamps
@@ -104,8 +125,12 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     contact). ``x0`` is an optional warm start (3n force vector [N]). Raises
     StaticModelError with the reason when no valid solution exists. ``yield_limit``
     False drops constraint (3.18); the solution still reports each contact's yield
-    utilisation P / (S_y pi a^2).
+    utilisation P / (S_y pi a^2). ``variant`` is one of :data:`STATIC_VARIANTS` (module
+    docstring): which tangential forces are fixed to zero.
     """
+    if variant not in STATIC_VARIANTS:
+        raise ValueError(f'static variant must be one of {", ".join(STATIC_VARIANTS)}, '
+                         f'got {variant!r}')
     n = configuration.shape[1] // 3
     names = names or [f'contact {i + 1}' for i in range(n)]
     mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,))
@@ -126,8 +151,11 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
                 f'yield exceeded at {names[i]}: clamp force {force:.1f} N is above the '
                 f'contact yield limit {law.yield_force[i]:.1f} N (eq. 3.18)')
 
+    no_friction = _no_friction_mask(variant, clamp_mask)      # (n,) Q fixed to 0
     fixed = 3 * clamp_idx + 2                  # clamp normal components
-    free = np.setdiff1d(np.arange(3 * n), fixed)
+    zero = np.concatenate((3 * np.flatnonzero(no_friction), 3 * np.flatnonzero(no_friction)
+                           + 1))
+    free = np.setdiff1d(np.arange(3 * n), np.concatenate((fixed, zero)))
     s = FORCE_SCALE
     a_free = configuration[:, free]
     wrench = np.concatenate((weight, np.zeros(3)))
@@ -145,25 +173,32 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         value, grad = _energy_and_gradient(unpack(z), law, coef)
         return value, grad[free]
 
-    # Cone mu P - |Q| >= 0 for every contact, and its Jacobian with respect to z.
+    # Cone mu P - |Q| >= 0 for every contact that may carry friction, and its Jacobian
+    # with respect to z (a contact with Q fixed to 0 is inside its cone for any P >= 0).
     col = np.full(3 * n, -1)
     col[free] = np.arange(free.size)
-    rows = np.arange(n)
-    qx_col, qy_col, p_col = col[0::3], col[1::3], col[2::3]
+    cone_idx = np.flatnonzero(~no_friction)
+    rows = np.arange(cone_idx.size)
+    mu_c = mu[cone_idx]
+    qx_col, qy_col, p_col = col[3 * cone_idx], col[3 * cone_idx + 1], col[3 * cone_idx + 2]
     has_p = p_col >= 0
-    jac = np.zeros((n, free.size))
-    jac[rows[has_p], p_col[has_p]] = mu[has_p]
+    jac = np.zeros((cone_idx.size, free.size))
+    jac[rows[has_p], p_col[has_p]] = mu_c[has_p]
 
     def cone(z):
-        f = unpack(z).reshape(-1, 3)
-        return mu * f[:, 2] - np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
+        f = unpack(z).reshape(-1, 3)[cone_idx]
+        return mu_c * f[:, 2] - np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
 
     def cone_jac(z):
-        f = unpack(z).reshape(-1, 3)
+        f = unpack(z).reshape(-1, 3)[cone_idx]
         norm = np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
         jac[rows, qx_col] = -f[:, 0] / norm
         jac[rows, qy_col] = -f[:, 1] / norm
         return jac
+
+    constraints = [{'type': 'eq', 'fun': lambda z: a_free @ z + b, 'jac': lambda z: a_free}]
+    if cone_idx.size:
+        constraints.append({'type': 'ineq', 'fun': cone, 'jac': cone_jac})
 
     bounds = []
     for k in free:
@@ -180,30 +215,41 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
 
     applied = float(np.linalg.norm(weight) + clamp_forces.sum())
     tol = 1e-6 * max(applied, 1.0)
-    start = z0
-    for attempt in range(2):
-        result = optimize.minimize(
-            objective, start, jac=True, method='SLSQP', bounds=bounds,
-            constraints=[{'type': 'eq', 'fun': lambda z: a_free @ z + b,
-                          'jac': lambda z: a_free},
-                         {'type': 'ineq', 'fun': cone, 'jac': cone_jac}],
-            options={'ftol': 1e-12, 'maxiter': 500})
-        forces = unpack(result.x).copy() * s
-        residual = float(np.linalg.norm(configuration @ forces + wrench))
-        f = forces.reshape(-1, 3)
-        q_norm = np.hypot(f[:, 0], f[:, 1])
-        cone_violation = q_norm - mu * f[:, 2]
-        ok = (residual <= RESIDUAL_TOLERANCE * max(applied, 1.0) and np.all(f[:, 2] >= -tol)
-              and np.all(cone_violation <= tol))
-        # SLSQP sometimes stops in equilibrium with a contact a hair outside its friction
-        # cone (contacts sit on the cone here); one restart from that point finishes it.
-        if ok or attempt or residual > RESIDUAL_TOLERANCE * max(applied, 1.0) \
-                or cone_violation.max() > 1e-3 * max(applied, 1.0):
-            break
-        start = result.x
+
+    def attempt(start):
+        for restart in range(2):
+            result = optimize.minimize(
+                objective, start, jac=True, method='SLSQP', bounds=bounds,
+                constraints=constraints, options={'ftol': 1e-12, 'maxiter': 500})
+            forces = unpack(result.x).copy() * s
+            residual = float(np.linalg.norm(configuration @ forces + wrench))
+            f = forces.reshape(-1, 3)
+            q_norm = np.hypot(f[:, 0], f[:, 1])
+            cone_violation = q_norm - mu * f[:, 2]
+            ok = (residual <= RESIDUAL_TOLERANCE * max(applied, 1.0)
+                  and np.all(f[:, 2] >= -tol) and np.all(cone_violation <= tol))
+            # SLSQP sometimes stops in equilibrium with a contact a hair outside its
+            # friction cone (contacts sit on the cone here); one restart from that point
+            # finishes it.
+            if ok or restart or residual > RESIDUAL_TOLERANCE * max(applied, 1.0) \
+                    or cone_violation.max() > 1e-3 * max(applied, 1.0):
+                break
+            start = result.x
+        return ok, result, residual, f, q_norm
+
+    ok, result, residual, f, q_norm = attempt(z0)
+    if not ok:
+        # From a least-squares start SLSQP can stall on an infeasible linearisation
+        # ("Inequality constraints incompatible"); a strictly feasible start (a linear
+        # programme with the cones shrunk to inscribed polygons) avoids that.
+        feasible = _feasible_start(configuration, wrench, x_full, free, mu, no_friction,
+                                   law.yield_force)
+        if feasible is not None:
+            ok, result, residual, f, q_norm = attempt(feasible)
     if not ok:
         raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
-                                         law, names, result, residual, applied))
+                                         law, names, result, residual, applied,
+                                         no_friction, variant))
     p = np.maximum(f[:, 2], 0.0)
     a = np.cbrt(0.75 * p * law.radius / law.modulus)
     with np.errstate(divide='ignore', invalid='ignore'):
@@ -217,11 +263,52 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         relative_residual=residual / max(applied, 1.0), applied_load=applied,
         complementary_energy=float(result.fun) / ENERGY_SCALE, iterations=int(result.nit),
         friction_utilisation=utilisation,
-        yield_utilisation=np.cbrt(p / yield_force))
+        yield_utilisation=np.cbrt(p / yield_force), variant=variant)
+
+
+def _feasible_start(configuration, wrench, x_fixed, free, mu, no_friction, yield_force,
+                    sides: int = 16):
+    """A point [kN] of the free components (``x_fixed`` [kN] holds the fixed ones) inside
+    every friction cone (the inscribed polygon at 90 % of mu) in equilibrium, with every
+    free normal force >= 1 N if possible; None if the linear programme has no solution."""
+    n = configuration.shape[1] // 3
+    theta = 2.0 * np.pi * np.arange(sides) / sides
+    rows = []
+    for i in np.flatnonzero(~no_friction):
+        for th in theta:
+            row = np.zeros(3 * n)
+            row[3 * i], row[3 * i + 1] = np.cos(th), np.sin(th)
+            row[3 * i + 2] = -0.9 * mu[i] * np.cos(np.pi / sides)
+            rows.append(row[free])
+    fixed = np.setdiff1d(np.arange(3 * n), free)
+    b_eq = -(wrench / FORCE_SCALE + configuration[:, fixed] @ x_fixed[fixed])
+    for low in (1e-3, 0.0):
+        bounds = []
+        for k in free:
+            contact, component = divmod(int(k), 3)
+            limit = yield_force[contact] / FORCE_SCALE
+            bounds.append((low, limit if np.isfinite(limit) else None) if component == 2
+                          else (None, None))
+        lp = optimize.linprog(np.zeros(free.size), A_ub=np.array(rows) if rows else None,
+                              b_ub=np.zeros(len(rows)) if rows else None,
+                              A_eq=configuration[:, free], b_eq=b_eq, bounds=bounds,
+                              method='highs')
+        if lp.status == 0:
+            return lp.x
+    return None
+
+
+def _no_friction_mask(variant: str, clamp_mask: np.ndarray) -> np.ndarray:
+    """(n,) contacts whose tangential static force the variant fixes to zero."""
+    if variant == 'frictionless':
+        return np.ones(clamp_mask.size, dtype=bool)
+    if variant == 'clamp-loads':
+        return clamp_mask.copy()
+    return np.zeros(clamp_mask.size, dtype=bool)
 
 
 def _diagnose(configuration, clamp_idx, clamp_forces, wrench, mu, law, names, result,
-              residual, applied) -> str:
+              residual, applied, no_friction=None, variant='optimum') -> str:
     """Explain why the static model failed: infeasible (LP proof) or not converged."""
     n = configuration.shape[1] // 3
     # Outer polygon of each friction cone (16 sides, circumscribed): if even this relaxed
@@ -238,11 +325,12 @@ def _diagnose(configuration, clamp_idx, clamp_forces, wrench, mu, law, names, re
             row[3 * i + 2] = -mu[i] * circum
             rows.append(row)
             rhs.append(0.0)
+    no_friction = np.zeros(n, dtype=bool) if no_friction is None else no_friction
     bounds: list[tuple[float | None, float | None]] = []
     for k in range(3 * n):
         i, j = divmod(k, 3)
         if j != 2:
-            bounds.append((None, None))
+            bounds.append((0.0, 0.0) if no_friction[i] else (None, None))
         elif i in clamp_idx:
             force = clamp_forces[list(clamp_idx).index(i)] / FORCE_SCALE
             bounds.append((force, force))
@@ -264,9 +352,13 @@ def _diagnose(configuration, clamp_idx, clamp_forces, wrench, mu, law, names, re
                     'the contact yield limit (eq. 3.18)')
         clamp_text = ', '.join(f'{names[i]} {f:.0f} N' for i, f in zip(
             clamp_idx, clamp_forces, strict=True))
+        where = {'optimum': f'within the friction cones (mu = {mu.min():g})',
+                 'clamp-loads': f'with no friction at the clamps (static variant clamp-loads)'
+                                f' and the locators within their cones (mu = {mu.min():g})',
+                 'frictionless': 'without friction (static variant frictionless)'}[variant]
         return (f'the clamps cannot hold the workpiece: no contact forces balance the weight '
-                f'and the clamp forces ({clamp_text}) within the friction cones '
-                f'(mu = {mu.min():g}) with every contact in compression')
+                f'and the clamp forces ({clamp_text}) {where} with every contact in '
+                f'compression')
     return (f'the static model did not converge: {result.message} (residual {residual:.3g} N '
             f'of {applied:.3g} N applied after {result.nit} iterations)')
 

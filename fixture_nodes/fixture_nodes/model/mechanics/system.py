@@ -66,13 +66,14 @@ class FixtureModel:
                  friction: float | None = None, criterion: str | None = None,
                  damping_ratio: float | None = None, yield_limit: bool | None = None,
                  warm_start: StaticSolution | None = None, mre_level: int | None = None,
-                 initial_state: MassState | None = None):
+                 initial_state: MassState | None = None, static_variant: str | None = None):
         """``mass_state`` is the current workpiece (default: uncut); ``workpiece_stiffness``
         k_w [N/m], scalar or (n, 3), from the FE compliance (inf: rigid part).
         ``mre_level`` 0..5 (thesis Section 5.5, :mod:`fixture_nodes.model.mre`) chooses which
         effects of material removal the model includes, relative to ``initial_state``
         (default: the uncut part); None means everything given is used (MRE4, or MRE5
-        when k_w is finite)."""
+        when k_w is finite). ``static_variant`` is the reading of the static model (3.19),
+        one of ``STATIC_VARIANTS`` (default: the config's ``model.static``)."""
         self.config = config
         self.names = [e.name for e in config.elements]
         self.clamp_mask = np.array([e.is_clamp for e in config.elements])
@@ -99,6 +100,7 @@ class FixtureModel:
         self.criterion = criterion or options.criterion
         self.damping_ratio = options.damping_ratio if damping_ratio is None else damping_ratio
         self.yield_limit = options.yield_limit if yield_limit is None else yield_limit
+        self.static_variant = static_variant or options.static
         self.law = ContactLaw.from_config(config)
         self.configuration = config.configuration_matrix(self.mass_state.center_of_mass)
         static_configuration = (self.configuration if static_state is current else
@@ -107,7 +109,7 @@ class FixtureModel:
         self.static = solve_static(
             static_configuration, self.law, self.clamp_mask, self.clamp_forces, weight,
             self.friction, self.names, x0=None if warm_start is None else warm_start.forces,
-            yield_limit=self.yield_limit)
+            yield_limit=self.yield_limit, variant=self.static_variant)
         self.local_stiffness = self.law.stiffness(self.static.normal_force, workpiece_stiffness)
         self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
                                                           self.local_stiffness)
@@ -174,15 +176,33 @@ class OperationResult:
 def simulate_operation(model: FixtureModel, condition: MillingCondition,
                        machining_point: np.ndarray, revolutions: float = 2.0,
                        samples_per_tooth: int = 64, criterion: str | None = None,
-                       ) -> OperationResult:
-    """Response of the workpiece from rest over ``revolutions`` of the tool with the
-    mechanistic milling force applied at ``machining_point`` M [m] (thesis Fig. 3.14)."""
+                       steady_state: bool = False) -> OperationResult:
+    """Response of the workpiece over ``revolutions`` of the tool with the mechanistic
+    milling force applied at ``machining_point`` M [m] (thesis Fig. 3.14).
+
+    From rest (default, as the thesis: the start-up transient is part of max_t in 3.1,
+    and undamped it never decays), or with ``steady_state`` the periodic steady state
+    (the revolution is the period, runout included; mean force and all harmonics through
+    (K - w^2 M + i w C)^-1), repeated over the revolutions: the maxima of a long cut once
+    the transient has died out. Undamped, a harmonic exactly on a natural frequency has no
+    steady state (the solve then raises)."""
     dt = condition.tooth_period / samples_per_tooth
     n = int(round(revolutions * condition.tool.flutes * samples_per_tooth)) + 1
     t = np.arange(n) * dt
     force, torque = milling_forces(condition, t)
     load = model.generalized_force(force, torque, machining_point)
-    q, v, a = model.integrator(dt).step(load)
+    if steady_state:
+        per_rev = condition.tool.flutes * samples_per_tooth
+        period = per_rev * dt
+        one = load[:per_rev] if n > per_rev else model.generalized_force(
+            *milling_forces(condition, np.arange(per_rev) * dt), machining_point)
+        q1, v1, a1 = dynamics.periodic_response(model.stiffness_matrix, model.mass_matrix,
+                                                model.velocity_matrix, period, one,
+                                                derivatives=True)
+        rows = np.arange(n) % per_rev
+        q, v, a = q1[rows], v1[rows], a1[rows]
+    else:
+        q, v, a = model.integrator(dt).step(load)
     margins = model.criteria(criterion).evaluate(q)
     return OperationResult(t, force, torque, q, v, a, margins)
 
