@@ -48,3 +48,37 @@ def test_cli_bad_clamp_forces():
     result = run_cli('analyze', str(CH3), '--clamp-forces', '100')
     assert result.returncode == 2
     assert '--clamp-forces: expected 2 values' in result.stderr
+
+
+def test_cli_analyze_static_variant_criterion_and_steady_state():
+    """--static, --criterion hertz and --steady-state reach the model and the JSON; the
+    static variant changes the static solution as it says (no tangential force at the
+    clamps), and the steady state differs from the response from rest."""
+    ch6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
+    runs = {}
+    for extra in ([], ['--static', 'clamp-loads', '--criterion', 'hertz'],
+                  ['--steady-state', '--damping-ratio', '0.05'],
+                  ['--from-rest', '--damping-ratio', '0.05']):
+        result = run_cli('analyze', str(ch6), '--json', *extra)
+        assert result.returncode == 0, result.stderr
+        runs[' '.join(extra)] = json.loads(result.stdout)
+    default, variant, steady, rest = runs.values()
+    assert default['static_variant'] == 'optimum' and default['criterion'] == 'thesis'
+    assert default['operation']['start'] == 'rest'
+    assert variant['static_variant'] == 'clamp-loads' and variant['criterion'] == 'hertz'
+    clamps = [c for c in variant['static']['contacts'] if c['role'] == 'clamp']
+    assert all(c['tangential_force_N'] == [0.0, 0.0] for c in clamps)
+    assert steady['operation']['start'] == 'steady-state'
+    assert rest['operation']['start'] == 'rest'
+    assert ([c['slip_N'] for c in steady['margins']['contacts']]
+            != [c['slip_N'] for c in rest['margins']['contacts']])
+    text = run_cli('analyze', str(ch6), '--static', 'frictionless', '--steady-state',
+                   '--damping-ratio', '0.05')
+    assert 'in the periodic steady state' in text.stdout
+    assert 'thesis form, frictionless static model' in text.stdout
+    bad = run_cli('analyze', str(ch6), '--static', 'exact')
+    assert bad.returncode == 2 and "invalid choice: 'exact'" in bad.stderr
+    held = run_cli('analyze', str(CONFIG_DIR / 'deng2006_ch7.yaml'), '--static',
+                   'frictionless', '--static-only')
+    assert held.returncode == 1 and 'without friction (static variant frictionless)' in \
+        held.stderr

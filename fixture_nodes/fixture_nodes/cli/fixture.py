@@ -34,6 +34,13 @@ def add_analyze_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--revolutions', type=float, default=2.0,
                         help='tool revolutions to simulate (default 2, as thesis Fig. 3.14)')
     parser.add_argument('--static-only', action='store_true', help='skip the operation')
+    start = parser.add_mutually_exclusive_group()
+    start.add_argument('--from-rest', dest='steady_state', action='store_false', default=False,
+                       help='maxima of the response from rest (default, as the thesis: the '
+                       'start-up transient counts)')
+    start.add_argument('--steady-state', dest='steady_state', action='store_true',
+                       help='maxima of the periodic steady state instead (a long cut once '
+                       'the transient has died out)')
 
 
 def _static_json(model) -> dict:
@@ -63,13 +70,19 @@ def analyze(args: argparse.Namespace) -> int:
                  'clamp_forces_N': dict(zip([e.name for e in config.clamps],
                                             model.clamp_forces.tolist(), strict=True)),
                  'friction': model.friction, 'criterion': model.criterion,
+                 'static_variant': model.static_variant,
                  'damping_ratio': model.damping_ratio, 'yield_limit': model.yield_limit,
                  'static': _static_json(model),
                  'natural_frequencies_Hz': model.natural_frequencies.tolist()}
     lines = [f'fixture: {config.name}', *tables.static_solution(model)]
     if condition is not None:
         point = options.machining_point(args, config)
-        result = simulate_operation(model, condition, point, revolutions=args.revolutions)
+        try:
+            result = simulate_operation(model, condition, point, revolutions=args.revolutions,
+                                        steady_state=args.steady_state)
+        except np.linalg.LinAlgError:
+            raise UsageError('--steady-state: a tooth-passing harmonic is on a natural '
+                             'frequency of the undamped model; give --damping-ratio') from None
         m = result.margins
         out['operation'] = {
             'spindle_speed_rad_s': condition.spindle_speed,
@@ -80,6 +93,7 @@ def analyze(args: argparse.Namespace) -> int:
             'feed_direction': list(map(float, condition.feed_direction)),
             'machining_point_m': list(map(float, point)),
             'coefficients': condition.coefficients.source,
+            'start': 'steady-state' if args.steady_state else 'rest',
             'duration_s': float(result.time[-1]), 'samples': int(result.time.size),
             'peak_force_N': np.abs(result.force).max(axis=0).tolist()}
         out['margins'] = {'stable': m.stable, 'contacts': [
@@ -88,7 +102,8 @@ def analyze(args: argparse.Namespace) -> int:
              'slip_time_s': float(result.time[si])}
             for name, lv, sv, stt, li, si in zip(model.names, m.liftoff, m.slip, m.status,
                                                  m.liftoff_index, m.slip_index, strict=True)]}
-        lines += tables.operation_margins(model, condition, point, result, args.revolutions)
+        lines += tables.operation_margins(model, condition, point, result, args.revolutions,
+                                          args.steady_state)
         if args.plot:
             from fixture_nodes.plotting import margins_stem
             margins_stem(args.plot, model.names, m.liftoff, m.slip,

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model.config import FixtureConfig
+from fixture_nodes.model.config import CRITERIA, FixtureConfig, STATIC_VARIANTS
 from fixture_nodes.model.machining.milling import MillingCondition, PRESETS
 from fixture_nodes.model.mechanics.system import FixtureModel
 
@@ -73,8 +73,14 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('--clamp-forces', metavar='F1,F2,...',
                    help='clamp forces [N] in config order (default: the config values)')
     p.add_argument('--mu', type=float, help='static friction coefficient (default: config)')
-    p.add_argument('--criterion', choices=['thesis', 'force'],
-                   help='stability criterion form (default: config model.criterion)')
+    p.add_argument('--criterion', choices=CRITERIA,
+                   help='stability criterion form (default: config model.criterion): thesis '
+                   '(eq. 3.1 as written), force (linearised contact forces), hertz (exact '
+                   'Hertz normal force)')
+    p.add_argument('--static', choices=STATIC_VARIANTS, dest='static_variant',
+                   help='reading of the static model (eq. 3.19; default: config '
+                   'model.static): optimum (exact minimum), clamp-loads (clamps as known '
+                   'normal loads, no tangential force at the clamps), frictionless')
     p.add_argument('--damping-ratio', type=float, help='modal damping ratio (default: config)')
     limit = p.add_mutually_exclusive_group()
     limit.add_argument('--yield-limit', action='store_true',
@@ -103,7 +109,8 @@ def model(args: argparse.Namespace, config: FixtureConfig) -> FixtureModel:
     return FixtureModel(config, clamp_forces=clamps, friction=args.mu,
                         criterion=args.criterion, damping_ratio=args.damping_ratio,
                         yield_limit=(True if getattr(args, 'yield_limit', False) else
-                                     False if args.no_yield_limit else None))
+                                     False if args.no_yield_limit else None),
+                        static_variant=getattr(args, 'static_variant', None))
 
 
 def condition(args: argparse.Namespace, config: FixtureConfig) -> MillingCondition | None:

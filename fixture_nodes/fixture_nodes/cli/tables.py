@@ -80,7 +80,7 @@ def static_solution(model) -> list[str]:
         f'static solution (eq. 3.19): residual {st.residual:.2e} N '
         f'({st.relative_residual:.1e} of {st.applied_load:.0f} N applied), '
         f'{st.iterations} iterations, complementary energy '
-        f'{st.complementary_energy * 1e3:.3f} mJ',
+        f'{st.complementary_energy * 1e3:.3f} mJ; variant {st.variant}',
         '  clamp forces [N]: ' + ', '.join(
             f'{e.name} {f:.1f}' for e, f in zip(model.config.clamps, model.clamp_forces,
                                                 strict=True)) + f'; mu_s = {model.friction:g}',
@@ -114,7 +114,7 @@ def static_solution(model) -> list[str]:
 
 
 def operation_margins(model, condition, point: np.ndarray, result,
-                      revolutions: float) -> list[str]:
+                      revolutions: float, steady_state: bool = False) -> list[str]:
     """The simulated operation and each contact's lift-off and slip values (eq. 3.1,
     thesis Fig. 3.14) with the verdict."""
     m = result.margins
@@ -123,10 +123,12 @@ def operation_margins(model, condition, point: np.ndarray, result,
              f'tooth passing), f_t {condition.feed_per_tooth * 1e3:.4g} mm, a_e '
              f'{condition.radial_depth * 1e3:g} mm, a_p {condition.axial_depth * 1e3:g} mm, '
              f'{condition.milling_mode} milling, M = [{_vec(point, 1e3, "{:.1f}")}] mm',
-             f'  {revolutions:g} revolutions from rest '
+             f'  {revolutions:g} revolutions '
+             f'{"in the periodic steady state" if steady_state else "from rest"} '
              f'({result.time[-1] * 1e3:.1f} ms), '
              f'peak force [N] {_vec(np.abs(result.force).max(axis=0), 1.0, "{:.0f}")}',
-             f'stability (eq. 3.1, {model.criterion} form; > 0 is unstable; Fig. 3.14):',
+             f'stability (eq. 3.1, {model.criterion} form, {model.static_variant} static '
+             f'model; > 0 is unstable; Fig. 3.14):',
              f'  {"#":>2} {"name":<6} {"lift-off [um]":>14} {"slip [N]":>10}  status']
     for i, (name, lv, sv, stt) in enumerate(zip(model.names, m.liftoff, m.slip, m.status,
                                                 strict=True)):
@@ -270,6 +272,79 @@ def clamp_plans(config: FixtureConfig, condition, lower: np.ndarray, upper: np.n
             forces, f1 = THESIS_CH7[key]
             lines.append(f'            thesis Section 7.4.3 ({key} pass): {forces} N, |F| '
                          f'{np.linalg.norm(forces):.1f} N, f1 {f1} Hz')
+    return lines
+
+
+def format_truth_study(result, per_case: bool | None = None) -> list[str]:
+    """A truth study (evaluate: truth): per (static variant, criterion) the confusion
+    matrix of lift-off, macro-slip and either (truth event vs predicted > 0), the
+    detection lag (predicted first crossing - truth first event [ms], percentiles) and the
+    margins that miss no truth instability; per case rows when there are at most 40
+    cases (``per_case`` forces either)."""
+    from fixture_nodes.model import studies as study
+    spec = result.spec
+    tr = spec.truth
+    lines = [f'study: {spec.name} ({spec.design}, {len(spec.cases)} cases'
+             + (f', seed {spec.seed}' if spec.seed is not None else '') + ')',
+             '  the criteria (3.1) against the nonlinear truth model: '
+             f'{spec.operation.revolutions:g} revolutions from rest at '
+             f'{tr.sample_rate / 1e3:g} kHz, zeta {tr.damping_ratio:g} '
+             f'(both), {tr.clamp_model} clamps, truth slip = {tr.slip_threshold * 1e6:g} um of '
+             'anchor travel']
+    if per_case if per_case is not None else len(result.results) <= 40:
+        labels = [study.factor(f).label for f in spec.factors]
+        lines.append('  ' + '  '.join(f'{lb:>12}' for lb in labels)
+                     + '  static        truth (first, ms)           ' + '  '.join(
+                         f'{c:>13}' for c in tr.criteria) + '   [lift-off um / slip N]')
+        for r in result.results:
+            levels = '  '.join(f'{study.format_level(f, r.case.get(f)):>12}'
+                               for f in spec.factors)
+            for s, ch in r.checks.items():
+                if ch.error:
+                    lines.append(f'  {levels}  {s:<12}  static model failed: {ch.error}')
+                    continue
+                events = ', '.join(
+                    f'{k} {ch.truth_time(k) * 1e3:.2f} {getattr(ch, f"truth_{k}_contact")}'
+                    for k in ('liftoff', 'slip') if ch.truth(k)) or 'stable'
+                preds = '  '.join(f'{p.liftoff * 1e6:6.1f}/{p.slip:6.0f}'
+                                  for p in ch.predictions.values())
+                lines.append(f'  {levels}  {s:<12}  {events:<26}  {preds}')
+                levels = ' ' * len(levels)
+    failed = {s: sum(1 for r in result.results if s in r.checks and r.checks[s].error)
+              for s in tr.static}
+    lines += ['', '  confusion (truth event vs predicted > 0): TP FN FP TN; lag = predicted - '
+              'truth first event [ms] (p10/p50/p90 of the true positives); margin: the '
+              'smallest that misses no truth event of its kind; verdict: the pair that misses '
+              'no unstable case with the fewest false alarms']
+    for layouts, title in [(None, 'all layouts')] + [([k], f'layout {k}')
+                                                     for k in result.layout_levels()]:
+        summaries = study.summarize(result.results, layouts)
+        if not summaries:
+            continue
+        lines.append(f'  {title}:')
+        lines.append(f'    {"static":<12} {"criterion":<9} {"cases":>5}  '
+                     + '  '.join(f'{k:<24}' for k in study.KINDS)
+                     + f'  {"margin lift-off / slip":>24}  false alarms at margin')
+        for v in summaries:
+            cells = []
+            for k in study.KINDS:
+                c = v.confusion[k]
+                lag = v.lag[k]
+                lag_text = ('/'.join(f'{lag[str(q)] * 1e3:.1f}' for q in (10, 50, 90))
+                            if lag else '-')
+                cells.append(f'{c.tp:3d} {c.fn:3d} {c.fp:3d} {c.tn:3d} {lag_text:<8}')
+            fa = v.false_alarms_at_margin
+            lines.append(f'    {v.static:<12} {v.criterion:<9} {v.cases:>5}  '
+                         + '  '.join(f'{c:<24}' for c in cells)
+                         + f'  {v.margin["liftoff"] * 1e6:9.2f} um {v.margin["slip"]:8.1f} N'
+                         + (f'  {fa["any"]} of {fa["stable_cases"]}' if fa else '')
+                         + (f'; verdict {v.verdict_margin["liftoff"] * 1e6:.2f} um / '
+                            f'{v.verdict_margin["slip"]:.1f} N: '
+                            f'{v.verdict_margin["false_alarms"]}' if v.verdict_margin else ''))
+    bad = ', '.join(f'{s} {n}' for s, n in failed.items() if n)
+    if bad:
+        lines.append(f'  static model failed (clamps cannot hold the part), cases left out: '
+                     f'{bad}')
     return lines
 
 

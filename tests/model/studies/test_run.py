@@ -44,19 +44,36 @@ def test_clamp_force_raises_the_lift_off_margin(factorial):
     assert pairs == 8
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    'thesis Table 6.5 trend not reproduced with the undamped model (zeta = 0, as the '
-    'thesis): the natural frequencies (858-1302 Hz) lie near the tooth-passing harmonics '
-    '(600/1200 Hz at 12,000 rpm, 750/1500 Hz at 15,000 rpm) and the response from rest '
-    'never decays, so dynamic slip of hundreds of N swamps the clamp force effect; the '
-    'quasi-static response is stable in every case. See docs/studies.md.'))
-def test_unstable_at_3000_N_is_stable_at_5000_N(factorial):
-    """Thesis Table 6.5: every case unstable at Fc = 3,000 N is stable at 5,000 N."""
-    cases = by_levels(factorial)
-    for key, low in cases.items():
-        if dict(key)['clamp_force'] == 3000.0 and not low.stable:
-            high = cases[tuple(sorted({**dict(key), 'clamp_force': 5000.0}.items()))]
-            assert high.stable, (dict(key), high.worst_slip, high.slip_contact)
+def pairs_3000_5000(result):
+    """(3,000 N case, the same case at 5,000 N) for every pair of the factorial."""
+    cases = by_levels(result)
+    return [(low, cases[tuple(sorted({**dict(key), 'clamp_force': 5000.0}.items()))])
+            for key, low in cases.items() if dict(key)['clamp_force'] == 3000.0]
+
+
+@pytest.mark.parametrize('static, zeta', [('clamp-loads', 0.05), ('frictionless', 0.0)])
+def test_unstable_at_3000_N_is_stable_at_5000_N(static, zeta):
+    """Thesis Table 6.5: every case unstable at Fc = 3,000 N is stable at 5,000 N. It holds
+    with the clamps as known normal loads (static variant clamp-loads, the one whose
+    lift-off at rest matches the thesis's mu 0.25 cases) at the measured level of damping
+    (5 %), and, undamped as the thesis, with a frictionless preload; each with unstable
+    cases at 3,000 N, so the statement is not vacuous (docs/thesis.md, Table 6.5)."""
+    spec = study.fix_factor(study.fix_factor(reduced(), 'static', static),
+                            'damping_ratio', zeta)
+    pairs = pairs_3000_5000(study.run_study(spec))
+    assert len(pairs) == 8
+    unstable = [(low, high) for low, high in pairs if not low.stable]
+    assert len(unstable) >= 4
+    for low, high in unstable:
+        assert high.stable, (low.case, high.worst_slip, high.slip_contact)
+
+
+def test_exact_optimum_undamped_does_not_give_the_trend(factorial):
+    """The documented reason the default model misses the trend: with the exact optimum
+    (contacts on the friction cone) and no damping, the response from rest slips by
+    hundreds of N at 5,000 N as well (near-resonant tooth-passing harmonics)."""
+    pairs = pairs_3000_5000(factorial)
+    assert all(not high.stable and high.worst_slip > 50.0 for _, high in pairs)
 
 
 def test_clamp_force_lowers_slip_with_damping():

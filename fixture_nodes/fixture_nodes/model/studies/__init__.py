@@ -19,7 +19,12 @@ Factors are looked up in :data:`FACTORS`: a factor either edits the raw config d
 (``apply``) or is a keyword of :class:`FixtureModel` (``model_option``); a new model option
 (e.g. a material-removal level) is one more entry there. Any other config value is a
 factor as ``config:<path>``, e.g. ``config:operation.feed_per_tooth`` or
-``config:elements.C1.force`` (list items by index or by their ``name``)."""
+``config:elements.C1.force`` (list items by index or by their ``name``).
+
+A third design, ``random``, draws its cases from distributions (a seeded generator), and
+``evaluate: truth`` compares the criteria with the nonlinear truth model instead of
+tabulating them (:mod:`~fixture_nodes.model.studies.truth_check`: confusion matrices,
+detection lags, safe margins)."""
 
 from fixture_nodes.model.studies.cases import (
     case_config,
@@ -42,6 +47,7 @@ from fixture_nodes.model.studies.loads import (
     slot_path,
 )
 from fixture_nodes.model.studies.parse import (
+    fix_factor,
     load_spec,
     parse_spec,
 )
@@ -51,17 +57,33 @@ from fixture_nodes.model.studies.run import (
 )
 from fixture_nodes.model.studies.spec import (
     DESIGNS,
+    EVALUATIONS,
     OperationSpec,
     RPM,
     SCHEMA,
     StudyError,
     StudySettings,
     StudySpec,
+    TruthCheckSpec,
+)
+from fixture_nodes.model.studies.truth_check import (
+    Confusion,
+    evaluate_truth_case,
+    KINDS,
+    Prediction,
+    read_summary_csv,
+    summarize,
+    TruthCaseResult,
+    VariantCheck,
+    VariantSummary,
+    write_summary,
 )
 
 __all__ = [
-    'ALIASES', 'case_config', 'CaseResult', 'DESIGNS', 'evaluate_case', 'Factor', 'factor',
-    'format_level', 'load_spec', 'main_effects', 'OperationSpec', 'parse_spec', 'pass_loadings',
-    'PassLoading', 'RPM', 'run_study', 'SCHEMA', 'slot_path', 'StudyError', 'StudyResult',
-    'StudySettings', 'StudySpec', 'TABLE_SCALE',
+    'ALIASES', 'case_config', 'CaseResult', 'Confusion', 'DESIGNS', 'evaluate_case',
+    'evaluate_truth_case', 'EVALUATIONS', 'Factor', 'factor', 'fix_factor', 'format_level',
+    'KINDS', 'load_spec', 'main_effects', 'OperationSpec', 'parse_spec', 'pass_loadings',
+    'PassLoading', 'Prediction', 'read_summary_csv', 'RPM', 'run_study', 'SCHEMA', 'slot_path',
+    'StudyError', 'StudyResult', 'StudySettings', 'StudySpec', 'summarize', 'TABLE_SCALE',
+    'TruthCaseResult', 'TruthCheckSpec', 'VariantCheck', 'VariantSummary', 'write_summary',
 ]

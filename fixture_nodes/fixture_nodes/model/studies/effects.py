@@ -15,6 +15,8 @@ def format_level(name: str, value: Any) -> str:
     f = factor(name)
     if value is None:
         return '-'
+    if isinstance(value, (tuple, list)) and f.per_clamp:
+        return '/'.join(f'{x:.0f}' for x in value)
     v = value * TABLE_SCALE.get(f.name, 1.0) if isinstance(value, float) else value
     try:
         return f.fmt.format(v)

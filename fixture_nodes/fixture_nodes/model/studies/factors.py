@@ -9,7 +9,7 @@ import functools
 import math
 from typing import Any
 
-from fixture_nodes.model.mechanics.stability import CRITERIA
+from fixture_nodes.model.config import CRITERIA, STATIC_VARIANTS
 from fixture_nodes.model.studies.spec import RPM, StudyError
 
 
@@ -26,6 +26,7 @@ class Factor:
     apply: Callable[[dict, Any], None] | None = None
     model_option: str | None = None
     doc: str = ''
+    per_clamp: bool = False              # a list, one value per clamp (random: sampled each)
 
 
 def _number(low: float | None = None, high: float | None = None, strict_low: bool = False):
@@ -73,6 +74,25 @@ def _set_clamp_force(doc: dict, value) -> None:
         e['force'] = float(value)
 
 
+def _forces(value):
+    if isinstance(value, (str, bytes)) or not hasattr(value, '__iter__'):
+        raise ValueError(f'expected a list of clamp forces [N], got {value!r}')
+    check = _number(0.0)
+    forces = tuple(check(v) for v in value)
+    if not forces:
+        raise ValueError('expected at least one clamp force')
+    return forces
+
+
+def _set_clamp_forces(doc: dict, value) -> None:
+    clamps = [e for e in doc.get('elements', []) if isinstance(e, dict)
+              and e.get('role') == 'clamp']
+    if len(clamps) != len(value):
+        raise StudyError(f'clamp_forces: {len(value)} forces for {len(clamps)} clamps')
+    for e, force in zip(clamps, value, strict=True):
+        e['force'] = float(force)
+
+
 FACTORS: dict[str, Factor] = {f.name: f for f in (
     Factor('layout', 'Layout', '{}', lambda v: v,
            doc="which config file (a key of the spec's layouts)"),
@@ -82,6 +102,9 @@ FACTORS: dict[str, Factor] = {f.name: f for f in (
            doc='static friction coefficient mu_s'),
     Factor('clamp_force', 'Fc (N)', '{:.0f}', _number(0.0), _set_clamp_force,
            doc='force of every clamp [N] (Table 6.3: all clamps equal)'),
+    Factor('clamp_forces', 'Fc (N)', '{}', _forces, _set_clamp_forces,
+           doc='force of each clamp [N], config order (random design: each clamp sampled)',
+           per_clamp=True),
     Factor('feed_per_tooth', 'f_t (mm)', '{:.4g}', _number(0.0, strict_low=True),
            _set_operation('feed_per_tooth'), doc='feed per tooth [m]'),
     Factor('axial_depth', 'a_p (mm)', '{:.4g}', _number(0.0, strict_low=True),
@@ -92,6 +115,8 @@ FACTORS: dict[str, Factor] = {f.name: f for f in (
            doc='modal damping ratio'),
     Factor('criterion', 'criterion', '{}', _choice(CRITERIA), model_option='criterion',
            doc='stability criterion form'),
+    Factor('static', 'static', '{}', _choice(STATIC_VARIANTS), model_option='static_variant',
+           doc='reading of the static model (3.19)'),
 )}
 
 

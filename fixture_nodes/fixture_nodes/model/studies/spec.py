@@ -11,7 +11,10 @@ from typing import Any
 SCHEMA = 'fixture-cell/study/1'
 
 
-DESIGNS = ('factorial', 'sensitivity')
+DESIGNS = ('factorial', 'sensitivity', 'random')
+
+
+EVALUATIONS = ('criteria', 'truth')
 
 
 RPM = 2.0 * math.pi / 60.0           # [rad/s] per rev/min
@@ -36,6 +39,22 @@ class OperationSpec:
 
 
 @dataclasses.dataclass(frozen=True)
+class TruthCheckSpec:
+    """How ``evaluate: truth`` compares the criteria with the nonlinear truth model (spec
+    ``truth`` section): both models get the same milling force, sampled at
+    ``sample_rate``, from rest over ``operation.revolutions``; the predictor has the same
+    modal damping ratio as the truth."""
+
+    damping_ratio: float = 0.04          # zeta of both models (the thesis measured 3-9 %)
+    clamp_model: str = 'hydraulic'       # truth clamps: constant force, or 'spring'
+    slip_threshold: float = 20.0e-6      # [m] anchor travel that is a truth macro-slip
+    substeps: int = 10                   # truth internal steps per sample
+    sample_rate: float = 10000.0         # [Hz] output samples of both models
+    static: tuple[str, ...] = ('optimum', 'clamp-loads', 'frictionless')
+    criteria: tuple[str, ...] = ('thesis', 'force', 'hertz')
+
+
+@dataclasses.dataclass(frozen=True)
 class StudySpec:
     name: str
     description: str
@@ -47,9 +66,13 @@ class StudySpec:
     layout_sources: dict                 # layout level -> path
     operation: OperationSpec
     source: pathlib.Path | None = None
+    evaluate: str = 'criteria'           # 'criteria' (Tables 6.5, 6.6) or 'truth'
+    truth: TruthCheckSpec | None = None  # evaluate: truth
+    seed: int | None = None              # design: random
 
     def settings(self) -> StudySettings:
-        return StudySettings(self.layouts, self.layout_sources, self.operation)
+        return StudySettings(self.layouts, self.layout_sources, self.operation,
+                             self.evaluate, self.truth)
 
     def deviations(self) -> list[dict]:
         """Sensitivity: each case's relative deviation from the base per factor."""
@@ -71,3 +94,5 @@ class StudySettings:
     layouts: dict                        # layout level -> raw config document
     layout_sources: dict                 # layout level -> path (for messages, mesh files)
     operation: OperationSpec
+    evaluate: str = 'criteria'
+    truth: TruthCheckSpec | None = None
