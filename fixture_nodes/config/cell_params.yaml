@@ -30,7 +30,7 @@ dynamics_node:
 
 stability_node:
   ros__parameters:
-    criterion: ''             # thesis | force; '': the config's model.criterion
+    criterion: ''             # thesis | force | hertz; '': the config's model.criterion
     window: 0.01              # [s] of data time per ContactMargins window
 
 accel_monitor_node:
@@ -41,7 +41,7 @@ accel_monitor_node:
 clamp_planner_node:
   ros__parameters:
     method: ray               # ray (fast) or pso (the thesis' particle swarm)
-    liftoff_margin: 0.0       # [m] safety margin on lift-off
-    slip_margin: 0.0          # [N] safety margin on macro-slip
+    liftoff_margin: 6.0e-6    # [m] safety margin on lift-off (criterion study, docs/studies.md)
+    slip_margin: 12.0         # [N] safety margin on macro-slip (criterion study)
     mu_factor: 1.0            # factor on mu_s (0.9 plans for a 10 % lower friction)
     damping_ratio: -1.0       # modal damping of the evaluations; < 0: the config value

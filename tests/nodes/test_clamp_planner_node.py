@@ -28,6 +28,10 @@ from fixture_nodes.ros import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
 
 from lightcut import BATCH, library_plan, RATE, TRUTH, write_wrench_bag
 
+# The node's default margins (from the criterion study, docs/studies.md); the library's
+# reference plans use the same.
+MARGINS = {'liftoff_margin': 6.0e-6, 'slip_margin': 12.0}
+
 
 @pytest.fixture
 def service(ros_context, light_config):
@@ -66,7 +70,8 @@ def test_service_returns_the_library_forces(service):
     config = load_config(path)
     load = pass_load(config, MillingCondition.from_operation(config.operation), 1)
     plan = optimize_clamps(ClampProblem(config, load, np.full(2, 1000.0),
-                                        np.full(2, 10000.0), damping_ratio=0.04), 'ray')
+                                        np.full(2, 10000.0), damping_ratio=0.04, **MARGINS),
+                           'ray')
     assert list(sp.clamp_name) == ['C1', 'C2']
     np.testing.assert_allclose(sp.force, plan.forces, rtol=1e-9)
     assert sp.feasible and sp.liftoff_margin <= 0 and sp.slip_margin <= 0
@@ -89,8 +94,11 @@ def test_requests_the_planner_cannot_honour(service):
 def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, light_config):
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
+    # Zero margins: with the default ones the light cut's stable corner is small enough
+    # that the swarm (30 particles) can miss it; this test is about the executor.
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
-        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso')])
+        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso'),
+        Parameter('liftoff_margin', value=0.0), Parameter('slip_margin', value=0.0)])
     peer = rclpy.create_node('peer', context=ros_context)
     seen = []
     peer.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.append(
@@ -183,7 +191,7 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
         assert set(on_pass) == {1}          # no position of pass 2 was ever sent
         schedule = geo.build_schedule(config, path, increment=1.0)
         early = [s for s in setpoints if s.pass_index == 2][-1]
-        preset_plan = library_plan(config, condition, 2, schedule)
+        preset_plan = library_plan(config, condition, 2, schedule, **MARGINS)
         np.testing.assert_allclose(early.force, preset_plan.forces, rtol=1e-9)
         assert early.feasible
 
@@ -218,7 +226,7 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
               what='pass 2 re-planned with the fitted coefficients')
         late = [s for s in setpoints if s.pass_index == 2][-1]
         fitted_condition = dataclasses.replace(condition, coefficients=Coefficients(*fitted))
-        fitted_plan = library_plan(config, fitted_condition, 2, schedule)
+        fitted_plan = library_plan(config, fitted_condition, 2, schedule, **MARGINS)
         np.testing.assert_allclose(late.force, fitted_plan.forces, rtol=1e-9)
         # The measured cut is about 20 % softer than the preset: the clamps may hold less.
         assert np.linalg.norm(late.force) < 0.9 * np.linalg.norm(early.force)
@@ -241,9 +249,10 @@ def test_pass_planned_on_recorded_forces(ros_context, light_config, tmp_path):
         _wait(future.done, what='the service')
         response = future.result()
         assert response.success, response.message
-        recorded = library_plan(config, condition, 1, record=read_recorded(bag, config))
+        recorded = library_plan(config, condition, 1, record=read_recorded(bag, config),
+                                **MARGINS)
         np.testing.assert_allclose(response.setpoints[0].force, recorded.forces, rtol=1e-9)
-        model = library_plan(config, condition, 1)
+        model = library_plan(config, condition, 1, **MARGINS)
         assert np.linalg.norm(recorded.forces) < 0.9 * np.linalg.norm(model.forces)
     finally:
         _stop(node, peer, executor, thread)

@@ -74,8 +74,10 @@ class ClampPlannerNode(CellNode):
     def __init__(self, **kwargs):
         super().__init__('clamp_planner_node', 'clamp planning', **kwargs)
         declare(self, 'method', 'ray', 'ray (fast) or pso (thesis reference)')
-        declare(self, 'liftoff_margin', 0.0, 'safety margin [m]', low=0.0, high=1e-3)
-        declare(self, 'slip_margin', 0.0, 'safety margin [N]', low=0.0, high=1e5)
+        # Default margins: the smallest that missed no truth instability of the criterion
+        # study (docs/studies.md, docs/data/criterion-vs-truth.json), rounded up.
+        declare(self, 'liftoff_margin', 6.0e-6, 'safety margin [m]', low=0.0, high=1e-3)
+        declare(self, 'slip_margin', 12.0, 'safety margin [N]', low=0.0, high=1e5)
         declare(self, 'mu_factor', 1.0, 'factor on mu_s (0.9: mu - 10 %)', low=0.1, high=2.0)
         declare(self, 'damping_ratio', 0.04,
                 'modal damping ratio of the evaluations; < 0: config', low=-1.0, high=1.0)
