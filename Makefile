@@ -6,7 +6,7 @@ ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
 PYTEST_ARGS ?=
 
-.PHONY: all setup demo test lint bench clean distclean
+.PHONY: all setup demo test lint bench params clean distclean
 
 all: test
 
@@ -26,6 +26,10 @@ bench: setup
 	@$(ENV) python bench/bench_clamps.py
 	@$(ENV) python bench/bench_study.py
 	@$(ENV) python bench/bench_compliance.py
+
+# cell_params.yaml and the tables of docs/nodes.md from the node parameter schemas.
+params: setup
+	@$(ENV) python scripts/generate_params.py
 
 lint: setup
 	@$(ENV) ruff check .

@@ -1,47 +1,130 @@
-# Default parameters of the fixture cell nodes (ROS 2 params file; `fixture-cell run` and
-# launch/cell.launch.py load it). fixture_config is given on the command line / launch arg.
+# Parameters of the fixture cell nodes (ROS 2 params file; `fixture-cell run` and
+# launch/cell.launch.py load it), every one at its default. GENERATED from the schemas
+# fixture_nodes/nodes/*_parameters.yaml by `make params`; edit the schemas, not this
+# file (tests/ros/test_params.py checks that the two agree).
+# fixture_config is given on the command line or as the launch argument. `/**/` matches
+# the node in any namespace (`fixture-cell run --namespace`, `__ns:=`).
 /**:
   ros__parameters:
     use_sim_time: false
 
-geometry_node:
+/**/geometry_node:
   ros__parameters:
-    increment: 0.0            # [m] longest cut removed at once; 0: the tool diameter
-    facet_tolerance: 5.0e-5   # [m] chord error of the tool polygons
-    max_distance: 0.005       # [m] tool positions farther from the path are not used
-    mesh_period: 2.0          # [s] between mesh markers; 0: none
-    cache_dir: ''             # '' : $FIXTURE_CELL_CACHE or ~/.cache/fixture-cell
+    # [m] longest cut removed at once; 0: the tool diameter
+    increment: 0.0
+    # [m] chord error of the tool polygons
+    facet_tolerance: 5.0e-05
+    # [m] tool positions farther from the path are not used (live)
+    max_distance: 0.005
+    # [s] between workpiece mesh markers; 0: no mesh (live)
+    mesh_period: 2.0
+    # [s] of data time after which the mass properties are published again without a new
+    # row, so that consumers know how far they are known; 0: on change only
+    heartbeat: 0.05
+    # schedule cache directory; empty: $FIXTURE_CELL_CACHE or ~/.cache/fixture-cell
+    cache_dir: ""
+    # QoS of /cell/tool/position: reliable (keep all: replays, lossless) or best_effort
+    # (sensor data: live drivers)
+    position_qos: "reliable"
 
-dynamics_node:
+/**/dynamics_node:
   ros__parameters:
-    damping_ratio: -1.0       # < 0: the fixture config's model.damping_ratio (the one source)
-    single_sample_period: 0.0 # [s] of /cell/dynamometer/wrench; 0: from the stamps
-    max_gap: 0.05             # [s] longest stream gap bridged by interpolation
-    exact: false              # true (replays): batches wait for every expected state stream
-    reorder_window: 0.05      # [s] live: longest wait of a batch for the state streams
-    # Material-removal effects (thesis Section 5.5, Table 5.5): 0 none, 1 mass and moments
-    # of inertia, 2 + C.G. and frame, 3 + dM/dt, 4 + contact compliance (re-solved static
-    # model), 5 + workpiece FE compliance (gmsh + scikit-fem; seconds per level, cached).
+    # modal damping ratio; < 0: the fixture config's model.damping_ratio
+    damping_ratio: -1.0
+    # replay: each wrench batch waits until every stream of expected_inputs has passed it
+    # (outputs do not depend on the replay speed); live: at most reorder_window
+    exact: false
+    # exact mode: the state streams to wait for (tool/position, clamps/state,
+    # workpiece/mass_properties)
+    # expected_inputs: []
+    # [s] live: longest wait of data time for the state streams (tool position, clamp
+    # state, mass properties) to pass a batch
+    reorder_window: 0.05
+    # [s] exact: wall time without any input after which the waiting batches go out (the
+    # end of a replay)
+    input_patience: 0.25
+    # [s] sample period of /cell/dynamometer/wrench; 0: from the stamps
+    single_sample_period: 0.0
+    # [s] longest gap in the wrench stream bridged by interpolation; longer: restart from
+    # rest
+    max_gap: 0.05
+    # [s] a stamp jump backwards, or forwards by more than this, starts a new stream
+    # segment from rest
+    resync_jump: 1.0
+    # [N] clamp force changes up to this do not re-solve the static model
+    clamp_resolution: 0.5
+    # [s] shortest plausible sample period of a wrench batch
+    min_sample_period: 1.0e-06
+    # [s] longest plausible sample period of a wrench batch
+    max_sample_period: 0.1
+    # material-removal effects in the predictor, thesis Table 5.5: 0 none .. 4 all but the
+    # workpiece compliance, 5 with the FE compliance
     mre_level: 4
-    fe_every_passes: 0            # MRE5: FE level every N passes (0: by removed fraction)
-    fe_removed_fraction_step: 0.1 # MRE5: FE level every 10 % of removed volume
-    fe_patch_radius: 0.005        # [m] MRE5: load/support patch of a contact
-    fe_mesh_size: 0.0             # [m] MRE5: largest element; 0: smallest part edge / 8
+    # MRE5: recompute the FE compliance every N passes (0: by removed fraction)
+    fe_every_passes: 0
+    # MRE5: recompute the FE compliance every this fraction of removed volume (0: off)
+    fe_removed_fraction_step: 0.1
+    # [m] MRE5: radius of the FE load/support patch of a contact
+    fe_patch_radius: 0.005
+    # [m] MRE5: largest FE element; 0: an eighth of the smallest part edge
+    fe_mesh_size: 0.0
+    # [m] MRE5: FE element size on the contact patches; 0: a quarter of the patch radius
+    fe_refine_size: 0.0
+    # QoS of /cell/dynamometer/wrench_batch and /cell/dynamometer/wrench: reliable (keep
+    # all: replays, lossless) or best_effort (sensor data: live drivers)
+    wrench_qos: "reliable"
+    # QoS of /cell/tool/position: reliable (keep all: replays, lossless) or best_effort
+    # (sensor data: live drivers)
+    position_qos: "reliable"
 
-stability_node:
+/**/stability_node:
   ros__parameters:
-    criterion: ''             # thesis | force; '': the config's model.criterion
-    window: 0.01              # [s] of data time per ContactMargins window
+    # thesis (eq. 3.1 as written) or force (actual contact forces); empty: the config's
+    # model.criterion (live: from the next sample on)
+    criterion: ""
+    # [s] of data time per evaluated window, on a grid fixed in absolute time (the same
+    # windows whatever the batches)
+    window: 0.01
+    # replay: a motion batch waits for its fixture state however long; live: at most
+    # reorder_window
+    exact: false
+    # [s] live: longest wait of data time for the fixture state of a motion batch
+    reorder_window: 0.05
+    # [s] of wall time without input after which the last open window goes out
+    input_patience: 0.25
 
-accel_monitor_node:
+/**/accel_monitor_node:
   ros__parameters:
-    window: 0.5               # [s] running RMS window
-    warn_relative_error: 0.5  # WARN above this relative RMS error
+    # [s] running RMS window (live)
+    window: 0.5
+    # WARN above this relative RMS error of an axis (live)
+    warn_relative_error: 0.5
+    # QoS of /cell/accelerometer/accel_batch: reliable (keep all: replays, lossless) or
+    # best_effort (sensor data: live drivers)
+    accel_qos: "reliable"
 
-clamp_planner_node:
+/**/clamp_planner_node:
   ros__parameters:
-    method: ray               # ray (fast) or pso (the thesis' particle swarm)
-    liftoff_margin: 0.0       # [m] safety margin on lift-off
-    slip_margin: 0.0          # [N] safety margin on macro-slip
-    mu_factor: 1.0            # factor on mu_s (0.9 plans for a 10 % lower friction)
-    damping_ratio: -1.0       # modal damping of the evaluations; < 0: the config value
+    # ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass
+    # is planned
+    method: "ray"
+    # [m] safety margin on lift-off; read when a pass is planned
+    liftoff_margin: 0.0
+    # [N] safety margin on macro-slip; read when a pass is planned
+    slip_margin: 0.0
+    # factor on mu_s (0.9 plans for a 10 % lower friction); read when a pass is planned
+    mu_factor: 1.0
+    # modal damping ratio of the evaluations; < 0: the fixture config's model.damping_ratio
+    damping_ratio: -1.0
+    # fit the cutting coefficients to the forces measured on the passes cut
+    fit_coefficients: true
+    # last passes cut that the fit uses
+    fit_passes: 3
+    # steady-cut segments per pass that the fit uses
+    fit_segments_per_pass: 12
+    # fits with a larger relative RMS residual are not used
+    max_fit_residual: 0.3
+    # bag whose wrench batches are the load of recorded_pass (empty: the force model)
+    recorded_bag: ""
+    # the pass that recorded_bag recorded
+    recorded_pass: 1

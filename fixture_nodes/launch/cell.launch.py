@@ -1,7 +1,7 @@
 """Launch the fixture cell node suite (for a ROS 2 Jazzy install: `ros2 launch`).
 
     ros2 launch fixture_nodes cell.launch.py fixture_config:=/path/to/fixture.yaml \
-        use_sim_time:=true
+        use_sim_time:=true namespace:=/cellB
 
 Here, without ros2launch, `fixture-cell run CONFIG` starts the same nodes.
 """
@@ -23,13 +23,18 @@ def generate_launch_description():
     params = os.path.join(share, 'config', 'cell_params.yaml')
     config = LaunchConfiguration('fixture_config')
     sim_time = LaunchConfiguration('use_sim_time')
+    namespace = LaunchConfiguration('namespace')
     return LaunchDescription([
         DeclareLaunchArgument('fixture_config',
                               default_value=os.path.join(share, 'config', 'deng2006_ch3.yaml'),
                               description='fixture configuration YAML'),
         DeclareLaunchArgument('use_sim_time', default_value='false',
                               description='follow /clock (bag replay)'),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='namespace of the cell (its topics are cell/... in '
+                              'it): two cells on one graph'),
         *[Node(package='fixture_nodes', executable=name, name=name, output='screen',
+               namespace=namespace,
                parameters=[params, {'fixture_config': config, 'use_sim_time': sim_time}])
           for name in NODES],
     ])

@@ -28,11 +28,15 @@ from fixture_nodes.ros import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
 
 from lightcut import BATCH, library_plan, RATE, TRUTH, write_wrench_bag
 
+# The light Ch. 3 config neglects damping (as the thesis); the plans here are with 4 %
+# (as library_plan), which the light cut needs to be stable within the clamps' ranges.
+DAMPING = Parameter('damping_ratio', value=0.04)
+
 
 @pytest.fixture
 def service(ros_context, light_config):
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
-        Parameter('fixture_config', value=str(light_config))])
+        Parameter('fixture_config', value=str(light_config)), DAMPING])
     client_node = rclpy.create_node('client', context=ros_context)
     client = client_node.create_client(RecommendClamps, '/cell/clamps/recommend')
     executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
@@ -90,7 +94,8 @@ def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, li
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
-        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso')])
+        Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso'),
+        DAMPING])
     peer = rclpy.create_node('peer', context=ros_context)
     seen = []
     peer.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.append(
@@ -120,7 +125,7 @@ def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, li
 
 
 def _start(ros_context, parameters):
-    node = ClampPlannerNode(context=ros_context, parameter_overrides=parameters)
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[*parameters, DAMPING])
     peer = rclpy.create_node('cell_peer', context=ros_context)
     executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
     executor.add_node(node)

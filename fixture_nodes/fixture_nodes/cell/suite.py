@@ -32,7 +32,9 @@ class Cell:
 
     def __init__(self, config: str, nodes=MONITORING, use_sim_time: bool = False,
                  params_file: str | None = None, context: Context | None = None,
-                 overrides: dict | None = None):
+                 overrides: dict | None = None, namespace: str | None = None):
+        """``namespace`` (e.g. /cellB) moves the whole cell: its topics and service are
+        relative names (``cell/...``) resolved in it."""
         import importlib
         self.own_context = context is None
         self.context = context or Context()
@@ -46,7 +48,9 @@ class Cell:
             module, cls = NODES[key]
             extra = [Parameter(k, value=v) for k, v in (overrides or {}).get(key, {}).items()]
             node_cls = getattr(importlib.import_module(module), cls)
-            self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra))
+            kwargs = {'namespace': namespace} if namespace else {}
+            self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra,
+                                       **kwargs))
         # One thread: rclpy's multi-threaded executor costs tens of ms per callback under
         # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
         # build crashes; the slow work (static re-solve, geometry schedule) already runs in

@@ -146,6 +146,9 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         help='one process per node, as on a cell with several computers')
     parser.add_argument('--use-sim-time', action='store_true', help='follow /clock (replay)')
     parser.add_argument('--params-file', help='ROS 2 params YAML (default: cell_params.yaml)')
+    parser.add_argument('--namespace', metavar='NS',
+                        help='run the cell in this namespace (e.g. /cellB): its topics and '
+                        'service are cell/... in it, so two cells share one graph')
 
 
 def run(args: argparse.Namespace) -> int:
@@ -168,7 +171,9 @@ def run(args: argparse.Namespace) -> int:
         procs = [subprocess.Popen([sys.executable, '-m', NODES[n][0], '--ros-args',
                                    '--params-file', params,
                                    '-p', f'fixture_config:={pathlib.Path(args.config).resolve()}',
-                                   '-p', f'use_sim_time:={str(args.use_sim_time).lower()}'])
+                                   '-p', f'use_sim_time:={str(args.use_sim_time).lower()}',
+                                   *(['-r', f'__ns:={args.namespace}'] if args.namespace
+                                     else [])])
                  for n in nodes]
         print(f'started {", ".join(nodes)} as processes {[p.pid for p in procs]}; Ctrl-C stops')
         try:
@@ -180,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
             for p in procs:
                 p.wait(timeout=10)
         return 0
-    cell = Cell(args.config, nodes, args.use_sim_time, params)
+    cell = Cell(args.config, nodes, args.use_sim_time, params, namespace=args.namespace)
     print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process; Ctrl-C stops')
     try:
         cell.executor.spin()

@@ -17,11 +17,11 @@ from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
+    input_qos,
     LOSSLESS,
     OK,
-    on_set,
+    ParameterSchema,
     seconds_to_stamp,
     stamp_to_seconds,
     STREAM,
@@ -35,13 +35,7 @@ class AccelMonitorNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('accel_monitor_node', 'accelerometer comparison', **kwargs)
-        self.window = declare(self, 'window', 0.5, 'running RMS window [s]', low=1e-3,
-                              high=3600.0)
-        self.warn_relative_error = declare(self, 'warn_relative_error', 0.5,
-                                           'WARN above this relative RMS error', low=0.0,
-                                           high=100.0)
-        on_set(self, {'window': lambda v: None if v > 0 else 'must be > 0'})
-        self.add_post_set_parameters_callback(self._apply)
+        ParameterSchema.of_module(__file__).install(self)
         self.frame = None
         config = self.load_fixture_config()
         if config is None:
@@ -51,23 +45,20 @@ class AccelMonitorNode(CellNode):
             return
         self.frame = config.sensors['accelerometer'].frame_id
         self.comparator = AccelComparator(self.window)
-        self.pub = self.create_publisher(AccelComparison, '/cell/accelerometer/comparison',
+        self.pub = self.create_publisher(AccelComparison, 'cell/accelerometer/comparison',
                                          STREAM)
-        self.create_subscription(AccelBatch, '/cell/accelerometer/accel_batch',
+        self.create_subscription(AccelBatch, 'cell/accelerometer/accel_batch',
                                  lambda m: self.on_batch(m, self.comparator.add_measured),
-                                 LOSSLESS)
-        self.create_subscription(AccelBatch, '/cell/accelerometer/predicted_batch',
+                                 input_qos(self.accel_qos))
+        self.create_subscription(AccelBatch, 'cell/accelerometer/predicted_batch',
                                  lambda m: self.on_batch(m, self.comparator.add_predicted),
                                  LOSSLESS)
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
-    def _apply(self, params) -> None:
-        """Post-set: the validated values take effect."""
-        for p in params:
-            if p.name in ('window', 'warn_relative_error'):
-                setattr(self, p.name, p.value)
-            if p.name == 'window' and self.frame is not None:
-                self.comparator.window = p.value
+    def on_parameters_changed(self, names: set[str]) -> None:
+        """Post-set (validated by the schema): a new window applies from the next batch."""
+        if 'window' in names and self.frame is not None:
+            self.comparator.window = self.window
 
     def on_batch(self, msg: AccelBatch, add) -> None:
         if msg.header.frame_id != self.frame:

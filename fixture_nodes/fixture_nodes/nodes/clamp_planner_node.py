@@ -54,12 +54,11 @@ from fixture_nodes.model.machining.milling import MillingCondition
 from fixture_nodes.model.machining.solids import GeometryError
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
     FIXTURE_FRAME,
     LATCHED,
     OK,
-    on_set,
+    ParameterSchema,
     stamp_to_seconds,
     STREAM,
     toolpath_from_msg,
@@ -73,25 +72,7 @@ class ClampPlannerNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('clamp_planner_node', 'clamp planning', **kwargs)
-        declare(self, 'method', 'ray', 'ray (fast) or pso (thesis reference)')
-        declare(self, 'liftoff_margin', 0.0, 'safety margin [m]', low=0.0, high=1e-3)
-        declare(self, 'slip_margin', 0.0, 'safety margin [N]', low=0.0, high=1e5)
-        declare(self, 'mu_factor', 1.0, 'factor on mu_s (0.9: mu - 10 %)', low=0.1, high=2.0)
-        declare(self, 'damping_ratio', 0.04,
-                'modal damping ratio of the evaluations; < 0: config', low=-1.0, high=1.0)
-        declare(self, 'fit_coefficients', True,
-                'fit the cutting coefficients to the forces measured on passes cut')
-        declare(self, 'fit_passes', 3, 'last passes cut that the fit uses', low=1, high=1000)
-        declare(self, 'fit_segments_per_pass', 12,
-                'steady-cut segments per pass that the fit uses', low=1, high=1000)
-        declare(self, 'max_fit_residual', 0.3,
-                'fits with a larger relative RMS residual are not used', low=0.0, high=10.0)
-        self.recorded_bag = declare(self, 'recorded_bag', '',
-                                    'bag whose wrench batches are the load of recorded_pass',
-                                    read_only=True)
-        self.recorded_pass = declare(self, 'recorded_pass', 1,
-                                     'pass that recorded_bag recorded', low=1, read_only=True)
-        on_set(self, {'method': lambda v: None if v in ('ray', 'pso') else 'ray or pso'})
+        ParameterSchema.of_module(__file__).install(self)
         self.config = self.load_fixture_config()
         if self.config is None:
             return
@@ -123,18 +104,18 @@ class ClampPlannerNode(CellNode):
         self._planned: dict[int, int] = {}
         self._lock = threading.Lock()
         self._tasks: queue.Queue = queue.Queue()
-        self.setpoints_pub = self.create_publisher(ClampSetpoints, '/cell/clamps/setpoints',
+        self.setpoints_pub = self.create_publisher(ClampSetpoints, 'cell/clamps/setpoints',
                                                    LATCHED)
         self.coefficients_pub = self.create_publisher(
-            CuttingCoefficients, '/cell/clamps/cutting_coefficients', LATCHED)
+            CuttingCoefficients, 'cell/clamps/cutting_coefficients', LATCHED)
         self._publish_coefficients(None)
-        self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
-        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
+        self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
+        self.create_subscription(MassProperties, 'cell/workpiece/mass_properties',
                                  self.on_mass_properties, LATCHED)
-        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position, STREAM)
-        self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_wrench,
+        self.create_subscription(PointStamped, 'cell/tool/position', self.on_position, STREAM)
+        self.create_subscription(WrenchBatch, 'cell/dynamometer/wrench_batch', self.on_wrench,
                                  STREAM)
-        self.create_service(RecommendClamps, '/cell/clamps/recommend', self.on_request,
+        self.create_service(RecommendClamps, 'cell/clamps/recommend', self.on_request,
                             callback_group=MutuallyExclusiveCallbackGroup())
         threading.Thread(target=self._work, daemon=True).start()
         self.diagnostics.set(OK, 'ready', coefficients=self.condition.coefficients.source)

@@ -42,18 +42,19 @@ from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_nodes.model import compliance, mre
 from fixture_nodes.model.mechanics.statics import StaticModelError
 from fixture_nodes.model.mechanics.system import MassState
-from fixture_nodes.model.stream import DynamicsStream, inputs, MotionOutput, STREAMS
+from fixture_nodes.model.stream import DynamicsStream, inputs, MotionOutput
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
     float_array,
+    input_qos,
     LATCHED,
     LOSSLESS,
     ns_to_stamp,
     OK,
+    ParameterSchema,
     STATE,
     STREAM,
     toolpath_from_msg,
@@ -68,62 +69,7 @@ class DynamicsNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('dynamics_node', 'workpiece dynamics', **kwargs)
-        self.damping_ratio = declare(
-            self, 'damping_ratio', -1.0, 'modal damping ratio; < 0 (default): the fixture '
-            "config's model.damping_ratio", read_only=True)
-        self.exact = declare(self, 'exact', False, 'replay: each wrench batch waits until '
-                             'every stream of expected_inputs has passed it (outputs do not '
-                             'depend on the replay speed); live: at most reorder_window',
-                             read_only=True)
-        self.expected = declare(self, 'expected_inputs', [''], 'exact mode: the state '
-                                f'streams to wait for ({", ".join(STREAMS)})', read_only=True)
-        self.reorder_window = declare(
-            self, 'reorder_window', 0.05, 'live: longest wait [s] of data time for the state '
-            'streams (tool position, clamp state, mass properties) to pass a batch',
-            low=0.0, high=10.0, read_only=True)
-        self.input_patience = declare(
-            self, 'input_patience', 0.25, 'exact: wall time [s] without any input after '
-            'which the waiting batches go out (the end of a replay)', low=0.01, high=60.0,
-            read_only=True)
-        self.single_sample_period = declare(
-            self, 'single_sample_period', 0.0,
-            'sample period [s] of /cell/dynamometer/wrench; 0: from the stamps', low=0.0,
-            high=1.0, read_only=True)
-        self.max_gap = declare(self, 'max_gap', 0.05, 'longest gap [s] bridged by '
-                               'interpolation; longer: restart from rest', low=0.0,
-                               high=10.0, read_only=True)
-        self.resync_jump = declare(self, 'resync_jump', 1.0, 'a stamp jump [s] backwards, or '
-                                   'forwards by more than this, starts a new stream segment '
-                                   'from rest', low=1e-3, high=1e6, read_only=True)
-        self.clamp_resolution = declare(self, 'clamp_resolution', 0.5, 'clamp force changes '
-                                        'up to this [N] do not re-solve the static model',
-                                        low=0.0, high=1e4, read_only=True)
-        self.min_period = declare(self, 'min_sample_period', inputs.SAMPLE_PERIOD_RANGE[0],
-                                  'shortest plausible sample period [s]', low=1e-9, high=1.0,
-                                  read_only=True)
-        self.max_period = declare(self, 'max_sample_period', inputs.SAMPLE_PERIOD_RANGE[1],
-                                  'longest plausible sample period [s]', low=1e-9, high=10.0,
-                                  read_only=True)
-        self.mre_level = declare(self, 'mre_level', 4, 'material-removal effects in the '
-                                 'predictor, thesis Table 5.5: 0 none .. 4 all but the '
-                                 'workpiece compliance, 5 with the FE compliance',
-                                 low=0, high=5, read_only=True)
-        self.fe_every_passes = declare(self, 'fe_every_passes', 0, 'MRE5: recompute the FE '
-                                       'compliance every N passes (0: by removed fraction)',
-                                       low=0, high=100000, read_only=True)
-        self.fe_fraction_step = declare(self, 'fe_removed_fraction_step', 0.1, 'MRE5: '
-                                        'recompute the FE compliance every this fraction of '
-                                        'removed volume (0: off)', low=0.0, high=0.99,
-                                        read_only=True)
-        self.fe_patch_radius = declare(self, 'fe_patch_radius', 0.005, 'MRE5: radius [m] of '
-                                       'the FE load/support patch of a contact', low=1e-4,
-                                       high=0.1, read_only=True)
-        self.fe_mesh_size = declare(self, 'fe_mesh_size', 0.0, 'MRE5: largest FE element '
-                                    '[m]; 0: an eighth of the smallest part edge',
-                                    low=0.0, high=1.0, read_only=True)
-        self.fe_refine_size = declare(self, 'fe_refine_size', 0.0, 'MRE5: FE element size '
-                                      '[m] on the contact patches; 0: a quarter of the patch '
-                                      'radius', low=0.0, high=0.1, read_only=True)
+        ParameterSchema.of_module(__file__).install(self)
         self.core: DynamicsStream | None = None
         self.compliance = None          # ComplianceSchedule of the FE levels (MRE5)
         self._lock = threading.Lock()
@@ -139,6 +85,10 @@ class DynamicsNode(CellNode):
         self.rejections: list[str] = []         # why (the first 1000)
         self.rejected_samples = 0               # wrench samples refused
         self.published_motion = 0
+        # Resolved input topic names (in the node's namespace), for diagnostics and counts.
+        self.topics = {name: self.resolve_topic_name(f'cell/{name}') for name in (
+            'dynamometer/wrench_batch', 'dynamometer/wrench', 'clamps/state',
+            'workpiece/mass_properties', 'tool/position')}
         self._core_rejected = 0
         self.config = self.load_fixture_config()
         if self.config is None:
@@ -151,7 +101,7 @@ class DynamicsNode(CellNode):
         if self.mre_level == 5 and not self._initial_compliance():
             self.config = None
             return
-        expected = tuple(e for e in self.expected if e)
+        expected = tuple(e for e in self.expected_inputs if e)
         damping = None if self.damping_ratio < 0 else self.damping_ratio
         try:
             self.core = DynamicsStream(
@@ -164,24 +114,24 @@ class DynamicsNode(CellNode):
                                  f'{cfg.name!r}: {exc}')
             self.config = None
             return
-        self.period_range = (self.min_period, self.max_period)
+        self.period_range = (self.min_sample_period, self.max_sample_period)
         self.model = self.core.model
         self.motion_pub = self.create_publisher(WorkpieceMotionBatch,
-                                                '/cell/workpiece/motion_batch', STREAM)
-        self.accel_pub = self.create_publisher(AccelBatch, '/cell/accelerometer/predicted_batch',
+                                                'cell/workpiece/motion_batch', STREAM)
+        self.accel_pub = self.create_publisher(AccelBatch, 'cell/accelerometer/predicted_batch',
                                                STREAM)
-        self.state_pub = self.create_publisher(FixtureState, '/cell/fixture/state', STATE)
-        self.create_subscription(MassProperties, '/cell/workpiece/mass_properties',
+        self.state_pub = self.create_publisher(FixtureState, 'cell/fixture/state', STATE)
+        self.create_subscription(MassProperties, 'cell/workpiece/mass_properties',
                                  self.on_mass_properties, STATE)
-        self.create_subscription(ClampState, '/cell/clamps/state', self.on_clamps, LOSSLESS)
-        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
-                                 LOSSLESS)
+        self.create_subscription(ClampState, 'cell/clamps/state', self.on_clamps, LOSSLESS)
+        self.create_subscription(PointStamped, 'cell/tool/position', self.on_position,
+                                 input_qos(self.position_qos))
         if self.mre_level == 5:
-            self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
-        self.create_subscription(WrenchBatch, '/cell/dynamometer/wrench_batch', self.on_batch,
-                                 LOSSLESS)
-        self.create_subscription(WrenchStamped, '/cell/dynamometer/wrench', self.on_single,
-                                 LOSSLESS)
+            self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
+        self.create_subscription(WrenchBatch, 'cell/dynamometer/wrench_batch', self.on_batch,
+                                 input_qos(self.wrench_qos))
+        self.create_subscription(WrenchStamped, 'cell/dynamometer/wrench', self.on_single,
+                                 input_qos(self.wrench_qos))
         self.create_timer(max(0.01, min(self.reorder_window, self.input_patience) / 2),
                           self.on_tick)
         self._fe_done = self.create_guard_condition(self._after_fe)
@@ -211,7 +161,7 @@ class DynamicsNode(CellNode):
     # --- inputs ------------------------------------------------------------------------
 
     def on_batch(self, msg: WrenchBatch) -> None:
-        self._input('/cell/dynamometer/wrench_batch', lambda: self.core.add_wrench(
+        self._input(self.topics['dynamometer/wrench_batch'], lambda: self.core.add_wrench(
             inputs.wrench_batch(msg, self.config, self.period_range)), wrench=True,
             samples=len(msg.force_x))
 
@@ -219,18 +169,18 @@ class DynamicsNode(CellNode):
         def add():
             stamp, values = inputs.single_wrench(msg, self.config)
             self.core.add_single(stamp, values, self.single_sample_period or None)
-        self._input('/cell/dynamometer/wrench', add, wrench=True)
+        self._input(self.topics['dynamometer/wrench'], add, wrench=True)
 
     def on_clamps(self, msg: ClampState) -> None:
-        self._input('/cell/clamps/state', lambda: self.core.add_clamps(
+        self._input(self.topics['clamps/state'], lambda: self.core.add_clamps(
             *inputs.clamp_state(msg, self.clamp_names)))
 
     def on_mass_properties(self, msg: MassProperties) -> None:
-        self._input('/cell/workpiece/mass_properties', lambda: self.core.add_mass(
+        self._input(self.topics['workpiece/mass_properties'], lambda: self.core.add_mass(
             *inputs.mass_properties(msg)))
 
     def on_position(self, msg: PointStamped) -> None:
-        self._input('/cell/tool/position', lambda: self.core.add_position(
+        self._input(self.topics['tool/position'], lambda: self.core.add_position(
             *inputs.tool_position(msg)))
 
     def _input(self, topic: str, add, wrench: bool = False, samples: int = 0) -> None:
@@ -291,7 +241,7 @@ class DynamicsNode(CellNode):
                     state_since_s=f'{out.stamp * 1e-9:.6f}')
         for notice in self.core.take_notices():
             if notice.key == 'wrench_rejected':
-                self._reject('/cell/dynamometer/wrench_batch', notice.text)
+                self._reject(self.topics['dynamometer/wrench_batch'], notice.text)
             else:
                 self.diagnostics.set(LEVELS[notice.level], notice.text)
         self.rejected_samples += self.core.rejected_samples - self._core_rejected
@@ -371,8 +321,9 @@ class DynamicsNode(CellNode):
     def _path_compliance(self, path) -> None:
         try:
             levels = compliance.compliance_for_path(
-                self.config, path, self.fe_every_passes or None, self.fe_fraction_step or None,
-                self._fe_options(), cancel=lambda: self._closing)
+                self.config, path, self.fe_every_passes or None,
+                self.fe_removed_fraction_step or None, self._fe_options(),
+                cancel=lambda: self._closing)
         except compliance.Cancelled:
             return
         except Exception as exc:        # keep the node and the previous levels

@@ -29,27 +29,18 @@ from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.geometry import GeometryStream
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
     FIXTURE_FRAME,
+    input_qos,
     LATCHED,
-    LOSSLESS,
     mass_properties_msg,
     ns_to_stamp,
     OK,
-    on_set,
+    ParameterSchema,
     STATE,
     toolpath_from_msg,
     WARN,
 )
-
-
-def _positive(value) -> str | None:
-    return None if isinstance(value, float) and value > 0 else 'must be > 0'
-
-
-def _non_negative(value) -> str | None:
-    return None if isinstance(value, float) and value >= 0 else 'must be >= 0'
 
 
 class GeometryNode(CellNode):
@@ -60,28 +51,7 @@ class GeometryNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('geometry_node', 'material removal', **kwargs)
-        self.increment = declare(self, 'increment', 0.0,
-                                 'longest cut removed at once [m]; 0: the tool diameter',
-                                 low=0.0, high=1.0)
-        self.facet_tolerance = declare(self, 'facet_tolerance', 5e-5,
-                                       'chord error of the tool polygons [m]',
-                                       low=1e-7, high=1e-3)
-        self.max_distance = declare(self, 'max_distance', 0.005,
-                                    'tool positions farther from the path are not used [m]',
-                                    low=1e-5, high=1.0)
-        self.mesh_period = declare(self, 'mesh_period', 2.0,
-                                   'seconds between mesh markers; 0: no mesh', low=0.0,
-                                   high=3600.0)
-        self.heartbeat = declare(self, 'heartbeat', 0.05, 'the mass properties are published '
-                                 'again after this much data time [s] without a new row, so '
-                                 'that consumers know how far they are known; 0: on change '
-                                 'only', low=0.0, high=3600.0, read_only=True)
-        self.cache_dir = declare(self, 'cache_dir', '',
-                                 'schedule cache directory (empty: $FIXTURE_CELL_CACHE or '
-                                 '~/.cache/fixture-cell)')
-        on_set(self, {'increment': _non_negative, 'facet_tolerance': _positive,
-                      'max_distance': _positive, 'mesh_period': _non_negative})
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        ParameterSchema.of_module(__file__).install(self)
         self.config = self.load_fixture_config()
 
         self._lock = threading.Lock()
@@ -96,12 +66,12 @@ class GeometryNode(CellNode):
         self._build_thread = None
         self._path_digest = None
 
-        self.mass_pub = self.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
+        self.mass_pub = self.create_publisher(MassProperties, 'cell/workpiece/mass_properties',
                                               STATE)
-        self.mesh_pub = self.create_publisher(Marker, '/cell/workpiece/mesh', LATCHED)
-        self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
-        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
-                                 LOSSLESS)
+        self.mesh_pub = self.create_publisher(Marker, 'cell/workpiece/mesh', LATCHED)
+        self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
+        self.create_subscription(PointStamped, 'cell/tool/position', self.on_position,
+                                 input_qos(self.position_qos))
         self._mesh_group = MutuallyExclusiveCallbackGroup()
         self._mesh_timer = None
         self._reset_mesh_timer()
@@ -110,16 +80,12 @@ class GeometryNode(CellNode):
 
     # --- parameters --------------------------------------------------------------------
 
-    def _apply_parameters(self, params) -> None:
+    def on_parameters_changed(self, names: set[str]) -> None:
         """Post-set: the validated values take effect."""
-        for p in params:
-            if p.name == 'max_distance':
-                self.max_distance = p.value
-                if self.tracker is not None:
-                    self.tracker.tracker.max_distance = p.value
-            elif p.name == 'mesh_period':
-                self.mesh_period = p.value
-                self._reset_mesh_timer()
+        if 'max_distance' in names and self.tracker is not None:
+            self.tracker.tracker.max_distance = self.max_distance
+        if 'mesh_period' in names:
+            self._reset_mesh_timer()
 
     def _reset_mesh_timer(self) -> None:
         if self._mesh_timer is not None:
@@ -189,7 +155,8 @@ class GeometryNode(CellNode):
         try:
             stamp, p = inputs.tool_position(msg)
         except inputs.InputError as exc:
-            self.diagnostics.set(WARN, f'/cell/tool/position rejected: {exc}')
+            self.diagnostics.set(WARN, f'{self.resolve_topic_name("cell/tool/position")} '
+                                 f'rejected: {exc}')
             return
         with self._lock:
             if self.tracker is None:

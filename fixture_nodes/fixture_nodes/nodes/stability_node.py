@@ -17,17 +17,17 @@ import time
 import numpy as np
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
-from fixture_nodes.model.mechanics.stability import CRITERIA, LIFTOFF, SLIP
+from fixture_nodes.model.mechanics.stability import LIFTOFF, SLIP
 from fixture_nodes.model.stream import inputs, MarginWindow, StabilityStream
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
     FIXTURE_FRAME,
     LOSSLESS,
     ns_to_stamp,
     OK,
+    ParameterSchema,
     STATE,
     static_from_fixture_state,
     STREAM,
@@ -42,24 +42,7 @@ class StabilityNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('stability_node', 'contact stability', **kwargs)
-        self.criterion = declare(self, 'criterion', '',
-                                 'thesis (eq. 3.1 as written) or force (actual contact '
-                                 'forces); empty: the config value')
-        self.window = declare(self, 'window', 0.01, 'length [s] of data time of an evaluated '
-                              'window (on a fixed grid: the same windows whatever the '
-                              'batches)', low=1e-4, high=60.0, read_only=True)
-        self.exact = declare(self, 'exact', False, 'replay: a motion batch waits for its '
-                             'fixture state however long; live: at most reorder_window',
-                             read_only=True)
-        self.reorder_window = declare(self, 'reorder_window', 0.05, 'live: longest wait [s] '
-                                      'of data time for the fixture state of a batch',
-                                      low=0.0, high=10.0, read_only=True)
-        self.input_patience = declare(self, 'input_patience', 0.25, 'wall time [s] without '
-                                      'input after which the last window goes out',
-                                      low=0.01, high=60.0, read_only=True)
-        # Validate first, apply after (rclpy calls on-set callbacks newest first).
-        self.add_on_set_parameters_callback(self._validate)
-        self.add_post_set_parameters_callback(self._apply)
+        ParameterSchema.of_module(__file__).install(self)
         self.core: StabilityStream | None = None
         self.unstable_windows = 0
         self.published_windows = 0
@@ -71,11 +54,13 @@ class StabilityNode(CellNode):
         if self.config is None:
             return
         self.names = [e.name for e in self.config.elements]
+        self.state_topic = self.resolve_topic_name('cell/fixture/state')
+        self.motion_topic = self.resolve_topic_name('cell/workpiece/motion_batch')
         self.core = StabilityStream(len(self.names), self._builder(), window=self.window,
                                     exact=self.exact, reorder_window=self.reorder_window)
-        self.pub = self.create_publisher(ContactMargins, '/cell/contacts/margins', STREAM)
-        self.create_subscription(FixtureState, '/cell/fixture/state', self.on_state, STATE)
-        self.create_subscription(WorkpieceMotionBatch, '/cell/workpiece/motion_batch',
+        self.pub = self.create_publisher(ContactMargins, 'cell/contacts/margins', STREAM)
+        self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
+        self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
                                  self.on_motion, LOSSLESS)
         self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state')
@@ -85,38 +70,28 @@ class StabilityNode(CellNode):
     def _builder(self):
         return criteria_builder(self.config, self.criterion or self.config.model.criterion)
 
-    def _validate(self, params):
-        from rcl_interfaces.msg import SetParametersResult
-        for p in params:
-            if p.name == 'criterion' and p.value not in ('', *CRITERIA):
-                return SetParametersResult(successful=False, reason=(
-                    f'criterion: must be one of {", ".join(CRITERIA)} or empty, got '
-                    f'{p.value!r}'))
-        return SetParametersResult(successful=True)
-
-    def _apply(self, params) -> None:
-        for p in params:
-            if p.name == 'criterion':
-                self.criterion = p.value
-                if self.core is not None:
-                    self.core.set_criteria(self._builder())
+    def on_parameters_changed(self, names: set[str]) -> None:
+        """Post-set (validated by the schema): a new criterion applies from the next
+        sample evaluated."""
+        if 'criterion' in names and self.core is not None:
+            self.core.set_criteria(self._builder())
 
     # --- inputs ------------------------------------------------------------------------
 
     def on_state(self, msg: FixtureState) -> None:
         if list(msg.contact_name) != self.names:
-            self.diagnostics.set(ERROR, f'/cell/fixture/state for contacts '
+            self.diagnostics.set(ERROR, f'{self.state_topic} for contacts '
                                  f'{list(msg.contact_name)} does not match the config '
                                  f'{self.names}: ignored')
             return
         try:
             static, stiffness, cg, mu = static_from_fixture_state(msg)
         except ValueError as exc:
-            self.diagnostics.set(WARN, f'/cell/fixture/state rejected: {exc}')
+            self.diagnostics.set(WARN, f'{self.state_topic} rejected: {exc}')
             return
         if not (np.all(np.isfinite(stiffness)) and np.all(np.isfinite(cg))
                 and np.isfinite(mu)):
-            self.diagnostics.set(WARN, '/cell/fixture/state rejected: NaN/inf stiffness, CG '
+            self.diagnostics.set(WARN, f'{self.state_topic} rejected: NaN/inf stiffness, CG '
                                  'or friction')
             return
         self.core.add_state(inputs.stamp_ns(msg.header.stamp),
@@ -130,7 +105,7 @@ class StabilityNode(CellNode):
         try:
             samples = inputs.motion_batch(msg)
         except inputs.InputError as exc:
-            self.diagnostics.set(WARN, f'/cell/workpiece/motion_batch rejected: {exc}')
+            self.diagnostics.set(WARN, f'{self.motion_topic} rejected: {exc}')
             return
         state = getattr(msg, 'fixture_state_stamp', None)
         stamp = inputs.stamp_ns(state) if state is not None else None

@@ -28,17 +28,21 @@ from fixture_nodes.ros.node import (
 from fixture_nodes.ros.params import (
     declare,
     on_set,
+    ParameterSchema,
 )
 from fixture_nodes.ros.qos import (
+    input_qos,
     LATCHED,
     LOSSLESS,
+    SENSOR,
     STATE,
     STREAM,
 )
 
 __all__ = [
     'CellNode', 'declare', 'Diagnostics', 'ERROR', 'FIXTURE_FRAME', 'fixture_state_msg',
-    'float_array', 'LATCHED', 'LeanNode', 'LOSSLESS', 'mass_properties_msg', 'ns_to_stamp',
-    'OK', 'on_set', 'run_node', 'seconds_to_stamp', 'STATE', 'stamp_to_seconds',
-    'static_from_fixture_state', 'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
+    'float_array', 'input_qos', 'LATCHED', 'LeanNode', 'LOSSLESS', 'mass_properties_msg',
+    'ns_to_stamp', 'OK', 'on_set', 'ParameterSchema', 'run_node', 'seconds_to_stamp', 'SENSOR',
+    'stamp_to_seconds', 'STATE', 'static_from_fixture_state', 'STREAM', 'toolpath_from_msg',
+    'toolpath_to_msg', 'WARN',
 ]

@@ -8,8 +8,9 @@ from typing import TYPE_CHECKING
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 
-from fixture_nodes.ros.diagnostics import Diagnostics, ERROR
+from fixture_nodes.ros.diagnostics import Diagnostics, ERROR, WARN
 from fixture_nodes.ros.params import declare
+from fixture_nodes.ros.qos import describe, qos_compatible
 
 if TYPE_CHECKING:
     from fixture_nodes.model.config import FixtureConfig
@@ -38,10 +39,8 @@ class LeanNode(Node):
     def create_subscription(self, msg_type, topic, callback, qos_profile, *args,
                             event_callbacks=None, **kwargs):
         if event_callbacks is None:
-            def warn(event, topic=topic):
-                self.get_logger().warning(
-                    f'{topic}: a publisher offers an incompatible QoS (policy '
-                    f'{event.last_policy_kind}); nothing is received from it')
+            def warn(event, topic=topic, ours=qos_profile):
+                self.incompatible_qos(topic, ours, event)
             event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
                                                          use_default_callbacks=False)
         return super().create_subscription(msg_type, topic, self.guarded(callback, topic),
@@ -52,6 +51,24 @@ class LeanNode(Node):
         return super().create_timer(timer_period_sec,
                                     self.guarded(callback, f'timer {callback.__name__}'),
                                     *args, **kwargs)
+
+    def incompatible_qos(self, topic: str, ours, event) -> None:
+        """A publisher of ``topic`` offers a QoS that cannot serve this subscription: a WARN
+        naming the topic and both profiles (nothing is received from that publisher)."""
+        name = self.resolve_topic_name(topic)
+        theirs = sorted({describe(info.qos_profile)
+                         for info in self.get_publishers_info_by_topic(name)
+                         if not qos_compatible(info.qos_profile, ours)})
+        policy = event.last_policy_kind.name.lower().removeprefix('rmw_qos_policy_')
+        text = (f'{name}: incompatible QoS ({policy}): '
+                f'this subscription is {describe(ours)}, the publisher offers '
+                f'{" / ".join(theirs) or "an incompatible profile"}; nothing is received '
+                f'from it (choose the input QoS parameter to match)')
+        diagnostics = getattr(self, 'diagnostics', None)
+        if diagnostics is not None:
+            diagnostics.set(WARN, text)
+        else:
+            self.get_logger().warning(text)
 
     def guarded(self, callback, what: str):
         """``callback`` that reports and drops an unexpected exception instead of raising
