@@ -15,7 +15,8 @@ setup(
         ('share/' + package_name + '/config/studies', glob('config/studies/*.yaml')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
-    package_data={package_name: ['py.typed']},
+    # The node parameter schemas live beside the node modules (ros/params.py reads them).
+    package_data={package_name: ['py.typed', 'nodes/*_parameters.yaml']},
     install_requires=['setuptools'],
     zip_safe=True,
     maintainer='fixture-cell developers',
@@ -31,6 +32,7 @@ setup(
             'stability_node = fixture_nodes.nodes.stability_node:main',
             'accel_monitor_node = fixture_nodes.nodes.accel_monitor_node:main',
             'clamp_planner_node = fixture_nodes.nodes.clamp_planner_node:main',
+            'view_node = fixture_nodes.nodes.view_node:main',
         ],
     },
 )

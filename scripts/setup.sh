@@ -66,14 +66,20 @@ fi
 #    which the symlink install follows) change.
 # shellcheck disable=SC1091
 source scripts/env.sh --no-workspace
-inputs=$(find -L fixture_msgs fixture_nodes -type f \
+# tf2_msgs (TFMessage) from ros_ws/compat when no tf2_msgs is installed (the wheels have
+# none); under a system ROS 2 the real one is used.
+base_paths=(src)
+if ! python -c 'import tf2_msgs' 2>/dev/null; then
+  base_paths+=(compat/tf2_msgs)
+fi
+inputs=$(find -L fixture_msgs fixture_nodes ros_ws/compat -type f \
   -not -path 'fixture_nodes/fixture_nodes/*' -not -path '*/__pycache__/*' \
   -not -path '*.egg-info/*' | LC_ALL=C sort)
-want_ws="$(echo "$inputs" | sha256sum | cut -d' ' -f1) $(hash_of $inputs)"
+want_ws="$(echo "$inputs" | sha256sum | cut -d' ' -f1) $(hash_of $inputs) ${base_paths[*]}"
 if [ "$(cat ros_ws/install/.build-stamp 2>/dev/null)" != "$want_ws" ]; then
   say 'building ros_ws (colcon)'
   mkdir -p ros_ws/log
-  (cd ros_ws && colcon --log-base log build --symlink-install \
+  (cd ros_ws && colcon --log-base log build --symlink-install --base-paths "${base_paths[@]}" \
      --event-handlers console_cohesion- status- summary+ \
      --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$venv/bin/python" \
      > log/last_build.txt 2>&1) || {

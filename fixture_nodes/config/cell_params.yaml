@@ -103,6 +103,28 @@
     # best_effort (sensor data: live drivers)
     accel_qos: "reliable"
 
+/**/view_node:
+  ros__parameters:
+    # [1] factor on the predicted motion in the pose fixture -> workpiece on /tf (viewing
+    # only: the motion is micrometres)
+    magnification: 1000.0
+    # [s] of data time between two poses on /tf (the last sample of the motion batch that
+    # passes each point of this grid)
+    pose_period: 0.01
+    # [s] of data time between two marker arrays (the margins window that passes each point
+    # of this grid)
+    marker_period: 0.05
+    # [1] a stable contact with less than this fraction of its static reserve left (lift-
+    # off or slip) is amber; 0: never
+    amber_reserve: 0.25
+    # [m] radius of the contact spheres (text and arrows scale with it)
+    contact_radius: 0.006
+    # [m/N] length of the contact force arrows per newton
+    force_scale: 1.0e-05
+    # [s] of wall time without input after which margins waiting for their motion are drawn
+    # with the motion there is
+    input_patience: 0.25
+
 /**/clamp_planner_node:
   ros__parameters:
     # ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass

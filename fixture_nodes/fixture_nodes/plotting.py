@@ -1,8 +1,8 @@
 """Every figure of the suite, drawn with matplotlib without a display (Agg) and written as
 PNG: the stability margins (thesis Fig. 3.14), the vibration amplitude versus spindle speed
 (Fig. 3.10), the MRE prediction errors (Fig. 5.7), the study plots (Figs. 6.6-6.9), the
-clamp force search (Fig. 7.6) and the replay time series. Nothing else in the package
-draws."""
+clamp force search (Fig. 7.6), the replay time series and the 3D view of a replay.
+Nothing else in the package draws."""
 
 from __future__ import annotations
 
@@ -203,3 +203,94 @@ def replay_plots(result, directory: pathlib.Path) -> list[pathlib.Path]:
         axes[2].legend(fontsize=7, ncol=3)
     save(fig, series)
     return [stem, series]
+
+
+def view_3d(path, bag, at: float | None = None) -> str:
+    """The 3D view of a replay's output bag as RViz/Foxglove draw it, rendered from its
+    ``/cell/markers`` (contacts coloured by margin, force arrows, tool, path, setpoints),
+    the workpiece mesh (``/cell/workpiece/mesh`` in the predicted pose of ``/tf``) and
+    ``/tf_static``: the marker array at data time ``at`` [s since the first message] or,
+    by default, the first one with a red contact and the planner's setpoints (else the
+    first with a red contact, else the last). PNG; returns the title."""
+    from rosbags.highlevel import AnyReader
+    from scipy.spatial.transform import Rotation
+
+    from fixture_nodes.bag.io import fixture_typestore
+    plt = pyplot()
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    arrays, meshes, poses = [], [], []
+    with AnyReader([pathlib.Path(bag)], default_typestore=fixture_typestore()) as reader:
+        start = reader.start_time
+        topics = {'/cell/markers', '/cell/workpiece/mesh', '/tf'}
+        conns = [c for c in reader.connections if c.topic in topics]
+        for conn, t, raw in reader.messages(connections=conns):
+            msg = reader.deserialize(raw, conn.msgtype)
+            if conn.topic == '/cell/markers':
+                arrays.append((t, msg))
+            elif conn.topic == '/tf':
+                poses.extend((t, ts.transform) for ts in msg.transforms
+                             if ts.child_frame_id == 'workpiece')
+            else:
+                meshes.append((t, msg))
+    if not arrays:
+        raise ValueError(f'{bag}: no /cell/markers to draw')
+
+    def red(msg) -> bool:
+        return any(m.ns == 'contacts' and m.color.r > 0.8 and m.color.g < 0.3
+                   for m in msg.markers)
+    def setpoints(msg) -> bool:
+        return any(m.ns == 'clamp_setpoints' for m in msg.markers)
+    if at is not None:
+        t_at, shown = min(arrays, key=lambda a: abs(a[0] - start - at * 1e9))
+    else:       # the alarm, with the planner's answer to it once there
+        alarm = [a for a in arrays if red(a[1])]
+        t_at, shown = next((a for a in alarm if setpoints(a[1])), (alarm or arrays)[-1]
+                           if not alarm else alarm[0])
+    fig = plt.figure(figsize=(8, 6.5))
+    ax = fig.add_subplot(projection='3d')
+    mesh = [m for t, m in meshes if t <= t_at][-1:] or meshes[:1]
+    if mesh:
+        pts = np.array([[p.x, p.y, p.z] for p in mesh[0].points])
+        pose = [tf for t, tf in poses if t <= t_at][-1:]
+        if pose:
+            tr, q = pose[0].translation, pose[0].rotation
+            pts = pts @ Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix().T \
+                + np.array([tr.x, tr.y, tr.z])
+        ax.add_collection3d(Poly3DCollection(pts.reshape(-1, 3, 3), facecolor=(0.7, 0.75, 0.8),
+                                             edgecolor='none', alpha=0.25))
+    everything = [pts] if mesh else []
+    for m in shown.markers:
+        rgba = (m.color.r, m.color.g, m.color.b)
+        p = np.array([m.pose.position.x, m.pose.position.y, m.pose.position.z])
+        if m.ns == 'contacts':
+            ax.scatter(*p, s=120, color=rgba, edgecolor='k', depthshade=False)
+            everything.append(p[None])
+        elif m.ns == 'contact_forces' and len(m.points) == 2:
+            a = np.array([[q.x, q.y, q.z] for q in m.points])
+            ax.quiver(*a[0], *(a[1] - a[0]), color=rgba, linewidth=1.5,
+                      arrow_length_ratio=0.25)
+        elif m.ns in ('contact_labels', 'clamp_setpoints'):
+            ax.text(*p, m.text, fontsize=7, color='k' if m.ns == 'contact_labels' else rgba)
+        elif m.ns == 'tool':
+            ax.plot([p[0]] * 2, [p[1]] * 2, [p[2] - m.scale.z / 2, p[2] + m.scale.z / 2],
+                    color=rgba, lw=6, solid_capstyle='butt')
+        elif m.ns == 'tool_path' and m.points:
+            a = np.array([[q.x, q.y, q.z] for q in m.points])
+            ax.plot(*a.T, color=rgba, lw=1.2)
+    box = np.vstack(everything)
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2 * 1.1
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel('x [m]')
+    ax.set_ylabel('y [m]')
+    ax.set_zlabel('z [m]')
+    unstable = [m.text for m in shown.markers if m.ns == 'contact_labels'
+                and ('LIFT-OFF' in m.text or 'SLIP' in m.text)]
+    title = f't = {(t_at - start) * 1e-9:.3f} s: ' + (', '.join(unstable) or 'all contacts stick')
+    ax.set_title(title, fontsize=10)
+    ax.view_init(elev=25, azim=-60)
+    save(fig, path)
+    return title

@@ -15,7 +15,7 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 NODES = ['geometry_node', 'dynamics_node', 'stability_node', 'accel_monitor_node',
-         'clamp_planner_node']
+         'view_node', 'clamp_planner_node']
 
 
 def generate_launch_description():

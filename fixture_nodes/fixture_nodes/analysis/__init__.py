@@ -1,6 +1,7 @@
 """Comparisons that need the truth or a replay's outputs: thesis Table 5.5 (MRE levels),
-replay checks against the ground truth, and reports; and the live comparison of the
-measured and predicted accelerometer signal. Pure Python (no rclpy)."""
+replay checks against the ground truth, and reports; the live comparison of the measured
+and predicted accelerometer signal; and what the 3D view of a cell shows (scene).
+Pure Python (no rclpy)."""
 
 from fixture_nodes.analysis.accel_comparison import (
     AccelComparator,

@@ -39,6 +39,7 @@ class ReplayResult:
     wall_time: float              # [s]
     bag_duration: float           # [s]
     rejected: list = dataclasses.field(default_factory=list)   # what the nodes refused
+    first_stamp: int = 0          # [ns] the bag's first wrench sample: time 0 of the series
 
 
 @dataclasses.dataclass
@@ -169,7 +170,7 @@ def summarise(bag, cfg, outputs: ReplayOutputs, measured: dict[int, np.ndarray],
     return ReplayResult(bag, cfg.name, names, worst_l, worst_s, events,
                         samples_in - rejected_samples, outputs.samples, outputs.windows,
                         rms_m, rms_p, series, output_bag, wall, duration,
-                        rejected=list(outputs.notices))
+                        rejected=list(outputs.notices), first_stamp=int(t_first or 0))
 
 
 def check(result: ReplayResult, truth: dict, window_tolerance: float = 0.02,

@@ -12,7 +12,7 @@ import pathlib
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from rosbags.typesys.store import Typestore
 
-from fixture_nodes.resources import ROOT
+from fixture_nodes.resources import ROOT, source_checkout
 
 PACKAGE = 'fixture_msgs'
 
@@ -24,7 +24,7 @@ def fixture_msgs_share() -> pathlib.Path:
         if (candidate / 'msg').is_dir():
             return candidate
     source = ROOT / PACKAGE
-    if (source / 'msg').is_dir():
+    if source_checkout() and (source / 'msg').is_dir():
         return source
     raise FileNotFoundError(f'{PACKAGE} not found on AMENT_PREFIX_PATH nor beside the source')
 

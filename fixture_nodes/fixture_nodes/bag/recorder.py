@@ -94,10 +94,11 @@ class Recorder:
     ``discovery_period`` [s].
 
     ``log_time``: 'receive' (rosbag2's convention) or 'header': the MCAP log time of a
-    message whose first field is a std_msgs/Header (or a Time, like /clock) is its stamp,
-    so that a replay's outputs line up with its inputs in one time base (data time); other
-    messages keep the receive time. A write that fails (disk full, read-only) stops the
-    recording with the reason in :attr:`error`, never in the executor.
+    message whose first field is a std_msgs/Header (or a Time, like /clock), or a sequence
+    of such messages (TFMessage, MarkerArray: the first one's), is its stamp, so that a
+    replay's outputs line up with its inputs in one time base (data time); other messages
+    keep the receive time. A write that fails (disk full, read-only) stops the recording
+    with the reason in :attr:`error`, never in the executor.
     """
 
     def __init__(self, output: str | pathlib.Path, topics: Sequence[str] | None = None, *,
@@ -109,7 +110,9 @@ class Recorder:
             raise ValueError(f"log_time must be 'receive' or 'header', got {log_time!r}")
         self.log_time = log_time
         self.error: str | None = None
-        self._stamped: dict[str, bool] = {}
+        self._stamped: dict[str, int | None] = {}
+        self._first_stamp: int | None = None      # [ns] first data stamp ('header')
+        self._held: list[tuple[str, bytes]] = []  # stamp-0 messages before it
         if not topics and not all_topics:
             raise ValueError('give topics or all_topics=True')
         self.output = pathlib.Path(output)
@@ -224,9 +227,7 @@ class Recorder:
             offered_qos_profiles=[bag_qos(p) for p in offers])
         self.counts[topic] = 0
         self.types[topic] = msgtype
-        first = store.fielddefs[msgtype][1][0][1]
-        self._stamped[topic] = first[0].name == 'NAME' and first[1] in (
-            'std_msgs/msg/Header', 'builtin_interfaces/msg/Time')
+        self._stamped[topic] = _stamp_offset(store, msgtype)
 
         def callback(raw: bytes, info: Any, topic: str = topic) -> None:
             self._write(topic, raw, info)
@@ -236,24 +237,42 @@ class Recorder:
 
     def _write(self, topic: str, raw: bytes, info: Any) -> None:
         stamp = 0
-        if self.log_time == 'header' and self._stamped.get(topic) and len(raw) >= 12:
-            # CDR: 4 bytes of encapsulation, then the stamp (int32 sec, uint32 nanosec).
+        offset = self._stamped.get(topic)
+        if self.log_time == 'header' and offset and len(raw) >= offset + 8:
+            # CDR: 4 bytes of encapsulation, (a sequence's uint32 length,) then the stamp
+            # (int32 sec, uint32 nanosec).
             order = 'little' if raw[1] == 1 else 'big'
-            sec = int.from_bytes(raw[4:8], order, signed=True)
-            stamp = sec * 1_000_000_000 + int.from_bytes(raw[8:12], order)
-        if stamp <= 0 and isinstance(info, dict):
-            stamp = int(info.get('received_timestamp') or 0)
-        if stamp <= 0:
-            stamp = time.time_ns()
+            sec = int.from_bytes(raw[offset:offset + 4], order, signed=True)
+            stamp = sec * 1_000_000_000 + int.from_bytes(raw[offset + 4:offset + 8], order)
         with self._lock:
-            if self._writer is None:
-                return
-            try:
-                self._writer.write(self._connections[topic], stamp, raw)
-            except OSError as exc:
-                self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
-                return
-            self.counts[topic] += 1
+            if self.log_time == 'header' and offset:
+                if stamp <= 0:
+                    # Stamp 0: published before any data (a preset, a first status). It is
+                    # logged at the first data time, so the file keeps one time base.
+                    if self._first_stamp is None:
+                        self._held.append((topic, raw))
+                        return
+                    stamp = self._first_stamp
+                elif self._first_stamp is None:
+                    self._first_stamp = stamp
+                    held, self._held = self._held, []
+                    for held_topic, held_raw in held:
+                        self._write_at(held_topic, held_raw, stamp)
+            if stamp <= 0 and isinstance(info, dict):
+                stamp = int(info.get('received_timestamp') or 0)
+            if stamp <= 0:
+                stamp = time.time_ns()
+            self._write_at(topic, raw, stamp)
+
+    def _write_at(self, topic: str, raw: bytes, stamp: int) -> None:
+        if self._writer is None:
+            return
+        try:
+            self._writer.write(self._connections[topic], stamp, raw)
+        except OSError as exc:
+            self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
+            return
+        self.counts[topic] += 1
 
     def write_raw(self, topic: str, msgtype: str, raw: bytes, log_time: int,
                   offered_qos: Sequence[Qos] = ()) -> None:
@@ -288,6 +307,9 @@ class Recorder:
     def stop(self) -> dict[str, int]:
         """Stop recording and close the bag (idempotent); returns messages per topic."""
         with self._lock:
+            held, self._held = self._held, []
+            for topic, raw in held:         # no data came: at the time they were taken
+                self._write_at(topic, raw, time.time_ns())
             writer, self._writer = self._writer, None
             if writer is None:
                 return dict(self.counts)
@@ -332,3 +354,17 @@ class Recorder:
 def default_output() -> str:
     """rosbag2's default bag name: rosbag2_YYYY_MM_DD-HH_MM_SS."""
     return datetime.datetime.now().strftime('rosbag2_%Y_%m_%d-%H_%M_%S')
+
+
+def _stamp_offset(store, msgtype: str) -> int | None:
+    """Where the CDR of ``msgtype`` holds its data stamp: 4 when the first field is a Header
+    or a Time, 8 when it is a sequence of messages that start with one (after the length;
+    an empty sequence has none), else None."""
+    stamped = ('std_msgs/msg/Header', 'builtin_interfaces/msg/Time')
+    kind, detail = store.fielddefs[msgtype][1][0][1]
+    if kind.name == 'NAME':
+        return 4 if detail in stamped else None
+    if kind.name == 'SEQUENCE' and detail[0][0].name == 'NAME' and detail[1] == 0:
+        inner = store.fielddefs[detail[0][1]][1][0][1]
+        return 8 if inner[0].name == 'NAME' and inner[1] in stamped else None
+    return None

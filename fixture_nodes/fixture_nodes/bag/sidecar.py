@@ -6,7 +6,7 @@ import pathlib
 
 import yaml
 
-from fixture_nodes.resources import ROOT
+from fixture_nodes.resources import config_dir
 
 
 def find_sidecar(bag: pathlib.Path) -> pathlib.Path | None:
@@ -34,8 +34,8 @@ def bag_config(bag: pathlib.Path) -> pathlib.Path:
 
 def resolve_config(name: str, base: pathlib.Path) -> pathlib.Path:
     """A config path from a sidecar: as given, beside the sidecar, or a bundled config."""
-    for candidate in (pathlib.Path(name), base / name, ROOT / name,
-                      ROOT / 'fixture_nodes' / 'config' / pathlib.Path(name).name):
+    for candidate in (pathlib.Path(name), base / name,
+                      config_dir() / pathlib.Path(name).name):
         if candidate.is_file():
             return candidate
     raise FileNotFoundError(f'config {name!r} of the sidecar not found')

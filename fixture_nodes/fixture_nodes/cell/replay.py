@@ -43,7 +43,9 @@ from fixture_nodes.ros.graph import private_domain
 
 OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch',
            '/cell/contacts/margins', '/cell/fixture/state', '/cell/workpiece/mass_properties',
-           '/cell/accelerometer/comparison', '/diagnostics']
+           '/cell/accelerometer/comparison', '/diagnostics', '/tf', '/tf_static',
+           '/cell/markers', '/cell/workpiece/mesh', '/cell/clamps/setpoints',
+           '/cell/clamps/cutting_coefficients']
 WRENCH = '/cell/dynamometer/wrench_batch'
 ACCEL = '/cell/accelerometer/accel_batch'
 
@@ -133,7 +135,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            timeout: float = 600.0, stall: float = 20.0, progress=None,
            log_level: str = 'fatal', nodes=MONITORING, mre_level: int | None = None,
            rate: float | None = None, record_inputs: bool = True,
-           keep: bool = False) -> ReplayResult:
+           keep: bool = False, mesh_period: float = 0.0) -> ReplayResult:
     """Replay ``bag`` through the node suite on a private ROS graph (its own domain id,
     discovery on this host only); see the module docstring.
 
@@ -143,7 +145,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     recorded to ``out_dir`` (MCAP, log time = data time; with ``record_inputs`` the bag's
     own topics too, so measured and predicted line up in one file). Raises ReplayError
     with the reason in one line when the nodes cannot start or stop giving outputs for
-    ``stall`` [s]. ``keep`` returns the ReplayOutputs in ``result.outputs``."""
+    ``stall`` [s]. ``keep`` returns the ReplayOutputs in ``result.outputs``.
+    ``mesh_period`` [s]: the workpiece mesh every so often (0: none)."""
     bag, config, mre_level, refine = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
     info = bag_inputs(bag)
@@ -153,11 +156,11 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
         raise ReplayError(f'{bag}: {WRENCH} has no messages')
     expected = expected_streams(info.topics, 'geometry' in nodes)
     overrides = {
-        # Exact: every batch waits for the state streams of the bag. No workpiece mesh:
-        # nobody looks at it, and its first boolean over a long path held the executor.
+        # Exact: every batch waits for the state streams of the bag. By default no
+        # workpiece mesh (its booleans over a long path take seconds, in a worker thread).
         'dynamics': {'exact': True, 'expected_inputs': list(expected) or ['']},
         'stability': {'exact': True},
-        'geometry': {'mesh_period': 0.0}}
+        'geometry': {'mesh_period': float(mesh_period)}}
     if criterion:
         overrides['stability']['criterion'] = criterion
     if mre_level is not None:
@@ -274,6 +277,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                     f'{stab.diagnostics.message}')
             time.sleep(0.002)
         wall = time.monotonic() - t0
+        _settle(cell, recorder)
         time.sleep(0.1)                      # diagnostics and the last comparisons
         if record_inputs:
             copy_inputs(bag, recorder)
@@ -287,6 +291,38 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         if recorder_node is not None:
             recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def _settle(cell: Cell, recorder: Recorder, timeout: float = 60.0) -> None:
+    """Until the view's last marker arrays and the planner's setpoints are recorded (at
+    most ``timeout`` [s]: they are for looking at, the replay's result does not wait)."""
+    names = {n.get_name(): n for n in cell.nodes}
+    view, planner = names.get('view_node'), names.get('clamp_planner_node')
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        pending = False
+        if view is not None and getattr(view, 'config', None) is not None:
+            pending |= bool(view.waiting) or \
+                recorder.counts.get('/cell/markers', 0) < view.published['markers']
+        if planner is not None and getattr(planner, 'config', None) is not None:
+            pending |= planner.planning or not planner._tasks.empty() or recorder.counts.get(
+                '/cell/clamps/setpoints', 0) < planner.published_setpoints
+        if not pending:
+            return
+        time.sleep(0.01)
+
+
+def read_setpoints(output_bag: pathlib.Path, first: float = 0.0) -> list:
+    """The clamp planner's /cell/clamps/setpoints of a replay's output bag: (data time [s]
+    since ``first`` [s], ClampSetpoints) in order."""
+    store = fixture_typestore()
+    found = []
+    with Reader(output_bag) as reader:
+        conns = [c for c in reader.connections if c.topic == '/cell/clamps/setpoints']
+        for conn, _, raw in reader.messages(connections=conns):
+            msg = store.deserialize_cdr(raw, conn.msgtype)
+            found.append((stamp_ns(msg.header.stamp) * 1e-9 - first, msg))
+    return found
 
 
 def copy_inputs(bag: pathlib.Path, recorder: Recorder) -> None:

@@ -1,8 +1,8 @@
 """Start the node suite: in one process (one executor) or as separate processes.
 
 ``fixture-cell run CONFIG`` is what ``ros2 launch fixture_nodes cell.launch.py`` does on a
-ROS install: geometry_node, dynamics_node, stability_node and accel_monitor_node with the
-parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to CONFIG.
+ROS install: geometry_node, dynamics_node, stability_node, accel_monitor_node and view_node
+with the parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to CONFIG.
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ NODES = {
     'stability': ('fixture_nodes.nodes.stability_node', 'StabilityNode'),
     'accel_monitor': ('fixture_nodes.nodes.accel_monitor_node', 'AccelMonitorNode'),
     'clamp_planner': ('fixture_nodes.nodes.clamp_planner_node', 'ClampPlannerNode'),
+    'view': ('fixture_nodes.nodes.view_node', 'ViewNode'),
 }
 # The monitoring pipeline that a replay runs (the planner answers service calls).
-MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor')
+MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor', 'view')
 
 
 class Cell:

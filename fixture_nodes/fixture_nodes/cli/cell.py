@@ -1,6 +1,7 @@
-"""The cell commands: the node suite on recorded data (``demo``: the Chapter 3 bag, report
-and plots; ``validate``: bags against their ground truth) and live (``run``). The suite and
-the replay are :mod:`fixture_nodes.cell`; these are their command lines."""
+"""The cell commands: the node suite on recorded data (``demo``: a clamp losing pressure,
+the alarm and the planner's answer, with a report, plots and an MCAP to open in Foxglove or
+RViz; ``validate``: bags against their ground truth) and live (``run``). The suite and the
+replay are :mod:`fixture_nodes.cell`; these are their command lines."""
 
 from __future__ import annotations
 
@@ -12,7 +13,6 @@ import subprocess
 import sys
 
 from fixture_nodes.cli.command import Command
-from fixture_nodes.resources import ROOT
 
 
 def _add_replay_options(parser: argparse.ArgumentParser, mre_help: str) -> None:
@@ -22,24 +22,28 @@ def _add_replay_options(parser: argparse.ArgumentParser, mre_help: str) -> None:
 
 
 def add_demo_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument('--scenario', default='ch3-first-pass',
-                        help='synthetic scenario bag (default ch3-first-pass)')
+    parser.add_argument('--scenario', default='clamp-drop',
+                        help='synthetic scenario bag (default clamp-drop: a stable cut, C4 '
+                        'loses its pressure at 0.5 s)')
     parser.add_argument('--bag', help='replay this bag instead (needs --config or a sidecar)')
     parser.add_argument('--config', help='fixture config for --bag without a sidecar')
-    parser.add_argument('--out', default=str(ROOT / 'out' / 'demo'),
-                        help='directory for the recorded outputs and the plots')
+    parser.add_argument('--out', default=str(pathlib.Path('out', 'demo')),
+                        help='directory for the recorded outputs and the plots (default '
+                        'out/demo)')
     _add_replay_options(parser, 'material-removal effects in the predictor (thesis Table '
                                 '5.5)')
 
 
 def scenario_bag(name: str) -> pathlib.Path:
-    """The bag of a synthetic scenario: committed in bags/, else generated on demand into
-    bags/generated/ as ``fixture-cell synth`` does."""
+    """The bag of a synthetic scenario: committed (bags/, installed in the share
+    directory), else generated on demand as ``fixture-cell synth`` does (into
+    bags/generated/ of a checkout, or the user's cache)."""
     from fixture_nodes.cli.bags import synthesize
-    for candidate in (ROOT / 'bags' / name, ROOT / 'bags' / 'generated' / name):
+    from fixture_nodes.resources import bags_dir, generated_bags_dir
+    out = generated_bags_dir()
+    for candidate in (bags_dir() / name, out / name):
         if candidate.exists():
             return candidate
-    out = ROOT / 'bags' / 'generated'
     print(f'generating the {name!r} scenario bag into {out} (fixture-cell synth)')
     if synthesize([name], out) != 0:
         raise RuntimeError(f'fixture-cell synth --scenario {name} failed')
@@ -47,22 +51,40 @@ def scenario_bag(name: str) -> pathlib.Path:
 
 
 def demo(args: argparse.Namespace) -> int:
+    """The scenario through the monitoring nodes and the clamp planner: report, plots, the
+    3D view, and which file to open with what."""
     from fixture_nodes.analysis.replay_check import check
     from fixture_nodes.analysis.report import format_report
     from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
-    from fixture_nodes.cell.replay import replay, ReplayError
-    from fixture_nodes.plotting import replay_plots
-    bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
-    out = pathlib.Path(args.out)
+    from fixture_nodes.cell.replay import read_setpoints, replay
+    from fixture_nodes.cell.suite import MONITORING
+    from fixture_nodes.plotting import replay_plots, view_3d
+    from fixture_nodes.resources import layout
     try:
+        bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
+        out = pathlib.Path(args.out)
         result = replay(bag, args.config, out_dir=out / 'outputs',
                         log_level='info' if args.verbose else 'fatal',
-                        mre_level=args.mre_level)
-    except (OSError, ValueError, ReplayError) as exc:
+                        mre_level=args.mre_level, nodes=(*MONITORING, 'clamp_planner'),
+                        mesh_period=0.25)
+    except (OSError, ValueError, RuntimeError) as exc:
         print(f'fixture-cell demo: error: {exc}', file=sys.stderr)
         return 2
     print(format_report(result))
-    for path in replay_plots(result, out):
+    for when, sp in read_setpoints(out / 'outputs', result.first_stamp * 1e-9):
+        forces = ', '.join(f'{n} {f:.0f} N' for n, f in zip(sp.clamp_name, sp.force,
+                                                               strict=True))
+        print(f'  clamp planner at t = {when:.4f} s: setpoints for pass {sp.pass_index}: '
+              f'{forces} ({"feasible" if sp.feasible else "NOT feasible"})')
+    paths = replay_plots(result, out)
+    view = out / 'view.png'
+    try:
+        title = view_3d(view, out / 'outputs')
+        paths.append(view)
+    except ValueError as exc:
+        title = None
+        print(f'  no 3D view: {exc}')
+    for path in paths:
         print(f'  wrote {path}')
     sidecar = find_sidecar(bag)
     if sidecar is not None:
@@ -75,6 +97,14 @@ def demo(args: argparse.Namespace) -> int:
         problems = check(result, gt)
         print('  agrees with the ground truth' if not problems else
               '  differs from the ground truth: ' + '; '.join(problems))
+    mcap = next((out / 'outputs').glob('*.mcap'), out / 'outputs')
+    print(f"""
+What to look at:
+  {view}: the 3D view{f' ({title})' if title else ''}
+  Foxglove: open {mcap} (Open local file), then Layout > Import from file:
+            {layout('fixture_cell.foxglove.json')}
+  RViz:     rviz2 -d {layout('fixture_cell.rviz')}
+            while the bag plays (ros2 bag play {out / 'outputs'}, or bag_player)""")
     return 0
 
 
@@ -197,9 +227,12 @@ def run(args: argparse.Namespace) -> int:
 
 
 COMMANDS = (
-    Command('demo', 'replay the Chapter 3 bag through the nodes: report and plots',
-            'The main job on recorded data: replay the Chapter 3 bag through the node suite, '
-            'record the outputs, print the report, write the plots.',
+    Command('demo', 'replay a clamp losing pressure through the nodes: report, plots, 3D view',
+            'What monitoring is for, on recorded data: a stable cut, a clamp losing pressure, '
+            "the alarm at the contact that gives way and the planner's new setpoints. "
+            'Replays the scenario bag through the node suite, records inputs and outputs '
+            '(MCAP with TF and markers), prints the report, writes the plots and the 3D '
+            'view, and says which file to open with what.',
             add_demo_arguments, demo),
     Command('validate', 'replay bags and check them against their ground truth',
             'Replay a bag through the node suite and check it against its sidecar ground '

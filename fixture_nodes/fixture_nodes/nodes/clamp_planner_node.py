@@ -36,7 +36,13 @@ import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.task import Future
 
-from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, MassProperties, WrenchBatch
+from fixture_msgs.msg import (
+    ClampSetpoints,
+    ContactMargins,
+    CuttingCoefficients,
+    MassProperties,
+    WrenchBatch,
+)
 from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_msgs.srv import RecommendClamps
 from fixture_nodes.bag.io import read_recorded_force
@@ -52,11 +58,13 @@ from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining.coefficient_fit import fit_measured_forces
 from fixture_nodes.model.machining.milling import MillingCondition
 from fixture_nodes.model.machining.solids import GeometryError
+from fixture_nodes.model.stream import inputs
 from fixture_nodes.ros import (
     CellNode,
     ERROR,
     FIXTURE_FRAME,
     LATCHED,
+    ns_to_stamp,
     OK,
     ParameterSchema,
     stamp_to_seconds,
@@ -104,6 +112,8 @@ class ClampPlannerNode(CellNode):
         self._planned: dict[int, int] = {}
         self._lock = threading.Lock()
         self._tasks: queue.Queue = queue.Queue()
+        self.published_setpoints = 0
+        self.planning = False           # the worker is on a task
         self.setpoints_pub = self.create_publisher(ClampSetpoints, 'cell/clamps/setpoints',
                                                    LATCHED)
         self.coefficients_pub = self.create_publisher(
@@ -115,6 +125,9 @@ class ClampPlannerNode(CellNode):
         self.create_subscription(PointStamped, 'cell/tool/position', self.on_position, STREAM)
         self.create_subscription(WrenchBatch, 'cell/dynamometer/wrench_batch', self.on_wrench,
                                  STREAM)
+        self.create_subscription(ContactMargins, 'cell/contacts/margins', self.on_margins,
+                                 STREAM)
+        self._stable = True             # the last margins window was stable
         self.create_service(RecommendClamps, 'cell/clamps/recommend', self.on_request,
                             callback_group=MutuallyExclusiveCallbackGroup())
         threading.Thread(target=self._work, daemon=True).start()
@@ -143,7 +156,7 @@ class ClampPlannerNode(CellNode):
                 self.path, self.schedule = path, schedule
                 self.tracker = PassTracker(path, schedule)
                 self.forces = ForceSegmentCollector(path, self.condition)
-            self._tasks.put(('new path', 0))
+            self._tasks.put(('new path', 0, 0))
             self.diagnostics.set(OK, f'schedule of {int(schedule.pass_index.max())} passes '
                                  'ready')
         threading.Thread(target=build, daemon=True).start()
@@ -153,7 +166,7 @@ class ClampPlannerNode(CellNode):
             if self.tracker is None:
                 return
             events = self.tracker.pass_reported(msg.pass_index)
-        self._queue(events)
+        self._queue(events, inputs.stamp_ns(msg.header.stamp))
 
     def on_position(self, msg: PointStamped) -> None:
         if msg.header.frame_id not in ('', FIXTURE_FRAME):
@@ -162,7 +175,7 @@ class ClampPlannerNode(CellNode):
             if self.tracker is None:
                 return
             events = self.tracker.tool_at(np.array([msg.point.x, msg.point.y, msg.point.z]))
-        self._queue(events)
+        self._queue(events, inputs.stamp_ns(msg.header.stamp))
 
     def on_wrench(self, msg: WrenchBatch) -> None:
         with self._lock:
@@ -186,43 +199,62 @@ class ClampPlannerNode(CellNode):
         except ValueError as exc:
             self.diagnostics.set(WARN, f'wrench batch refused for the coefficient fit: {exc}')
 
+    def on_margins(self, msg: ContactMargins) -> None:
+        """The alarm: when the contacts become unstable (a clamp losing pressure, a cut
+        heavier than planned), the setpoints of the pass being cut are published again,
+        stamped with the window's end: what the clamps must be set back to."""
+        stable = bool(msg.stable)
+        if self._stable and not stable:
+            with self._lock:
+                current = self.tracker.current_pass if self.tracker is not None else 0
+            if current >= 1:
+                self._tasks.put(('replan', current, inputs.stamp_ns(msg.header.stamp)))
+        self._stable = stable
+
     # --- planning ------------------------------------------------------------------------
 
-    def _queue(self, events: PassEvents) -> None:
-        """The worker's tasks for what the tool did: when the cutting move of a pass is
-        over, fit its forces (and re-plan the next pass); when the tool enters pass k, plan
-        pass k + 1."""
+    def _queue(self, events: PassEvents, stamp: int) -> None:
+        """The worker's tasks for what the tool did at data time ``stamp`` [ns]: when the
+        cutting move of a pass is over, fit its forces (and re-plan the next pass); when the
+        tool enters pass k, plan pass k + 1. The setpoints carry that stamp."""
         if events.cut_left is not None:
-            self._tasks.put(('fit', events.cut_left))
+            self._tasks.put(('fit', events.cut_left, stamp))
         if events.entered is not None:
-            self._tasks.put(('plan', events.entered + 1))
+            self._tasks.put(('plan', events.entered + 1, stamp))
 
     def _work(self) -> None:
         """Worker thread: fits and plans in order, off the executor."""
         while True:
-            kind, value = self._tasks.get()
+            kind, value, stamp = self._tasks.get()
+            self.planning = True
             try:
                 if kind == 'new path':
                     self._planned.clear()
                 elif kind == 'fit':
                     if self._fit(value):
-                        self._plan_ahead(value + 1)
+                        self._plan_ahead(value + 1, stamp)
+                elif kind == 'replan':
+                    self._planned.pop(value, None)
+                    self._plan_ahead(value, stamp)
                 else:
-                    self._plan_ahead(value)
+                    self._plan_ahead(value, stamp)
             except Exception as exc:  # noqa: BLE001 -- the worker must survive any failure
                 self.diagnostics.set(ERROR, f'{kind} of pass {value} failed: {exc!r}')
+            finally:
+                self.planning = False
 
-    def _plan_ahead(self, pass_index: int) -> None:
+    def _plan_ahead(self, pass_index: int, stamp: int) -> None:
         if self.schedule is None or pass_index > int(self.schedule.pass_index.max()) or \
                 self._planned.get(pass_index) == self._version:
             return
         self._planned[pass_index] = self._version
         try:
-            sp = self.plan(pass_index, None, None)
+            sp = self.plan(pass_index, None, None, stamp)
         except ValueError as exc:
             self.diagnostics.set(WARN, f'pass {pass_index} not planned: {exc}')
             return
         self.setpoints_pub.publish(sp)
+        self.published_setpoints += 1
 
     def _fit(self, pass_index: int) -> bool:
         """Fit the coefficients to the passes cut up to ``pass_index``; True if accepted."""
@@ -269,12 +301,13 @@ class ClampPlannerNode(CellNode):
             msg.relative_residual = fit.relative_residual
             msg.condition_number = fit.condition_number
             msg.samples = fit.samples
-        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.stamp = ns_to_stamp(self.data_time)
         msg.header.frame_id = FIXTURE_FRAME
         self.coefficients_pub.publish(msg)
 
-    def plan(self, pass_index: int, lower, upper) -> ClampSetpoints:
-        """ClampSetpoints of one pass (ValueError names an impossible request)."""
+    def plan(self, pass_index: int, lower, upper, stamp: int | None = None) -> ClampSetpoints:
+        """ClampSetpoints of one pass (ValueError names an impossible request), stamped
+        ``stamp`` [ns] (default: the latest data time the node has seen)."""
         clamps = self.config.clamps
         lower = np.array([e.force_range[0] for e in clamps]) if lower is None else lower
         upper = np.array([e.force_range[1] for e in clamps]) if upper is None else upper
@@ -290,7 +323,7 @@ class ClampPlannerNode(CellNode):
         sp = ClampSetpoints(pass_index=pass_index, clamp_name=[c.name for c in clamps],
                             force=plan.forces.tolist(), liftoff_margin=float(e.liftoff),
                             slip_margin=float(e.slip), feasible=bool(plan.feasible))
-        sp.header.stamp = self.get_clock().now().to_msg()
+        sp.header.stamp = ns_to_stamp(self.data_time if stamp is None else stamp)
         sp.header.frame_id = FIXTURE_FRAME
         if not plan.feasible:
             raise ValueError(f'no stable forces for pass {pass_index} within the bounds '

@@ -23,6 +23,7 @@ from visualization_msgs.msg import Marker
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
+from fixture_nodes.model.frames import WORKPIECE
 from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining.solids import GeometryError
 from fixture_nodes.model.stream import inputs
@@ -30,7 +31,6 @@ from fixture_nodes.model.stream.geometry import GeometryStream
 from fixture_nodes.ros import (
     CellNode,
     ERROR,
-    FIXTURE_FRAME,
     input_qos,
     LATCHED,
     mass_properties_msg,
@@ -60,6 +60,7 @@ class GeometryNode(CellNode):
         self.tracker = None             # the GeometryStream of the current path
         self.pending_positions: list = []   # positions received before the schedule
         self.last_row = None
+        self.last_row_stamp = 0         # [ns] data time at which the tool reached last_row
         self._workpiece = None          # the part as cut, for the mesh
         self._mesh_row = None
         self._mesh_thread = None
@@ -117,10 +118,14 @@ class GeometryNode(CellNode):
         self._path_digest = path.digest()
         self.diagnostics.set(OK, f'computing the material removal schedule of '
                              f'{path.operation_id!r} ({len(path.x)} waypoints)')
-        self._build_thread = threading.Thread(target=self._build, args=(path,), daemon=True)
+        stamp = inputs.stamp_ns(msg.header.stamp)
+        self._build_thread = threading.Thread(target=self._build, args=(path, stamp),
+                                              daemon=True)
         self._build_thread.start()
 
-    def _build(self, path) -> None:
+    def _build(self, path, stamp: int) -> None:
+        """The schedule of ``path`` (its message stamped ``stamp`` [ns]: the data time of
+        the uncut part's mesh)."""
         try:
             schedule, cached = geo.cached_schedule(
                 self.config, path, self.increment or None, self.facet_tolerance,
@@ -144,7 +149,7 @@ class GeometryNode(CellNode):
                                           self.heartbeat)
             self._workpiece = geo.InProcessWorkpiece(
                 self.config, schedule, geo.tool_points(path.tool, self.facet_tolerance))
-            self.last_row = 0
+            self.last_row, self.last_row_stamp = 0, stamp
             pending, self.pending_positions = self.pending_positions, []
         for stamp, p in pending:                # in order, as if they had come now
             self._track(stamp, p)
@@ -169,7 +174,7 @@ class GeometryNode(CellNode):
         with self._lock:        # one writer at a time: rows are published in order
             rows, distance = self.tracker.add_position(stamp, p)
             for r in rows:
-                self.last_row = r.row
+                self.last_row, self.last_row_stamp = r.row, r.stamp
                 self._publish_row(r.row, ns_to_stamp(r.stamp), r.engagement)
         if distance > self.max_distance:
             self.diagnostics.set(WARN, f'tool position {np.round(p * 1e3, 2).tolist()} mm is '
@@ -193,14 +198,16 @@ class GeometryNode(CellNode):
         if self._mesh_thread is not None and self._mesh_thread.is_alive():
             return
         with self._lock:
-            row, schedule = self.last_row, self.schedule
+            row, stamp, schedule = self.last_row, self.last_row_stamp, self.schedule
         if schedule is None or row is None or row == self._mesh_row:
             return
-        self._mesh_thread = threading.Thread(target=self._build_mesh, args=(row, schedule),
-                                             daemon=True)
+        self._mesh_thread = threading.Thread(target=self._build_mesh,
+                                             args=(row, stamp, schedule), daemon=True)
         self._mesh_thread.start()
 
-    def _build_mesh(self, row: int, schedule) -> None:
+    def _build_mesh(self, row: int, stamp: int, schedule) -> None:
+        """The part as cut to ``row``, in the ``workpiece`` frame (it moves with the
+        predicted pose on /tf), stamped with the data time [ns] the tool reached the row."""
         with self._lock:
             if schedule is not self.schedule:
                 return
@@ -214,8 +221,8 @@ class GeometryNode(CellNode):
         verts = np.asarray(mesh.vert_properties)[:, :3]
         tris = np.asarray(mesh.tri_verts)
         marker = Marker(ns='workpiece', id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
-        marker.header.frame_id = FIXTURE_FRAME
-        marker.header.stamp = self.get_clock().now().to_msg()
+        marker.header.frame_id = WORKPIECE
+        marker.header.stamp = ns_to_stamp(stamp)
         marker.pose.orientation.w = 1.0
         marker.scale.x = marker.scale.y = marker.scale.z = 1.0
         marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.7, 0.75, 0.8, 1.0

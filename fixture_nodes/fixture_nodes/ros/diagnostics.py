@@ -8,9 +8,11 @@ from rclpy.node import Node
 OK, WARN, ERROR = DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR
 
 
-
 class Diagnostics:
-    """Publishes one DiagnosticStatus per node on /diagnostics (on change and at 1 Hz)."""
+    """Publishes one DiagnosticStatus per node on /diagnostics (on change and at 1 Hz),
+    stamped with the data time of the latest input the node took (``node.data_time``
+    [ns], 0 before the first): the status is that of the data up to then, and a replay's
+    diagnostics line up with its data."""
 
     def __init__(self, node: Node, name: str, hardware_id: str = 'fixture-cell'):
         self.node = node
@@ -41,5 +43,6 @@ class Diagnostics:
                                   values=[KeyValue(key=k, value=v)
                                           for k, v in sorted(self.values.items())])
         msg = DiagnosticArray(status=[status])
-        msg.header.stamp = self.node.get_clock().now().to_msg()
+        t = int(getattr(self.node, 'data_time', 0))
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(t, 1_000_000_000)
         self.pub.publish(msg)

@@ -31,6 +31,10 @@ class LeanNode(Node):
     the incompatible-QoS warning (the subscriber's side of every mismatch).
     """
 
+    # [ns] the latest header stamp of any message this node took (its outputs' data time
+    # where no input stamps them, e.g. /diagnostics).
+    data_time = 0
+
     def create_publisher(self, *args, event_callbacks=None, **kwargs):
         if event_callbacks is None:
             event_callbacks = PublisherEventCallbacks(use_default_callbacks=False)
@@ -75,6 +79,14 @@ class LeanNode(Node):
         it into the executor (which would stop every node it serves)."""
         @functools.wraps(callback)      # rclpy reads the signature (message info or not)
         def call(*args):
+            header = getattr(args[0], 'header', None) if args else None
+            if header is not None:          # the data time of the latest input [ns]
+                try:
+                    t = header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+                    if t > self.data_time:
+                        self.data_time = t
+                except AttributeError:
+                    pass
             try:
                 return callback(*args)
             except Exception as exc:   # noqa: BLE001 - the guard of last resort

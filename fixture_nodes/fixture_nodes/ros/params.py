@@ -268,7 +268,7 @@ def schemas() -> list[ParameterSchema]:
     """The schemas of every node of the package, in pipeline order."""
     import pathlib
     order = ['geometry_node', 'dynamics_node', 'stability_node', 'accel_monitor_node',
-             'clamp_planner_node', 'view_node']
+             'view_node', 'clamp_planner_node']
     nodes = pathlib.Path(__file__).resolve().parents[1] / 'nodes'
     found = {p.name[:-len('_parameters.yaml')]: p
              for p in nodes.glob('*_parameters.yaml')}

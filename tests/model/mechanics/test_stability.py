@@ -51,3 +51,19 @@ def test_unknown_criterion(ch3_model):
     with pytest.raises(ValueError, match='criterion must be one of'):
         StabilityCriteria(ch3_model.configuration, ch3_model.static,
                           ch3_model.local_stiffness, 0.3, 'heuristic')
+
+
+def test_contact_forces_are_the_force_form(ch3_model):
+    """At rest the static forces; in motion, the force form's slip value is |T| - mu N and
+    its lift-off value -N / k_z of these forces."""
+    st = ch3_model.static
+    crit = ch3_model.criteria('force')
+    rest = crit.contact_forces(np.zeros(6))[0]
+    assert_allclose(rest[:, :2], st.tangential_force)
+    assert_allclose(rest[:, 2], st.normal_force)
+    q = np.array([[3e-6, -2e-6, 4e-6, 2e-5, -1e-5, 3e-5]])
+    f = crit.contact_forces(q)[0]
+    liftoff, slip = crit.values(q)
+    assert_allclose(slip[0], np.hypot(f[:, 0], f[:, 1]) - ch3_model.friction * f[:, 2],
+                    rtol=1e-9, atol=1e-6)
+    assert_allclose(liftoff[0], -f[:, 2] / ch3_model.local_stiffness[:, 2], rtol=1e-9)

@@ -65,13 +65,21 @@ class StabilityCriteria:
         if criterion == 'thesis':
             delta = static.contact_deformation
             self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
-        else:   # T = Q - k d: -(k d - Q)
-            self._offset = (-static.tangential_force[:, 0], -static.tangential_force[:, 1],
+        else:   # T = Q - k d, so k d - Q = -T (the sign was +Q before: |Q + k d|)
+            self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             static.normal_force / k[:, 2])
 
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
         return (np.asarray(motion) @ self.configuration).reshape(len(motion), -1, 3)
+
+    def contact_forces(self, motion: np.ndarray) -> np.ndarray:
+        """The contact forces linearised about the static solution (the force form):
+        (Q_x - k_x d_x, Q_y - k_y d_y, P - k_z d_z) per contact, (N, n, 3) [N] in the
+        contact frames, for motion q (N, 6). A negative normal force is lift-off."""
+        d = self.contact_displacement(np.atleast_2d(motion))
+        static = np.column_stack((self.static.tangential_force, self.static.normal_force))
+        return static - self.stiffness * d
 
     def values(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lift-off [m] and slip [N] expressions at every sample: two (N, n) arrays."""

@@ -1,0 +1,46 @@
+"""tf2_msgs/TFMessage is wire-compatible with the real package (same RIHS01 type hash as
+rosbags' ROS 2 Jazzy type store computes from the upstream definition), and the frames
+carry the config as the thesis defines it."""
+
+from rclpy.qos import QoSProfile
+from rosbags.typesys import get_typestore, Stores
+
+
+def test_tfmessage_type_hash_is_that_of_jazzy(ros_node):
+    from geometry_msgs.msg import TransformStamped
+    from tf2_msgs.msg import TFMessage
+    node, _ = ros_node
+    store = get_typestore(Stores.ROS2_JAZZY)
+    for topic, cls, name in (('/tf', TFMessage, 'tf2_msgs/msg/TFMessage'),
+                             ('/probe', TransformStamped, 'geometry_msgs/msg/TransformStamped')):
+        node.create_publisher(cls, topic, QoSProfile(depth=1))
+        (info,) = node.get_publishers_info_by_topic(topic)
+        assert info.topic_type == name
+        assert str(info.topic_type_hash) == store.hash_rihs01(name)
+
+
+def test_tf_message_of_the_static_frames(ros_context):
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+
+    from fixture_nodes.model.config import load_config
+    from fixture_nodes.model.frames import static_frames
+    from fixture_nodes.ros import seconds_to_stamp
+    from fixture_nodes.ros.markers import tf_message
+
+    from conftest import CONFIG_DIR
+    config = load_config(CONFIG_DIR / 'deng2006_ch3.yaml')
+    msg = tf_message(static_frames(config), seconds_to_stamp(1.5))
+    by_child = {t.child_frame_id: t for t in msg.transforms}
+    assert set(by_child) == {'dynamometer', 'accelerometer',
+                             *(f'contact_{e.name}' for e in config.elements)}
+    for e in config.elements:
+        t = by_child[f'contact_{e.name}']
+        assert t.header.frame_id == 'fixture' and t.header.stamp.sec == 1
+        r = t.transform.rotation
+        z = Rotation.from_quat([r.x, r.y, r.z, r.w]).as_matrix()[:, 2]
+        np.testing.assert_allclose(z, e.normal, atol=1e-12)
+        p = t.transform.translation
+        np.testing.assert_allclose([p.x, p.y, p.z], e.position)
+    a = by_child['accelerometer'].transform.translation
+    np.testing.assert_allclose([a.x, a.y, a.z], config.sensors['accelerometer'].position)
