@@ -14,6 +14,12 @@ setup(
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/studies', glob('config/studies/*.yaml')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+        ('share/' + package_name + '/layouts', glob('layouts/*')),
+        # The synthetic scenario bags of the repository (bags/ beside this package), so
+        # that an install runs `fixture-cell demo` and `validate` as a checkout does.
+        *[('share/' + package_name + '/bags/' + d, glob(f'../bags/{d}/*'))
+          for d in sorted({p.split('/')[2] for p in glob('../bags/*/*')} - {'generated'})],
+        ('share/' + package_name + '/bags', glob('../bags/*.yaml') + glob('../bags/*.md')),
     ],
     # The node parameter schemas live beside the node modules (ros/params.py reads them).
     package_data={package_name: ['py.typed', 'nodes/*_parameters.yaml']},

@@ -47,6 +47,7 @@ from fixture_nodes.bag.scenarios import ClampRamp, Scenario, SCENARIOS  # noqa: 
 from fixture_nodes.model import compliance
 from fixture_nodes.model.config import BoxShape, FixtureConfig, load_config
 from fixture_nodes.model.config import load as config_load
+from fixture_nodes.model.frames import static_frames
 from fixture_nodes.model.machining import geometry
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.model.machining.toolpath import slot_milling, step_milling, ToolPath
@@ -56,6 +57,7 @@ from fixture_nodes.model.mechanics.system import MassState
 from fixture_nodes.model.truth import TruthModel, TruthResult, TruthSettings
 from fixture_nodes.resources import config_dir
 from fixture_nodes.ros import FIXTURE_FRAME, LATCHED, STREAM, toolpath_to_msg
+from fixture_nodes.ros.markers import tf_message
 
 SCHEMA = 'fixture-cell/synth/1'
 
@@ -100,20 +102,12 @@ STEP_WIDTH, STEP_DEPTH, STEPOVER = 0.254, 0.150, 0.0127   # [m]
 
 SLOT_X = 0.0                                              # [m]
 
-
 TOPIC_WRENCH = '/cell/dynamometer/wrench_batch'
-
-
 TOPIC_ACCEL = '/cell/accelerometer/accel_batch'
-
-
 TOPIC_POSITION = '/cell/tool/position'
-
-
 TOPIC_CLAMPS = '/cell/clamps/state'
-
-
 TOPIC_PATH = '/cell/tool/path'
+TOPIC_TF_STATIC = '/tf_static'
 
 
 class SynthError(Exception):
@@ -430,6 +424,9 @@ def write_bag(run: SynthRun, bag: pathlib.Path, start_ns: int = START_NS) -> dic
     clamps = [e.name for e in cfg.clamps]
     records: list[tuple[int, int, str, bytes]] = []     # (stamp, order, topic, data)
 
+    # The frames of the cell, as a live cell publishes them (view_node, robot_state_publisher).
+    frames_msg = tf_message(static_frames(cfg), _stamp(start_ns))
+    records.append((start_ns, -1, TOPIC_TF_STATIC, serialize_message(frames_msg)))
     path_msg = toolpath_to_msg(run.toolpath)
     path_msg.header.stamp = _stamp(start_ns)
     records.append((start_ns, 0, TOPIC_PATH, serialize_message(path_msg)))
@@ -461,7 +458,8 @@ def write_bag(run: SynthRun, bag: pathlib.Path, start_ns: int = START_NS) -> dic
         records.append((ns, 4, TOPIC_CLAMPS, serialize_message(msg)))
     records.sort(key=lambda r: (r[0], r[1]))
 
-    types = {TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
+    types = {TOPIC_TF_STATIC: 'tf2_msgs/msg/TFMessage',
+             TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
              TOPIC_WRENCH: 'fixture_msgs/msg/WrenchBatch',
              TOPIC_ACCEL: 'fixture_msgs/msg/AccelBatch',
              TOPIC_POSITION: 'geometry_msgs/msg/PointStamped',
@@ -472,7 +470,7 @@ def write_bag(run: SynthRun, bag: pathlib.Path, start_ns: int = START_NS) -> dic
         writer.set_custom_data('fixture_cell.sidecar', f'{bag.name}.yaml')
         conns = {topic: writer.add_connection(
             topic, msgtype, typestore=store, offered_qos_profiles=[
-                bag_qos(LATCHED if topic == TOPIC_PATH else STREAM)])
+                bag_qos(LATCHED if topic in (TOPIC_PATH, TOPIC_TF_STATIC) else STREAM)])
             for topic, msgtype in types.items()}
         for ns, _, topic, data in records:
             writer.write(conns[topic], ns, data)

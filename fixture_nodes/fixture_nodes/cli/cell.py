@@ -58,6 +58,7 @@ def demo(args: argparse.Namespace) -> int:
     from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
     from fixture_nodes.cell.replay import read_setpoints, replay
     from fixture_nodes.cell.suite import MONITORING
+    from fixture_nodes.layouts import foxglove_layout_text
     from fixture_nodes.plotting import replay_plots, view_3d
     from fixture_nodes.resources import layout
     try:
@@ -98,13 +99,15 @@ def demo(args: argparse.Namespace) -> int:
         print('  agrees with the ground truth' if not problems else
               '  differs from the ground truth: ' + '; '.join(problems))
     mcap = next((out / 'outputs').glob('*.mcap'), out / 'outputs')
+    foxglove = out / 'fixture_cell.foxglove.json'      # the layout for this config's contacts
+    foxglove.write_text(foxglove_layout_text(result.contacts))
     print(f"""
 What to look at:
   {view}: the 3D view{f' ({title})' if title else ''}
   Foxglove: open {mcap} (Open local file), then Layout > Import from file:
-            {layout('fixture_cell.foxglove.json')}
+            {foxglove}
   RViz:     rviz2 -d {layout('fixture_cell.rviz')}
-            while the bag plays (ros2 bag play {out / 'outputs'}, or bag_player)""")
+            while the bag plays (bag_player {out / 'outputs'}, or ros2 bag play)""")
     return 0
 
 

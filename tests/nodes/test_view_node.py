@@ -1,0 +1,77 @@
+"""view_node in the live suite: the frames of the config on /tf_static, the magnified
+predicted pose on /tf at the motion's stamps, and marker arrays at the margins' stamps with
+every contact coloured by its margin (red exactly where the window is unstable)."""
+
+import numpy as np
+from numpy.testing import assert_allclose
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
+
+from fixture_nodes.analysis.scene import UNSTABLE_COLOUR
+from fixture_nodes.cell.suite import Cell
+from fixture_nodes.model.config import load_config
+from fixture_nodes.model.frames import workpiece_pose
+from fixture_nodes.model.stream.inputs import stamp_ns
+
+from .probe import CH3, Probe, wait, wrench_batches
+
+
+def test_view_frames_pose_and_markers(ros_context):
+    config = load_config(CH3)
+    cell = Cell(str(CH3), ('dynamics', 'stability', 'view'), context=ros_context)
+    probe = Probe(ros_context)
+    tf, tf_static, markers = [], [], []
+    n = probe.node
+    n.create_subscription(TFMessage, '/tf', tf.append, QoSProfile(depth=1000))
+    n.create_subscription(TFMessage, '/tf_static', tf_static.append, QoSProfile(
+        depth=1, reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    n.create_subscription(MarkerArray, '/cell/markers', markers.append, QoSProfile(depth=1000))
+    cell.executor.add_node(n)
+    cell.start()
+    view = cell.node('view_node')
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and view.markers_pub.get_subscription_count() >= 1)
+        batches, _ = wrench_batches(config, 12, scale=8.0)      # unstable: 8 x the cut
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.margins) == 12 and len(probe.motion) == 12)
+        assert wait(lambda: not view.waiting and len(markers) == view.published['markers']
+                    and len(markers) >= 3)
+        # /tf_static: the sensors and one frame per contact, stamped with data time.
+        (static,) = tf_static
+        names = {t.child_frame_id for t in static.transforms}
+        assert names == {'dynamometer', 'accelerometer',
+                         *(f'contact_{e.name}' for e in config.elements)}
+        # /tf: the pose of the last sample of each batch, magnified 1000 x.
+        cg = np.array([probe.states[0].center_of_mass.x, probe.states[0].center_of_mass.y,
+                       probe.states[0].center_of_mass.z])
+        poses = {stamp_ns(t.transforms[0].header.stamp): t.transforms[0] for t in tf}
+        for motion in probe.motion:
+            q = np.column_stack([getattr(motion, f) for f in
+                                 ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')])
+            end = stamp_ns(motion.header.stamp) + int(round((len(q) - 1)
+                                                            * motion.sample_period * 1e9))
+            pose = poses[end].transform
+            expect = workpiece_pose(q[-1], cg, 1000.0)
+            assert_allclose([pose.translation.x, pose.translation.y, pose.translation.z],
+                            expect.translation, atol=1e-12)
+        # Markers at the stamps of margins windows; red exactly where a window is unstable.
+        windows = {stamp_ns(m.header.stamp): m for m in probe.margins}
+        assert any(not m.stable for m in windows.values())
+        for array in markers:
+            spheres = [m for m in array.markers if m.ns == 'contacts']
+            window = windows[stamp_ns(spheres[0].header.stamp)]
+            for sphere, status in zip(spheres, window.status, strict=True):
+                rgba = (sphere.color.r, sphere.color.g, sphere.color.b, sphere.color.a)
+                if status != 0:
+                    assert_allclose(rgba, UNSTABLE_COLOUR)
+                else:
+                    assert not np.allclose(rgba, UNSTABLE_COLOUR)
+        shown = {stamp_ns(a.markers[0].header.stamp) for a in markers}
+        assert all(t in shown for t, w in windows.items() if not w.stable)
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
