@@ -6,9 +6,9 @@ same name in different directories do not collide; tests/ itself is not a packag
 sys.path, so that every test module imports this conftest, msgsamples and lightcut by name.
 """
 
+import contextlib
 import os
 import pathlib
-import random
 
 import pytest
 
@@ -19,9 +19,19 @@ CONFIG_DIR = ROOT / 'fixture_nodes' / 'config'
 # ROS test elsewhere carries the mark itself. `pytest -m 'not ros'` runs the pure rest.
 ROS_DIRS = ('bag', 'cell', 'nodes', 'ros')
 
-# Keep DDS traffic of the tests on this machine and away from other ROS graphs.
-os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-os.environ.setdefault('ROS_DOMAIN_ID', str(random.Random(os.getpid()).randint(100, 200)))
+_GRAPH = contextlib.ExitStack()
+
+
+def pytest_configure(config):
+    """The in-process rclpy tests on a private graph: a domain id held (lock file) for the
+    whole session, so that no other test run, replay or live cell on this machine shares
+    it (each replay takes one more of its own), and discovery on this host only."""
+    from fixture_nodes.ros.graph import private_domain
+    os.environ['ROS_DOMAIN_ID'] = str(_GRAPH.enter_context(private_domain()))
+
+
+def pytest_unconfigure(config):
+    _GRAPH.close()
 
 
 def pytest_collection_modifyitems(config, items):

@@ -19,7 +19,8 @@ from fixture_nodes.model.mechanics import dynamics
 DURATIONS = {'ch3-first-pass': 0.2, 'ch3-last-pass': 0.2, 'liftoff': 0.7,
              'clamp-slip': 0.6, 'stable': 0.4, 'stable-fe': 0.4, 'stable-contract': 0.4,
              'liftoff-contract': 0.7, 'clamp-drop': 0.6}
-TOPICS = {synth.TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
+TOPICS = {synth.TOPIC_TF_STATIC: 'tf2_msgs/msg/TFMessage',
+          synth.TOPIC_PATH: 'fixture_msgs/msg/ToolPath',
           synth.TOPIC_WRENCH: 'fixture_msgs/msg/WrenchBatch',
           synth.TOPIC_ACCEL: 'fixture_msgs/msg/AccelBatch',
           synth.TOPIC_POSITION: 'geometry_msgs/msg/PointStamped',
@@ -48,7 +49,8 @@ def read_bag(bag):
 
 
 def stamp_ns(msg):
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    header = msg.transforms[0].header if hasattr(msg, 'transforms') else msg.header
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
 
 
 @pytest.mark.parametrize('name', sorted(synth.SCENARIOS))
@@ -59,7 +61,8 @@ def test_every_scenario_writes_a_bag_with_the_input_topics(generated, name):
     assert {t: c.msgtype for t, c in conns.items()} == TOPICS
     counts = {t: len(m) for t, m in messages.items()}
     batches = int(round(duration * synth.SAMPLE_RATE / synth.BATCH))
-    assert counts == {synth.TOPIC_PATH: 1, synth.TOPIC_WRENCH: batches,
+    assert counts == {synth.TOPIC_TF_STATIC: 1, synth.TOPIC_PATH: 1,
+                      synth.TOPIC_WRENCH: batches,
                       synth.TOPIC_ACCEL: batches,
                       synth.TOPIC_POSITION: int(round(duration * synth.POSITION_RATE)),
                       synth.TOPIC_CLAMPS: int(round(duration
@@ -78,6 +81,11 @@ def test_every_scenario_writes_a_bag_with_the_input_topics(generated, name):
     assert {m.header.frame_id for _, m in messages[synth.TOPIC_ACCEL]} == {
         config.sensors['accelerometer'].frame_id}
     assert {m.header.frame_id for _, m in messages[synth.TOPIC_POSITION]} == {'fixture'}
+    # The frames of the cell: fixture -> sensors and one contact frame per element.
+    ((_, frames),) = messages[synth.TOPIC_TF_STATIC]
+    assert {t.child_frame_id for t in frames.transforms} == {
+        *(s.frame_id for s in config.sensors.values()),
+        *(f'contact_{e.name}' for e in config.elements)}
     assert all(len(m.force_x) == len(m.torque_z) == synth.BATCH
                and m.sample_period == pytest.approx(1e-4) for _, m in wrench)
     # The tool path is latched and first; clamp states name the config's clamps.

@@ -257,11 +257,14 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         deadline = time.monotonic() + timeout
         last, last_change = None, time.monotonic()
         while True:
+            # Read before the counters: a callback that ran between would show in them.
+            quiet = dyn.in_callback == 0 and stab.in_callback == 0
             state = (dyn.received.get(WRENCH, 0), dyn.published_motion,
                      recorder.counts.get('/cell/workpiece/motion_batch', 0),
                      stab.published_windows, recorder.counts.get('/cell/contacts/margins', 0))
             done = (state[0] >= sent and dyn.core.pending == 0 and state[1] == state[2]
-                    and stab.core.idle and state[3] == state[4])
+                    and stab.received_motion >= state[1] and stab.core.idle
+                    and state[3] == state[4] and quiet)
             if done:
                 break
             now = time.monotonic()

@@ -46,6 +46,7 @@ class StabilityNode(CellNode):
         self.core: StabilityStream | None = None
         self.unstable_windows = 0
         self.published_windows = 0
+        self.received_motion = 0        # motion batches taken (a replay waits for all)
         self._last_unstable = ()
         self._since = 0.0
         self._last_error = -1e9         # monotonic time of the last UNSTABLE message
@@ -102,6 +103,7 @@ class StabilityNode(CellNode):
         self._publish(self.core.poll())
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
+        self.received_motion += 1
         try:
             samples = inputs.motion_batch(msg)
         except inputs.InputError as exc:

@@ -34,6 +34,9 @@ class LeanNode(Node):
     # [ns] the latest header stamp of any message this node took (its outputs' data time
     # where no input stamps them, e.g. /diagnostics).
     data_time = 0
+    # Callbacks of this node running now: a replay that sees its counters complete and
+    # this at 0 knows that the node has handled (and published) all it took.
+    in_callback = 0
 
     def create_publisher(self, *args, event_callbacks=None, **kwargs):
         if event_callbacks is None:
@@ -87,6 +90,7 @@ class LeanNode(Node):
                         self.data_time = t
                 except AttributeError:
                     pass
+            self.in_callback += 1
             try:
                 return callback(*args)
             except Exception as exc:   # noqa: BLE001 - the guard of last resort
@@ -99,6 +103,8 @@ class LeanNode(Node):
                 else:
                     self.get_logger().error(text)
                 return None
+            finally:
+                self.in_callback -= 1
         return call
 
 
