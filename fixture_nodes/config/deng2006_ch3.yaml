@@ -102,6 +102,8 @@ operation:
   # (150 - 9.0, 0 - 9.0, 147.5) mm.
   machining_point: [0.141, -0.009, 0.1475]   # [m]
   material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
+  # G54 program zero of the NC programs (config/programs/): the top face centre [m].
+  work_offset: [0.0, 0.0, 0.15]
   # Section 3.6.5: stable clamp forces [C1, C2] in N.
   # (Unstable example, Fig. 3.14: first pass with [1646, 6082] N -> lift-off at L6,
   # macro-slip at L1, L2, C1.)

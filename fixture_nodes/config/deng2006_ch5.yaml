@@ -80,6 +80,8 @@ operation:
   # The thesis gives no coefficients, and HSS values for Al 6061 are not at hand: the
   # carbide preset is used (forces are an input measured by the dynamometer anyway).
   material_preset: al6061_t6_carbide
+  # G54 program zero of the NC programs (config/programs/): the top face centre [m].
+  work_offset: [0.0, 0.0, 0.0381]
 
 model:
   # Eq. 3.18 with S_y = 270 MPa allows ~40 N per contact, far below the 900 N clamps

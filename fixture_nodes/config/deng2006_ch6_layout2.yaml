@@ -108,6 +108,8 @@ operation:
   # engaged arc at mid axial depth.
   machining_point: [0.009, 0.009, 0.0375]    # [m]
   material_preset: al7075_t6_carbide         # thesis gives no coefficients; see milling.PRESETS
+  # G54 program zero of the NC programs (config/programs/): the top face centre [m].
+  work_offset: [0.0, 0.0, 0.04]
   milling_mode: down
   feed_direction: [0.0, 1.0, 0.0]     # Section 6.3.1: passes along Y (sign assumed)
   # passes: not given in the thesis (omitted). Clamp forces are constant over

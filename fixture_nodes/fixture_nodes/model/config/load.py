@@ -340,7 +340,7 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
     node = r.mapping(node, p, required=(), optional=(
         'tool', 'spindle_speed', 'feed_per_tooth', 'radial_depth', 'axial_depth',
         'milling_mode', 'feed_direction', 'passes', 'clamp_forces_by_pass',
-        'machining_point', 'material_preset'))
+        'machining_point', 'material_preset', 'work_offset'))
     tool = None
     if node.get('tool') is not None:
         t = r.mapping(node['tool'], f'{p}.tool', required=(
@@ -382,6 +382,8 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
                          if node.get('machining_point') is not None else None),
         material_preset=(r.string(node['material_preset'], f'{p}.material_preset')
                          if node.get('material_preset') is not None else None),
+        work_offset=(r.vector(node['work_offset'], f'{p}.work_offset')
+                     if node.get('work_offset') is not None else None),
         clamp_forces_by_pass=by_pass)
 
 

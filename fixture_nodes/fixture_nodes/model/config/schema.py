@@ -176,6 +176,7 @@ class Operation:
     passes: int | None = None
     machining_point: np.ndarray | None = None   # [m] point M of the first pass (Fig. 3.5)
     material_preset: str | None = None          # cutting coefficient preset (milling.PRESETS)
+    work_offset: np.ndarray | None = None       # [m] G54 program zero in the fixture frame
     clamp_forces_by_pass: dict[int, tuple[float, ...]] = dataclasses.field(default_factory=dict)
 
 
