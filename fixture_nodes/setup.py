@@ -13,6 +13,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/studies', glob('config/studies/*.yaml')),
+        ('share/' + package_name + '/config/programs', glob('config/programs/*')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
     package_data={package_name: ['py.typed']},
@@ -31,6 +32,7 @@ setup(
             'stability_node = fixture_nodes.nodes.stability_node:main',
             'accel_monitor_node = fixture_nodes.nodes.accel_monitor_node:main',
             'clamp_planner_node = fixture_nodes.nodes.clamp_planner_node:main',
+            'toolpath_publisher = fixture_nodes.nodes.toolpath_publisher:main',
         ],
     },
 )

@@ -1,5 +1,6 @@
 """The synthetic scenarios: fixture, operation, clamp forces and what the truth must show
-(``fixture-cell synth --list``)."""
+(``fixture-cell synth --list``), and the scenario of a pass of an NC program
+(``fixture-cell synth --gcode``)."""
 
 from __future__ import annotations
 
@@ -27,8 +28,9 @@ class Scenario:
 
     name: str
     summary: str
-    config: str                           # file in the bundled config directory
-    path: str                             # 'step' (Ch. 3/7 step milling) or 'slot' (Ch. 6)
+    config: str                           # file in the bundled config directory (or a path)
+    # 'step' (Ch. 3/7 step milling), 'slot' (Ch. 6) or 'program' (the NC program below)
+    path: str
     pass_index: int                       # the pass that is cut in the window
     duration: float                       # [s] default window
     min_duration: float                   # [s] shortest window that shows the scenario
@@ -57,6 +59,12 @@ class Scenario:
     # scenarios can share the same measured inputs up to the moment they differ.
     noise_key: str | None = None
     clamp_rate: float = 10.0              # [Hz] of /cell/clamps/state
+    # path 'program': the NC program file, its tool table, the G54 offset [m] (None: the
+    # config's or zero) and the chord tolerance of its arcs [m] (None: the default).
+    program: str | None = None
+    tools: str | None = None
+    work_offset: tuple[float, float, float] | None = None
+    chord_tolerance: float | None = None
 
     @property
     def ramps(self) -> tuple[ClampRamp, ...]:
@@ -116,3 +124,24 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in (
         clamp_forces=(8000.0, 8000.0, 8000.0, 8000.0), friction=0.25, feed_per_tooth=0.06e-3,
         expect=('stable', None), clamp_model='spring', workpiece_compliance=True),
 )}
+
+
+def program_scenario(program: str, config: str, tools: str | None = None,
+                     pass_index: int = 1, name: str | None = None, duration: float = 1.0,
+                     work_offset: tuple[float, float, float] | None = None,
+                     chord_tolerance: float | None = None) -> Scenario:
+    """A window of pass ``pass_index`` of an NC program on the fixture ``config`` (paths):
+    its first cutting move as the tool enters the part, the program's tool, spindle speed
+    and feed, the config's engagement and clamp forces, on the part as the passes before
+    left it; no requirement on the truth (whatever it shows is the ground truth)."""
+    import pathlib
+    stem = pathlib.Path(program).stem
+    later = pass_index > 1
+    return Scenario(
+        name or f'{stem}-pass{pass_index}', f'pass {pass_index} of the NC program '
+        f'{pathlib.Path(program).name} on {pathlib.Path(config).name}',
+        str(pathlib.Path(config).resolve()), 'program', pass_index, duration=duration,
+        min_duration=0.01, mass_from_schedule=later, whole_operation=later,
+        program=str(pathlib.Path(program).resolve()),
+        tools=str(pathlib.Path(tools).resolve()) if tools else None,
+        work_offset=work_offset, chord_tolerance=chord_tolerance)

@@ -213,12 +213,26 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
         raise SynthError(f'{scenario.config}: needs an operation section and a box workpiece')
 
     # Tool path of the operation at the scenario's (initial) feed.
-    base = MillingCondition.from_operation(
-        op, feed_per_tooth=scenario.feed_per_tooth, axial_depth=scenario.axial_depth,
-        spindle_speed=(scenario.spindle_rpm * math.pi / 30.0 if scenario.spindle_rpm
-                       else None))
+    overrides = dict(feed_per_tooth=scenario.feed_per_tooth, axial_depth=scenario.axial_depth,
+                     spindle_speed=(scenario.spindle_rpm * math.pi / 30.0
+                                    if scenario.spindle_rpm else None))
+    program = _program(scenario, config) if scenario.path == 'program' else None
+    if program is not None:
+        # The program's tool, and the spindle speed and feed of the pass's first cut.
+        cut = program.pass_cut(scenario.pass_index, first=True)
+        tool = program.toolpath.tool
+        speed = overrides['spindle_speed'] or cut.spindle_speed
+        overrides.update(tool=tool, spindle_speed=speed, feed_per_tooth=(
+            overrides['feed_per_tooth']
+            or cut.feed_rate * 2.0 * math.pi / (tool.flutes * speed)))
+    try:
+        base = MillingCondition.from_operation(op, **overrides)
+    except ValueError as exc:
+        raise SynthError(f'{scenario.config}: {exc}') from None
     feed0 = _feed_rate(base)
-    if scenario.path == 'step':
+    if program is not None:
+        full = program.toolpath
+    elif scenario.path == 'step':
         full = step_milling(config, STEP_WIDTH, STEP_DEPTH, STEPOVER, base.axial_depth,
                             feed_rate=feed0)
     else:
@@ -238,6 +252,11 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     extent = corners @ direction
     s_contact = extent.min() - a_pt @ direction - radius     # tool front touches the part
     s_exit = extent.max() - a_pt @ direction - radius        # tool front leaves it
+    if program is not None and s_contact < 0.0:
+        raise SynthError(f'{pathlib.Path(program.source).name}: pass {scenario.pass_index} '
+                         f'starts cutting inside the part (line {program.line[end]}): the '
+                         'synthetic window needs a cut that enters the part from outside '
+                         '(air, entry, steady cut); choose another --pass', 2)
     lead_in = min(LEAD_IN, max(s_contact, 0.0) / feed0)     # the move starts in air
     s_start = s_contact - feed0 * lead_in
     step_time, feed1 = scenario.feed_step or (math.inf, condition.feed_per_tooth)
@@ -322,6 +341,11 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
              'tool_position': 'none', 'clamp_state': 'none'}
     operation = {
         'path': scenario.path, 'pass_index': scenario.pass_index,
+        **({} if program is None else {
+            'program': scenario.program, 'tools': scenario.tools,
+            'program_line': int(program.line[end]),
+            'work_offset_m': program.work_offset.tolist(),
+            'work_offset_source': program.work_offset_source}),
         'tool': dataclasses.asdict(condition.tool),
         'spindle_speed_rad_s': condition.spindle_speed,
         'spindle_speed_rpm': condition.spindle_speed * 30.0 / math.pi,
@@ -343,6 +367,23 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     return SynthRun(scenario, config, duration, seed, model, truth, toolpath, position_time,
                     timeline.tip(position_time), clamp_time, clamp_fn(clamp_time), wrench_s,
                     acc, noise, operation, mass)
+
+
+def _program(scenario: Scenario, config: FixtureConfig):
+    """The NC program of a 'program' scenario (model.machining.gcode); SynthError (exit 2)
+    naming the line and the reason when it is refused."""
+    from fixture_nodes.model.machining.gcode import CHORD_TOLERANCE, GCodeError, read_program
+    from fixture_nodes.model.machining.tooltable import load_tool_table, ToolTableError
+    if scenario.program is None:
+        raise SynthError(f'scenario {scenario.name}: no NC program', 2)
+    try:
+        tools = load_tool_table(scenario.tools) if scenario.tools else None
+        offset = (np.asarray(scenario.work_offset, dtype=float)
+                  if scenario.work_offset is not None else None)
+        return read_program(scenario.program, tools, config, offset,
+                            scenario.chord_tolerance or CHORD_TOLERANCE)
+    except (GCodeError, ToolTableError) as exc:
+        raise SynthError(str(exc), 2) from None
 
 
 def _time_for(timeline: _Timeline, distance: float) -> float:
@@ -517,7 +558,7 @@ def sidecar(run: SynthRun, bag: pathlib.Path, counts: dict[str, int],
         'description': sc.summary,
         'bag': bag.name,
         'config': scenario_config_name(sc),
-        'config_source': f'fixture_nodes/config/{sc.config}',
+        'config_source': config_source(sc),
         'config_name': run.config.name,
         'seed': run.seed,
         'start_stamp_ns': start_ns,
@@ -584,6 +625,13 @@ def generate(scenario: Scenario, out: pathlib.Path, duration: float | None = Non
     return run, bag, data
 
 
+def config_source(scenario: Scenario) -> str:
+    """Where the scenario's config comes from: a bundled config, or the file given."""
+    if pathlib.Path(scenario.config).is_absolute():
+        return scenario.config
+    return f'fixture_nodes/config/{scenario.config}'
+
+
 def scenario_config_name(scenario: Scenario) -> str:
     """The file name of the predictor's config beside the bag."""
     return f'{scenario.name}.config.yaml'
@@ -607,6 +655,11 @@ def scenario_config_text(scenario: Scenario, run: SynthRun) -> str:
     for element in doc['elements']:
         if element.get('role') == 'clamp':
             element['force'] = next(forces)
+    if scenario.path == 'program' and doc.get('operation') is not None:
+        # The operation that was cut: the program's tool, spindle speed and feed.
+        doc['operation'].update(tool=run.operation['tool'],
+                                spindle_speed=run.operation['spindle_speed_rad_s'],
+                                feed_per_tooth=run.operation['feed_per_tooth_m'])
     model = dict(doc.get('model') or {})
     model['damping_ratio'] = float(run.truth_model.settings.damping_ratio)
     if scenario.contract_only:
@@ -617,7 +670,7 @@ def scenario_config_text(scenario: Scenario, run: SynthRun) -> str:
         shape['mesh'] = str((source.parent / shape['mesh']).resolve())
     doc['model'] = model
     header = (f'# Fixture config of the synthetic scenario {scenario.name!r}, written by '
-              f'fixture-cell synth from\n# fixture_nodes/config/{scenario.config}: '
+              f'fixture-cell synth from\n# {config_source(scenario)}: '
               f'the physical values of the simulated cell\n# (friction, clamp forces at '
               'the start, the modal damping of the truth)'
               + (';\n# only the keys of the interface contract, plus model.damping_ratio.'

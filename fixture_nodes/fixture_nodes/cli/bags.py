@@ -15,6 +15,7 @@ import time
 from typing import Any
 
 from fixture_nodes.bag.scenarios import SCENARIOS
+from fixture_nodes.cli import options
 from fixture_nodes.cli.command import Command
 from fixture_nodes.cli.options import NonNegative, Positive
 
@@ -173,11 +174,20 @@ def add_synth_arguments(parser: argparse.ArgumentParser) -> None:
                        metavar='NAME', help='scenario to generate (repeatable; see --list)')
     which.add_argument('--all', action='store_true', help='every scenario')
     which.add_argument('--list', action='store_true', help='print the scenarios and exit')
+    which.add_argument('--gcode', metavar='PROG.nc', help='a pass of this NC program on '
+                       '--config instead of a scenario (docs/gcode.md)')
     parser.add_argument('--out', type=pathlib.Path, default=SYNTH_OUT,
                         help=f'output directory (default {SYNTH_OUT}/)')
     parser.add_argument('--duration', type=float, metavar='S',
                         help='window [s] (default: per scenario, 1-2 s)')
     parser.add_argument('--seed', type=int, default=0, help='sensor noise seed (default 0)')
+    g = parser.add_argument_group('with --gcode')
+    g.add_argument('--config', help='fixture configuration YAML (required with --gcode)')
+    g.add_argument('--pass', dest='pass_index', type=int, default=1, metavar='N',
+                   help="the program's pass to cut in the window (default 1; its first cut "
+                        'must enter the part from outside)')
+    g.add_argument('--name', help='bag name (default PROG-passN)')
+    options.add_program_options(parser)
 
 
 def synth(args: argparse.Namespace) -> int:
@@ -187,14 +197,28 @@ def synth(args: argparse.Namespace) -> int:
         for sc in SCENARIOS.values():
             print(f'{sc.name:<{width}}  {sc.duration:4.1f} s  {sc.summary}')
         return 0
+    if args.gcode:
+        from fixture_nodes.bag.scenarios import program_scenario
+        if not args.config:
+            print(f'{SYNTH_PROG}: error: --gcode needs --config CONFIG', file=sys.stderr)
+            return 2
+        offset = (tuple(float(v) for v in options.floats(args.work_offset, 3,
+                                                          '--work-offset'))
+                  if args.work_offset else None)
+        scenario = program_scenario(args.gcode, args.config, args.tools, args.pass_index,
+                                    args.name, work_offset=offset,
+                                    chord_tolerance=args.chord_tolerance)
+        return synthesize([scenario.name], args.out, args.duration, args.seed,
+                          {scenario.name: scenario})
     names = list(SCENARIOS) if args.all else list(dict.fromkeys(args.scenario))
     return synthesize(names, args.out, args.duration, args.seed)
 
 
 def synthesize(names: list[str], out: pathlib.Path, duration: float | None = None,
-               seed: int = 0) -> int:
-    """Generate the scenario bags ``names`` into ``out`` and print what each holds; the exit
-    code of ``fixture-cell synth``."""
+               seed: int = 0, scenarios: dict | None = None) -> int:
+    """Generate the scenario bags ``names`` (of ``scenarios``, default the bundled ones)
+    into ``out`` and print what each holds; the exit code of ``fixture-cell synth``."""
+    scenarios = SCENARIOS if scenarios is None else scenarios
     from fixture_nodes.bag.synth import generate, SynthError
     if duration is not None and not (math.isfinite(duration) and duration > 0):
         print(f'{SYNTH_PROG}: error: --duration must be > 0 s, got {duration}',
@@ -208,7 +232,7 @@ def synthesize(names: list[str], out: pathlib.Path, duration: float | None = Non
                 return 1
     for name in names:
         try:
-            _, bag, data = generate(SCENARIOS[name], out, duration, seed)
+            _, bag, data = generate(scenarios[name], out, duration, seed)
         except SynthError as exc:
             print(f'{SYNTH_PROG}: error: {exc}', file=sys.stderr)
             return exc.code

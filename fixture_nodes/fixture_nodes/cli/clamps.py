@@ -1,5 +1,6 @@
 """The clamp planning command of thesis Ch. 7: minimum clamp forces per pass (eq. 7.1) by
-the ray search or PSO, on the force model or on a recorded wrench."""
+the ray search or PSO, on the force model or on a recorded wrench, along the thesis step
+path or the passes of an NC program (``--gcode``)."""
 
 from __future__ import annotations
 
@@ -35,6 +36,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              'the same pass of a part cut before) instead of the force model')
     parser.add_argument('--recorded-pass', default='first',
                         help='the pass (as in --passes) that --recorded-bag recorded')
+    parser.add_argument('--gcode', metavar='PROG.nc',
+                        help="plan the passes of this NC program (its tool, each pass's S, F "
+                             'and feed direction) instead of the step path (docs/gcode.md)')
+    options.add_program_options(parser)
 
 
 def _pass_loads(args, config, condition):
@@ -56,6 +61,9 @@ def _pass_loads(args, config, condition):
         if args.recorded_pass not in wanted:
             raise UsageError(f'--recorded-pass {args.recorded_pass} is not in --passes '
                              f'{args.passes}')
+    if args.gcode:
+        loads, args.header_condition = _program_loads(args, config, condition, wanted, record)
+        return loads
     for name in wanted:
         rec = record if name == args.recorded_pass else None
         info = f'recorded forces of {args.recorded_bag}' if rec is not None else ''
@@ -93,6 +101,44 @@ def _pass_loads(args, config, condition):
                       f'{args.step_width * 1e3:g} x {args.step_depth * 1e3:g} mm, geometry '
                       f'{built:.1f} s)'))
     return loads
+
+
+def _program_loads(args, config, condition, wanted, record):
+    """PassLoad of each requested pass of the NC program ``args.gcode``: the part of its
+    geometry schedule at the start of the pass, the force of the config's engagement with
+    the program's tool and the pass's spindle speed, feed and direction."""
+    from fixture_nodes.model.clamping import pass_load
+    from fixture_nodes.model.machining import geometry as geo
+    from fixture_nodes.model.machining.solids import GeometryError
+    program = options.read_program(args.gcode, args, config)
+    t0 = time.perf_counter()
+    try:
+        schedule = geo.build_schedule(config, program.toolpath, increment=1.0)
+    except GeometryError as exc:
+        raise UsageError(f'{args.gcode}: {exc}') from None
+    built = time.perf_counter() - t0
+    last = program.passes
+    loads, first = [], None
+    for name in wanted:
+        rec = record if name == args.recorded_pass else None
+        try:
+            index = 1 if name == 'first' else last if name == 'last' else int(name)
+            cond = program.condition(condition, index)
+            load = pass_load(config, cond, index, schedule, record=rec)
+        except ValueError as exc:
+            raise UsageError(f'--passes {name}: {exc}') from None
+        first = first or cond
+        cut = program.pass_cut(index)
+        start = max(int(np.flatnonzero(schedule.pass_index == index)[0]) - 1, 0)
+        info = f'recorded forces of {args.recorded_bag}; ' if rec is not None else ''
+        loads.append((f'pass {index}', load,
+                      f'{info}{program.source} line {program.line[cut.move]}: '
+                      f'{cond.spindle_speed * 30 / np.pi:.0f} rpm, '
+                      f'{cut.feed_rate * 6e4:.0f} mm/min, feed direction '
+                      f'{np.round(cut.direction, 3).tolist()}; part {schedule.mass[start]:.2f} '
+                      f'kg, {schedule.removed_fraction[start] * 100:.1f} % removed (geometry '
+                      f'{built:.1f} s)'))
+    return loads, first
 
 
 def run(args: argparse.Namespace) -> int:
@@ -134,7 +180,9 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({'schema': 'fixture-cell/clamps/1', 'config': config.name,
                           'plans': out}, indent=2))
     else:
-        print('\n'.join(tables.clamp_plans(config, condition, lower, upper,
+        # With a program: the tool, speed and feed of its first planned pass.
+        head = getattr(args, 'header_condition', None) or condition
+        print('\n'.join(tables.clamp_plans(config, head, lower, upper,
                                            args.liftoff_margin, args.slip_margin,
                                            args.mu_factor, args.passes, out)))
     if args.plot:

@@ -1,5 +1,6 @@
 """The machining commands (thesis Ch. 3, 5-7): write the ``toolpath`` of a thesis
-operation, and the material removal (``geometry``) along a tool path."""
+operation or of an NC program (G-code, docs/gcode.md), and the material removal
+(``geometry``) along a tool path or a program."""
 
 from __future__ import annotations
 
@@ -16,7 +17,10 @@ from fixture_nodes.model.config import load_config
 
 
 def add_toolpath_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument('kind', choices=['step', 'slot', 'pocket'])
+    parser.add_argument('kind', nargs='?', choices=['step', 'slot', 'pocket'],
+                        help='a thesis operation (or --gcode)')
+    parser.add_argument('--gcode', metavar='PROG.nc', help='the tool path of this NC program '
+                        'instead (with --tools; docs/gcode.md)')
     parser.add_argument('--config', required=True, help='fixture configuration YAML')
     parser.add_argument('--out', required=True, help='output file (.yaml/.yml or .json)')
     parser.add_argument('--feed-rate', type=float, help='[m/s] (default: from the config '
@@ -32,13 +36,21 @@ def add_toolpath_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--x', type=float, default=0.0, help='slot: position [m]')
     parser.add_argument('--center', default='0,0', help='pocket: centre X,Y [m]')
     parser.add_argument('--size', default='0.1,0.1', help='pocket: size X,Y [m]')
+    options.add_program_options(parser)
 
 
 def toolpath(args: argparse.Namespace) -> int:
     from fixture_nodes.model.machining import toolpath as tp
     config = load_config(args.config)
+    if (args.kind is None) == (args.gcode is None):
+        raise UsageError('give a thesis operation (step, slot, pocket) or --gcode PROG.nc')
+    notes: list[str] = []
     try:
-        if args.kind == 'step':
+        if args.gcode:
+            program = options.read_program(args.gcode, args, config)
+            path = program.toolpath
+            notes = options.program_summary(program)
+        elif args.kind == 'step':
             path = tp.step_milling(config, args.width, args.depth, args.stepover,
                                    args.level_depth, args.feed_rate, args.direction)
         elif args.kind == 'slot':
@@ -55,12 +67,15 @@ def toolpath(args: argparse.Namespace) -> int:
     print(f'wrote {args.out}: {path.operation_id}, {len(path.x)} waypoints, '
           f'{int(path.pass_index.max())} passes, {cut:.3f} m cutting at '
           f'{path.feed_rate * 1e3:.1f} mm/s, {path.time_from_start[-1]:.1f} s')
+    for line in notes:
+        print(line)
     return 0
 
 
 def add_geometry_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('config', metavar='CONFIG')
-    parser.add_argument('path', metavar='PATH', help='tool path file (fixture-cell toolpath)')
+    parser.add_argument('path', metavar='PATH', help='tool path file (fixture-cell toolpath), '
+                        'or an NC program (.nc, .ngc, .gcode, .tap, .cnc; with --tools)')
     parser.add_argument('--increment', type=float,
                         help='longest cut removed at once [m] (default: tool diameter)')
     parser.add_argument('--every', type=int, help='print every Nth pass (default: ~30 rows)')
@@ -69,6 +84,7 @@ def add_geometry_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--no-cache', action='store_true', help='recompute, do not cache')
     parser.add_argument('--cache-dir', help='schedule cache directory (default '
                         '$FIXTURE_CELL_CACHE or ~/.cache/fixture-cell)')
+    options.add_program_options(parser)
 
 
 def _row_json(schedule, i: int) -> dict:
@@ -83,12 +99,8 @@ def _row_json(schedule, i: int) -> dict:
 def geometry(args: argparse.Namespace) -> int:
     from fixture_nodes.model.machining import geometry as geo
     from fixture_nodes.model.machining.solids import GeometryError, to_trimesh
-    from fixture_nodes.model.machining.toolpath import ToolPath
     config = load_config(args.config)
-    try:
-        path = ToolPath.load(args.path)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
+    path, program = options.path_or_program(args.path, args, config)
     solid = None
     try:
         if args.stl or args.no_cache:
@@ -109,9 +121,13 @@ def geometry(args: argparse.Namespace) -> int:
                           'operation_id': path.operation_id, 'rows': len(schedule),
                           'passes': [{'pass_index': p, **_row_json(schedule, rows[p])}
                                      for p in passes],
-                          'warnings': list(schedule.warnings)}, indent=2))
+                          'warnings': list(schedule.warnings)
+                          + (program.warnings if program is not None else [])}, indent=2))
     else:
-        print('\n'.join(tables.mass_schedule(config, path, schedule, shown, cached)))
+        lines = tables.mass_schedule(config, path, schedule, shown, cached)
+        if program is not None:
+            lines = options.program_summary(program) + lines
+        print('\n'.join(lines))
     if args.stl:
         to_trimesh(solid).export(args.stl)
         if not args.json:
@@ -122,7 +138,8 @@ def geometry(args: argparse.Namespace) -> int:
 COMMANDS = (
     Command('toolpath', 'write the tool path of a thesis operation (YAML or JSON)',
             'Generate step milling (Ch. 3, 7), slot milling (Ch. 6) or pocketing (Ch. 5) on '
-            "the config's box workpiece with its operation tool. Lengths in m.",
+            "the config's box workpiece with its operation tool, or read an NC program "
+            '(--gcode, docs/gcode.md). Lengths in m.',
             add_toolpath_arguments, toolpath),
     Command('geometry', 'material removal along a tool path: mass properties per pass',
             'Cut the tool path out of the workpiece (manifold3d) and print mass, removed '

@@ -164,3 +164,59 @@ def load_path(text: str):
         return ToolPath.load(text)
     except (OSError, ValueError) as exc:
         raise UsageError(f'{text}: {exc}') from None
+
+
+def add_program_options(parser: argparse.ArgumentParser) -> None:
+    """The options of an NC program (docs/gcode.md): tool table, G54 offset, chord
+    tolerance."""
+    from fixture_nodes.model.machining.gcode import CHORD_TOLERANCE
+    g = parser.add_argument_group('NC program (G-code, docs/gcode.md)')
+    g.add_argument('--tools', metavar='TOOLS.yaml', help="tool table of the program's T words")
+    g.add_argument('--work-offset', metavar='X,Y,Z', help='G54 program zero in the fixture '
+                   'frame [m] (default: the config operation.work_offset, else 0)')
+    g.add_argument('--chord-tolerance', type=float, default=CHORD_TOLERANCE, metavar='M',
+                   action=Positive, help=f'largest sagitta of the chords of an arc [m] '
+                   f'(default {CHORD_TOLERANCE:g})')
+
+
+def is_program(text: str) -> bool:
+    """Whether the file ``text`` is read as an NC program (by its suffix)."""
+    import pathlib
+
+    from fixture_nodes.model.machining.gcode import PROGRAM_SUFFIXES
+    return pathlib.Path(text).suffix.lower() in PROGRAM_SUFFIXES
+
+
+def read_program(text: str, args: argparse.Namespace, config: FixtureConfig):
+    """The NC program in file ``text`` with the program options (``add_program_options``);
+    a refused program or tool table is a UsageError naming the line and the reason."""
+    from fixture_nodes.model.machining.gcode import GCodeError
+    from fixture_nodes.model.machining.gcode import read_program as read
+    from fixture_nodes.model.machining.tooltable import load_tool_table, ToolTableError
+    try:
+        tools = load_tool_table(args.tools) if args.tools else None
+    except ToolTableError as exc:
+        raise UsageError(f'--tools: {exc}') from None
+    offset = floats(args.work_offset, 3, '--work-offset') if args.work_offset else None
+    try:
+        return read(text, tools, config, offset, args.chord_tolerance)
+    except GCodeError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def program_summary(program) -> list[str]:
+    """Where the program's zero is and what the interpreter warned about."""
+    o = program.work_offset
+    lines = [f'{program.source}: G54 offset [{o[0]:g}, {o[1]:g}, {o[2]:g}] m '
+             f'({program.work_offset_source}), chord tolerance '
+             f'{program.chord_tolerance * 1e3:g} mm']
+    return lines + [f'warning: {w}' for w in program.warnings]
+
+
+def path_or_program(text: str, args: argparse.Namespace, config: FixtureConfig):
+    """(ToolPath, Program or None) of the file ``text``: an NC program by its suffix
+    (:func:`is_program`), else a tool path file (``fixture-cell toolpath``)."""
+    if is_program(text):
+        program = read_program(text, args, config)
+        return program.toolpath, program
+    return load_path(text), None
