@@ -219,7 +219,15 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     program = _program(scenario, config) if scenario.path == 'program' else None
     if program is not None:
         # The program's tool, and the spindle speed and feed of the pass's first cut.
-        cut = program.pass_cut(scenario.pass_index, first=True)
+        try:
+            cut = program.pass_cut(scenario.pass_index, first=True)
+        except ValueError as exc:
+            raise SynthError(str(exc), 2) from None
+        if abs(cut.direction[2]) > 1e-9:
+            raise SynthError(f'{program.source}: pass {scenario.pass_index} starts cutting '
+                             f'along the tool axis (line {program.line[cut.move]}): the '
+                             'synthetic window needs a cut across it that enters the part '
+                             'from outside (air, entry, steady cut); choose another --pass', 2)
         tool = program.toolpath.tool
         speed = overrides['spindle_speed'] or cut.spindle_speed
         overrides.update(tool=tool, spindle_speed=speed, feed_per_tooth=(
@@ -253,7 +261,7 @@ def run_scenario(scenario: Scenario, duration: float | None = None, seed: int = 
     s_contact = extent.min() - a_pt @ direction - radius     # tool front touches the part
     s_exit = extent.max() - a_pt @ direction - radius        # tool front leaves it
     if program is not None and s_contact < 0.0:
-        raise SynthError(f'{pathlib.Path(program.source).name}: pass {scenario.pass_index} '
+        raise SynthError(f'{program.source}: pass {scenario.pass_index} '
                          f'starts cutting inside the part (line {program.line[end]}): the '
                          'synthetic window needs a cut that enters the part from outside '
                          '(air, entry, steady cut); choose another --pass', 2)
