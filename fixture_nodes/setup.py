@@ -13,6 +13,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/studies', glob('config/studies/*.yaml')),
+        ('share/' + package_name + '/config/programs', glob('config/programs/*')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
         ('share/' + package_name + '/layouts', glob('layouts/*')),
         # The synthetic scenario bags of the repository (bags/ beside this package), so
@@ -39,6 +40,7 @@ setup(
             'accel_monitor_node = fixture_nodes.nodes.accel_monitor_node:main',
             'clamp_planner_node = fixture_nodes.nodes.clamp_planner_node:main',
             'view_node = fixture_nodes.nodes.view_node:main',
+            'toolpath_publisher = fixture_nodes.nodes.toolpath_publisher:main',
         ],
     },
 )

@@ -14,7 +14,8 @@ from conftest import ROOT
 
 NODES = [('geometry_node', 'GeometryNode'), ('dynamics_node', 'DynamicsNode'),
          ('stability_node', 'StabilityNode'), ('accel_monitor_node', 'AccelMonitorNode'),
-         ('clamp_planner_node', 'ClampPlannerNode')]
+         ('clamp_planner_node', 'ClampPlannerNode'), ('view_node', 'ViewNode'),
+         ('toolpath_publisher', 'ToolPathPublisher')]
 COMMON = {'fixture_config', 'use_sim_time', 'start_type_description_service'}
 
 
