@@ -150,3 +150,16 @@
     recorded_bag: ""
     # the pass that recorded_bag recorded
     recorded_pass: 1
+
+/**/toolpath_publisher:
+  ros__parameters:
+    # NC program (G-code) file to publish the tool path of; empty: none (live: a new
+    # program is read before the set is accepted)
+    program: ""
+    # tool table YAML of the program's T words (live)
+    tools: ""
+    # [m] G54 program zero in the fixture frame, 3 numbers; unset: the config's
+    # operation.work_offset, else 0 (live)
+    # work_offset: []
+    # [m] largest sagitta of the chords of an arc (live)
+    chord_tolerance: 1.0e-05

@@ -137,7 +137,7 @@ def test_a_refused_program_publishes_nothing_and_says_why(ros_context, tmp_path)
     try:
         assert wait(lambda: spin.listener.count_publishers('/cell/tool/path') == 1)
         time.sleep(0.5)
-        assert spin.paths == [] and node.program is None
+        assert spin.paths == [] and node.published is None
     finally:
         spin.close()
 
@@ -166,7 +166,7 @@ def test_setting_the_program_reads_it_first(ros_context, tmp_path):
         path = toolpath_from_msg(spin.paths[-1])
         assert path.z[0] == pytest.approx(0.154)          # the given offset, not the config's
         assert node.diagnostics.level == DiagnosticStatus.OK
-        assert node.program.passes == 2
+        assert node.published.passes == 2
     finally:
         spin.close()
 

@@ -40,7 +40,7 @@ class ToolPathPublisher(CellNode):
         self.config = self.load_fixture_config()
         self.values = {name: getattr(self, name) for name in PROGRAM_PARAMETERS}
         self.pub = self.create_publisher(ToolPathMsg, 'cell/tool/path', LATCHED)
-        self.program = None            # the Program published
+        self.published: object = None   # the Program published (self.program: the parameter)
         self._pending = None           # read by the on-set check, published after the set
         self.add_on_set_parameters_callback(self._check)
         self.add_post_set_parameters_callback(self._apply)
@@ -77,7 +77,7 @@ class ToolPathPublisher(CellNode):
         msg = toolpath_to_msg(program.toolpath)
         msg.header.stamp = self.get_clock().now().to_msg()
         self.pub.publish(msg)
-        self.program = program
+        self.published = program
         path = program.toolpath
         o = program.work_offset
         values = dict(program=self.values['program'], operation=path.operation_id,
@@ -106,8 +106,8 @@ class ToolPathPublisher(CellNode):
             self._pending = self.read(values)
         except ValueError as exc:
             self._pending = None
-            previous = (f'; still publishing {self.program.toolpath.operation_id}'
-                        if self.program is not None else '')
+            previous = (f'; still publishing {self.published.toolpath.operation_id}'
+                        if self.published is not None else '')
             self.diagnostics.set(WARN, f'program refused: {exc}{previous}')
             return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
