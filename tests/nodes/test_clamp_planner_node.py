@@ -31,12 +31,15 @@ from lightcut import BATCH, library_plan, RATE, TRUTH, write_wrench_bag
 # The node's default margins (from the criterion study, docs/studies.md); the library's
 # reference plans use the same.
 MARGINS = {'liftoff_margin': 6.0e-6, 'slip_margin': 12.0}
+# The light Ch. 3 config neglects damping (as the thesis); the plans here are with 4 %
+# (as library_plan), which the light cut needs to be stable within the clamps' ranges.
+DAMPING = Parameter('damping_ratio', value=0.04)
 
 
 @pytest.fixture
 def service(ros_context, light_config):
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
-        Parameter('fixture_config', value=str(light_config))])
+        Parameter('fixture_config', value=str(light_config)), DAMPING])
     client_node = rclpy.create_node('client', context=ros_context)
     client = client_node.create_client(RecommendClamps, '/cell/clamps/recommend')
     executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
@@ -98,7 +101,7 @@ def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, li
     # that the swarm (30 particles) can miss it; this test is about the executor.
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
         Parameter('fixture_config', value=str(light_config)), Parameter('method', value='pso'),
-        Parameter('liftoff_margin', value=0.0), Parameter('slip_margin', value=0.0)])
+        Parameter('liftoff_margin', value=0.0), Parameter('slip_margin', value=0.0), DAMPING])
     peer = rclpy.create_node('peer', context=ros_context)
     seen = []
     peer.create_subscription(DiagnosticArray, '/diagnostics', lambda m: seen.append(
@@ -128,7 +131,7 @@ def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, li
 
 
 def _start(ros_context, parameters):
-    node = ClampPlannerNode(context=ros_context, parameter_overrides=parameters)
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[*parameters, DAMPING])
     peer = rclpy.create_node('cell_peer', context=ros_context)
     executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
     executor.add_node(node)

@@ -1,8 +1,8 @@
 """Start the node suite: in one process (one executor) or as separate processes.
 
 ``fixture-cell run CONFIG`` is what ``ros2 launch fixture_nodes cell.launch.py`` does on a
-ROS install: geometry_node, dynamics_node, stability_node and accel_monitor_node with the
-parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to CONFIG.
+ROS install: geometry_node, dynamics_node, stability_node, accel_monitor_node and view_node
+with the parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to CONFIG.
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ NODES = {
     'stability': ('fixture_nodes.nodes.stability_node', 'StabilityNode'),
     'accel_monitor': ('fixture_nodes.nodes.accel_monitor_node', 'AccelMonitorNode'),
     'clamp_planner': ('fixture_nodes.nodes.clamp_planner_node', 'ClampPlannerNode'),
+    'view': ('fixture_nodes.nodes.view_node', 'ViewNode'),
 }
 # The monitoring pipeline that a replay runs (the planner answers service calls).
-MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor')
+MONITORING = ('geometry', 'dynamics', 'stability', 'accel_monitor', 'view')
 
 
 class Cell:
@@ -32,7 +33,9 @@ class Cell:
 
     def __init__(self, config: str, nodes=MONITORING, use_sim_time: bool = False,
                  params_file: str | None = None, context: Context | None = None,
-                 overrides: dict | None = None):
+                 overrides: dict | None = None, namespace: str | None = None):
+        """``namespace`` (e.g. /cellB) moves the whole cell: its topics and service are
+        relative names (``cell/...``) resolved in it."""
         import importlib
         self.own_context = context is None
         self.context = context or Context()
@@ -46,7 +49,9 @@ class Cell:
             module, cls = NODES[key]
             extra = [Parameter(k, value=v) for k, v in (overrides or {}).get(key, {}).items()]
             node_cls = getattr(importlib.import_module(module), cls)
-            self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra))
+            kwargs = {'namespace': namespace} if namespace else {}
+            self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra,
+                                       **kwargs))
         # One thread: rclpy's multi-threaded executor costs tens of ms per callback under
         # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
         # build crashes; the slow work (static re-solve, geometry schedule) already runs in

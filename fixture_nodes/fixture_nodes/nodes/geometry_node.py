@@ -23,33 +23,24 @@ from visualization_msgs.msg import Marker
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import ToolPath as ToolPathMsg
+from fixture_nodes.model.frames import WORKPIECE
 from fixture_nodes.model.machining import geometry as geo
 from fixture_nodes.model.machining.solids import GeometryError
 from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.geometry import GeometryStream
 from fixture_nodes.ros import (
     CellNode,
-    declare,
     ERROR,
-    FIXTURE_FRAME,
+    input_qos,
     LATCHED,
-    LOSSLESS,
     mass_properties_msg,
     ns_to_stamp,
     OK,
-    on_set,
+    ParameterSchema,
     STATE,
     toolpath_from_msg,
     WARN,
 )
-
-
-def _positive(value) -> str | None:
-    return None if isinstance(value, float) and value > 0 else 'must be > 0'
-
-
-def _non_negative(value) -> str | None:
-    return None if isinstance(value, float) and value >= 0 else 'must be >= 0'
 
 
 class GeometryNode(CellNode):
@@ -60,28 +51,7 @@ class GeometryNode(CellNode):
 
     def __init__(self, **kwargs):
         super().__init__('geometry_node', 'material removal', **kwargs)
-        self.increment = declare(self, 'increment', 0.0,
-                                 'longest cut removed at once [m]; 0: the tool diameter',
-                                 low=0.0, high=1.0)
-        self.facet_tolerance = declare(self, 'facet_tolerance', 5e-5,
-                                       'chord error of the tool polygons [m]',
-                                       low=1e-7, high=1e-3)
-        self.max_distance = declare(self, 'max_distance', 0.005,
-                                    'tool positions farther from the path are not used [m]',
-                                    low=1e-5, high=1.0)
-        self.mesh_period = declare(self, 'mesh_period', 2.0,
-                                   'seconds between mesh markers; 0: no mesh', low=0.0,
-                                   high=3600.0)
-        self.heartbeat = declare(self, 'heartbeat', 0.05, 'the mass properties are published '
-                                 'again after this much data time [s] without a new row, so '
-                                 'that consumers know how far they are known; 0: on change '
-                                 'only', low=0.0, high=3600.0, read_only=True)
-        self.cache_dir = declare(self, 'cache_dir', '',
-                                 'schedule cache directory (empty: $FIXTURE_CELL_CACHE or '
-                                 '~/.cache/fixture-cell)')
-        on_set(self, {'increment': _non_negative, 'facet_tolerance': _positive,
-                      'max_distance': _positive, 'mesh_period': _non_negative})
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        ParameterSchema.of_module(__file__).install(self)
         self.config = self.load_fixture_config()
 
         self._lock = threading.Lock()
@@ -90,18 +60,19 @@ class GeometryNode(CellNode):
         self.tracker = None             # the GeometryStream of the current path
         self.pending_positions: list = []   # positions received before the schedule
         self.last_row = None
+        self.last_row_stamp = 0         # [ns] data time at which the tool reached last_row
         self._workpiece = None          # the part as cut, for the mesh
         self._mesh_row = None
         self._mesh_thread = None
         self._build_thread = None
         self._path_digest = None
 
-        self.mass_pub = self.create_publisher(MassProperties, '/cell/workpiece/mass_properties',
+        self.mass_pub = self.create_publisher(MassProperties, 'cell/workpiece/mass_properties',
                                               STATE)
-        self.mesh_pub = self.create_publisher(Marker, '/cell/workpiece/mesh', LATCHED)
-        self.create_subscription(ToolPathMsg, '/cell/tool/path', self.on_path, LATCHED)
-        self.create_subscription(PointStamped, '/cell/tool/position', self.on_position,
-                                 LOSSLESS)
+        self.mesh_pub = self.create_publisher(Marker, 'cell/workpiece/mesh', LATCHED)
+        self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
+        self.create_subscription(PointStamped, 'cell/tool/position', self.on_position,
+                                 input_qos(self.position_qos))
         self._mesh_group = MutuallyExclusiveCallbackGroup()
         self._mesh_timer = None
         self._reset_mesh_timer()
@@ -110,16 +81,12 @@ class GeometryNode(CellNode):
 
     # --- parameters --------------------------------------------------------------------
 
-    def _apply_parameters(self, params) -> None:
+    def on_parameters_changed(self, names: set[str]) -> None:
         """Post-set: the validated values take effect."""
-        for p in params:
-            if p.name == 'max_distance':
-                self.max_distance = p.value
-                if self.tracker is not None:
-                    self.tracker.tracker.max_distance = p.value
-            elif p.name == 'mesh_period':
-                self.mesh_period = p.value
-                self._reset_mesh_timer()
+        if 'max_distance' in names and self.tracker is not None:
+            self.tracker.tracker.max_distance = self.max_distance
+        if 'mesh_period' in names:
+            self._reset_mesh_timer()
 
     def _reset_mesh_timer(self) -> None:
         if self._mesh_timer is not None:
@@ -151,10 +118,14 @@ class GeometryNode(CellNode):
         self._path_digest = path.digest()
         self.diagnostics.set(OK, f'computing the material removal schedule of '
                              f'{path.operation_id!r} ({len(path.x)} waypoints)')
-        self._build_thread = threading.Thread(target=self._build, args=(path,), daemon=True)
+        stamp = inputs.stamp_ns(msg.header.stamp)
+        self._build_thread = threading.Thread(target=self._build, args=(path, stamp),
+                                              daemon=True)
         self._build_thread.start()
 
-    def _build(self, path) -> None:
+    def _build(self, path, stamp: int) -> None:
+        """The schedule of ``path`` (its message stamped ``stamp`` [ns]: the data time of
+        the uncut part's mesh)."""
         try:
             schedule, cached = geo.cached_schedule(
                 self.config, path, self.increment or None, self.facet_tolerance,
@@ -178,7 +149,7 @@ class GeometryNode(CellNode):
                                           self.heartbeat)
             self._workpiece = geo.InProcessWorkpiece(
                 self.config, schedule, geo.tool_points(path.tool, self.facet_tolerance))
-            self.last_row = 0
+            self.last_row, self.last_row_stamp = 0, stamp
             pending, self.pending_positions = self.pending_positions, []
         for stamp, p in pending:                # in order, as if they had come now
             self._track(stamp, p)
@@ -189,7 +160,8 @@ class GeometryNode(CellNode):
         try:
             stamp, p = inputs.tool_position(msg)
         except inputs.InputError as exc:
-            self.diagnostics.set(WARN, f'/cell/tool/position rejected: {exc}')
+            self.diagnostics.set(WARN, f'{self.resolve_topic_name("cell/tool/position")} '
+                                 f'rejected: {exc}')
             return
         with self._lock:
             if self.tracker is None:
@@ -202,7 +174,7 @@ class GeometryNode(CellNode):
         with self._lock:        # one writer at a time: rows are published in order
             rows, distance = self.tracker.add_position(stamp, p)
             for r in rows:
-                self.last_row = r.row
+                self.last_row, self.last_row_stamp = r.row, r.stamp
                 self._publish_row(r.row, ns_to_stamp(r.stamp), r.engagement)
         if distance > self.max_distance:
             self.diagnostics.set(WARN, f'tool position {np.round(p * 1e3, 2).tolist()} mm is '
@@ -226,14 +198,16 @@ class GeometryNode(CellNode):
         if self._mesh_thread is not None and self._mesh_thread.is_alive():
             return
         with self._lock:
-            row, schedule = self.last_row, self.schedule
+            row, stamp, schedule = self.last_row, self.last_row_stamp, self.schedule
         if schedule is None or row is None or row == self._mesh_row:
             return
-        self._mesh_thread = threading.Thread(target=self._build_mesh, args=(row, schedule),
-                                             daemon=True)
+        self._mesh_thread = threading.Thread(target=self._build_mesh,
+                                             args=(row, stamp, schedule), daemon=True)
         self._mesh_thread.start()
 
-    def _build_mesh(self, row: int, schedule) -> None:
+    def _build_mesh(self, row: int, stamp: int, schedule) -> None:
+        """The part as cut to ``row``, in the ``workpiece`` frame (it moves with the
+        predicted pose on /tf), stamped with the data time [ns] the tool reached the row."""
         with self._lock:
             if schedule is not self.schedule:
                 return
@@ -247,8 +221,8 @@ class GeometryNode(CellNode):
         verts = np.asarray(mesh.vert_properties)[:, :3]
         tris = np.asarray(mesh.tri_verts)
         marker = Marker(ns='workpiece', id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
-        marker.header.frame_id = FIXTURE_FRAME
-        marker.header.stamp = self.get_clock().now().to_msg()
+        marker.header.frame_id = WORKPIECE
+        marker.header.stamp = ns_to_stamp(stamp)
         marker.pose.orientation.w = 1.0
         marker.scale.x = marker.scale.y = marker.scale.z = 1.0
         marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.7, 0.75, 0.8, 1.0

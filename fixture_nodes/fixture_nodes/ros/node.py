@@ -8,8 +8,9 @@ from typing import TYPE_CHECKING
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 
-from fixture_nodes.ros.diagnostics import Diagnostics, ERROR
+from fixture_nodes.ros.diagnostics import Diagnostics, ERROR, WARN
 from fixture_nodes.ros.params import declare
+from fixture_nodes.ros.qos import describe, qos_compatible
 
 if TYPE_CHECKING:
     from fixture_nodes.model.config import FixtureConfig
@@ -30,6 +31,13 @@ class LeanNode(Node):
     the incompatible-QoS warning (the subscriber's side of every mismatch).
     """
 
+    # [ns] the latest header stamp of any message this node took (its outputs' data time
+    # where no input stamps them, e.g. /diagnostics).
+    data_time = 0
+    # Callbacks of this node running now: a replay that sees its counters complete and
+    # this at 0 knows that the node has handled (and published) all it took.
+    in_callback = 0
+
     def create_publisher(self, *args, event_callbacks=None, **kwargs):
         if event_callbacks is None:
             event_callbacks = PublisherEventCallbacks(use_default_callbacks=False)
@@ -38,10 +46,8 @@ class LeanNode(Node):
     def create_subscription(self, msg_type, topic, callback, qos_profile, *args,
                             event_callbacks=None, **kwargs):
         if event_callbacks is None:
-            def warn(event, topic=topic):
-                self.get_logger().warning(
-                    f'{topic}: a publisher offers an incompatible QoS (policy '
-                    f'{event.last_policy_kind}); nothing is received from it')
+            def warn(event, topic=topic, ours=qos_profile):
+                self.incompatible_qos(topic, ours, event)
             event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
                                                          use_default_callbacks=False)
         return super().create_subscription(msg_type, topic, self.guarded(callback, topic),
@@ -53,11 +59,38 @@ class LeanNode(Node):
                                     self.guarded(callback, f'timer {callback.__name__}'),
                                     *args, **kwargs)
 
+    def incompatible_qos(self, topic: str, ours, event) -> None:
+        """A publisher of ``topic`` offers a QoS that cannot serve this subscription: a WARN
+        naming the topic and both profiles (nothing is received from that publisher)."""
+        name = self.resolve_topic_name(topic)
+        theirs = sorted({describe(info.qos_profile)
+                         for info in self.get_publishers_info_by_topic(name)
+                         if not qos_compatible(info.qos_profile, ours)})
+        policy = event.last_policy_kind.name.lower().removeprefix('rmw_qos_policy_')
+        text = (f'{name}: incompatible QoS ({policy}): '
+                f'this subscription is {describe(ours)}, the publisher offers '
+                f'{" / ".join(theirs) or "an incompatible profile"}; nothing is received '
+                f'from it (choose the input QoS parameter to match)')
+        diagnostics = getattr(self, 'diagnostics', None)
+        if diagnostics is not None:
+            diagnostics.set(WARN, text)
+        else:
+            self.get_logger().warning(text)
+
     def guarded(self, callback, what: str):
         """``callback`` that reports and drops an unexpected exception instead of raising
         it into the executor (which would stop every node it serves)."""
         @functools.wraps(callback)      # rclpy reads the signature (message info or not)
         def call(*args):
+            header = getattr(args[0], 'header', None) if args else None
+            if header is not None:          # the data time of the latest input [ns]
+                try:
+                    t = header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+                    if t > self.data_time:
+                        self.data_time = t
+                except AttributeError:
+                    pass
+            self.in_callback += 1
             try:
                 return callback(*args)
             except Exception as exc:   # noqa: BLE001 - the guard of last resort
@@ -70,6 +103,8 @@ class LeanNode(Node):
                 else:
                     self.get_logger().error(text)
                 return None
+            finally:
+                self.in_callback -= 1
         return call
 
 

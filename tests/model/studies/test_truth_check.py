@@ -3,7 +3,6 @@ truth and predictor run by hand, the summary's confusion matrices, lags and marg
 follow their definitions, the committed summary is what its CSV gives, and the clamp
 planner's default margins cover it."""
 
-import ast
 import json
 import math
 import pathlib
@@ -115,7 +114,8 @@ def test_summary_files_round_trip(small, tmp_path):
 
 def test_committed_summary_is_its_csv_and_the_planner_margins_cover_it():
     """docs/data/criterion-vs-truth.{json,csv}: the 300-case study. Its summary is what the
-    CSV gives; the clamp planner's default margins (node and cell_params.yaml) are at
+    CSV gives; the clamp planner's default margins (its parameter schema and the generated
+    cell_params.yaml) are at
     least the margins of the default variant (optimum static model, thesis criterion)."""
     doc = json.loads(COMMITTED.with_suffix('.json').read_text())
     assert doc['samples'] == 300 and doc['seed'] == 2006
@@ -125,11 +125,9 @@ def test_committed_summary_is_its_csv_and_the_planner_margins_cover_it():
         assert stored['margin'] == pytest.approx(again.margin, rel=1e-5, abs=1e-12)
     default = next(v for v in recomputed if (v.static, v.criterion) == ('optimum', 'thesis'))
     params = yaml.safe_load((CONFIG_DIR / 'cell_params.yaml').read_text())
-    planner = params['clamp_planner_node']['ros__parameters']
-    source = (ROOT / 'fixture_nodes' / 'fixture_nodes' / 'nodes' /
-              'clamp_planner_node.py').read_text()
-    defaults = {node.args[1].value: node.args[2].value for node in ast.walk(ast.parse(source))
-                if isinstance(node, ast.Call) and getattr(node.func, 'id', '') == 'declare'
-                and len(node.args) > 2 and isinstance(node.args[1], ast.Constant)}
+    planner = params['/**/clamp_planner_node']['ros__parameters']
+    schema = yaml.safe_load((ROOT / 'fixture_nodes' / 'fixture_nodes' / 'nodes' /
+                             'clamp_planner_node_parameters.yaml').read_text())
+    defaults = {k: v['default_value'] for k, v in schema['clamp_planner_node'].items()}
     for key, kind in (('liftoff_margin', 'liftoff'), ('slip_margin', 'slip')):
         assert planner[key] == defaults[key] >= default.margin[kind] > 0, key

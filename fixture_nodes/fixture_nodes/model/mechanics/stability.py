@@ -83,7 +83,7 @@ class StabilityCriteria:
         if criterion == 'thesis':
             delta = static.contact_deformation
             self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
-        elif criterion == 'force':     # k d - Q = -T; d_z - P / k_z = -N / k_z
+        elif criterion == 'force':     # T = Q - k d, so k d - Q = -T; d_z - P/k_z = -N/k_z
             self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             static.normal_force / k[:, 2])
         else:
@@ -121,6 +121,14 @@ class StabilityCriteria:
             for _ in range(_NEWTON_STEPS):
                 s = s - (s * s * (delta_z + pe * s) - u) / (s * (2.0 * delta_z + 3.0 * pe * s))
         return np.where((u > 0) & (p > 0), p * np.nan_to_num(s) ** 3, 0.0)
+
+    def contact_forces(self, motion: np.ndarray) -> np.ndarray:
+        """The contact forces linearised about the static solution (the force form):
+        (Q_x - k_x d_x, Q_y - k_y d_y, P - k_z d_z) per contact, (N, n, 3) [N] in the
+        contact frames, for motion q (N, 6). A negative normal force is lift-off."""
+        d = self.contact_displacement(np.atleast_2d(motion))
+        static = np.column_stack((self.static.tangential_force, self.static.normal_force))
+        return static - self.stiffness * d
 
     def values(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Lift-off [m] and slip [N] expressions at every sample: two (N, n) arrays."""
