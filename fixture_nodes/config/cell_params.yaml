@@ -79,8 +79,8 @@
 
 /**/stability_node:
   ros__parameters:
-    # thesis (eq. 3.1 as written) or force (actual contact forces); empty: the config's
-    # model.criterion (live: from the next sample on)
+    # thesis (eq. 3.1 as written), force (linearised contact forces) or hertz (exact Hertz
+    # normal force); empty: the config's model.criterion (live: from the next sample on)
     criterion: ""
     # [s] of data time per evaluated window, on a grid fixed in absolute time (the same
     # windows whatever the batches)
@@ -130,10 +130,13 @@
     # ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass
     # is planned
     method: "ray"
-    # [m] safety margin on lift-off; read when a pass is planned
-    liftoff_margin: 0.0
-    # [N] safety margin on macro-slip; read when a pass is planned
-    slip_margin: 0.0
+    # [m] safety margin on lift-off (default: the smallest that missed no truth lift-off in
+    # the criterion study, 5.82 um rounded up, docs/studies.md); read when a pass is
+    # planned
+    liftoff_margin: 6.0e-06
+    # [N] safety margin on macro-slip (default: likewise, 11.1 N rounded up); read when a
+    # pass is planned
+    slip_margin: 12.0
     # factor on mu_s (0.9 plans for a 10 % lower friction); read when a pass is planned
     mu_factor: 1.0
     # modal damping ratio of the evaluations; < 0: the fixture config's model.damping_ratio

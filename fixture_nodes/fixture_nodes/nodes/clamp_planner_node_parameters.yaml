@@ -8,14 +8,14 @@ clamp_planner_node:
       one_of<>: [["ray", "pso"]]
   liftoff_margin:
     type: double
-    default_value: 0.0
-    description: "[m] safety margin on lift-off; read when a pass is planned"
+    default_value: 6.0e-6
+    description: "[m] safety margin on lift-off (default: the smallest that missed no truth lift-off in the criterion study, 5.82 um rounded up, docs/studies.md); read when a pass is planned"
     validation:
       bounds<>: [0.0, 1.0e-3]
   slip_margin:
     type: double
-    default_value: 0.0
-    description: "[N] safety margin on macro-slip; read when a pass is planned"
+    default_value: 12.0
+    description: "[N] safety margin on macro-slip (default: likewise, 11.1 N rounded up); read when a pass is planned"
     validation:
       bounds<>: [0.0, 1.0e+5]
   mu_factor:

@@ -3,9 +3,9 @@ stability_node:
   criterion:
     type: string
     default_value: ""
-    description: "thesis (eq. 3.1 as written) or force (actual contact forces); empty: the config's model.criterion (live: from the next sample on)"
+    description: "thesis (eq. 3.1 as written), force (linearised contact forces) or hertz (exact Hertz normal force); empty: the config's model.criterion (live: from the next sample on)"
     validation:
-      one_of<>: [["", "thesis", "force"]]
+      one_of<>: [["", "thesis", "force", "hertz"]]
   window:
     type: double
     default_value: 0.01
