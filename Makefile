@@ -5,6 +5,8 @@ SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
 PYTEST_ARGS ?=
+# test workers: one per core (pytest-xdist); PYTEST_WORKERS=0 runs in this process
+PYTEST_WORKERS ?= auto
 
 .PHONY: all setup demo test lint bench params clean distclean
 
@@ -17,7 +19,7 @@ demo: setup
 	@$(ENV) fixture-cell demo
 
 test: setup
-	@$(ENV) python -m pytest $(PYTEST_ARGS)
+	@$(ENV) python -m pytest -n $(PYTEST_WORKERS) --dist worksteal $(PYTEST_ARGS)
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py

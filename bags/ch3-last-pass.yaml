@@ -68,6 +68,8 @@ mass_properties:
   - 0.0
   - 0.6685349737642597
 topics:
+  /tf_static:
+    count: 1
   /cell/tool/path:
     count: 1
   /cell/dynamometer/wrench_batch:

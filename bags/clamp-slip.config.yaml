@@ -202,6 +202,10 @@ operation:
   - 0.009
   - 0.0375
   material_preset: al7075_t6_carbide
+  work_offset:
+  - 0.0
+  - 0.0
+  - 0.04
   milling_mode: down
   feed_direction:
   - 0.0

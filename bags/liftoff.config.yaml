@@ -177,6 +177,10 @@ operation:
   - -0.009
   - 0.1475
   material_preset: al7075_t6_carbide
+  work_offset:
+  - 0.0
+  - 0.0
+  - 0.15
   clamp_forces_by_pass:
     1:
     - 7861.0

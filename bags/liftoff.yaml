@@ -71,6 +71,8 @@ mass_properties:
   - 0.0
   - 1.0935
 topics:
+  /tf_static:
+    count: 1
   /cell/tool/path:
     count: 1
   /cell/dynamometer/wrench_batch:

@@ -71,6 +71,8 @@ mass_properties:
   - 0.0
   - 0.3645
 topics:
+  /tf_static:
+    count: 1
   /cell/tool/path:
     count: 1
   /cell/dynamometer/wrench_batch:

@@ -91,7 +91,7 @@ def workpiece_compliance(config: FixtureConfig, solid, options: FEOptions | None
     _remember(result)
     if file is not None:
         file.parent.mkdir(parents=True, exist_ok=True)
-        tmp = file.with_suffix('.tmp.npz')
+        tmp = file.with_suffix(f'.{os.getpid()}.tmp.npz')    # one per process
         np.savez(tmp, version=CACHE_VERSION, stiffness=k_w, nodes=result.nodes,
                  elements=result.elements, mesh_volume=result.mesh_volume,
                  residual=residual)
