@@ -35,7 +35,8 @@
   <exec_depend>mcap-ros2-support</exec_depend>
   <!-- No rosdep key exists for these (rosdistro rosdep/*.yaml, checked 2026-12):
        manifold3d, gmsh, scikit-fem, dask[distributed], threadpoolctl; install them with
-       pip from requirements/python.txt (scripts/setup.sh does). -->
+       pip from requirements/python.txt (scripts/setup.sh does). numba (the predictor's
+       compiled loops) comes from pip the same way: its version must match numpy's. -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 from numpy.testing import assert_allclose
+import pytest
 
 from fixture_nodes.model.mechanics import dynamics
 from fixture_nodes.model.mechanics.system import FixtureModel, MassState
@@ -24,7 +25,8 @@ def _sdof_system():
     return k, m
 
 
-def test_streaming_integrator_against_closed_form_sdof():
+@pytest.mark.parametrize('kernel', dynamics.StreamingIntegrator.KERNELS)
+def test_streaming_integrator_against_closed_form_sdof(kernel):
     # Undamped SDOF from rest under a ramp F0 t / T: x = F0 / (k T) (t - sin(wn t) / wn).
     # The input is linear between samples, so the integrator is exact up to rounding.
     k, m = _sdof_system()
@@ -33,7 +35,7 @@ def test_streaming_integrator_against_closed_form_sdof():
     t = np.arange(n) * dt
     load = np.zeros((n, 6))
     load[:, 0] = f0 * t / t[-1]
-    integ = dynamics.StreamingIntegrator(dt)
+    integ = dynamics.StreamingIntegrator(dt, kernel=kernel)
     integ.set_system(m, np.zeros((6, 6)), k)
     q, v, a = (np.vstack(x) for x in zip(*[integ.step(load[i:i + 137])
                                            for i in range(0, n, 137)], strict=True))
@@ -128,3 +130,63 @@ def test_accelerometer_point_acceleration():
     acc = np.array([[1.0, 0, 0, 0, 0, alpha]])
     got = dynamics.accelerometer_acceleration(r, np.zeros(3), vel, acc)[0]
     assert_allclose(got, [1.0 - w * w * 0.1, alpha * 0.1, 0.0])
+
+
+def test_compiled_and_scan_kernels_agree_across_batches_and_gaps(ch3_model):
+    """The compiled recursion and the numpy prefix scan give the same motion to rounding,
+    with damping, uneven batches, a gap (first_interval) and new matrices between batches;
+    and one long batch equals the same samples fed in pieces."""
+    k, m = ch3_model.stiffness_matrix, ch3_model.mass_matrix
+    c = dynamics.modal_damping(k, m, 0.04)
+    dt = 1e-4
+    t = np.arange(1500) * dt
+    load = np.column_stack([900 * np.sin(2 * np.pi * 160 * t), 300 * np.cos(700 * t),
+                            150 * np.sin(1900 * t), 20 * np.sin(1300 * t),
+                            8 * np.cos(300 * t), 15 * np.sin(2 * np.pi * 450 * t)])
+    cuts = [0, 1, 2, 37, 300, 301, 900, 1500]
+    results = {}
+    for kernel in dynamics.StreamingIntegrator.KERNELS:
+        integ = dynamics.StreamingIntegrator(dt, kernel=kernel)
+        integ.set_system(m, c, k)
+        parts = []
+        for j, (i0, i1) in enumerate(zip(cuts[:-1], cuts[1:], strict=True)):
+            if j == 4:
+                integ.set_system(m * 1.05, c, k * 0.9)
+            parts.append(integ.step(load[i0:i1], 2.5 * dt if j == 5 else None))
+        results[kernel] = [np.vstack(x) for x in zip(*parts, strict=True)]
+    for got, ref in zip(results['compiled'], results['scan'], strict=True):
+        assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
+    # One batch == pieces, compiled kernel, constant matrices.
+    one = dynamics.StreamingIntegrator(dt)
+    one.set_system(m, c, k)
+    whole = one.step(load)
+    one.reset()
+    pieces = [one.step(load[i0:i1]) for i0, i1 in zip(cuts[:-1], cuts[1:], strict=True)]
+    for got, ref in zip((np.vstack(x) for x in zip(*pieces, strict=True)), whole, strict=True):
+        assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+def test_streaming_integrator_rejects_bad_batches():
+    k, m = _sdof_system()
+    integ = dynamics.StreamingIntegrator(1e-4)
+    integ.set_system(m, np.zeros((6, 6)), k)
+    for bad in (np.zeros((0, 6)), np.zeros(6)):
+        try:
+            integ.step(bad)
+        except ValueError as exc:
+            assert 'batch' in str(exc)
+        else:
+            raise AssertionError(f'accepted a batch of shape {bad.shape}')
+
+
+def test_generalized_force_is_force_and_moment_about_the_cg():
+    """Q = (F, Gamma + r_m x F) (eq. 3.9), one machining point or one per sample."""
+    rng = np.random.default_rng(5)
+    force, torque = rng.normal(size=(7, 3)), rng.normal(size=(7, 3))
+    point, cg = np.array([0.1, -0.2, 0.3]), np.array([0.01, 0.02, -0.03])
+    expect = np.hstack((force, torque + np.cross(point - cg, force)))
+    assert_allclose(dynamics.generalized_force(force, torque, point, cg), expect)
+    points = np.tile(point, (7, 1))
+    assert_allclose(dynamics.generalized_force(force, torque, points, cg), expect)
+    assert_allclose(dynamics.generalized_force(force, None, point, cg)[:, 3:],
+                    np.cross(point - cg, force))

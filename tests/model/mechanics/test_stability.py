@@ -140,3 +140,26 @@ def test_contact_forces_are_the_force_form(ch3_model):
     assert_allclose(slip[0], np.hypot(f[:, 0], f[:, 1]) - ch3_model.friction * f[:, 2],
                     rtol=1e-9, atol=1e-6)
     assert_allclose(liftoff[0], -f[:, 2] / ch3_model.local_stiffness[:, 2], rtol=1e-9)
+
+
+@pytest.mark.parametrize('criterion', ['thesis', 'force', 'hertz'])
+def test_compiled_evaluation_equals_the_values(ch3_model, criterion):
+    """The compiled worst-value pass gives the maxima and first indices of values(), for
+    motions that lift contacts off and slip them, and a NaN sample is the worst value."""
+    crit = ch3_model.criteria(criterion)
+    rng = np.random.default_rng(3)
+    scale = ch3_model.static.contact_deformation[:, 2].max()
+    motion = rng.normal(size=(500, 6)) * np.array([0.5 * scale] * 3 + [2 * scale] * 3)
+    motion[100] = motion[50]          # a tie: the first index wins, as np.argmax
+    fast, slow = crit.evaluate(motion), crit.evaluate(motion, compiled=False)
+    liftoff, slip = crit.values(motion)
+    assert np.any(liftoff > 0) and np.any(liftoff < 0) and np.any(slip > 0)
+    for name in ('liftoff', 'slip'):
+        assert_allclose(getattr(fast, name), getattr(slow, name), rtol=1e-12, atol=1e-18)
+    for name in ('liftoff_index', 'slip_index', 'status'):
+        np.testing.assert_array_equal(getattr(fast, name), getattr(slow, name))
+    motion[7, 2] = np.nan
+    for compiled in (True, False):
+        bad = crit.evaluate(motion, compiled=compiled)
+        assert np.all(np.isnan(bad.liftoff)) and np.all(bad.liftoff_index == 7)
+        assert np.all(bad.status == LIFTOFF) and not bad.stable

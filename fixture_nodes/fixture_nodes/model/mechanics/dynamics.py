@@ -11,8 +11,10 @@ Two integrators:
 - :class:`StreamingIntegrator`: exact discretisation of the state equation for
   piecewise-constant matrices and an input that is linear between samples (first-order
   hold), in complex modal coordinates, batch by batch with the state carried across
-  batches. Each mode is a first-order recursion z_k = e^(lambda h) z_(k-1) + c_k, which is
-  evaluated for a whole batch with a parallel prefix scan (log2 N vector operations).
+  batches. Each mode is a first-order recursion z_k = e^(lambda h) z_(k-1) + c_k, run by a
+  compiled loop (:mod:`kernels`, the default) or, with ``kernel='scan'``, evaluated for a
+  whole batch by a parallel prefix scan in numpy (log2 N vector operations; no compiler).
+  docs/performance.md has the measurements that chose the default.
 """
 
 from __future__ import annotations
@@ -87,15 +89,19 @@ def generalized_force(force: np.ndarray, torque: np.ndarray | None,
     about the machining point and the machining point M [m] ((3,) or (N, 3))."""
     force = np.atleast_2d(np.asarray(force, dtype=float))
     r_m = np.asarray(machining_point, dtype=float) - np.asarray(center_of_mass, dtype=float)
+    out = np.empty((force.shape[0], 6))
+    out[:, :3] = force
     if r_m.ndim == 1:       # one point for the batch: r x F = F @ skew(r)^T, one BLAS call
-        skew = np.array([[0.0, -r_m[2], r_m[1]], [r_m[2], 0.0, -r_m[0]],
-                         [-r_m[1], r_m[0], 0.0]])
-        moment = force @ skew.T
+        skew_t = np.zeros((3, 3))
+        skew_t[0, 1], skew_t[0, 2] = r_m[2], -r_m[1]
+        skew_t[1, 0], skew_t[1, 2] = -r_m[2], r_m[0]
+        skew_t[2, 0], skew_t[2, 1] = r_m[1], -r_m[0]
+        out[:, 3:] = force @ skew_t
     else:
-        moment = _cross(np.broadcast_to(r_m, force.shape), force)
+        out[:, 3:] = _cross(np.broadcast_to(r_m, force.shape), force)
     if torque is not None and np.size(torque):
-        moment = moment + np.atleast_2d(torque)
-    return np.hstack((force, moment))
+        out[:, 3:] += torque
+    return out
 
 
 def harmonic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarray,
@@ -211,12 +217,23 @@ class StreamingIntegrator:
     change; the state carries over), then feed :meth:`step` consecutive batches of the
     generalised force Q (N, 6) sampled every ``dt``. Between two samples Q is taken as
     linear; the result is exact for that input and constant matrices.
+
+    ``kernel`` is how the modal recursion runs: ``'compiled'`` (numba, :mod:`kernels`) or
+    ``'scan'`` (numpy prefix scan); both give the same result to rounding.
     """
 
-    def __init__(self, dt: float):
+    KERNELS = ('compiled', 'scan')
+
+    def __init__(self, dt: float, kernel: str = 'compiled'):
         if not dt > 0:
             raise ValueError(f'sample period must be > 0 s, got {dt}')
+        if kernel not in self.KERNELS:
+            raise ValueError(f'kernel must be one of {", ".join(self.KERNELS)}, got {kernel!r}')
         self.dt = float(dt)
+        self.kernel = kernel
+        if kernel == 'compiled':        # numba loads here, not with the package
+            from fixture_nodes.model.mechanics import kernels
+            self._recursion = kernels.modal_recursion
         self._system: dict[str, Any] | None = None
         self.reset()
 
@@ -265,10 +282,17 @@ class StreamingIntegrator:
         # q'' = M^-1 (Q - D q' - K q) = Q @ acc_load + x @ acc_state
         acc_load = m_inv.T
         acc_state = -np.vstack((stiffness.T, damping.T)) @ m_inv.T
+        # All outputs in one product: [Re z, Im z ..., Q] @ combined = [q, q', q''].
+        combined = np.zeros((2 * keep.size + 6, 18))
+        combined[:-6, :12] = output_ri
+        combined[:-6, 12:] = output_ri @ acc_state
+        combined[-6:, 12:] = acc_load
         self._system = dict(
             mass=mass, damping=damping, stiffness=stiffness, eigenvalues=lam, w_inv=w_inv,
             decay=decay, gamma0=h * (phi1 - phi2), gamma1=h * phi2, modal_input=modal_input,
-            input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state)
+            input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state,
+            combined=combined, no_gamma=np.zeros(keep.size, dtype=complex),
+            coefficients=np.vstack((decay, h * (phi1 - phi2), h * phi2)))
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -288,13 +312,13 @@ class StreamingIntegrator:
         if sys_ is None:
             raise RuntimeError('set_system() first')
         load = np.ascontiguousarray(load, dtype=float)
+        if load.ndim != 2 or load.shape[0] == 0:
+            raise ValueError(f'a batch is (N >= 1, 6) generalised forces, got {load.shape}')
         b = (load @ sys_['input_ri']).view(complex)                 # (N, modes)
-        c = np.empty_like(b)
-        c[1:] = sys_['gamma0'] * b[:-1]
-        c[1:] += sys_['gamma1'] * b[1:]
         z_state = sys_['w_inv'] @ self.state
+        # z_0 = z_first + gamma_first b_0
         if self.last_load is None:      # first sample ever: it carries the initial state
-            c[0] = z_state
+            z_first, gamma_first = z_state, sys_['no_gamma']
         else:
             decay0, gamma0, gamma1 = sys_['decay'], sys_['gamma0'], sys_['gamma1']
             if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
@@ -306,11 +330,22 @@ class StreamingIntegrator:
                 decay0 = np.exp(lam_h)
                 gamma1 = first_interval * phi2
                 gamma0 = first_interval * (phi1 - phi2)
-            c[0] = (decay0 * z_state + gamma0 * (sys_['modal_input'] @ self.last_load)
-                    + gamma1 * b[0])
-        z = _prefix_scan(c, sys_['decay'])
-        x = z.view(float) @ sys_['output_ri']
-        acc = load @ sys_['acc_load'] + x @ sys_['acc_state']
+            z_first = decay0 * z_state + gamma0 * (sys_['modal_input'] @ self.last_load)
+            gamma_first = gamma1
+        if self.kernel == 'compiled':
+            operand = np.empty((load.shape[0], 2 * b.shape[1] + 6))
+            self._recursion(b, sys_['coefficients'], np.vstack((z_first, gamma_first)), load,
+                            operand)
+            out = operand @ sys_['combined']
+            x, acc = out[:, :12], out[:, 12:]
+        else:
+            c = np.empty_like(b)
+            c[1:] = sys_['gamma0'] * b[:-1]
+            c[1:] += sys_['gamma1'] * b[1:]
+            c[0] = z_first + gamma_first * b[0]
+            z = _prefix_scan(c, sys_['decay'])
+            x = z.view(float) @ sys_['output_ri']
+            acc = load @ sys_['acc_load'] + x @ sys_['acc_state']
         self.state = x[-1].copy()
         self.last_load = load[-1].copy()
         return x[:, :6], x[:, 6:], acc

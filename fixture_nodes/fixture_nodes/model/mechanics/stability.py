@@ -34,6 +34,7 @@ composite stiffness.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
@@ -80,6 +81,8 @@ class StabilityCriteria:
         self._sz = np.ascontiguousarray(s[:, 2::3])
         self._kx_sx = np.ascontiguousarray(s[:, 0::3] * k[:, 0])
         self._ky_sy = np.ascontiguousarray(s[:, 1::3] * k[:, 1])
+        self._projection = np.hstack((self._kx_sx, self._ky_sy, self._sz))   # (6, 3n)
+        self._hertz = (np.zeros(n), np.ones(n), np.zeros(n))
         if criterion == 'thesis':
             delta = static.contact_deformation
             self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
@@ -97,6 +100,9 @@ class StabilityCriteria:
             self.approach = delta_z + p * series        # u_0 [m]
             self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             self.approach)
+        self._params = np.vstack((*self._offset, self.mu * k[:, 2], self.mu, *self._hertz))
+        self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
+        self._code = 0
 
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
@@ -146,14 +152,33 @@ class StabilityCriteria:
             slip = np.sqrt(tx * tx + ty * ty) - self.mu * self._hertz_force(dz + oz)
         return liftoff, slip
 
-    def evaluate(self, motion: np.ndarray) -> Margins:
-        """Worst lift-off and slip over the window of samples ``motion`` (N, 6) [m, rad]."""
+    def evaluate(self, motion: np.ndarray, compiled: bool = True) -> Margins:
+        """Worst lift-off and slip over the window of samples ``motion`` (N, 6) [m, rad].
+
+        ``compiled`` runs the maxima in one compiled pass (:mod:`kernels`); False takes
+        them from :meth:`values` (numpy), the same numbers to rounding.
+        """
         motion = np.atleast_2d(motion)
         if motion.shape[0] == 0:
             raise ValueError('empty window')
+        if motion.shape[1] != 6:
+            raise ValueError(f'motion is (N, 6) q, got {motion.shape}')
+        if compiled:
+            if self._worst is None:
+                from fixture_nodes.model.mechanics import kernels
+                self._worst = kernels.worst_margins
+                self._code = {'thesis': kernels.THESIS, 'force': kernels.FORCE,
+                              'hertz': kernels.HERTZ}[self.criterion]
+            n = self.mu.size
+            worst, index = np.empty((2, n)), np.empty((2, n), dtype=np.int64)
+            status = np.empty(n, dtype=np.uint8)
+            self._worst(np.asarray(motion, dtype=float) @ self._projection, self._params,
+                        self._code, _NEWTON_STEPS, worst, index, status)
+            return Margins(worst[0], worst[1], status, index[0], index[1])
         liftoff, slip = self.values(motion)
         li, si = np.argmax(liftoff, axis=0), np.argmax(slip, axis=0)
         cols = np.arange(liftoff.shape[1])
         worst_l, worst_s = liftoff[li, cols], slip[si, cols]
-        status = np.where(worst_l > 0, LIFTOFF, np.where(worst_s > 0, SLIP, STICK))
+        # A NaN value (a diverged prediction) is never a stick: not (value <= 0).
+        status = np.where(~(worst_l <= 0), LIFTOFF, np.where(~(worst_s <= 0), SLIP, STICK))
         return Margins(worst_l, worst_s, status.astype(np.uint8), li, si)
