@@ -5,10 +5,14 @@ Prints measured numbers and ratios against baselines run in the same process; it
 nothing (speed targets are not tests).
 
 1. Streaming: Chapter 3 fixture, 10 kHz wrench batches -> generalised force (eq. 3.9) ->
-   StreamingIntegrator (exact, modal, prefix scan) -> stability criteria (eq. 3.1) per
-   batch. Baseline: the same batches integrated one by one with scipy.integrate.solve_ivp
-   (RK45, linearly interpolated load, tolerances tightened until it matches the streaming
-   result to 1e-6 relative), plus the same criteria.
+   StreamingIntegrator (exact, modal) -> stability criteria (eq. 3.1) per batch, with each
+   kernel: 'compiled' (numba recursion and criteria pass, the default) and 'scan' (numpy
+   prefix scan and numpy criteria, the previous default). Baseline: a plain
+   implementation of the same work (real modal coordinates q = Phi eta, one
+   scipy.signal.lfilter call per mode with the exact first-order-hold filter and its state
+   carried between batches, both criteria per contact in numpy); the claim is the ratio.
+   A second, slow baseline: the batches integrated one by one with solve_ivp (RK45,
+   tolerances tightened until it matches the streaming result to 1e-6 relative).
 2. Static model (eq. 3.19) solve time for 8 and 12 contacts, cold and warm-started.
 """
 
@@ -23,10 +27,11 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
-from scipy import integrate  # noqa: E402
+from scipy import integrate, signal  # noqa: E402
 
 from fixture_nodes.model.config import load_config, parse_config  # noqa: E402
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition  # noqa: E402
+from fixture_nodes.model.mechanics.dynamics import StreamingIntegrator  # noqa: E402
 from fixture_nodes.model.mechanics.statics import solve_static  # noqa: E402
 from fixture_nodes.model.mechanics.system import FixtureModel  # noqa: E402
 
@@ -42,17 +47,66 @@ def wrench_stream(model: FixtureModel, seconds: float) -> tuple[np.ndarray, np.n
     return force, torque
 
 
-def run_streaming(model, force, torque, point, batch):
-    integ = model.integrator(1.0 / RATE)
+def run_streaming(model, force, torque, point, batch, kernel='compiled'):
+    integ = StreamingIntegrator(1.0 / RATE, kernel=kernel)
+    integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
     crit = model.criteria()
+    compiled = kernel == 'compiled'
     worst = -np.inf
     out = []
     for i in range(0, len(force), batch):
         load = model.generalized_force(force[i:i + batch], torque[i:i + batch], point)
         q, _, _ = integ.step(load)
-        worst = max(worst, float(crit.evaluate(q).slip.max()))
+        worst = max(worst, float(crit.evaluate(q, compiled=compiled).slip.max()))
         out.append(q)
     return np.vstack(out), worst
+
+
+class PlainPredictor:
+    """The baseline: modal coordinates (Phi^T M Phi = I, modal damping zeta), one
+    lfilter per mode (exact first-order hold, state carried), q = Phi eta, and the thesis
+    criteria (eq. 3.1) per contact in plain numpy."""
+
+    def __init__(self, model: FixtureModel, dt: float):
+        modes = model.modes
+        self.phi = modes.shapes
+        zeta = model.damping_ratio
+        self.filters = []
+        for w in modes.angular:
+            a = np.array([[0.0, 1.0], [-w * w, -2.0 * zeta * w]])
+            disc = signal.cont2discrete((a, np.array([[0.0], [1.0]]), np.array([[1.0, 0.0]]),
+                                         np.zeros((1, 1))), dt,
+                                        method='foh')
+            num, den = signal.ss2tf(*disc[:4])
+            self.filters.append((num[0], den))
+        self.zi = [np.zeros(2) for _ in self.filters]
+        crit = model.criteria('thesis')
+        self.s = model.configuration
+        self.k = model.local_stiffness
+        self.delta = model.static.contact_deformation
+        self.mu = crit.mu
+
+    def step(self, load: np.ndarray):
+        u = load @ self.phi
+        eta = np.empty_like(u)
+        for j, (num, den) in enumerate(self.filters):
+            eta[:, j], self.zi[j] = signal.lfilter(num, den, u[:, j], zi=self.zi[j])
+        q = eta @ self.phi.T
+        d = (q @ self.s).reshape(len(q), -1, 3) - self.delta
+        liftoff = d[:, :, 2].max(axis=0)
+        slip = (np.hypot(self.k[:, 0] * d[:, :, 0], self.k[:, 1] * d[:, :, 1])
+                - self.mu * self.k[:, 2] * np.abs(d[:, :, 2])).max(axis=0)
+        return q, liftoff, slip
+
+
+def run_plain(model, force, torque, point, batch):
+    plain = PlainPredictor(model, 1.0 / RATE)
+    out = []
+    for i in range(0, len(force), batch):
+        load = model.generalized_force(force[i:i + batch], torque[i:i + batch], point)
+        q, _, _ = plain.step(load)
+        out.append(q)
+    return np.vstack(out)
 
 
 def run_naive(model, force, torque, point, batch, rtol, atol):
@@ -97,15 +151,34 @@ def main() -> None:
     force, torque = wrench_stream(model, args.seconds)
     n = len(force)
     print(f'streaming predict + margins, Chapter 3 fixture, {RATE / 1e3:g} kHz, '
-          f'{n} samples')
+          f'{n} samples; samples/s (target 5e6 per core at batch 200)')
+    q_plain = run_plain(model, force[:20000], torque[:20000], point, 200)
+    q_check = run_streaming(model, force[:20000], torque[:20000], point, 200)[0]
+    # lfilter starts from zero input history, the integrator from rest at the first sample:
+    # compare the second second, where that start-up difference has decayed (zeta 3 %).
+    diff = np.abs(q_plain[10000:] - q_check[10000:]).max() / np.abs(q_check).max()
+    print(f'  (the plain baseline and the streaming result agree to {diff:.1e} relative '
+          f'after the start-up transient)')
+    print(f'  {"batch":>6} {"compiled":>10} {"scan":>10} {"plain":>10} {"compiled/plain":>15}'
+          f' {"scan/plain":>11}  target')
     rates = {}
     for batch in (100, 200, 1000, 10000):
-        run_streaming(model, force[:batch * 3], torque[:batch * 3], point, batch)  # warm-up
-        t0 = time.perf_counter()
-        q_stream, _ = run_streaming(model, force, torque, point, batch)
-        rates[batch] = n / (time.perf_counter() - t0)
-        print(f'  batch {batch:>6}: {rates[batch]:12.3e} samples/s '
-              f'({rates[batch] / RATE:,.0f} x real time)')
+        row = {}
+        # Interleaved repeats, best of each: the machine is shared.
+        for _ in range(3):
+            for name, fn in (('compiled', run_streaming), ('scan', functools.partial(
+                    run_streaming, kernel='scan')), ('plain', run_plain)):
+                fn(model, force[:batch * 3], torque[:batch * 3], point, batch)  # warm-up
+                t0 = time.perf_counter()
+                result = fn(model, force, torque, point, batch)
+                row[name] = max(row.get(name, 0.0), n / (time.perf_counter() - t0))
+                if name == 'compiled':
+                    q_stream = result[0]
+        rates[batch] = row['compiled']
+        target = f'5e6: {row["compiled"] / 5e6:.2f} of it' if batch == 200 else ''
+        print(f'  {batch:>6} {row["compiled"]:10.3e} {row["scan"]:10.3e} {row["plain"]:10.3e}'
+              f' {row["compiled"] / row["plain"]:15.2f} {row["scan"] / row["plain"]:11.2f}'
+              f'  {target}')
 
     # Baseline on a shorter stretch: tighten solve_ivp until it matches to 1e-6.
     m = 40 * 200
@@ -124,8 +197,6 @@ def main() -> None:
           f'{err:.1e}): {naive:10.3e} samples/s')
     print(f'  ratio streaming / naive at batch 200: {rates[200] / naive:,.0f} x '
           f'(target >= 100 x); at batch 1000: {rates[1000] / naive:,.0f} x')
-    print(f'  target >= 5e6 samples/s per core: batch 200 {rates[200] / 5e6:.2f} of target, '
-          f'batch 10000 {rates[10000] / 5e6:.2f}')
 
     print('static model (eq. 3.19) solve time (solve_static alone; model = FixtureModel with '
           '[K] and modes)')

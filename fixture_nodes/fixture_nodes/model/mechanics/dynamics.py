@@ -89,19 +89,22 @@ def generalized_force(force: np.ndarray, torque: np.ndarray | None,
     about the machining point and the machining point M [m] ((3,) or (N, 3))."""
     force = np.atleast_2d(np.asarray(force, dtype=float))
     r_m = np.asarray(machining_point, dtype=float) - np.asarray(center_of_mass, dtype=float)
-    out = np.empty((force.shape[0], 6))
-    out[:, :3] = force
-    if r_m.ndim == 1:       # one point for the batch: r x F = F @ skew(r)^T, one BLAS call
-        skew_t = np.zeros((3, 3))
-        skew_t[0, 1], skew_t[0, 2] = r_m[2], -r_m[1]
-        skew_t[1, 0], skew_t[1, 2] = -r_m[2], r_m[0]
-        skew_t[2, 0], skew_t[2, 1] = r_m[1], -r_m[0]
-        out[:, 3:] = force @ skew_t
+    if r_m.ndim == 1:       # one point for the batch: Q = F @ [U3, skew(r)^T], one BLAS call
+        x, y, z = r_m.tolist()
+        arm = _FORCE_ROWS.copy()
+        arm[0, 4], arm[0, 5], arm[1, 3], arm[1, 5], arm[2, 3], arm[2, 4] = z, -y, -z, x, y, -x
+        out = force @ arm
     else:
+        out = np.empty((force.shape[0], 6))
+        out[:, :3] = force
         out[:, 3:] = _cross(np.broadcast_to(r_m, force.shape), force)
     if torque is not None and np.size(torque):
-        out[:, 3:] += torque
+        out += np.atleast_2d(torque) @ _TORQUE_ROWS       # contiguous, unlike out[:, 3:]
     return out
+
+
+_FORCE_ROWS = np.hstack((np.eye(3), np.zeros((3, 3))))
+_TORQUE_ROWS = np.hstack((np.zeros((3, 3)), np.eye(3)))
 
 
 def harmonic_response(stiffness: np.ndarray, mass: np.ndarray, damping: np.ndarray,
