@@ -36,7 +36,8 @@
   <!-- No rosdep key exists for these (rosdistro rosdep/*.yaml, checked 2026-12):
        manifold3d, gmsh, scikit-fem, dask[distributed], threadpoolctl; install them with
        pip from requirements/python.txt (scripts/setup.sh does). numba (the predictor's
-       compiled loops) comes from pip the same way: its version must match numpy's. -->
+       compiled loops) and clarabel (the static model's conic solver) come from pip the
+       same way (numba's version must match numpy's). -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -16,7 +16,8 @@ ROSDEP = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-y
           'rosbags': 'python3-rosbags-pip', 'mcap': 'mcap-ros2-support',
           'mcap_ros2': 'mcap-ros2-support'}
 PIP_ONLY = {'manifold3d': 'manifold3d', 'gmsh': 'gmsh', 'skfem': 'scikit-fem',
-            'dask': 'dask', 'threadpoolctl': 'threadpoolctl', 'numba': 'numba'}
+            'dask': 'dask', 'threadpoolctl': 'threadpoolctl', 'numba': 'numba',
+            'clarabel': 'clarabel'}
 OWN = {'fixture_nodes'}
 # Declared though not imported by name: used through another library.
 INDIRECT = {'python3-rtree'}        # trimesh's closest-point queries

@@ -220,3 +220,64 @@ def test_stalled_slsqp_restarts_from_a_feasible_point(ch3):
     st = model.static
     assert st.relative_residual <= 1e-6 and np.all(st.friction_utilisation <= 1 + 1e-6)
     assert np.all(st.tangential_force[model.clamp_mask] == 0)
+
+
+def _twelve_contacts(ch3):
+    """The Chapter 3 layout with four more clamps on the side faces (12 contacts)."""
+    import dataclasses
+    extra = []
+    for i, (pos, normal) in enumerate([([0.15, 0.1, 0.05], [-1, 0, 0]),
+                                       ([0.15, -0.1, 0.05], [-1, 0, 0]),
+                                       ([0.1, -0.15, 0.05], [0, 1, 0]),
+                                       ([-0.1, -0.15, 0.05], [0, 1, 0])]):
+        clamp = ch3.clamps[0]
+        extra.append(dataclasses.replace(clamp, name=f'C{i + 3}', position=np.array(pos, float),
+                                         normal=np.array(normal, float), force=1500.0))
+    return dataclasses.replace(ch3, elements=[*ch3.elements, *extra])
+
+
+@pytest.mark.parametrize('variant', ['optimum', 'clamp-loads', 'frictionless'])
+@pytest.mark.parametrize('layout', ['ch3', 'twelve'])
+def test_conic_solution_is_the_slsqp_optimum(ch3, variant, layout):
+    """Clarabel's conic programme and SLSQP give the same contact forces for every static
+    variant; the conic one is in equilibrium, inside the cones, and its energy is not
+    above SLSQP's (both solve the same convex programme). Where SLSQP from its cold start
+    stalls (twelve contacts, clamp-loads: "Inequality constraints incompatible"), SLSQP
+    started at the conic solution must stay there."""
+    config = ch3 if layout == 'ch3' else _twelve_contacts(ch3)
+    s, law, mask, clamps, weight = _static_inputs(config)
+    args = (s, law, mask, clamps, weight, config.friction_static)
+    try:
+        sol = solve_static(*args, yield_limit=False, variant=variant)
+    except StaticModelError as exc:           # infeasible: SLSQP fails the same way
+        with pytest.raises(StaticModelError) as ref_exc:
+            solve_static(*args, yield_limit=False, variant=variant, method='slsqp')
+        assert str(ref_exc.value) == str(exc) and 'cannot hold' in str(exc)
+        return
+    try:
+        ref = solve_static(*args, yield_limit=False, variant=variant, method='slsqp')
+    except StaticModelError:
+        assert (layout, variant) == ('twelve', 'clamp-loads')
+        ref = solve_static(*args, yield_limit=False, variant=variant, method='slsqp',
+                           x0=sol.forces)
+    assert sol.method == 'conic' and ref.method == 'slsqp'
+    assert sol.relative_residual <= 1e-9
+    assert np.all(sol.friction_utilisation <= 1 + 1e-6)
+    assert np.all(sol.normal_force >= 0)
+    # SLSQP accepts cone violations up to 1e-6 of the load, which can lower its energy.
+    assert sol.complementary_energy <= ref.complementary_energy * (1 + 1e-6)
+    assert sol.complementary_energy >= ref.complementary_energy * (1 - 1e-7)
+    assert_allclose(sol.forces, ref.forces, atol=1e-4 * sol.applied_load)
+    assert_allclose(complementary_energy(sol.forces, law), sol.complementary_energy,
+                    rtol=1e-12)
+
+
+def test_static_solution_that_is_not_finite_is_an_error(ch3):
+    """A workpiece of absurd mass (density 1e300 kg/m^3): the solver's numbers overflow;
+    that is an error with its reason, never a solution with an inf/NaN residual."""
+    s, law, mask, clamps, weight = _static_inputs(ch3)
+    for scale in (1e296, np.inf):
+        for method in ('conic', 'slsqp'):
+            with pytest.raises(StaticModelError, match='finite|range'):
+                solve_static(s, law, mask, clamps, weight * scale, ch3.friction_static,
+                             yield_limit=False, method=method)

@@ -4,8 +4,11 @@ Minimise the total complementary energy of contacts (Hertz normal, Mindlin tange
 fixture elements (linear springs) subject to equilibrium with gravity and the clamp
 forces, the friction cone, unilateral contact and the yield limit. The problem is convex
 (P^(5/3) and Q^2 / P^(1/3) are convex for P > 0, the cone is second-order), so it has
-one optimum; it is solved by scipy's SLSQP in kN and mJ with analytic gradients, and every
-solution is checked against the equilibrium residual and the constraints.
+one optimum. It is solved as a conic programme by Clarabel (interior point: power cones
+for P^(5/3) and P^(1/3), second-order cones for the tangential energy and the friction
+cone; :func:`_solve_conic`), with scipy's SLSQP in kN and mJ with analytic gradients as
+the fallback and reference (``method='slsqp'``). Every solution is checked against the
+equilibrium residual and the constraints; a non-finite one is an error.
 
 Force vector layout: contact i owns entries 3i, 3i+1, 3i+2 = (Q_xi, Q_yi, P_i) in its
 contact frame (x_i, y_i, z_i = inward normal), the forces the elements apply to the
@@ -34,8 +37,9 @@ from __future__ import annotations
 
 import dataclasses
 
+import clarabel
 import numpy as np
-from scipy import optimize
+from scipy import optimize, sparse
 
 from fixture_nodes.model.config import STATIC_VARIANTS as _VARIANTS
 from fixture_nodes.model.mechanics.contact import ContactLaw
@@ -44,6 +48,8 @@ FORCE_SCALE = 1.0e3      # N per solver unit (kN)
 ENERGY_SCALE = 1.0e3     # solver units per J (mJ)
 RESIDUAL_TOLERANCE = 1.0e-6   # equilibrium residual / applied load
 STATIC_VARIANTS = _VARIANTS   # readings of (3.19), the config's model.static
+METHODS = ('conic', 'slsqp')  # how solve_static solves (3.19)
+GAP_TOLERANCE = 1.0e-7        # conic: primal-dual objective gap / objective (optimality)
 # Smoothing of |Q| in the cone constraint [kN]; keeps its gradient finite at Q = 0.
 _CONE_EPS = 1.0e-9
 
@@ -68,6 +74,7 @@ class StaticSolution:
     friction_utilisation: np.ndarray  # (n,) |Q_i| / (mu P_i), <= 1
     yield_utilisation: np.ndarray     # (n,) P_i / (S_y pi a_i^2) (eq. 3.18), <= 1 if enforced
     variant: str = 'optimum'          # which reading of (3.19): STATIC_VARIANTS
+    method: str = 'slsqp'             # the solver that produced it: 'conic' or 'slsqp'
 
     @property
     def forces(self) -> np.ndarray:
@@ -116,7 +123,8 @@ def _energy_and_gradient(x: np.ndarray, law: ContactLaw, coef=None):
 def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndarray,
                  clamp_forces: np.ndarray, weight: np.ndarray, friction: float | np.ndarray,
                  names: list[str] | None = None, x0: np.ndarray | None = None,
-                 yield_limit: bool = True, variant: str = 'optimum') -> StaticSolution:
+                 yield_limit: bool = True, variant: str = 'optimum',
+                 method: str = 'conic') -> StaticSolution:
     """Solve the static model (eq. 3.19).
 
     ``configuration`` is [S] (6 x 3n) about the CG, ``clamp_mask`` (n,) marks the clamps
@@ -126,11 +134,14 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     StaticModelError with the reason when no valid solution exists. ``yield_limit``
     False drops constraint (3.18); the solution still reports each contact's yield
     utilisation P / (S_y pi a^2). ``variant`` is one of :data:`STATIC_VARIANTS` (module
-    docstring): which tangential forces are fixed to zero.
+    docstring): which tangential forces are fixed to zero. ``method`` ``'conic'``
+    (Clarabel; SLSQP when it fails) or ``'slsqp'`` (SLSQP only, warm-started from ``x0``).
     """
     if variant not in STATIC_VARIANTS:
         raise ValueError(f'static variant must be one of {", ".join(STATIC_VARIANTS)}, '
                          f'got {variant!r}')
+    if method not in METHODS:
+        raise ValueError(f'static method must be one of {", ".join(METHODS)}, got {method!r}')
     n = configuration.shape[1] // 3
     names = names or [f'contact {i + 1}' for i in range(n)]
     mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,))
@@ -141,6 +152,9 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
                                f'{clamp_forces.shape[0]}')
     if not np.all(np.isfinite(clamp_forces)) or np.any(clamp_forces < 0):
         raise StaticModelError(f'clamp forces must be finite and >= 0 N, got {clamp_forces}')
+    weight = np.asarray(weight, dtype=float)
+    if not np.all(np.isfinite(weight)) or not np.all(np.isfinite(configuration)):
+        raise StaticModelError(f'the weight {weight} N and [S] must be finite')
     clamp_idx = np.flatnonzero(clamp_mask)
     yield_force = law.yield_force
     if not yield_limit:
@@ -226,8 +240,7 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
             f = forces.reshape(-1, 3)
             q_norm = np.hypot(f[:, 0], f[:, 1])
             cone_violation = q_norm - mu * f[:, 2]
-            ok = (residual <= RESIDUAL_TOLERANCE * max(applied, 1.0)
-                  and np.all(f[:, 2] >= -tol) and np.all(cone_violation <= tol))
+            ok = _acceptable(residual, f, cone_violation, applied, tol)
             # SLSQP sometimes stops in equilibrium with a contact a hair outside its
             # friction cone (contacts sit on the cone here); one restart from that point
             # finishes it.
@@ -237,6 +250,20 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
             start = result.x
         return ok, result, residual, f, q_norm
 
+    if not np.isfinite(applied) or not np.all(np.isfinite(b)):
+        raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range the '
+                               f'static model can represent')
+    if method == 'conic':
+        conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
+        if conic is not None:
+            forces = unpack(conic[0]).copy() * s
+            residual = float(np.linalg.norm(configuration @ forces + wrench))
+            f = forces.reshape(-1, 3)
+            q_norm = np.hypot(f[:, 0], f[:, 1])
+            if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
+                energy = _energy_and_gradient(unpack(conic[0]), law, coef)[0]
+                return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
+                                 yield_force, variant, 'conic')
     ok, result, residual, f, q_norm = attempt(z0)
     if not ok:
         # From a least-squares start SLSQP can stall on an infeasible linearisation
@@ -246,10 +273,30 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
                                    law.yield_force)
         if feasible is not None:
             ok, result, residual, f, q_norm = attempt(feasible)
+    if not ok and not (np.isfinite(residual) and np.all(np.isfinite(f))):
+        raise StaticModelError(
+            f'the static solution is not finite (residual {residual:.3g} N for an applied '
+            f'load of {applied:.3g} N): the loads are outside the range the solver can '
+            f'represent; check the workpiece mass (density) and the clamp forces')
     if not ok:
         raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
                                          law, names, result, residual, applied,
                                          no_friction, variant))
+    return _solution(f, q_norm, residual, applied, float(result.fun), int(result.nit), law,
+                     mu, yield_force, variant, 'slsqp')
+
+
+def _acceptable(residual: float, f: np.ndarray, cone_violation: np.ndarray, applied: float,
+                tol: float) -> bool:
+    """Equilibrium, compression and the friction cone hold, and every number is finite."""
+    return bool(np.isfinite(residual) and np.all(np.isfinite(f))
+                and residual <= RESIDUAL_TOLERANCE * max(applied, 1.0)
+                and np.all(f[:, 2] >= -tol) and np.all(cone_violation <= tol))
+
+
+def _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force, variant,
+              method) -> StaticSolution:
+    """The StaticSolution of checked forces ``f`` (n, 3) [N]; ``energy`` in mJ."""
     p = np.maximum(f[:, 2], 0.0)
     a = np.cbrt(0.75 * p * law.radius / law.modulus)
     with np.errstate(divide='ignore', invalid='ignore'):
@@ -261,9 +308,118 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         normal_force=p, tangential_force=f[:, :2].copy(), contact_deformation=contact_def,
         element_deformation=f / law.element, residual=residual,
         relative_residual=residual / max(applied, 1.0), applied_load=applied,
-        complementary_energy=float(result.fun) / ENERGY_SCALE, iterations=int(result.nit),
+        complementary_energy=energy / ENERGY_SCALE, iterations=iterations,
         friction_utilisation=utilisation,
-        yield_utilisation=np.cbrt(p / yield_force), variant=variant)
+        yield_utilisation=np.cbrt(p / yield_force), variant=variant, method=method)
+
+
+def _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction):
+    """The static model (3.19) as a conic programme solved by Clarabel (interior point).
+
+    Per contact, in solver units (kN, mJ): t >= P^(5/3) and w <= P^(1/3) (power cones),
+    u w >= |Q|^2 (a rotated second-order cone), so that the energy is N t + T u + the
+    springs' quadratic terms; the friction cone |Q| <= mu P is second-order; P >= 0 and
+    P <= P_y are linear; equilibrium is the zero cone. Returns (free components [kN],
+    iterations) or None when Clarabel did not solve it to a certified optimum.
+    """
+    n = configuration.shape[1] // 3
+    normal, tangential, spring = coef
+    col = np.full(3 * n, -1)
+    col[free] = np.arange(free.size)
+    nv = free.size
+    quad = 2.0 * spring.ravel()[free]             # (1/2) z' P z = spring f^2
+    linear: list[tuple[int, float]] = []
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    rhs: list[float] = []
+    cones: list = []
+
+    def row(entries, value=0.0):
+        r = len(rhs)
+        for c, v in entries:
+            rows.append(r)
+            cols.append(c)
+            vals.append(v)
+        rhs.append(value)
+
+    # Equilibrium: a_free z + b = 0  ->  s = -b - a_free z = 0.
+    a_free = configuration[:, free]
+    for i in range(6):
+        row([(j, a_free[i, j]) for j in range(nv) if a_free[i, j] != 0.0], -b[i])
+    cones.append(clarabel.ZeroConeT(6))
+    bounds = 0
+    for i in range(n):
+        p = col[3 * i + 2]
+        if p >= 0:
+            row([(p, -1.0)])                                       # P >= 0
+            bounds += 1
+            limit = law.yield_force[i] / FORCE_SCALE
+            if np.isfinite(limit):
+                row([(p, 1.0)], limit)                               # P <= P_y
+                bounds += 1
+    cones.append(clarabel.NonnegativeConeT(bounds))
+    extra = nv
+
+    def new_var(cost):
+        nonlocal extra
+        linear.append((extra, cost))
+        extra += 1
+        return extra - 1
+
+    for i in range(n):
+        p, qx, qy = col[3 * i + 2], col[3 * i], col[3 * i + 1]
+        if p >= 0:
+            t = new_var(normal[i])
+            row([(t, -1.0)])
+            row([], 1.0)
+            row([(p, -1.0)])
+            cones.append(clarabel.PowerConeT(0.6))               # t^(3/5) >= |P|
+        if no_friction[i] or qx < 0:
+            continue
+        if p >= 0:
+            u = new_var(tangential[i])
+            w = new_var(0.0)
+            row([(p, -1.0)])
+            row([], 1.0)
+            row([(w, -1.0)])
+            cones.append(clarabel.PowerConeT(1.0 / 3.0))         # P^(1/3) >= |w|
+            row([(u, -1.0), (w, -1.0)])
+            row([(qx, -2.0)])
+            row([(qy, -2.0)])
+            row([(u, -1.0), (w, 1.0)])
+            cones.append(clarabel.SecondOrderConeT(4))           # u w >= |Q|^2
+            row([(p, -mu[i])])
+        else:                                # P fixed: the tangential energy is quadratic
+            p_fixed = x_full[3 * i + 2]
+            quad[qx] += 2.0 * tangential[i] / np.cbrt(p_fixed)
+            quad[qy] += 2.0 * tangential[i] / np.cbrt(p_fixed)
+            row([], mu[i] * p_fixed)
+        row([(qx, -1.0)])
+        row([(qy, -1.0)])
+        cones.append(clarabel.SecondOrderConeT(3))               # |Q| <= mu P
+    size = extra
+    p_mat = sparse.csc_matrix((np.concatenate((quad, np.zeros(size - nv))),
+                               (np.arange(size), np.arange(size))), shape=(size, size))
+    q_vec = np.zeros(size)
+    for j, c in linear:
+        q_vec[j] = c
+    a_mat = sparse.csc_matrix((vals, (rows, cols)), shape=(len(rhs), size))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
+    try:
+        solver = clarabel.DefaultSolver(p_mat, q_vec, a_mat, np.array(rhs), cones, settings)
+        solution = solver.solve()
+    except (ValueError, RuntimeError):    # data it cannot take: SLSQP gets the problem
+        return None
+    # The duality gap is the certificate of optimality (with the constant energy of the
+    # fixed components left out of both objectives).
+    gap = abs(solution.obj_val - solution.obj_val_dual)
+    if (solution.status != clarabel.SolverStatus.Solved or not np.isfinite(gap)
+            or gap > GAP_TOLERANCE * max(abs(solution.obj_val), 1e-9)):
+        return None
+    return np.asarray(solution.x[:nv]), int(solution.iterations)
 
 
 def _feasible_start(configuration, wrench, x_fixed, free, mu, no_friction, yield_force,
