@@ -227,7 +227,8 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         if k % 3 == 2:
             z0[j] = min(max(z0[j], 1e-3), bounds[j][1])
 
-    applied = float(np.linalg.norm(weight) + clamp_forces.sum())
+    with np.errstate(over='ignore'):     # an absurd weight overflows: the check below says so
+        applied = float(np.linalg.norm(weight) + clamp_forces.sum())
     tol = 1e-6 * max(applied, 1.0)
 
     def attempt(start):
