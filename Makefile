@@ -21,6 +21,7 @@ test: setup
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py
+	@$(ENV) python bench/bench_statics.py
 	@$(ENV) python bench/bench_geometry.py
 	@$(ENV) python bench/bench_replay.py
 	@$(ENV) python bench/bench_clamps.py

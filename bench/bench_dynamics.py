@@ -13,7 +13,7 @@ nothing (speed targets are not tests).
    carried between batches, both criteria per contact in numpy); the claim is the ratio.
    A second, slow baseline: the batches integrated one by one with solve_ivp (RK45,
    tolerances tightened until it matches the streaming result to 1e-6 relative).
-2. Static model (eq. 3.19) solve time for 8 and 12 contacts, cold and warm-started.
+(The static model's solve time: bench_statics.py.)
 """
 
 import argparse
@@ -32,7 +32,6 @@ from scipy import integrate, signal  # noqa: E402
 from fixture_nodes.model.config import load_config, parse_config  # noqa: E402
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition  # noqa: E402
 from fixture_nodes.model.mechanics.dynamics import StreamingIntegrator  # noqa: E402
-from fixture_nodes.model.mechanics.statics import solve_static  # noqa: E402
 from fixture_nodes.model.mechanics.system import FixtureModel  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -197,34 +196,6 @@ def main() -> None:
           f'{err:.1e}): {naive:10.3e} samples/s')
     print(f'  ratio streaming / naive at batch 200: {rates[200] / naive:,.0f} x '
           f'(target >= 100 x); at batch 1000: {rates[1000] / naive:,.0f} x')
-
-    print('static model (eq. 3.19) solve time (solve_static alone; model = FixtureModel with '
-          '[K] and modes)')
-    twelve = twelve_contact_config(config)
-    for label, cfg in (('8 contacts (Ch. 3)', config), ('12 contacts', twelve)):
-        base = FixtureModel(cfg)
-        args_ = (base.configuration, base.law, base.clamp_mask, base.clamp_forces,
-                 base.mass_state.mass * cfg.gravity, base.friction)
-        kw = dict(yield_limit=base.yield_limit)
-        reps = 50
-        cold = _best(functools.partial(solve_static, *args_, **kw), reps)
-        moved = (base.configuration, base.law, base.clamp_mask, base.clamp_forces * 1.02,
-                 *args_[4:])
-        warm = _best(functools.partial(solve_static, *moved, x0=base.static.forces, **kw), reps)
-        whole = _best(functools.partial(FixtureModel, cfg), 10)
-        print(f'  {label:<20} cold {cold * 1e3:6.2f} ms ({base.static.iterations} SLSQP '
-              f'iterations), warm start after a 2 % clamp change {warm * 1e3:6.2f} ms, '
-              f'whole model {whole * 1e3:6.2f} ms (target <= 5 ms)')
-
-
-def _best(fn, reps: int) -> float:
-    """Median of ``reps`` timings [s] (the machine is shared: the median is steadier)."""
-    times = []
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
 
 
 def twelve_contact_config(config):
