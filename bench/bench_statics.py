@@ -89,6 +89,10 @@ def clamp_pass_times() -> None:
     print('clamp planning, one pass, ray method [s]: conic statics | SLSQP statics | ratio '
           '(target 0.2 s)')
     original = statics.solve_static
+    # Warm-up: the first pass in a process loads numba's cached kernels and Clarabel.
+    warm = ClampProblem(ch3, cases[0][2], np.array([e.force_range[0] for e in ch3.clamps]),
+                        np.array([e.force_range[1] for e in ch3.clamps]), damping_ratio=0.04)
+    optimize_clamps(warm, 'ray')
     for label, config, load in cases:
         lo = np.array([e.force_range[0] for e in config.clamps])
         hi = np.array([e.force_range[1] for e in config.clamps])
