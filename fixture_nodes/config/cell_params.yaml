@@ -102,6 +102,10 @@
     # QoS of /cell/accelerometer/accel_batch: reliable (keep all: replays, lossless) or
     # best_effort (sensor data: live drivers)
     accel_qos: "reliable"
+    # [s] shortest plausible sample period of an accelerometer batch
+    min_sample_period: 1.0e-06
+    # [s] longest plausible sample period of an accelerometer batch
+    max_sample_period: 0.1
 
 /**/view_node:
   ros__parameters:

@@ -15,6 +15,7 @@ import numpy as np
 
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
+from fixture_nodes.model.stream import inputs
 from fixture_nodes.ros import (
     CellNode,
     ERROR,
@@ -23,7 +24,6 @@ from fixture_nodes.ros import (
     OK,
     ParameterSchema,
     seconds_to_stamp,
-    stamp_to_seconds,
     STREAM,
     WARN,
 )
@@ -48,10 +48,12 @@ class AccelMonitorNode(CellNode):
         self.pub = self.create_publisher(AccelComparison, 'cell/accelerometer/comparison',
                                          STREAM)
         self.create_subscription(AccelBatch, 'cell/accelerometer/accel_batch',
-                                 lambda m: self.on_batch(m, self.comparator.add_measured),
+                                 lambda m: self.on_batch(m, self.comparator.add_measured,
+                                                         'cell/accelerometer/accel_batch'),
                                  input_qos(self.accel_qos))
         self.create_subscription(AccelBatch, 'cell/accelerometer/predicted_batch',
-                                 lambda m: self.on_batch(m, self.comparator.add_predicted),
+                                 lambda m: self.on_batch(m, self.comparator.add_predicted,
+                                                         'cell/accelerometer/predicted_batch'),
                                  LOSSLESS)
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
@@ -60,19 +62,16 @@ class AccelMonitorNode(CellNode):
         if 'window' in names and self.frame is not None:
             self.comparator.window = self.window
 
-    def on_batch(self, msg: AccelBatch, add) -> None:
-        if msg.header.frame_id != self.frame:
-            self.diagnostics.set(WARN, f'accelerometer batch in frame {msg.header.frame_id!r} '
-                                 f'ignored (config: {self.frame!r})')
-            return
-        n = len(msg.accel_x)
+    def on_batch(self, msg: AccelBatch, add, topic: str) -> None:
+        """A batch checked completely (:func:`inputs.accel_batch`): a WARN naming the
+        topic, the field and the reason when it cannot be used."""
         try:
-            if len(msg.accel_y) != n or len(msg.accel_z) != n:
-                raise ValueError('accel_x, accel_y and accel_z differ in length')
-            a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
-            result = add(stamp_to_seconds(msg.header.stamp), float(msg.sample_period), a)
-        except ValueError as exc:
-            self.diagnostics.set(WARN, f'accelerometer batch ignored: {exc}')
+            batch = inputs.accel_batch(msg, self.frame, (self.min_sample_period,
+                                                         self.max_sample_period))
+            result = add(inputs.ns_to_seconds(batch.stamp), batch.period, batch.values)
+        except ValueError as exc:       # InputError is one
+            self.diagnostics.set(WARN, f'{self.resolve_topic_name(topic)}: batch ignored: '
+                                 f'{exc}')
             return
         if result is not None:
             self._publish(result)

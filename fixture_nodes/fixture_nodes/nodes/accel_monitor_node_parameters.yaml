@@ -19,3 +19,17 @@ accel_monitor_node:
     read_only: true
     validation:
       one_of<>: [["reliable", "best_effort"]]
+  min_sample_period:
+    type: double
+    default_value: 1.0e-6
+    description: "[s] shortest plausible sample period of an accelerometer batch"
+    read_only: true
+    validation:
+      bounds<>: [1.0e-9, 1.0]
+  max_sample_period:
+    type: double
+    default_value: 0.1
+    description: "[s] longest plausible sample period of an accelerometer batch"
+    read_only: true
+    validation:
+      bounds<>: [1.0e-9, 10.0]

@@ -19,8 +19,11 @@ Every output is a function of the inputs' stamps, never of their arrival order:
   ``engagement_offset``), turned with the direction of travel. No ``operation`` section is
   needed; what is missing is said in a notice, never silently replaced.
 - A batch whose stamp jumps backwards, or forwards by more than ``resync_jump`` [s],
-  starts a new stream segment from rest (a clock jump); a gap up to ``max_gap`` [s] is
-  bridged, a longer one restarts the prediction from rest.
+  starts a new stream segment from rest (a clock jump; the batches received before it are
+  finished first); a gap up to ``max_gap`` [s] is bridged, a longer one restarts the
+  prediction from rest. A batch a little behind the processed samples (less than
+  ``resync_jump``) is rejected as out of order, once: a second one that continues it is a
+  stream restarted in the past, and starts a new segment.
 """
 
 from __future__ import annotations
@@ -128,6 +131,10 @@ class DynamicsStream:
         self._data_now = NEVER          # [ns] latest wrench sample received
         self._processed = NEVER         # [ns] last sample processed
         self._next: int | None = None   # [ns] expected stamp of the next sample
+        self._behind: int | None = None  # [ns] where a batch rejected as late would go on
+        # State values received since the last wrench batch: at a clock jump they belong to
+        # the new time base (a source publishes its state before the batches it applies to).
+        self._since_wrench: list[tuple[Timeline, int, Any]] = []
         self._applied = _Applied(forces0, None)
         self._models: dict = {}
         self._integrators: dict[float, dynamics.StreamingIntegrator] = {}
@@ -153,13 +160,22 @@ class DynamicsStream:
                 self._restart(samples.stamp, f'wrench stream stamp jumped by '
                               f'{jump * 1e-9:+.3f} s (more than the resync limit '
                               f'{self.resync * 1e-9:g} s): a new stream segment from rest')
+            elif samples.stamp < self._processed and self._behind is not None and abs(
+                    samples.stamp - self._behind) <= GAP_TOLERANCE * samples.period_ns:
+                behind = (self._processed - samples.stamp) * 1e-9
+                self._restart(samples.stamp, f'wrench stream went on {behind:.3f} s '
+                              f'in the past (a second batch behind the processed samples, '
+                              f'continuing the first): a new stream segment from rest')
             elif samples.stamp < self._processed:
+                self._behind = samples.next
                 self.rejected += 1
                 self.rejected_samples += len(samples)
                 self._notice(WARN, 'wrench_rejected', f'wrench batch stamped '
                              f'{samples.stamp * 1e-9:.6f} s arrived after samples up to '
                              f'{self._processed * 1e-9:.6f} s were processed: rejected')
                 return
+        self._behind = None
+        self._since_wrench = []
         heapq.heappush(self._pending, (samples.stamp, self._seq, samples))
         self._seq += 1
         self._data_now = max(self._data_now, samples.end)
@@ -176,15 +192,17 @@ class DynamicsStream:
             self.add_wrench(Samples(held[0], (stamp - held[0]) * 1e-9, held[1][None, :], True))
 
     def add_position(self, stamp: int, tip: np.ndarray) -> None:
-        self.positions.add(self._check_late('tool_position', stamp),
-                           np.asarray(tip, dtype=float))
+        self._add_state(self.positions, 'tool_position', stamp, np.asarray(tip, dtype=float))
 
     def add_clamps(self, stamp: int, forces: np.ndarray) -> None:
-        self.clamps.add(self._check_late('clamp_state', stamp),
-                        np.asarray(forces, dtype=float))
+        self._add_state(self.clamps, 'clamp_state', stamp, np.asarray(forces, dtype=float))
 
     def add_mass(self, stamp: int, mass: MassInput) -> None:
-        self.mass.add(self._check_late('mass_properties', stamp), mass)
+        self._add_state(self.mass, 'mass_properties', stamp, mass)
+
+    def _add_state(self, line: Timeline, name: str, stamp: int, value: Any) -> None:
+        self._since_wrench.append((line, stamp, value))
+        line.add(self._check_late(name, stamp), value)
 
     def compliance_changed(self) -> None:
         """The workpiece stiffness function gives new values (MRE5 levels of a new path):
@@ -522,9 +540,12 @@ class DynamicsStream:
         """A clock jump: finish the old segment, then start from rest in the new one."""
         self._notice(WARN, 'clock_jump', reason)
         while self._pending:            # what was received before the jump goes out first
-            self._process(heapq.heappop(self._pending)[2], self._carry)
+            self._process([heapq.heappop(self._pending)[2]], self._carry)
         for line in (self.positions, self.clamps, self.mass):
             line.restart()
+        for line, t, value in self._since_wrench:      # the new time base's states
+            line.add(t, value)
+        self._since_wrench = []
         for integ in self._integrators.values():
             integ.reset()
         self._processed = NEVER

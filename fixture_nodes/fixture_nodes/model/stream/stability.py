@@ -137,6 +137,7 @@ class StabilityStream:
         self._data_now = NEVER
         self._next: int | None = None
         self._current: _Window | None = None
+        self._since_motion: list[tuple[int, object]] = []
 
     @property
     def idle(self) -> bool:
@@ -149,16 +150,26 @@ class StabilityStream:
         self._criteria.clear()
 
     def add_state(self, stamp: int, state: object) -> None:
+        self._since_motion.append((stamp, state))
         self.states.add(stamp, state)
 
     def add_motion(self, samples: Samples, state_stamp: int | None = None) -> None:
-        if self._data_now != NEVER and abs(samples.stamp - self._data_now) > self.resync:
+        """A motion batch; one that starts before the end of the previous one, or more
+        than ``resync_jump`` after it, starts a new segment (the dynamics stream outputs
+        contiguous batches within a segment)."""
+        jump = samples.stamp - self._data_now
+        if self._data_now != NEVER and (jump > self.resync or jump <= 0):
             self._notice(WARN, 'clock_jump', f'motion stream stamp jumped by '
-                         f'{(samples.stamp - self._data_now) * 1e-9:+.3f} s: new segment')
+                         f'{jump * 1e-9:+.3f} s: new segment')
             self._carry += self.poll(flush=True)
             self.states.restart()
+            # The states received since the last batch are the new segment's (the dynamics
+            # stream outputs a segment's state before its motion).
+            for stamp, state in self._since_motion:
+                self.states.add(stamp, state)
             self._next = None
             self._data_now = NEVER
+        self._since_motion = []
         heapq.heappush(self._pending, (samples.stamp, self._seq, samples, state_stamp))
         self._seq += 1
         self._data_now = max(self._data_now, samples.end)
