@@ -8,8 +8,6 @@ from __future__ import annotations
 import argparse
 import math
 import pathlib
-import signal
-import subprocess
 import sys
 
 from fixture_nodes.cli.command import Command
@@ -201,23 +199,14 @@ def run(args: argparse.Namespace) -> int:
         return 1
     params = str(args.params_file or default_params())
     if args.separate_processes:
-        procs = [subprocess.Popen([sys.executable, '-m', NODES[n][0], '--ros-args',
+        from fixture_nodes.cell.supervisor import run_supervised
+        return run_supervised({n: [sys.executable, '-m', NODES[n][0], '--ros-args',
                                    '--params-file', params,
                                    '-p', f'fixture_config:={pathlib.Path(args.config).resolve()}',
                                    '-p', f'use_sim_time:={str(args.use_sim_time).lower()}',
                                    *(['-r', f'__ns:={args.namespace}'] if args.namespace
-                                     else [])])
-                 for n in nodes]
-        print(f'started {", ".join(nodes)} as processes {[p.pid for p in procs]}; Ctrl-C stops')
-        try:
-            for p in procs:
-                p.wait()
-        except KeyboardInterrupt:
-            for p in procs:
-                p.send_signal(signal.SIGINT)
-            for p in procs:
-                p.wait(timeout=10)
-        return 0
+                                     else [])]
+                               for n in nodes})
     cell = Cell(args.config, nodes, args.use_sim_time, params, namespace=args.namespace)
     print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process; Ctrl-C stops')
     try:
