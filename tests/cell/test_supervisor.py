@@ -49,8 +49,8 @@ def test_a_child_that_exits_is_reported_and_restarted_with_back_off():
         for round_ in range(4):
             pid = sup.pids[0]
             os.kill(pid, signal.SIGKILL)
-            assert _wait(lambda: (sup.check() or True) and sup.children[0].restarts
-                         == round_ + 1, 10)
+            assert _wait(lambda n=round_ + 1: (sup.check() or True)
+                         and sup.children[0].restarts == n, 10)
             assert sup.pids[0] != pid
         errors = [t for level, t in reports if level == 2]
         assert len(errors) == 4 and 'exited with signal SIGKILL' in errors[0], reports

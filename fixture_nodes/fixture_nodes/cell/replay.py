@@ -20,6 +20,7 @@ import time
 import numpy as np
 import rclpy
 from rclpy.context import Context
+from rclpy.signals import SignalHandlerOptions
 from rosbags.rosbag2 import Reader
 
 from fixture_nodes.analysis.replay_check import (
@@ -68,19 +69,33 @@ class BagInputs:
 
 
 def bag_inputs(bag: pathlib.Path) -> BagInputs:
-    """Read the wrench and accelerometer topics of ``bag`` (rosbags; BagError-like
-    ReplayError naming the file when it cannot be read)."""
+    """Read the wrench and accelerometer topics of ``bag``; a bag that cannot be read
+    whole is a ReplayError in one line naming the file, what was wrong and how far it is
+    readable (a damaged bag is not replayed: its verdict would be about a part)."""
+    from fixture_nodes.bag.player import BagError, DamagedMcap, open_bag
     store = fixture_typestore()
     samples = batches = 0
     first = last = None
     measured = {}
     try:
-        with Reader(bag) as reader:
-            topics = frozenset(c.topic for c in reader.connections)
-            conns = [c for c in reader.connections if c.topic in (WRENCH, ACCEL)]
-            if not conns:
-                return BagInputs(0, 0, 0.0, None, topics, {})
-            for conn, _, raw in reader.messages(connections=conns):
+        reader = open_bag(bag)
+    except BagError as exc:
+        raise ReplayError(f'{str(exc).rstrip(".")}; no message readable: not replayed') \
+            from None
+    if isinstance(reader, DamagedMcap):
+        span = ((reader.end_time or 0) - (reader.start_time or 0)) * 1e-9
+        raise ReplayError(f'{reader.damage.split("; playing")[0]}; readable: the '
+                          f'{reader.count} messages before the damage, up to bag time '
+                          f'{span:.3f} s; not replayed')
+    count, start, at, topic = 0, None, None, None
+    try:
+        topics = frozenset(c.topic for c in reader.connections)
+        conns = [c for c in reader.connections if c.topic in (WRENCH, ACCEL)]
+        # Every message is read (and these decoded): damage anywhere is found here.
+        for conn, t_ns, raw in reader.messages():
+            at, topic = t_ns, conn.topic
+            start = t_ns if start is None else min(start, t_ns)
+            if conn in conns:
                 msg = store.deserialize_cdr(raw, conn.msgtype)
                 t0 = stamp_ns(msg.header.stamp)
                 if conn.topic == WRENCH:
@@ -94,8 +109,16 @@ def bag_inputs(bag: pathlib.Path) -> BagInputs:
                     a = np.column_stack((msg.accel_x, msg.accel_y, msg.accel_z))
                     for j, row in enumerate(a):
                         measured[int(round((t0 + j * msg.sample_period * 1e9) * 1e-3))] = row
+            count += 1
     except Exception as exc:     # noqa: BLE001 - rosbags raises many kinds; one line
-        raise ReplayError(f'{bag}: cannot read the bag: {type(exc).__name__}: {exc}') from None
+        where = '' if at is None else (f' (message {count + 1}, {topic} at bag time '
+                                       f'{(at - start) * 1e-9:.3f} s)')
+        reason = ' '.join(str(exc).split()).rstrip('.') or type(exc).__name__
+        raise ReplayError(f'{bag}: cannot read the bag{where}: {type(exc).__name__}: '
+                          f'{reason}; readable: the {count} messages before it; not '
+                          f'replayed') from None
+    finally:
+        reader.close()
     duration = 0.0 if first is None else (last - first) * 1e-9
     return BagInputs(samples, batches, duration, first, topics, measured)
 
@@ -198,8 +221,11 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
     """The replay on a private context; returns (wall time [s], rejections, rejected
     samples)."""
     context = Context()
+    # No rclpy signal handlers: Ctrl-C is the caller's KeyboardInterrupt (a clean stop),
+    # never a shutdown of some other context that leaves the replay running.
     rclpy.init(args=['--ros-args', '--params-file', str(default_params()), '--log-level',
-                     log_level], context=context, domain_id=domain)
+                     log_level], context=context, domain_id=domain,
+               signal_handler_options=SignalHandlerOptions.NO)
     cell = recorder = recorder_node = None
     try:
         cell = Cell(str(config), nodes, context=context, overrides=overrides)

@@ -8,9 +8,34 @@ from __future__ import annotations
 import argparse
 import math
 import pathlib
+import signal
 import sys
 
 from fixture_nodes.cli.command import Command
+
+
+class _CtrlC:
+    """Ctrl-C as KeyboardInterrupt, remembered: a library that swallows it (trimesh's
+    optional imports catch BaseException) cannot make a replay go on; :meth:`check`
+    raises it again at the next step."""
+
+    hit = False
+
+    def __enter__(self) -> _CtrlC:
+        self.previous = signal.signal(signal.SIGINT, self._on_signal)
+        return self
+
+    def _on_signal(self, signum, frame) -> None:
+        type(self).hit = True
+        raise KeyboardInterrupt
+
+    @classmethod
+    def check(cls) -> None:
+        if cls.hit:
+            raise KeyboardInterrupt
+
+    def __exit__(self, *exc) -> None:
+        signal.signal(signal.SIGINT, self.previous)
 
 
 def _add_replay_options(parser: argparse.ArgumentParser, mre_help: str) -> None:
@@ -50,15 +75,28 @@ def scenario_bag(name: str) -> pathlib.Path:
 
 def demo(args: argparse.Namespace) -> int:
     """The scenario through the monitoring nodes and the clamp planner: report, plots, the
-    3D view, and which file to open with what."""
-    from fixture_nodes.analysis.replay_check import check
+    3D view, and which file to open with what. The output directory is held for the run
+    (a second demo on it is refused in one line); Ctrl-C stops cleanly (exit 130)."""
+    from fixture_nodes.cell.outputs import OutputLock
+    try:
+        lock = OutputLock(args.out)
+    except (OSError, RuntimeError) as exc:
+        print(f'fixture-cell demo: error: {exc}', file=sys.stderr)
+        return 2
+    try:
+        with _CtrlC():
+            return _demo(args)
+    except KeyboardInterrupt:
+        print('fixture-cell demo: interrupted', file=sys.stderr)
+        return 130
+    finally:
+        lock.release()
+
+
+def _demo(args: argparse.Namespace) -> int:
     from fixture_nodes.analysis.report import format_report
-    from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
-    from fixture_nodes.cell.replay import read_setpoints, replay
+    from fixture_nodes.cell.replay import replay
     from fixture_nodes.cell.suite import MONITORING
-    from fixture_nodes.layouts import foxglove_layout_text
-    from fixture_nodes.plotting import replay_plots, view_3d
-    from fixture_nodes.resources import layout
     try:
         bag = pathlib.Path(args.bag) if args.bag else scenario_bag(args.scenario)
         out = pathlib.Path(args.out)
@@ -69,7 +107,23 @@ def demo(args: argparse.Namespace) -> int:
     except (OSError, ValueError, RuntimeError) as exc:
         print(f'fixture-cell demo: error: {exc}', file=sys.stderr)
         return 2
+    _CtrlC.check()
     print(format_report(result))
+    try:
+        return _demo_outputs(args, bag, out, result)
+    except OSError as exc:          # disk full, read-only: one line
+        print(f'fixture-cell demo: error: {exc}', file=sys.stderr)
+        return 2
+
+
+def _demo_outputs(args: argparse.Namespace, bag: pathlib.Path, out: pathlib.Path,
+                  result) -> int:
+    from fixture_nodes.analysis.replay_check import check
+    from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
+    from fixture_nodes.cell.replay import read_setpoints
+    from fixture_nodes.layouts import foxglove_layout_text
+    from fixture_nodes.plotting import replay_plots, view_3d
+    from fixture_nodes.resources import layout
     for when, sp in read_setpoints(out / 'outputs', result.first_stamp * 1e-9):
         forces = ', '.join(f'{n} {f:.0f} N' for n, f in zip(sp.clamp_name, sp.force,
                                                                strict=True))
@@ -127,7 +181,17 @@ def add_validate_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def validate(args: argparse.Namespace) -> int:
-    """PASS or FAIL per bag; exit 1 if one failed, 2 if one could not be replayed."""
+    """PASS or FAIL per bag; exit 1 if one failed, 2 if one could not be replayed, 130 on
+    Ctrl-C."""
+    try:
+        with _CtrlC():
+            return _validate(args)
+    except KeyboardInterrupt:
+        print('fixture-cell validate: interrupted', file=sys.stderr)
+        return 130
+
+
+def _validate(args: argparse.Namespace) -> int:
     from fixture_nodes.analysis.replay_check import check
     from fixture_nodes.analysis.report import format_report
     from fixture_nodes.bag.sidecar import find_sidecar, load_sidecar
@@ -140,6 +204,7 @@ def validate(args: argparse.Namespace) -> int:
         return 2
     failed = 0
     for bag in args.bags:
+        _CtrlC.check()
         bag = pathlib.Path(bag)
         sidecar = find_sidecar(bag)
         if sidecar is None and args.config is None:
@@ -155,6 +220,7 @@ def validate(args: argparse.Namespace) -> int:
         except (OSError, ValueError, ReplayError) as exc:
             print(f'{prog}: error: {exc}', file=sys.stderr)
             return 2
+        _CtrlC.check()
         print(format_report(result))
         truth = load_sidecar(sidecar) if sidecar else {}
         problems = check(result, truth.get('ground_truth', truth), args.tolerance)
