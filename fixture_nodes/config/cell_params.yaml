@@ -48,8 +48,8 @@
     # [s] longest gap in the wrench stream bridged by interpolation; longer: restart from
     # rest
     max_gap: 0.05
-    # [s] a stamp jump backwards, or forwards by more than this, starts a new stream
-    # segment from rest
+    # [s] a stamp jump by more than this (either way) starts a new stream segment from
+    # rest; a stream going on less than this in the past does so at its second batch
     resync_jump: 1.0
     # [N] clamp force changes up to this do not re-solve the static model
     clamp_resolution: 0.5

@@ -48,7 +48,7 @@ dynamics_node:
   resync_jump:
     type: double
     default_value: 1.0
-    description: "[s] a stamp jump backwards, or forwards by more than this, starts a new stream segment from rest"
+    description: "[s] a stamp jump by more than this (either way) starts a new stream segment from rest; a stream going on less than this in the past does so at its second batch"
     read_only: true
     validation:
       bounds<>: [1.0e-3, 1.0e+6]
