@@ -12,8 +12,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import pytest
 import rclpy
 
-from fixture_nodes.cell.supervisor import Supervisor
-
 from conftest import CONFIG_DIR
 
 CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
@@ -41,6 +39,7 @@ def _wait(predicate, timeout=60.0):
 
 
 def test_a_child_that_exits_is_reported_and_restarted_with_back_off():
+    from fixture_nodes.cell.supervisor import Supervisor
     reports = []
     sup = Supervisor({'sleeper': [sys.executable, '-c', 'import time; time.sleep(60)']},
                      report=lambda level, text: reports.append((level, text)),

@@ -13,7 +13,6 @@ import pytest
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from fixture_nodes.bag.io import fixture_typestore
-from fixture_nodes.cell.outputs import OutputBusy, OutputLock
 
 from conftest import ROOT
 
@@ -138,6 +137,7 @@ def test_ctrl_c_during_validate_stops_cleanly():
 
 
 def test_an_output_directory_is_held_by_one_run(tmp_path):
+    from fixture_nodes.cell.outputs import OutputBusy, OutputLock
     with OutputLock(tmp_path / 'out'):
         with pytest.raises(OutputBusy, match='in use by another run'):
             OutputLock(tmp_path / 'out')
@@ -146,6 +146,7 @@ def test_an_output_directory_is_held_by_one_run(tmp_path):
 
 @pytest.mark.ros
 def test_a_second_demo_on_the_same_output_is_refused_and_deletes_nothing(tmp_path):
+    from fixture_nodes.cell.outputs import OutputLock
     out = tmp_path / 'out'
     marker = out / 'outputs' / 'theirs.mcap'
     marker.parent.mkdir(parents=True)
