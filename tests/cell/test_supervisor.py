@@ -74,6 +74,7 @@ def test_run_separate_processes_supervises_and_stops_its_children(ros_context, s
                              lambda m: statuses.extend(m.status), 100)
     executor = rclpy.executors.SingleThreadedExecutor(context=ros_context)
     executor.add_node(node)
+    pids, children = [], []
     try:
         line = proc.stdout.readline()
         pids = [int(p) for p in re.findall(r'\d+', line.split('processes', 1)[1])]
@@ -97,4 +98,7 @@ def test_run_separate_processes_supervises_and_stops_its_children(ros_context, s
     finally:
         if proc.poll() is None:
             proc.kill()
+        for pid in set(pids + children):     # never leave a node running (old runners did)
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
         node.destroy_node()

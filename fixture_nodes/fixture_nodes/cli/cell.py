@@ -22,6 +22,7 @@ class _CtrlC:
     hit = False
 
     def __enter__(self) -> _CtrlC:
+        type(self).hit = False
         self.previous = signal.signal(signal.SIGINT, self._on_signal)
         return self
 
