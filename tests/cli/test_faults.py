@@ -92,7 +92,9 @@ def test_a_damaged_bag_is_one_line_naming_the_file(tmp_path, kind):
         run.stderr
     assert 'readable' in lines[0] and 'not replayed' in lines[0], lines[0]   # how far
     if kind == 'flipped':                       # where reading stopped
-        assert 'messages before it' in lines[0] and 'at bag time' in lines[0], lines[0]
+        assert 'messages before it' in lines[0], lines[0]
+        if 'the 0 messages' not in lines[0]:    # a flip in a record header stops at once
+            assert 'at bag time' in lines[0], lines[0]
 
 
 @pytest.mark.ros
