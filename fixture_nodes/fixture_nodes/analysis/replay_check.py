@@ -68,22 +68,40 @@ class ReplayOutputs:
     def windows(self) -> int:
         return len(self.window_end)
 
+    def sample_stamps(self) -> np.ndarray:
+        """(N,) int64 [ns] of every motion sample, in order (the batches' own grids)."""
+        parts = [stamp + np.round(np.arange(len(q)) * period * 1e9).astype(np.int64)
+                 for stamp, period, q in zip(self.motion_stamp, self.motion_period,
+                                             self.motion, strict=True)]
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+
     def differences(self, other: ReplayOutputs, tolerance: float = 1e-9) -> list[str]:
         """What differs from ``other`` beyond ``tolerance`` (relative to each array's
-        scale): empty when the two replays computed the same."""
+        scale): empty when the two replays computed the same. Motion and predicted
+        acceleration are compared sample by sample (stamps exactly), whatever batches
+        carried them (a coalescing player merges batches)."""
         out = []
-        for name in ('motion_stamp', 'window_start', 'window_end', 'state_stamp'):
+        for name in ('window_start', 'window_end', 'state_stamp'):
             a, b = getattr(self, name), getattr(other, name)
             if len(a) != len(b) or not np.array_equal(a, b):
                 out.append(f'{name}: {len(a)} vs {len(b)} entries, or different stamps')
-        for name in ('motion', 'predicted', 'state_frequencies'):
-            a, b = getattr(self, name), getattr(other, name)
-            if len(a) != len(b):
-                out.append(f'{name}: {len(a)} vs {len(b)} batches')
-                continue
+        a, b = self.sample_stamps(), other.sample_stamps()
+        if len(a) != len(b) or not np.array_equal(a, b):
+            out.append(f'motion sample stamps: {len(a)} vs {len(b)} samples, or different '
+                       f'stamps')
+        for name, width in (('motion', 6), ('predicted', 3)):
+            x, y = (np.concatenate(getattr(r, name)) if getattr(r, name)
+                    else np.zeros((0, width)) for r in (self, other))
+            if x.shape != y.shape or not _close(x, y, tolerance):
+                out.append(f'{name} differs (shapes {x.shape} / {y.shape}, max |diff| '
+                           f'{_maxdiff(x, y):.3g})')
+        a, b = self.state_frequencies, other.state_frequencies
+        if len(a) != len(b):
+            out.append(f'state_frequencies: {len(a)} vs {len(b)} states')
+        else:
             for k, (x, y) in enumerate(zip(a, b, strict=True)):
                 if x.shape != y.shape or not _close(x, y, tolerance):
-                    out.append(f'{name}[{k}] differs (max |diff| '
+                    out.append(f'state_frequencies[{k}] differs (max |diff| '
                                f'{_maxdiff(x, y):.3g})')
                     break
         for name in ('liftoff', 'slip', 'status'):

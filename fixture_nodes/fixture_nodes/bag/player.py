@@ -237,6 +237,105 @@ def _bad_bag(path: pathlib.Path, exc: BaseException) -> str:
     return f'{path}: cannot read {what}: {reason}'
 
 
+BATCH_TYPES = frozenset({'fixture_msgs/msg/WrenchBatch', 'fixture_msgs/msg/AccelBatch'})
+# [s] of data per coalesced batch by default (fast playback for validation and the demo).
+DEFAULT_COALESCE = 0.1
+
+
+class Coalescer:
+    """Consecutive WrenchBatch / AccelBatch messages of one topic merged into fewer, longer
+    ones (fast playback only: fewer executor wake-ups per sample downstream).
+
+    Two batches merge when they have the same frame, sample period and torque presence,
+    valid array lengths, and the second's sample stamps are exactly those the first's
+    would continue with (``stamp + round(k * period)`` [ns]), so a node sees the same
+    samples at the same stamps; a merged batch holds at most ``span`` [s] of data.
+    Messages of other topics pass at once (a state message may so overtake the batches
+    held before it; the nodes order by stamp, and live nodes prefer states early).
+    Messages that cannot be decoded or merged pass unchanged, in their topic's order.
+    """
+
+    def __init__(self, span: float):
+        from fixture_nodes.bag.io import fixture_typestore
+        self.span = float(span)
+        self.store = fixture_typestore()
+        self.merged = 0                     # input batches that went into a longer one
+        # topic -> (connection, log time, first raw, messages, samples)
+        self._held: dict[str, tuple[Connection, int, bytes, list, int]] = {}
+
+    def feed(self, conn: Connection, t_ns: int, raw: bytes
+             ) -> Iterator[tuple[Connection, int, bytes]]:
+        """What to publish now, given the next bag message (in bag order)."""
+        if conn.msgtype not in BATCH_TYPES:
+            yield conn, t_ns, raw
+            return
+        try:
+            msg = self.store.deserialize_cdr(bytes(raw), conn.msgtype)
+            n = self._length(msg)
+        except Exception:   # noqa: BLE001 - not ours to judge: the node says what is wrong
+            msg, n = None, -1
+        held = self._held.get(conn.topic)
+        if held is not None and (n <= 0 or not self._continues(held, msg, n)):
+            yield self._flush(conn.topic)
+            held = None
+        if n <= 0:
+            yield conn, t_ns, raw
+        elif held is None:
+            self._held[conn.topic] = (conn, t_ns, raw, [msg], n)
+        else:
+            self._held[conn.topic] = held[:3] + (held[3] + [msg], held[4] + n)
+
+    def flush(self) -> Iterator[tuple[Connection, int, bytes]]:
+        """Everything still held (end of playback)."""
+        for topic in list(self._held):
+            yield self._flush(topic)
+
+    @staticmethod
+    def _length(msg: Any) -> int:
+        """Samples of a batch with consistent arrays, else -1."""
+        if msg.__msgtype__.endswith('WrenchBatch'):
+            n = len(msg.force_x)
+            torque = {len(msg.torque_x), len(msg.torque_y), len(msg.torque_z)}
+            ok = len(msg.force_y) == len(msg.force_z) == n and torque <= {0, n} and \
+                len(torque) == 1
+        else:
+            n = len(msg.accel_x)
+            ok = len(msg.accel_y) == len(msg.accel_z) == n
+        period = float(msg.sample_period)
+        return n if ok and period > 0.0 and period == period else -1
+
+    def _continues(self, held: tuple, msg: Any, n: int) -> bool:
+        first, last, count = held[3][0], held[3][-1], held[4]
+        period = float(first.sample_period)
+        if (msg.header.frame_id != first.header.frame_id or float(msg.sample_period) != period
+                or (count + n) * period > self.span + 0.5 * period):
+            return False
+        if msg.__msgtype__.endswith('WrenchBatch') and \
+                (len(msg.torque_x) > 0) != (len(last.torque_x) > 0):
+            return False
+        import numpy as np
+        start = first.header.stamp.sec * 1_000_000_000 + first.header.stamp.nanosec
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        k = np.arange(count, count + n)
+        mine = stamp + np.round((k - count) * period * 1e9).astype(np.int64)
+        return bool(np.array_equal(mine, start + np.round(k * period * 1e9).astype(np.int64)))
+
+    def _flush(self, topic: str) -> tuple[Connection, int, bytes]:
+        import numpy as np
+        conn, t_ns, raw, msgs, _ = self._held.pop(topic)
+        if len(msgs) == 1:
+            return conn, t_ns, raw
+        out = msgs[0]
+        fields = (('force_x', 'force_y', 'force_z', 'torque_x', 'torque_y', 'torque_z')
+                  if conn.msgtype.endswith('WrenchBatch') else ('accel_x', 'accel_y',
+                                                                'accel_z'))
+        for f in fields:
+            setattr(out, f, np.concatenate([np.asarray(getattr(m, f), dtype=np.float64)
+                                            for m in msgs]))
+        self.merged += len(msgs)
+        return conn, t_ns, self.store.serialize_cdr(out, conn.msgtype).tobytes()
+
+
 @dataclasses.dataclass
 class PlayStats:
     """What a playback did: messages per topic, bag time covered [s], wall time [s]."""
@@ -261,12 +360,14 @@ class BagPlayer(Node):
                  wait_timeout: float | None = None, start_offset: float = 0.0,
                  duration: float | None = None, loop: bool = False, clock: bool = True,
                  clock_rate: float = 100.0, progress: TextIO | None = None,
-                 context: Context | None = None) -> None:
+                 context: Context | None = None, coalesce: float = 0.0) -> None:
         """Open ``bag`` (raises :class:`BagError`) and create one publisher per topic.
 
         ``rate`` is the playback speed factor, ``start_offset``/``duration`` [s] select a
         window of bag time, ``clock_rate`` [Hz] the wall rate of /clock ticks between
-        messages, ``progress`` a stream for the one-line progress display (None: quiet).
+        messages, ``progress`` a stream for the one-line progress display (None: quiet),
+        ``coalesce`` [s] > 0 merges consecutive stream batches up to that much data in fast
+        playback (:class:`Coalescer`; ignored at a real-time rate).
         """
         if rate <= 0.0:
             raise ValueError('rate must be > 0')
@@ -279,6 +380,8 @@ class BagPlayer(Node):
             raise
         self.rate = 1.0 if fast else rate
         self.fast = fast
+        self.coalesce = float(coalesce) if fast else 0.0
+        self.coalesced = 0              # input batches merged into longer ones
         self.wait_for_subscribers = wait_for_subscribers
         self.wait_timeout = wait_timeout
         self.loop = loop
@@ -443,6 +546,21 @@ class BagPlayer(Node):
                 raise BagError(_bad_bag(self.bag_path, exc)) from None
             yield item
 
+    def _stream(self) -> Iterator[tuple[Connection, int, bytes]]:
+        """The bag's messages, coalesced when asked (see :class:`Coalescer`)."""
+        if self.coalesce <= 0.0:
+            yield from self._messages()
+            return
+        merger = Coalescer(self.coalesce)
+        try:
+            for item in self._messages():
+                yield from merger.feed(*item)
+                if self._stop.is_set():
+                    return
+            yield from merger.flush()
+        finally:
+            self.coalesced += merger.merged
+
     def _sleep_until(self, target: float, t0: float, stats: PlayStats) -> None:
         """Wait until monotonic ``target`` [s], ticking /clock with the bag time."""
         tick = (self._clock_step_ns / self.rate * 1e-9) if self._clock_step_ns else 0.1
@@ -475,7 +593,7 @@ class BagPlayer(Node):
                 self._last_clock = None
                 self._pending = {t: 0 for t in self._publishers_by_topic}
                 last_t = self.start_ns
-                for conn, t_ns, raw in self._messages():
+                for conn, t_ns, raw in self._stream():
                     if not self.fast:
                         self._sleep_until(t0 + (t_ns - self.start_ns) * 1e-9 / self.rate,
                                           t0, stats)

@@ -29,7 +29,7 @@ from fixture_nodes.analysis.replay_check import (
     summarise,
 )
 from fixture_nodes.bag.io import fixture_typestore
-from fixture_nodes.bag.player import BagPlayer
+from fixture_nodes.bag.player import BagPlayer, DEFAULT_COALESCE
 from fixture_nodes.bag.recorder import Recorder
 from fixture_nodes.bag.sidecar import bag_config, find_sidecar, load_sidecar
 from fixture_nodes.cell.offline import offline_outputs, run_offline
@@ -135,7 +135,8 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            timeout: float = 600.0, stall: float = 20.0, progress=None,
            log_level: str = 'fatal', nodes=MONITORING, mre_level: int | None = None,
            rate: float | None = None, record_inputs: bool = True,
-           keep: bool = False, mesh_period: float = 0.0) -> ReplayResult:
+           keep: bool = False, mesh_period: float = 0.0, coalesce: float | None = None,
+           executor: str = 'single') -> ReplayResult:
     """Replay ``bag`` through the node suite on a private ROS graph (its own domain id,
     discovery on this host only); see the module docstring.
 
@@ -146,7 +147,11 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     own topics too, so measured and predicted line up in one file). Raises ReplayError
     with the reason in one line when the nodes cannot start or stop giving outputs for
     ``stall`` [s]. ``keep`` returns the ReplayOutputs in ``result.outputs``.
-    ``mesh_period`` [s]: the workpiece mesh every so often (0: none)."""
+    ``mesh_period`` [s]: the workpiece mesh every so often (0: none). ``coalesce`` [s]:
+    the player merges consecutive stream batches up to that much data (None: 0.1 s when
+    playing as fast as possible, 0: never; the outputs are the same samples, see
+    :class:`~fixture_nodes.bag.player.Coalescer`); ``executor`` 'single' or 'events'
+    (:func:`~fixture_nodes.cell.suite.make_executor`)."""
     bag, config, mre_level, refine = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
     info = bag_inputs(bag)
@@ -179,7 +184,9 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     try:
         with private_domain() as domain:
             wall = _run(bag, config, info, nodes, overrides, output_bag, domain, log_level,
-                        rate, record_inputs, timeout, stall, progress)
+                        rate, record_inputs, timeout, stall, progress,
+                        coalesce=(DEFAULT_COALESCE if rate is None else 0.0)
+                        if coalesce is None else coalesce, executor=executor)
         outputs = read_outputs(output_bag)
         outputs.notices.extend(wall[1])
         result = summarise(bag, cfg, outputs, info.measured, info.samples, info.duration,
@@ -194,7 +201,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
 
 
 def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rate,
-         record_inputs, timeout, stall, progress):
+         record_inputs, timeout, stall, progress, coalesce=0.0, executor='single'):
     """The replay on a private context; returns (wall time [s], rejections, rejected
     samples)."""
     context = Context()
@@ -202,7 +209,8 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                      log_level], context=context, domain_id=domain)
     cell = recorder = recorder_node = None
     try:
-        cell = Cell(str(config), nodes, context=context, overrides=overrides)
+        cell = Cell(str(config), nodes, context=context, overrides=overrides,
+                    executor=executor)
         dyn = cell.node('dynamics_node')
         stab = cell.node('stability_node')
         for node in (dyn, stab):
@@ -244,7 +252,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         rest = sorted(t for t in info.topics - {'/cell/tool/path'} if t in taken)
         player = BagPlayer(bag, topics=rest, fast=rate is None, rate=rate or 1.0,
                            wait_for_subscribers=1, wait_timeout=30.0, clock=rate is not None,
-                           progress=progress, context=context)
+                           progress=progress, context=context, coalesce=coalesce)
         try:
             player.wait_for_matches()
             t0 = time.monotonic()           # replay time: from the first message published

@@ -33,9 +33,12 @@ class Cell:
 
     def __init__(self, config: str, nodes=MONITORING, use_sim_time: bool = False,
                  params_file: str | None = None, context: Context | None = None,
-                 overrides: dict | None = None, namespace: str | None = None):
+                 overrides: dict | None = None, namespace: str | None = None,
+                 executor: str = 'single'):
         """``namespace`` (e.g. /cellB) moves the whole cell: its topics and service are
-        relative names (``cell/...``) resolved in it."""
+        relative names (``cell/...``) resolved in it. ``executor``: 'single' (rclpy's
+        SingleThreadedExecutor) or 'events' (rclpy's experimental EventsExecutor, see
+        :func:`make_executor`; 'single' for a cell with a guard condition, MRE5)."""
         import importlib
         self.own_context = context is None
         self.context = context or Context()
@@ -56,7 +59,11 @@ class Cell:
         # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
         # build crashes; the slow work (static re-solve, geometry schedule) already runs in
         # the nodes' own worker threads.
-        self.executor = SingleThreadedExecutor(context=self.context)
+        if executor == 'events' and any(node.guards for node in self.nodes):
+            executor = 'single'         # the EventsExecutor takes no guard conditions
+        self.executor = make_executor(executor, self.context)
+        self.executor_kind = executor
+        self._stopping = threading.Event()
         for node in self.nodes:
             self.executor.add_node(node)
         self.thread = None
@@ -71,11 +78,20 @@ class Cell:
 
     def _spin(self) -> None:
         try:
-            self.executor.spin()
+            if self.executor_kind == 'events':
+                spin_events(self.executor, self._stopping)
+            else:
+                self.executor.spin()
         except ExternalShutdownException:
             pass
 
     def stop(self) -> None:
+        if self.executor_kind == 'events':
+            # Its shutdown() from another thread than the spinning one hangs (rclpy 7.1.5):
+            # stop the spin loop first, then shut it down here.
+            self._stopping.set()
+            if self.thread is not None:
+                self.thread.join(timeout=5)
         self.executor.shutdown()
         if self.thread is not None:
             self.thread.join(timeout=5)
@@ -83,3 +99,28 @@ class Cell:
             node.destroy_node()
         if self.own_context:
             rclpy.try_shutdown(context=self.context)
+
+
+EXECUTORS = ('single', 'events')
+
+
+def make_executor(kind: str, context: Context):
+    """The executor of a cell: 'single' (rclpy's SingleThreadedExecutor) or 'events'
+    (rclpy.experimental.EventsExecutor: its C++ event queue takes each message without
+    rebuilding a wait set, 5-7 x less CPU per callback here; spin it with
+    :func:`spin_events`, not ``spin()``, see docs/performance.md)."""
+    if kind == 'single':
+        return SingleThreadedExecutor(context=context)
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    raise ValueError(f'executor must be one of {", ".join(EXECUTORS)}, got {kind!r}')
+
+
+def spin_events(executor, stopping: threading.Event, period: float = 0.05) -> None:
+    """Spin an EventsExecutor in this thread until ``stopping`` is set or the context
+    shuts down: ``spin_once`` in a loop, so that the owner can end it without calling
+    ``shutdown()`` on a spinning EventsExecutor from another thread (which hangs in
+    rclpy 7.1.5, bench/events_executor_hang.py)."""
+    while not stopping.is_set() and executor.context.ok():
+        executor.spin_once(timeout_sec=period)

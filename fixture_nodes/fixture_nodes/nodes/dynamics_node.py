@@ -134,7 +134,10 @@ class DynamicsNode(CellNode):
                                  input_qos(self.wrench_qos))
         self.create_timer(max(0.01, min(self.reorder_window, self.input_patience) / 2),
                           self.on_tick)
-        self._fe_done = self.create_guard_condition(self._after_fe)
+        # Only MRE5 computes FE levels in a worker (and rclpy's EventsExecutor takes no
+        # guard conditions).
+        self._fe_done = (self.create_guard_condition(self._after_fe) if self.mre_level == 5
+                         else None)
         f = self.model.natural_frequencies
         self.diagnostics.set(OK, f'static solution of the uncut part: residual '
                              f'{self.model.static.residual:.1e} N, lowest natural frequency '
