@@ -13,6 +13,7 @@ Run: ``make bench``. Prints only.
    GIL for the first second and queued ~100 batches: the old "one-time stall").
 """
 
+import dataclasses
 import os
 import pathlib
 import tempfile
@@ -21,11 +22,11 @@ import time
 import numpy as np
 import rclpy
 from rclpy.context import Context
-from rclpy.serialization import serialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from fixture_msgs.msg import AccelBatch, ContactMargins, WrenchBatch  # noqa: I001
 from fixture_nodes.bag.io import fixture_typestore
+from fixture_nodes.bag.player import DEFAULT_COALESCE
 from fixture_nodes.cell.replay import replay
 from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
@@ -57,30 +58,92 @@ def batches(config, seconds: float, t0: float = 100.0):
     return out
 
 
-def throughput(config, seconds: float, nodes=MONITORING) -> None:
-    with tempfile.TemporaryDirectory() as tmp:
-        bag = pathlib.Path(tmp) / 'stream'
-        store = fixture_typestore()
-        with Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP) as w:
-            cw = w.add_connection('/cell/dynamometer/wrench_batch',
-                                  'fixture_msgs/msg/WrenchBatch', typestore=store)
-            ca = w.add_connection('/cell/accelerometer/accel_batch',
-                                  'fixture_msgs/msg/AccelBatch', typestore=store)
-            for m, a in batches(config, seconds):
-                t = int(stamp_to_seconds(m.header.stamp) * 1e9)
-                w.write(cw, t, serialize_message(m))
-                w.write(ca, t + 1, serialize_message(a))
-        result = replay(bag, CH3, out_dir=pathlib.Path(tmp) / 'out', nodes=nodes)
-    print(f'end-to-end replay through {", ".join(nodes)} and the recorder, {RATE / 1e3:g} kHz '
-          f'in {BATCH}-sample batches, {seconds:g} s of data: {result.wall_time:.2f} s wall = '
-          f'{result.bag_duration / result.wall_time:.1f} x real time (target >= 20 x); '
-          f'{result.samples_in} samples in, {result.samples_out} out')
+def cpu_seconds() -> float:
+    """CPU time [s] of this process and its waited-for children (/proc/self/stat utime,
+    stime, cutime, cstime)."""
+    fields = pathlib.Path('/proc/self/stat').read_text().rsplit(')', 1)[1].split()
+    return sum(int(v) for v in fields[11:15]) / os.sysconf('SC_CLK_TCK')
 
 
-def latency(config, seconds: float) -> None:
+def to_cdr(store, msg, msgtype: str) -> bytes:
+    """CDR of an rclpy batch message through rosbags (rclpy's serialize_message pads
+    WrenchBatch with bytes that rosbags' reader refuses)."""
+    cls = store.types[msgtype]
+    header = store.types['std_msgs/msg/Header'](
+        stamp=store.types['builtin_interfaces/msg/Time'](sec=msg.header.stamp.sec,
+                                                         nanosec=msg.header.stamp.nanosec),
+        frame_id=msg.header.frame_id)
+    fields = {k: np.asarray(getattr(msg, k), dtype=np.float64)
+              for k in msg.get_fields_and_field_types() if k not in ('header',
+                                                                     'sample_period')}
+    return store.serialize_cdr(cls(header=header, sample_period=msg.sample_period, **fields),
+                               msgtype).tobytes()
+
+
+def write_bag(config, seconds: float, bag: pathlib.Path) -> None:
+    store = fixture_typestore()
+    with Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        cw = w.add_connection('/cell/dynamometer/wrench_batch',
+                              'fixture_msgs/msg/WrenchBatch', typestore=store)
+        ca = w.add_connection('/cell/accelerometer/accel_batch',
+                              'fixture_msgs/msg/AccelBatch', typestore=store)
+        for m, a in batches(config, seconds):
+            t = int(stamp_to_seconds(m.header.stamp) * 1e9)
+            w.write(cw, t, to_cdr(store, m, 'fixture_msgs/msg/WrenchBatch'))
+            w.write(ca, t + 1, to_cdr(store, a, 'fixture_msgs/msg/AccelBatch'))
+
+
+@dataclasses.dataclass
+class Run:
+    """One measured replay: multiple of real time, CPU [s] per second of data."""
+
+    speed: float
+    cpu: float
+    label: str
+
+
+def throughput(bag: pathlib.Path, nodes, coalesce: float, executor: str,
+               rate: float | None = None) -> Run:
+    c0, w0 = cpu_seconds(), time.perf_counter()
+    result = replay(bag, CH3, nodes=nodes, coalesce=coalesce, executor=executor, rate=rate)
+    cpu = cpu_seconds() - c0
+    assert result.samples_out == result.samples_in > 0, 'a replay that lost samples'
+    label = (f'{"coalesced " + format(coalesce, "g") + " s" if coalesce else "uncoalesced"}, '
+             f'{executor} executor')
+    print(f'  {label}: {result.wall_time:.2f} s wall for {result.bag_duration:g} s of data '
+          f'= {result.bag_duration / result.wall_time:.1f} x real time; process CPU '
+          f'{cpu:.2f} s over {time.perf_counter() - w0:.2f} s incl. start-up '
+          f'({cpu / result.bag_duration:.2f} s per s of data)')
+    return Run(result.bag_duration / result.wall_time, cpu / result.bag_duration, label)
+
+
+def row(what: str, target: str, new: float, base: float, unit: str = 'x real time',
+        higher: bool = True) -> None:
+    ratio = new / base if higher else base / new
+    print(f'TARGET {what}: {target} | measured {new:.2f} {unit} | baseline {base:.2f} {unit} '
+          f'(same run) | ratio {ratio:.2f} x')
+
+
+def best(runs) -> Run:
+    return max(runs, key=lambda r: r.speed)
+
+
+def live_cpu(bag: pathlib.Path, executor: str) -> float:
+    """Share of one core [%] the whole monitoring suite + player + recorder use replaying
+    ``bag`` at real time (CPU time from /proc over the replay's wall time)."""
+    c0, w0 = cpu_seconds(), time.perf_counter()
+    replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor)
+    cpu, wall = cpu_seconds() - c0, time.perf_counter() - w0
+    print(f'  live (rate 1.0) through the whole monitoring suite, {executor} executor: '
+          f'{cpu:.2f} s CPU over {wall:.2f} s wall incl. start-up = {100 * cpu / wall:.0f} % '
+          f'of one core')
+    return 100 * cpu / wall
+
+
+def latency(config, seconds: float, executor: str = 'single') -> tuple[float, float]:
     context = Context()
     rclpy.init(context=context)
-    cell = Cell(str(CH3), ('dynamics', 'stability'), context=context)
+    cell = Cell(str(CH3), ('dynamics', 'stability'), context=context, executor=executor)
     probe = rclpy.create_node('latency_probe', context=context)
     sent, lat = {}, []
     probe.create_subscription(
@@ -96,13 +159,14 @@ def latency(config, seconds: float) -> None:
             time.sleep(0.01)
         period = BATCH / RATE
         stream = [m for m, _ in batches(config, seconds)]   # before the clock starts
-        start = time.perf_counter()
+        start, c0 = time.perf_counter(), cpu_seconds()
         for k, m in enumerate(stream):
             while time.perf_counter() < start + k * period:
                 time.sleep(0.0005)
             sent[(m.header.stamp.sec, m.header.stamp.nanosec)] = time.perf_counter()
             pub.publish(m)
         time.sleep(0.5)
+        cpu = 100 * (cpu_seconds() - c0) / (time.perf_counter() - start)
     finally:
         cell.stop()
         probe.destroy_node()
@@ -112,18 +176,50 @@ def latency(config, seconds: float) -> None:
     if os.environ.get('LATENCY_DEBUG'):
         slow = np.flatnonzero(lat > 20)
         print('  slow batches (index: ms):', [(int(i), round(float(lat[i]))) for i in slow][:40])
-    print(f'latency batch -> margins at real time ({1 / period:g} Hz, {len(lat)} batches): '
+    print(f'  {executor} executor: latency batch -> margins at real time ({1 / period:g} Hz, '
+          f'{len(lat)} batches): '
           f'p50 {np.percentile(lat, 50):.2f} ms, p99 {np.percentile(lat, 99):.2f} ms, max '
           f'{lat.max():.2f} ms; after the first 2 s: p50 {np.percentile(steady, 50):.2f} ms, '
-          f'p99 {np.percentile(steady, 99):.2f} ms, max {steady.max():.2f} ms '
-          f'(target p99 <= 5 ms)')
+          f'p99 {np.percentile(steady, 99):.2f} ms, max {steady.max():.2f} ms; process CPU '
+          f'{cpu:.0f} % of one core (dynamics + stability + the publishing probe)')
+    return float(np.percentile(lat, 99)), cpu
 
 
 def main() -> None:
+    print(f'load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} on '
+          f'{os.cpu_count()} cores')
     config = load_config(CH3)
-    throughput(config, 5.0, ('dynamics', 'stability'))    # the target's chain
-    throughput(config, 5.0)                               # + geometry, accelerometer monitor
-    latency(config, 8.0)
+    chain = ('dynamics', 'stability')
+    with tempfile.TemporaryDirectory() as tmp:
+        bag = pathlib.Path(tmp) / 'stream'
+        write_bag(config, 5.0, bag)
+        print(f'end-to-end replay of {RATE / 1e3:g} kHz in {BATCH}-sample batches (5 s of '
+              f'data), as fast as lossless, one process, player + {" + ".join(chain)} + '
+              f"recorder (the target's chain):")
+        base = [throughput(bag, chain, 0.0, 'single') for _ in range(2)]
+        only_c = throughput(bag, chain, DEFAULT_COALESCE, 'single')
+        only_e = throughput(bag, chain, 0.0, 'events')
+        new = [throughput(bag, chain, DEFAULT_COALESCE, 'events') for _ in range(2)]
+        print('the same through the whole monitoring suite (+ geometry, accelerometer '
+              'monitor, view):')
+        sbase = [throughput(bag, MONITORING, 0.0, 'single') for _ in range(2)]
+        snew = [throughput(bag, MONITORING, DEFAULT_COALESCE, 'events') for _ in range(2)]
+        print('live, at real time:')
+        cpu_base = live_cpu(bag, 'single')
+        cpu_new = live_cpu(bag, 'events')
+    p99_base, _ = latency(config, 8.0, 'single')
+    p99_new, _ = latency(config, 8.0, 'events')
+    print()
+    row('reduced chain, fast replay', '>= 20 x', best(new).speed, best(base).speed)
+    print(f'  (coalescing alone {only_c.speed:.2f} x, events executor alone '
+          f'{only_e.speed:.2f} x; CPU per s of data {best(new).cpu:.2f} s against '
+          f'{best(base).cpu:.2f} s)')
+    row('whole monitoring suite, fast replay', '>= 10 x on 2 cores', best(snew).speed,
+        best(sbase).speed)
+    row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
+    row('live whole monitoring suite CPU (with player and recorder)', '<= 20 % of one core',
+        cpu_new, cpu_base, '%', higher=False)
+    print('(the ratio is the claim: absolute rates follow the load of the shared cores)')
 
 
 if __name__ == '__main__':

@@ -7,8 +7,9 @@ line per case; each case runs in a child process with a 10 s limit.
 1. ``guard``: a node with a guard condition (dynamics_node's FE completion at MRE5): the
    first ``spin_once`` raises ``RuntimeError: Guard conditions not supported``. This was
    the "crash" of the suite: every node of the suite was on one executor.
-2. ``shutdown``: ``spin()`` in a thread, ``shutdown()`` from another thread: hangs (the
-   spinning thread is never released), so a cell could not be stopped.
+2. ``shutdown``: ``spin()`` in a thread while the main thread publishes (what a replay
+   does: the player publishes, the cell spins): the publishing loop hangs before its
+   end, and ``shutdown()`` from another thread does not end ``spin()`` either.
 3. ``spin_once``: the workaround used by :func:`fixture_nodes.cell.suite.spin_events`:
    ``spin_once(timeout)`` in a loop that checks a stop flag, ``shutdown()`` after the
    spinning thread has ended. Works; also prints the time to take N messages against
@@ -19,7 +20,7 @@ import os
 import subprocess
 import sys
 
-CHILD = r'''
+CHILD = r"""
 import sys, threading, time
 import rclpy
 from rclpy.context import Context
@@ -54,11 +55,15 @@ def loop():
             ex.spin_once(timeout_sec=0.05)
 th = threading.Thread(target=loop, daemon=True)
 th.start()
+time.sleep(0.5)
+print(f'{case}: spinning', flush=True)
 while pub.get_subscription_count() < 1:
     time.sleep(0.01)
+print(f'{case}: matched', flush=True)
 t0 = time.perf_counter()
 for _ in range(N):
     pub.publish(String(data='x'))
+print(f'{case}: published', flush=True)
 while len(got) < N and time.perf_counter() - t0 < 5:
     time.sleep(0.001)
 took = time.perf_counter() - t0
@@ -73,7 +78,7 @@ else:
 print(f'{case}: {len(got)} of {N} messages in {took * 1e3:.0f} ms, stopped cleanly')
 node.destroy_node()
 rclpy.try_shutdown(context=ctx)
-'''
+"""
 
 
 def main() -> None:

@@ -120,7 +120,7 @@ def make_executor(kind: str, context: Context):
 def spin_events(executor, stopping: threading.Event, period: float = 0.05) -> None:
     """Spin an EventsExecutor in this thread until ``stopping`` is set or the context
     shuts down: ``spin_once`` in a loop, so that the owner can end it without calling
-    ``shutdown()`` on a spinning EventsExecutor from another thread (which hangs in
-    rclpy 7.1.5, bench/events_executor_hang.py)."""
+    ``shutdown()`` on a spinning EventsExecutor from another thread; its ``spin()`` in a
+    thread also hangs a publishing thread (rclpy 7.1.5, bench/events_executor_hang.py)."""
     while not stopping.is_set() and executor.context.ok():
         executor.spin_once(timeout_sec=period)

@@ -123,3 +123,42 @@ def test_a_lift_off_is_flagged(config, states):
 def test_an_unknown_criterion_is_refused(config):
     with pytest.raises(ValueError, match='criterion'):
         criteria_builder(config, 'bogus')
+
+
+def test_any_batch_length_gives_the_margins_of_200_sample_batches(config, states):
+    # 12 kHz (83,333 ns: does not divide the 10 ms window; whole nanoseconds, so that
+    # every batching puts the samples at the same stamps), a state change inside a window,
+    # batches of 1, 137 (not a multiple of anything) and 10,000 samples.
+    period = 83_333e-9
+    n = 10_000
+    q = motion(n, seed=3) * 1e-2
+    q[4_000:4_300, 2] += 1e-4                   # lift-off (or slip) for a while
+    change = T0 + int(round(5_000.5 * period * 1e9))
+
+    def margins(sizes):
+        s = StabilityStream(len(config.elements), criteria_builder(config, 'thesis'),
+                            exact=True)
+        s.add_state(T0, states[0])
+        s.add_state(change, states[1])
+        out, i = [], 0
+        for size in sizes:
+            stamp = T0 + int(round(i * period * 1e9))
+            s.add_motion(Samples(stamp, period, q[i:i + size]), change if stamp >= change
+                         else T0)
+            out += s.poll()
+            i += size
+        assert i == n
+        return out + s.poll(flush=True)
+
+    ref = margins([200] * 50)
+    assert len(ref) == 84 and sum(w.samples for w in ref) == n
+    assert any(not w.stable for w in ref) and any(w.stable for w in ref)
+    for sizes in ([1] * n, [137] * 72 + [136], [n]):
+        got = margins(sizes)
+        assert [(w.start, w.end, w.samples) for w in got] == \
+            [(w.start, w.end, w.samples) for w in ref]
+        for x, y in zip(got, ref, strict=True):     # to rounding (numpy's blocking)
+            assert_allclose(x.liftoff, y.liftoff, rtol=1e-12, atol=1e-20)
+            assert_allclose(x.slip, y.slip, rtol=1e-12, atol=1e-9)
+            assert_array_equal(x.status, y.status)
+            assert_array_equal(x.liftoff_time, y.liftoff_time)
