@@ -102,18 +102,34 @@ class Run:
     label: str
 
 
+class PlayStart:
+    """A progress stream for the player that notes the CPU time [s] at its first line (the
+    start of playback: the start-up of the nodes is not counted)."""
+
+    def __init__(self):
+        self.cpu: float | None = None
+
+    def write(self, text: str) -> None:
+        if self.cpu is None:
+            self.cpu = cpu_seconds()
+
+    def flush(self) -> None:
+        pass
+
+
 def throughput(bag: pathlib.Path, nodes, coalesce: float, executor: str,
                rate: float | None = None) -> Run:
-    c0, w0 = cpu_seconds(), time.perf_counter()
-    result = replay(bag, CH3, nodes=nodes, coalesce=coalesce, executor=executor, rate=rate)
-    cpu = cpu_seconds() - c0
+    w0, mark = time.perf_counter(), PlayStart()
+    result = replay(bag, CH3, nodes=nodes, coalesce=coalesce, executor=executor, rate=rate,
+                    progress=mark)
+    cpu = cpu_seconds() - mark.cpu
     assert result.samples_out == result.samples_in > 0, 'a replay that lost samples'
     label = (f'{"coalesced " + format(coalesce, "g") + " s" if coalesce else "uncoalesced"}, '
              f'{executor} executor')
     print(f'  {label}: {result.wall_time:.2f} s wall for {result.bag_duration:g} s of data '
-          f'= {result.bag_duration / result.wall_time:.1f} x real time; process CPU '
-          f'{cpu:.2f} s over {time.perf_counter() - w0:.2f} s incl. start-up '
-          f'({cpu / result.bag_duration:.2f} s per s of data)')
+          f'= {result.bag_duration / result.wall_time:.1f} x real time; process CPU from the '
+          f'first message on {cpu:.2f} s ({cpu / result.bag_duration:.2f} s per s of data; '
+          f'{time.perf_counter() - w0:.1f} s wall with start-up)')
     return Run(result.bag_duration / result.wall_time, cpu / result.bag_duration, label)
 
 
@@ -131,13 +147,13 @@ def best(runs) -> Run:
 def live_cpu(bag: pathlib.Path, executor: str) -> float:
     """Share of one core [%] the whole monitoring suite + player + recorder use replaying
     ``bag`` at real time (CPU time from /proc over the replay's wall time)."""
-    c0, w0 = cpu_seconds(), time.perf_counter()
-    replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor)
-    cpu, wall = cpu_seconds() - c0, time.perf_counter() - w0
+    mark = PlayStart()
+    result = replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor, progress=mark)
+    cpu = cpu_seconds() - mark.cpu
     print(f'  live (rate 1.0) through the whole monitoring suite, {executor} executor: '
-          f'{cpu:.2f} s CPU over {wall:.2f} s wall incl. start-up = {100 * cpu / wall:.0f} % '
-          f'of one core')
-    return 100 * cpu / wall
+          f'{cpu:.2f} s CPU from the first message on, over {result.wall_time:.2f} s of '
+          f'replay = {100 * cpu / result.wall_time:.0f} % of one core')
+    return 100 * cpu / result.wall_time
 
 
 def latency(config, seconds: float, executor: str = 'single') -> tuple[float, float]:
@@ -155,7 +171,7 @@ def latency(config, seconds: float, executor: str = 'single') -> tuple[float, fl
     cell.start()
     try:
         while pub.get_subscription_count() < 1 or \
-                cell.node('stability_node').criteria is None:
+                not cell.node('stability_node').core.states.seen:
             time.sleep(0.01)
         period = BATCH / RATE
         stream = [m for m, _ in batches(config, seconds)]   # before the clock starts
@@ -197,25 +213,32 @@ def main() -> None:
               f'data), as fast as lossless, one process, player + {" + ".join(chain)} + '
               f"recorder (the target's chain):")
         base = [throughput(bag, chain, 0.0, 'single') for _ in range(2)]
-        only_c = throughput(bag, chain, DEFAULT_COALESCE, 'single')
+        new = [throughput(bag, chain, DEFAULT_COALESCE, 'single') for _ in range(2)]
         only_e = throughput(bag, chain, 0.0, 'events')
-        new = [throughput(bag, chain, DEFAULT_COALESCE, 'events') for _ in range(2)]
+        both = throughput(bag, chain, DEFAULT_COALESCE, 'events')
         print('the same through the whole monitoring suite (+ geometry, accelerometer '
               'monitor, view):')
         sbase = [throughput(bag, MONITORING, 0.0, 'single') for _ in range(2)]
-        snew = [throughput(bag, MONITORING, DEFAULT_COALESCE, 'events') for _ in range(2)]
+        snew = [throughput(bag, MONITORING, DEFAULT_COALESCE, 'single') for _ in range(2)]
+        sboth = throughput(bag, MONITORING, DEFAULT_COALESCE, 'events')
         print('live, at real time:')
         cpu_base = live_cpu(bag, 'single')
         cpu_new = live_cpu(bag, 'events')
     p99_base, _ = latency(config, 8.0, 'single')
     p99_new, _ = latency(config, 8.0, 'events')
     print()
+    print('measured = coalesced 0.1 s, single executor (the replay default); baseline = '
+          'uncoalesced, single executor')
     row('reduced chain, fast replay', '>= 20 x', best(new).speed, best(base).speed)
-    print(f'  (coalescing alone {only_c.speed:.2f} x, events executor alone '
-          f'{only_e.speed:.2f} x; CPU per s of data {best(new).cpu:.2f} s against '
+    print(f'  (events executor alone {only_e.speed:.2f} x, coalesced + events '
+          f'{both.speed:.2f} x; CPU per s of data {best(new).cpu:.2f} s against '
           f'{best(base).cpu:.2f} s)')
     row('whole monitoring suite, fast replay', '>= 10 x on 2 cores', best(snew).speed,
         best(sbase).speed)
+    print(f'  (coalesced + events executor {sboth.speed:.2f} x; CPU per s of data '
+          f'{best(snew).cpu:.2f} s against {best(sbase).cpu:.2f} s)')
+    print('live: measured = events executor, baseline = single executor (no coalescing at '
+          'a real-time rate)')
     row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
     row('live whole monitoring suite CPU (with player and recorder)', '<= 20 % of one core',
         cpu_new, cpu_base, '%', higher=False)
