@@ -171,7 +171,7 @@ def latency(config, seconds: float, executor: str = 'single') -> tuple[float, fl
     cell.start()
     try:
         while pub.get_subscription_count() < 1 or \
-                not cell.node('stability_node').core.states.seen:
+                cell.node('stability_node').core is None:
             time.sleep(0.01)
         period = BATCH / RATE
         stream = [m for m, _ in batches(config, seconds)]   # before the clock starts
