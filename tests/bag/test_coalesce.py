@@ -123,6 +123,20 @@ def test_other_messages_pass_at_once_and_bad_batches_unchanged_in_order():
     assert len(decoded(out[1:2])[0][1].force_x) == 120 and c.merged == 2
 
 
+def test_a_batch_with_a_nan_passes_alone_so_only_it_is_rejected():
+    f = np.arange(120.0, 240.0)
+    f[3] = np.nan
+    nan = STORE.serialize_cdr(STORE.types[WRENCH](
+        header=header(T0 + int(round(120 * PERIOD * 1e9)), 'dynamometer'),
+        sample_period=PERIOD, force_x=f, force_y=f, force_z=f, torque_x=np.zeros(0),
+        torque_y=np.zeros(0), torque_z=np.zeros(0)), WRENCH).tobytes()
+    items = [(CW, 0, wrench(0, 120)), (CW, 1, nan), (CW, 2, wrench(240, 120)),
+             (CW, 3, wrench(360, 120))]
+    out, c = play(items)
+    assert [raw for _, _, raw in out[:2]] == [wrench(0, 120), nan]
+    assert len(out) == 3 and len(decoded(out[2:])[0][1].force_x) == 240 and c.merged == 2
+
+
 def test_coalesced_ros_replay_gives_the_uncoalesced_outputs():
     # clamp-drop: a fixture state change inside the merged batches.
     for name in ('clamp-drop', 'stable'):

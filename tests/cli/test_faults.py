@@ -115,7 +115,13 @@ def test_a_rejected_batch_is_reported_and_the_verdict_comes(tmp_path):
     bag = _rewritten(tmp_path, 'nan51', nan)
     run = _cli('validate', bag)
     assert run.returncode == 0, run.stdout + run.stderr
-    assert 'message 51 rejected: WrenchBatch.force_x: NaN/inf at sample 3' in run.stdout
+    with Reader(bag) as reader:           # wrench batch 51, named by its stamp
+        conn = next(c for c in reader.connections if c.topic == WRENCH)
+        msg = [fixture_typestore().deserialize_cdr(raw, conn.msgtype)
+               for _, _, raw in reader.messages(connections=[conn])][50]
+    stamp = f'{msg.header.stamp.sec}.{msg.header.stamp.nanosec:09d}'
+    assert f'(stamped {stamp} s) rejected: WrenchBatch.force_x: NaN/inf at sample 3' \
+        in run.stdout, run.stdout
     assert '9900 motion samples out' in run.stdout and 'PASS nan51' in run.stdout
 
 

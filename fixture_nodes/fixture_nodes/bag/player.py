@@ -252,7 +252,8 @@ class Coalescer:
     samples at the same stamps; a merged batch holds at most ``span`` [s] of data.
     Messages of other topics pass at once (a state message may so overtake the batches
     held before it; the nodes order by stamp, and live nodes prefer states early).
-    Messages that cannot be decoded or merged pass unchanged, in their topic's order.
+    Messages that cannot be decoded or merged, or hold a NaN/inf sample, pass unchanged,
+    in their topic's order (so a node rejects that batch alone, never good data with it).
     """
 
     def __init__(self, span: float):
@@ -302,7 +303,14 @@ class Coalescer:
             n = len(msg.accel_x)
             ok = len(msg.accel_y) == len(msg.accel_z) == n
         period = float(msg.sample_period)
-        return n if ok and period > 0.0 and period == period else -1
+        if not (ok and period > 0.0 and period == period):
+            return -1
+        # A batch with a NaN/inf sample passes alone: the node rejects it, and only it.
+        import numpy as np
+        fields = ((msg.force_x, msg.force_y, msg.force_z, msg.torque_x, msg.torque_y,
+                   msg.torque_z) if msg.__msgtype__.endswith('WrenchBatch')
+                  else (msg.accel_x, msg.accel_y, msg.accel_z))
+        return n if all(np.isfinite(np.asarray(f, dtype=float)).all() for f in fields) else -1
 
     def _continues(self, held: tuple, msg: Any, n: int) -> bool:
         first, last, count = held[3][0], held[3][-1], held[4]

@@ -166,7 +166,7 @@ class DynamicsNode(CellNode):
     def on_batch(self, msg: WrenchBatch) -> None:
         self._input(self.topics['dynamometer/wrench_batch'], lambda: self.core.add_wrench(
             inputs.wrench_batch(msg, self.config, self.period_range)), wrench=True,
-            samples=len(msg.force_x))
+            samples=len(msg.force_x), header=msg.header)
 
     def on_single(self, msg: WrenchStamped) -> None:
         def add():
@@ -186,13 +186,18 @@ class DynamicsNode(CellNode):
         self._input(self.topics['tool/position'], lambda: self.core.add_position(
             *inputs.tool_position(msg)))
 
-    def _input(self, topic: str, add, wrench: bool = False, samples: int = 0) -> None:
+    def _input(self, topic: str, add, wrench: bool = False, samples: int = 0,
+               header=None) -> None:
         self.received[topic] = self.received.get(topic, 0) + 1
         try:
             add()
         except inputs.InputError as exc:
-            self._reject(topic, f'{topic} message {self.received[topic]} rejected: {exc}',
-                         samples)
+            # The stamp names the batch whatever the message count (a fast replay merges
+            # batches, so the count on the wire is not the bag's).
+            stamped = '' if header is None else \
+                f' (stamped {header.stamp.sec}.{header.stamp.nanosec:09d} s)'
+            self._reject(topic, f'{topic} message {self.received[topic]}{stamped} rejected: '
+                         f'{exc}', samples)
             return
         now = time.monotonic()
         self._last_input, self._armed = now, False
