@@ -127,9 +127,12 @@
 
 /**/clamp_planner_node:
   ros__parameters:
-    # ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass
-    # is planned
+    # ray (the boundary search, checked by its global safeguard) or pso (the thesis's
+    # particle swarm); read when a pass is planned
     method: "ray"
+    # service requests that wait for the planner; when that many wait, a request is
+    # answered at once with success false, 'busy: N requests queued'
+    queue_depth: 64
     # [m] safety margin on lift-off (default: the smallest that missed no truth lift-off in
     # the criterion study, 5.82 um rounded up, docs/studies.md); read when a pass is
     # planned

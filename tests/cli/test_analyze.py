@@ -4,6 +4,11 @@ import json
 import subprocess
 import sys
 
+import numpy as np
+import pytest
+
+from fixture_nodes.cli import main
+
 from conftest import CONFIG_DIR
 
 CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
@@ -82,3 +87,55 @@ def test_cli_analyze_static_variant_criterion_and_steady_state():
                    'frictionless', '--static-only')
     assert held.returncode == 1 and 'without friction (static variant frictionless)' in \
         held.stderr
+
+
+@pytest.mark.parametrize('option, value, reason', [
+    ('--feed-per-tooth', 'inf', '--feed-per-tooth: not a finite number (inf)'),
+    ('--feed-per-tooth', '0.5', '--feed-per-tooth: must be <= 0.01 m, got 0.5'),
+    ('--rpm', '0', '--rpm: must be > 0 rev/min, got 0'),
+    ('--rpm', '-2500', '--rpm: must be > 0 rev/min, got -2500'),
+    ('--mu', 'nan', '--mu: not a finite number (nan)'),
+    ('--damping-ratio', '2', '--damping-ratio: must be <= 1, got 2'),
+    ('--axial-depth', '-0.001', '--axial-depth: must be > 0 m, got -0.001'),
+])
+def test_cli_values_are_refused_as_the_loader_refuses_them(capsys, option, value, reason):
+    # The config loader's ranges (schema.RANGES); inf used to give NaN margins and the
+    # verdict STABLE, nan and -2500 tracebacks, 0 and 2 were silently used or ignored.
+    assert main(['analyze', str(CH3), f'{option}={value}']) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err[-1] == f'fixture-cell analyze: error: {reason}'
+    assert not any('Traceback' in line for line in err)
+
+
+def test_cli_clamp_forces_above_the_rated_range_are_refused(capsys):
+    assert main(['analyze', str(CH3), '--clamp-forces', '20000,20000']) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert err == ['fixture-cell: error: --clamp-forces: C1 20000 N is outside its '
+                   'force_range [1000, 10000] N']
+
+
+def test_cli_config_with_an_absurd_density_is_an_error(tmp_path, capsys):
+    # 1e300 kg/m^3 passed `analyze --static-only` with an inf/NaN residual and exit 0.
+    path = tmp_path / 'dense.yaml'
+    path.write_text(CH3.read_text().replace('density: 2700.0', 'density: 1.0e300'))
+    assert main(['analyze', str(path), '--static-only']) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err == [f'fixture-cell: error: {path}: materials.al7075_t6.density: must be <= '
+                   '100000 kg/m^3, got 1e+300']
+
+
+def test_cli_a_nan_margin_is_never_a_verdict(capsys, monkeypatch):
+    # Whatever makes a margin NaN (here: the simulation, patched), no STABLE is printed.
+    from fixture_nodes.cli import fixture
+    real = fixture.simulate_operation
+
+    def nan_margins(*args, **kwargs):
+        result = real(*args, **kwargs)
+        result.margins.liftoff[0] = np.nan
+        return result
+    monkeypatch.setattr(fixture, 'simulate_operation', nan_margins)
+    assert main(['analyze', str(CH3)]) == 1
+    captured = capsys.readouterr()
+    assert 'STABLE' not in captured.out
+    assert captured.err.splitlines() == [
+        'fixture-cell: error: the stability margins of L1 are not finite (NaN/inf): no verdict']

@@ -259,3 +259,62 @@ def test_pass_planned_on_recorded_forces(ros_context, light_config, tmp_path):
         assert np.linalg.norm(recorded.forces) < 0.9 * np.linalg.norm(model.forces)
     finally:
         _stop(node, peer, executor, thread)
+
+
+def _wait_all(futures, seconds=120.0):
+    deadline = time.monotonic() + seconds
+    while not all(f.done() for f in futures) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return [f.result() for f in futures if f.done()]
+
+
+def test_fifty_concurrent_requests_get_fifty_replies(service):
+    # Pass 7 before any tool path: each request goes through the queue and the worker,
+    # which refuses it at once (no search), so 50 take little time. The service used to
+    # lose the requests beyond the middleware's default depth of 10.
+    client, _ = service
+    futures = [client.call_async(RecommendClamps.Request(pass_index=[7])) for _ in range(50)]
+    replies = _wait_all(futures)
+    assert len(replies) == 50, f'{len(replies)} of 50 answered'
+    assert all(not r.success and 'pass 7 needs the tool path' in r.message for r in replies)
+
+
+def test_a_full_queue_is_an_immediate_busy_reply(ros_context, light_config):
+    node = ClampPlannerNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(light_config)),
+        Parameter('queue_depth', value=2), DAMPING])
+    entered, release = threading.Event(), threading.Event()
+    plan = node.plan
+
+    def held(pass_index, lower, upper, stamp=None):
+        entered.set()
+        assert release.wait(60)
+        return plan(pass_index, lower, upper, stamp)
+    node.plan = held
+    peer = rclpy.create_node('peer', context=ros_context)
+    client = peer.create_client(RecommendClamps, '/cell/clamps/recommend')
+    executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
+    executor.add_node(node)
+    executor.add_node(peer)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        assert client.wait_for_service(timeout_sec=20)
+        first = client.call_async(RecommendClamps.Request(pass_index=[7]))
+        assert entered.wait(20)                   # the worker holds the first request
+        rest = [client.call_async(RecommendClamps.Request(pass_index=[7])) for _ in range(9)]
+        # Two wait in the queue; the seven others are answered while the worker is held.
+        busy = _wait_all(rest[2:], 60)
+        assert len(busy) == 7
+        assert all(not r.success and r.message == 'busy: 2 requests queued' for r in busy)
+        assert not first.done() and not rest[0].done() and not rest[1].done()
+        release.set()
+        served = _wait_all([first, *rest[:2]])
+        assert len(served) == 3
+        assert all('pass 7 needs the tool path' in r.message for r in served)
+    finally:
+        release.set()
+        executor.shutdown()
+        thread.join(timeout=5)
+        node.destroy_node()
+        peer.destroy_node()

@@ -22,7 +22,7 @@ import textwrap
 from fixture_nodes import __version__
 from fixture_nodes.cli import bags, cell, clamps, compliance, fixture, machining, studies
 from fixture_nodes.cli.command import Command
-from fixture_nodes.cli.options import UsageError
+from fixture_nodes.cli.options import ResultError, UsageError
 from fixture_nodes.model.config import ConfigError
 from fixture_nodes.model.mechanics.statics import StaticModelError
 
@@ -85,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         return int(exc.code or 0)
     try:
         return args.run(args)
-    except (ConfigError, StaticModelError) as exc:
+    except (ConfigError, StaticModelError, ResultError) as exc:
         print(f'{PROG}: error: {exc}', file=sys.stderr)
         return 1
     except UsageError as exc:

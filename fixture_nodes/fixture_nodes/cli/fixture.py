@@ -84,6 +84,12 @@ def analyze(args: argparse.Namespace) -> int:
             raise UsageError('--steady-state: a tooth-passing harmonic is on a natural '
                              'frequency of the undamped model; give --damping-ratio') from None
         m = result.margins
+        values = np.concatenate((m.liftoff, m.slip))
+        if not np.all(np.isfinite(values)):
+            bad = [n for n, lv, sv in zip(model.names, m.liftoff, m.slip, strict=True)
+                   if not (math.isfinite(lv) and math.isfinite(sv))]
+            raise options.ResultError(f'the stability margins of {", ".join(bad)} are not '
+                                      'finite (NaN/inf): no verdict')
         out['operation'] = {
             'spindle_speed_rad_s': condition.spindle_speed,
             'tooth_passing_frequency_Hz': condition.tooth_passing_frequency,

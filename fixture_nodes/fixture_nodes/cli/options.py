@@ -2,7 +2,9 @@
 
 A value that cannot be used raises :class:`UsageError` (``fixture-cell`` exits 2 with the
 reason on one line); a bound on a number is checked while parsing (:class:`Positive`,
-:class:`NonNegative`: argparse's usage and ``OPTION must be > 0``, exit 2)."""
+:class:`NonNegative`: argparse's usage and ``OPTION must be > 0``, exit 2). Options that
+override a config value take the config loader's range of it (:func:`in_range`, from
+``RANGES`` of model/config/schema.py: one table for both)."""
 
 from __future__ import annotations
 
@@ -11,13 +13,18 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model.config import CRITERIA, FixtureConfig, STATIC_VARIANTS
+from fixture_nodes.model.config import CRITERIA, FixtureConfig, Range, RANGES, STATIC_VARIANTS
 from fixture_nodes.model.machining.milling import MillingCondition, PRESETS
 from fixture_nodes.model.mechanics.system import FixtureModel
 
 
 class UsageError(ValueError):
     """A command-line value that cannot be used; exit 2 with the reason."""
+
+
+class ResultError(RuntimeError):
+    """A computed result that cannot be reported (a NaN or inf margin); exit 1 with the
+    reason: a NaN is never a verdict."""
 
 
 class _Bound(argparse.Action):
@@ -53,6 +60,26 @@ class NonNegative(_Bound):
         return value >= 0
 
 
+RPM = 2.0 * math.pi / 60.0      # [rad/s] per rev/min
+
+
+def in_range(quantity: str, scale: float = 1.0, unit: str | None = None) -> type:
+    """An argparse action that stores a number within the config loader's range of
+    ``quantity`` (``RANGES``), the option's value times ``scale`` being in SI units (e.g.
+    rev/min: ``scale=RPM``, ``unit='rev/min'``); else ``OPTION: reason``, exit 2."""
+    r = RANGES[quantity]
+    shown = r if scale == 1.0 else Range(r.low / scale, r.high / scale,
+                                         unit if unit is not None else '', r.low_open)
+
+    class InRange(argparse.Action):
+        def __call__(self, parser, namespace, values, option_string=None) -> None:
+            problem = shown.problem(values)
+            if problem is not None:
+                parser.error(f'{option_string or self.dest}: {problem}')
+            setattr(namespace, self.dest, values)
+    return InRange
+
+
 def floats(text: str, count: int | None, what: str) -> np.ndarray:
     """Comma-separated finite numbers (``count`` of them unless None) of option ``what``."""
     try:
@@ -72,7 +99,8 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument('config', metavar='CONFIG', help='fixture configuration YAML file')
     p.add_argument('--clamp-forces', metavar='F1,F2,...',
                    help='clamp forces [N] in config order (default: the config values)')
-    p.add_argument('--mu', type=float, help='static friction coefficient (default: config)')
+    p.add_argument('--mu', type=float, action=in_range('friction'),
+                   help='static friction coefficient (default: config)')
     p.add_argument('--criterion', choices=CRITERIA,
                    help='stability criterion form (default: config model.criterion): thesis '
                    '(eq. 3.1 as written), force (linearised contact forces), hertz (exact '
@@ -81,7 +109,8 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
                    help='reading of the static model (eq. 3.19; default: config '
                    'model.static): optimum (exact minimum), clamp-loads (clamps as known '
                    'normal loads, no tangential force at the clamps), frictionless')
-    p.add_argument('--damping-ratio', type=float, help='modal damping ratio (default: config)')
+    p.add_argument('--damping-ratio', type=float, action=in_range('damping_ratio'),
+                   help='modal damping ratio (default: config)')
     limit = p.add_mutually_exclusive_group()
     limit.add_argument('--yield-limit', action='store_true',
                        help='enforce the contact yield limit P <= S_y pi a^2 (eq. 3.18; off '
@@ -89,10 +118,14 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
     limit.add_argument('--no-yield-limit', action='store_true',
                        help='do not enforce it (the default unless the config says so)')
     g = p.add_argument_group('operation (defaults from the config operation section)')
-    g.add_argument('--rpm', type=float, help='spindle speed [rev/min]')
-    g.add_argument('--feed-per-tooth', type=float, metavar='M', help='[m]')
-    g.add_argument('--radial-depth', type=float, metavar='M', help='a_e [m]')
-    g.add_argument('--axial-depth', type=float, metavar='M', help='a_p [m]')
+    g.add_argument('--rpm', type=float, action=in_range('spindle_speed', RPM, 'rev/min'),
+                   help='spindle speed [rev/min]')
+    g.add_argument('--feed-per-tooth', type=float, metavar='M',
+                   action=in_range('feed_per_tooth'), help='[m]')
+    g.add_argument('--radial-depth', type=float, metavar='M', action=in_range('length'),
+                   help='a_e [m]')
+    g.add_argument('--axial-depth', type=float, metavar='M', action=in_range('length'),
+                   help='a_p [m]')
     g.add_argument('--mode', choices=['up', 'down'], help='up or down milling')
     g.add_argument('--feed-direction', metavar='X,Y,Z', help='unit vector, fixture frame')
     g.add_argument('--machining-point', metavar='X,Y,Z', help='point M [m], fixture frame')
@@ -106,6 +139,11 @@ def model(args: argparse.Namespace, config: FixtureConfig) -> FixtureModel:
     clamps = None
     if args.clamp_forces:
         clamps = floats(args.clamp_forces, len(config.clamps), '--clamp-forces')
+        for e, f in zip(config.clamps, clamps, strict=True):
+            lo, hi = e.force_range  # type: ignore[misc]    # every clamp has one
+            if not lo <= f <= hi:   # as the loader refuses a clamp's force
+                raise UsageError(f'--clamp-forces: {e.name} {f:g} N is outside its '
+                                 f'force_range [{lo:g}, {hi:g}] N')
     return FixtureModel(config, clamp_forces=clamps, friction=args.mu,
                         criterion=args.criterion, damping_ratio=args.damping_ratio,
                         yield_limit=(True if getattr(args, 'yield_limit', False) else
@@ -122,7 +160,7 @@ def condition(args: argparse.Namespace, config: FixtureConfig) -> MillingConditi
     if op is None:
         raise UsageError('the config has no operation section; give one in the config')
     overrides = dict(
-        spindle_speed=args.rpm * 2 * math.pi / 60 if args.rpm else None,
+        spindle_speed=args.rpm * RPM if args.rpm is not None else None,
         feed_per_tooth=args.feed_per_tooth, radial_depth=args.radial_depth,
         axial_depth=args.axial_depth, milling_mode=args.mode,
         feed_direction=floats(args.feed_direction, 3, '--feed-direction')

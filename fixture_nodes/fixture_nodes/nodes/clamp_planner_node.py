@@ -1,9 +1,14 @@
 """clamp_planner_node: minimum clamp forces per pass (thesis Ch. 7) as a service.
 
-Serves ``/cell/clamps/recommend`` (fixture_msgs/srv/RecommendClamps). The search
-(:mod:`fixture_nodes.model.clamping`, ``method``: ray or pso) runs in a thread that the
-(coroutine) service callback awaits, so the executor, single- or multi-threaded, goes on
-with the node's other callbacks while it searches. Subscribes the latched
+Serves ``/cell/clamps/recommend`` (fixture_msgs/srv/RecommendClamps). Every request is
+answered: the (coroutine) service callback, in a reentrant callback group, checks the
+request and puts it on a bounded queue (``queue_depth``) that one worker thread answers in
+order; the callback awaits its answer, so the executor, single- or multi-threaded, goes on
+with the node's other callbacks (and takes the next requests) while it searches. When the
+queue is full the reply is immediate: ``success: false``, ``busy: N requests queued``. The
+service's QoS keeps all requests (the default keeps 10, and a burst of more was lost).
+The search is :mod:`fixture_nodes.model.clamping`, ``method``: ray (with its global
+safeguard) or pso. Subscribes the latched
 ``/cell/tool/path`` (passes after the first need the geometry schedule of the path),
 ``/cell/tool/position`` (which pass and move the tool is on),
 ``/cell/workpiece/mass_properties`` (the pass being cut, from the geometry node) and
@@ -26,6 +31,7 @@ Which pass is cut and the steady-cut segments of the fit are
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 import queue
@@ -33,7 +39,8 @@ import threading
 
 from geometry_msgs.msg import PointStamped
 import numpy as np
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.qos import HistoryPolicy, qos_profile_services_default
 from rclpy.task import Future
 
 from fixture_msgs.msg import (
@@ -128,9 +135,16 @@ class ClampPlannerNode(CellNode):
         self.create_subscription(ContactMargins, 'cell/contacts/margins', self.on_margins,
                                  STREAM)
         self._stable = True             # the last margins window was stable
+        # Requests waiting for the service worker: (passes, lower, upper, future).
+        self._requests: queue.Queue = queue.Queue(maxsize=self._p('queue_depth'))
+        qos = copy.copy(qos_profile_services_default)
+        qos.history = HistoryPolicy.KEEP_ALL
+        # Reentrant: an awaiting callback holds its group until answered, and a mutually
+        # exclusive group would leave the other requests in the middleware.
         self.create_service(RecommendClamps, 'cell/clamps/recommend', self.on_request,
-                            callback_group=MutuallyExclusiveCallbackGroup())
+                            qos_profile=qos, callback_group=ReentrantCallbackGroup())
         threading.Thread(target=self._work, daemon=True).start()
+        threading.Thread(target=self._serve, daemon=True).start()
         self.diagnostics.set(OK, 'ready', coefficients=self.condition.coefficients.source)
 
     def _p(self, name: str):
@@ -330,9 +344,22 @@ class ClampPlannerNode(CellNode):
                              f'({e.kind} at {e.limiting}; best {np.round(plan.forces, 1)} N)')
         return sp
 
+    def _serve(self) -> None:
+        """Service worker thread: the queued requests in order, each answered through its
+        future (whatever happens, so that no caller waits for ever)."""
+        while True:
+            passes, lower, upper, done = self._requests.get()
+            try:
+                done.set_result(([self.plan(p, lower, upper) for p in passes], ''))
+            except ValueError as exc:
+                done.set_result((None, str(exc)))
+            except Exception as exc:  # noqa: BLE001 -- reported in the response
+                done.set_result((None, f'planning failed: {exc!r}'))
+
     async def on_request(self, request, response):
-        """The service: validation here, the search in a thread, awaited (the executor
-        serves the node's other callbacks meanwhile, even a single-threaded one)."""
+        """The service: validation here, the search on the worker's queue, awaited (the
+        executor serves the node's other callbacks meanwhile, even a single-threaded one);
+        a full queue is an immediate busy reply."""
         n = len(self.config.clamps) if self.config else 0
         lower = np.asarray(request.lower_bound, dtype=float) if len(request.lower_bound) \
             else None
@@ -350,15 +377,12 @@ class ClampPlannerNode(CellNode):
                 return response
         done = Future(executor=self.executor)
         done.add_done_callback(lambda _: None)      # its task wakes the executor
-
-        def search():
-            try:
-                done.set_result(([self.plan(p, lower, upper) for p in passes], ''))
-            except ValueError as exc:
-                done.set_result((None, str(exc)))
-            except Exception as exc:  # noqa: BLE001 -- reported in the response
-                done.set_result((None, f'planning failed: {exc!r}'))
-        threading.Thread(target=search, daemon=True).start()
+        try:
+            self._requests.put_nowait((passes, lower, upper, done))
+        except queue.Full:
+            response.success = False
+            response.message = f'busy: {self._requests.qsize()} requests queued'
+            return response
         setpoints, message = await done
         response.success, response.message = setpoints is not None, message
         if setpoints is not None:

@@ -3,9 +3,16 @@ clamp_planner_node:
   method:
     type: string
     default_value: "ray"
-    description: "ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass is planned"
+    description: "ray (the boundary search, checked by its global safeguard) or pso (the thesis's particle swarm); read when a pass is planned"
     validation:
       one_of<>: [["ray", "pso"]]
+  queue_depth:
+    type: int
+    default_value: 64
+    description: "service requests that wait for the planner; when that many wait, a request is answered at once with success false, 'busy: N requests queued'"
+    read_only: true
+    validation:
+      bounds<>: [1, 100000]
   liftoff_margin:
     type: double
     default_value: 6.0e-6

@@ -163,3 +163,65 @@ def test_model_options_static_and_criterion(tmp_path, base):
     base['model']['static'] = 'exact'
     msg = refused(tmp_path, base)
     assert 'model.static: must be one of optimum, clamp-loads, frictionless' in msg
+
+
+def refused_file(path) -> str:
+    """The one-line refusal of the file ``path`` (never a traceback of another kind)."""
+    with pytest.raises(ConfigError) as info:
+        load_config(path)
+    message = str(info.value)
+    assert '\n' not in message and message.startswith(str(path))
+    return message
+
+
+@pytest.mark.parametrize('seed', range(5))
+def test_random_bytes_are_refused_in_one_line(tmp_path, seed):
+    path = tmp_path / 'noise.yaml'
+    path.write_bytes(np.random.default_rng(seed).integers(0, 256, 4000, dtype=np.uint8)
+                     .tobytes())
+    assert 'not UTF-8 text' in refused_file(path)
+
+
+def test_latin1_text_is_refused_in_one_line(tmp_path):
+    path = tmp_path / 'latin1.yaml'
+    path.write_bytes(CH3.read_text().replace('name: ', 'name: Vorrichtung-\xe4', 1)
+                     .encode('latin-1'))
+    msg = refused_file(path)
+    assert 'not UTF-8 text (byte 0xe4' in msg
+
+
+def test_control_characters_are_refused_in_one_line(tmp_path):
+    path = tmp_path / 'nul.yaml'
+    path.write_bytes(b'name: a\x00b\n')
+    assert 'line 1: invalid YAML: unacceptable character #x0000' in refused_file(path)
+
+
+def test_deep_nesting_is_refused_without_recursion(tmp_path):
+    path = tmp_path / 'deep.yaml'
+    path.write_text('[' * 200_000 + ']' * 200_000)
+    assert 'nested more than 32 deep' in refused_file(path)
+
+
+def test_absurd_physical_values_are_refused(tmp_path, base):
+    base['materials']['al7075_t6']['density'] = 1e300
+    assert 'materials.al7075_t6.density: must be <= 100000 kg/m^3, got 1e+300' in refused(
+        tmp_path, base)
+
+
+def test_the_ranges_are_the_schema_table(tmp_path, base):
+    # The loader's limits are RANGES of schema.py (the CLI uses the same table).
+    from fixture_nodes.model.config import RANGES
+    base['model'] = {'damping_ratio': RANGES['damping_ratio'].high * 1.5}
+    assert 'model.damping_ratio: must be <= 1' in refused(tmp_path, base)
+    base['model'] = {}
+    base['operation']['spindle_speed'] = 2.0 * RANGES['spindle_speed'].high
+    assert 'operation.spindle_speed: must be <= 10000 rad/s' in refused(tmp_path, base)
+
+
+def test_too_many_elements_are_refused_at_once(tmp_path, base):
+    # 2,000 locators used to run the static model for minutes without a word.
+    from fixture_nodes.model.config import MAX_ELEMENTS
+    extra = dict(base['elements'][3])
+    base['elements'] = [dict(extra, name=f'X{i}') for i in range(2000)] + base['elements']
+    msg = refused(tmp_path, base)
+    assert f'elements: 2008 elements, more than the {MAX_ELEMENTS}' in msg

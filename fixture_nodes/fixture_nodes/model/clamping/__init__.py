@@ -1,4 +1,4 @@
-"""Clamp force planning (thesis Ch. 7): the problem of one pass, PSO and the ray-boundary
+"""Clamp force planning (thesis Ch. 7): the problem of one pass, PSO, the ray-boundary
 search, and the passes of dynamic clamping (which pass is cut, its measured forces)."""
 
 from fixture_nodes.model.clamping.passes import (
@@ -29,10 +29,15 @@ from fixture_nodes.model.clamping.pso import (
 from fixture_nodes.model.clamping.ray import (
     ray_search,
 )
+from fixture_nodes.model.clamping.safeguard import (
+    best_stable,
+    GridSearch,
+    refine_grid,
+)
 
 __all__ = [
-    'ClampPlan', 'ClampProblem', 'Evaluation', 'ForceSegmentCollector', 'LIFTOFF_SCALE',
-    'MIN_SEGMENT_SAMPLES', 'optimize_clamps', 'particle_swarm', 'pass_load', 'PassEvents',
-    'PassLoad', 'PassTracker', 'ray_search', 'RecordedForce', 'SEGMENT_TEETH', 'SLIP_SCALE',
-    'STEADY_FRACTION', 'TRACK_DISTANCE',
+    'best_stable', 'ClampPlan', 'ClampProblem', 'Evaluation', 'ForceSegmentCollector',
+    'GridSearch', 'LIFTOFF_SCALE', 'MIN_SEGMENT_SAMPLES', 'optimize_clamps', 'particle_swarm',
+    'pass_load', 'PassEvents', 'PassLoad', 'PassTracker', 'ray_search', 'RecordedForce',
+    'refine_grid', 'SEGMENT_TEETH', 'SLIP_SCALE', 'STEADY_FRACTION', 'TRACK_DISTANCE',
 ]

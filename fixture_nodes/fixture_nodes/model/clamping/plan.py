@@ -1,21 +1,73 @@
-"""Clamp planning: one entry point over the search methods."""
+"""Clamp planning: one entry point over the search methods, and the rule that a plan is
+never worse than the best stable point the search evaluated."""
 
 from __future__ import annotations
 
-from fixture_nodes.model.clamping.problem import ClampPlan, ClampProblem
+import numpy as np
+
+from fixture_nodes.model.clamping.problem import ClampPlan, ClampProblem, Evaluation
 from fixture_nodes.model.clamping.pso import particle_swarm
-from fixture_nodes.model.clamping.ray import ray_search
+from fixture_nodes.model.clamping.ray import descend, ray_search
+from fixture_nodes.model.clamping.safeguard import best_stable, refine_grid
+
+POLISH_STARTS = 3     # lowest-norm stable points of the safeguard that SQP starts from
+
+
+def _norm(e: Evaluation) -> float:
+    return float(np.linalg.norm(e.forces))
+
+
+def _safeguarded(problem: ClampProblem) -> ClampPlan:
+    """The ray search, then the global safeguard (:func:`refine_grid`), then SQP
+    (:func:`descend`) from the lowest-norm stable points the safeguard found; the plan is
+    the least-norm stable point of all of it."""
+    plan = ray_search(problem)
+    ray_norm = plan.objective if plan.feasible else np.inf
+    grid = refine_grid(problem)
+    finest = float(np.max(grid.finest_spacing))
+    stable = sorted((e for e in problem.cache.values() if e.feasible), key=_norm)
+    starts: list[Evaluation] = []
+    for e in stable:
+        if len(starts) == POLISH_STARTS:
+            break
+        if all(np.max(np.abs(e.forces - s.forces)) > finest for s in starts):
+            starts.append(e)                  # one start per neighbourhood
+    for e in starts:
+        descend(problem, e)
+    best = best_stable(problem)
+    history = plan.history
+    if best is None:
+        upper = problem.evaluate(problem.upper)
+        note = (f'infeasible: no stable forces among {problem.evaluations} evaluated (the '
+                f'boundary search and a {grid.points_per_clamp}-point-per-clamp grid of the '
+                f'bounds refined to {finest:.0f} N); at the upper bounds {upper.kind} at '
+                f'{upper.limiting}')
+        return ClampPlan(problem.load.pass_index, 'ray', upper.forces, _norm(upper), False,
+                         upper, problem.evaluations, history, note)
+    note = ''
+    if _norm(best) < ray_norm * (1.0 - 1e-3):
+        note = ('the safeguard found a lower stable norm than the boundary search ('
+                + (f'{ray_norm:.0f} N' if np.isfinite(ray_norm) else 'none') + ')')
+    history.append(_norm(best))
+    return ClampPlan(problem.load.pass_index, 'ray', best.forces, _norm(best), True, best,
+                     problem.evaluations, history, note)
 
 
 def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0) -> ClampPlan:
-    """Minimum-norm stable clamp forces for the problem's pass ('ray' or 'pso')."""
-    if method == 'pso':
-        plan = particle_swarm(problem, seed=seed)
-        if not plan.feasible:
-            upper = problem.evaluate(problem.upper)
-            plan.note = (f'infeasible: no stable forces found; limiting: {upper.kind} at '
-                         f'{upper.limiting}')
-        return plan
+    """Minimum-norm stable clamp forces for the problem's pass: 'ray' (the boundary search
+    with the global safeguard, the default) or 'pso' (the thesis's swarm). Either way the
+    plan is the least-norm stable point evaluated."""
     if method == 'ray':
-        return ray_search(problem)
-    raise ValueError(f'method must be ray or pso, got {method!r}')
+        return _safeguarded(problem)
+    if method != 'pso':
+        raise ValueError(f'method must be ray or pso, got {method!r}')
+    plan = particle_swarm(problem, seed=seed)
+    best = best_stable(problem)
+    if best is not None and (not plan.feasible or _norm(best) < plan.objective):
+        plan.forces, plan.objective, plan.feasible, plan.evaluation = (
+            best.forces, _norm(best), True, best)
+    if not plan.feasible:
+        upper = problem.evaluate(problem.upper)
+        plan.note = (f'infeasible: no stable forces found; limiting: {upper.kind} at '
+                     f'{upper.limiting}')
+    return plan

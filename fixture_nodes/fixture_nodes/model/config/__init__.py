@@ -13,11 +13,16 @@ from fixture_nodes.model.config.schema import (
     ElementType,
     FixtureConfig,
     Material,
+    MAX_BYTES,
+    MAX_DEPTH,
+    MAX_ELEMENTS,
     MeshShape,
     MILLING_MODES,
     ModelOptions,
     NORMAL_TOLERANCE,
     Operation,
+    Range,
+    RANGES,
     ROLES,
     SensorMount,
     STATIC_VARIANTS,
@@ -29,7 +34,8 @@ from fixture_nodes.model.config.schema import (
 
 __all__ = [
     'BoxShape', 'ConfigError', 'CRITERIA', 'Element', 'ElementBody', 'ElementType',
-    'FixtureConfig', 'load_config', 'Material', 'MeshShape', 'MILLING_MODES', 'ModelOptions',
-    'NORMAL_TOLERANCE', 'Operation', 'parse_config', 'ROLES', 'SensorMount', 'STATIC_VARIANTS',
+    'FixtureConfig', 'load_config', 'Material', 'MAX_BYTES', 'MAX_DEPTH', 'MAX_ELEMENTS',
+    'MeshShape', 'MILLING_MODES', 'ModelOptions', 'NORMAL_TOLERANCE', 'Operation',
+    'parse_config', 'Range', 'RANGES', 'ROLES', 'SensorMount', 'STATIC_VARIANTS',
     'SURFACE_TOLERANCE', 'Tool', 'UNIT_TOLERANCE', 'Workpiece',
 ]

@@ -27,11 +27,15 @@ from fixture_nodes.model.config.schema import (
     ElementType,
     FixtureConfig,
     Material,
+    MAX_BYTES,
+    MAX_DEPTH,
+    MAX_ELEMENTS,
     MeshShape,
     MILLING_MODES,
     ModelOptions,
     NORMAL_TOLERANCE,
     Operation,
+    RANGES,
     ROLES,
     SensorMount,
     STATIC_VARIANTS,
@@ -82,7 +86,7 @@ class _Reader:
         self.source = source
 
     def fail(self, path: str, reason: str) -> None:
-        raise ConfigError(f'{self.source}: {path}: {reason}')
+        raise ConfigError(f'{self.source}: {path or "top level"}: {reason}')
 
     def mapping(self, node: Any, path: str, required: tuple[str, ...],
                 optional: tuple[str, ...] = ()) -> dict:
@@ -106,7 +110,7 @@ class _Reader:
     def number(self, node: Any, path: str, low: float | None = None,
                high: float | None = None, low_open: bool = False) -> float:
         if isinstance(node, bool) or not isinstance(node, (int, float)):
-            self.fail(path, f'expected a number, got {node!r}')
+            self.fail(path, f'expected a number, got {_short(node)}')
         value = float(node)
         if not math.isfinite(value):
             self.fail(path, f'not a finite number ({value})')
@@ -116,24 +120,36 @@ class _Reader:
             self.fail(path, f'must be <= {high:g}, got {value:g}')
         return value
 
+    def ranged(self, node: Any, path: str, quantity: str) -> float:
+        """A number within ``RANGES[quantity]`` (schema.py, shared with the CLI)."""
+        value = self.number(node, path)
+        problem = RANGES[quantity].problem(value)
+        if problem is not None:
+            self.fail(path, problem)
+        return value
+
     def positive(self, node: Any, path: str) -> float:
         return self.number(node, path, low=0.0, low_open=True)
 
     def integer(self, node: Any, path: str, low: int = 0) -> int:
         if isinstance(node, bool) or not isinstance(node, int):
-            self.fail(path, f'expected an integer, got {node!r}')
+            self.fail(path, f'expected an integer, got {_short(node)}')
         if node < low:
             self.fail(path, f'must be >= {low}, got {node}')
         return int(node)
 
     def string(self, node: Any, path: str) -> str:
         if not isinstance(node, str) or not node:
-            self.fail(path, f'expected a non-empty string, got {node!r}')
+            self.fail(path, f'expected a non-empty string, got {_short(node)}')
         return node
 
-    def vector(self, node: Any, path: str, length: int = 3) -> np.ndarray:
+    def vector(self, node: Any, path: str, length: int = 3,
+               quantity: str | None = None) -> np.ndarray:
         if not isinstance(node, (list, tuple)) or len(node) != length:
-            self.fail(path, f'expected a list of {length} numbers, got {node!r}')
+            self.fail(path, f'expected a list of {length} numbers, got {_short(node)}')
+        if quantity is not None:
+            return np.array([self.ranged(v, f'{path}[{i}]', quantity)
+                             for i, v in enumerate(node)])
         return np.array([self.number(v, f'{path}[{i}]') for i, v in enumerate(node)])
 
     def unit_vector(self, node: Any, path: str) -> np.ndarray:
@@ -145,7 +161,7 @@ class _Reader:
 
     def choice(self, node: Any, path: str, choices: tuple[str, ...]) -> str:
         if node not in choices:
-            self.fail(path, f'must be one of {", ".join(choices)}, got {node!r}')
+            self.fail(path, f'must be one of {", ".join(choices)}, got {_short(node)}')
         return node
 
 
@@ -157,19 +173,45 @@ def load_config(path: str | pathlib.Path) -> FixtureConfig:
     """Load and validate a fixture configuration file (YAML, SI units)."""
     path = pathlib.Path(path)
     try:
-        text = path.read_text()
+        with path.open('rb') as f:
+            raw = f.read(MAX_BYTES + 1)
     except OSError as exc:
         raise ConfigError(f'{path}: cannot read: {exc.strerror}') from None
+    if len(raw) > MAX_BYTES:
+        raise ConfigError(f'{path}: larger than {MAX_BYTES // 2 ** 20} MiB: not a fixture config')
     try:
+        text = raw.decode('utf-8')
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b'\n') + 1
+        raise ConfigError(f'{path}: line {line}: not UTF-8 text (byte 0x{raw[exc.start]:02x} at '
+                          f'offset {exc.start}): a fixture config is a YAML text file') from None
+    try:
+        _check_depth(text)
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except ConfigError as exc:
         raise ConfigError(f'{path}: {exc}') from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, 'problem_mark', None)
         where = f'line {mark.line + 1}: ' if mark is not None else ''
-        problem = getattr(exc, 'problem', None) or str(exc)
+        problem = getattr(exc, 'problem', None) or str(exc).splitlines()[0]
+        if isinstance(exc, yaml.reader.ReaderError):   # a control character, a NUL byte
+            where = f'line {text.count(chr(10), 0, exc.position) + 1}: '
         raise ConfigError(f'{path}: {where}invalid YAML: {problem}') from None
     return parse_config(data, source=path)
+
+
+def _check_depth(text: str) -> None:
+    """ConfigError if lists and mappings nest deeper than MAX_DEPTH (PyYAML builds the
+    document recursively; its event parser, used here, does not)."""
+    depth = 0
+    for event in yaml.parse(text, Loader=_Loader):
+        if isinstance(event, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise ConfigError(f'line {event.start_mark.line + 1}: lists and mappings '
+                                  f'nested more than {MAX_DEPTH} deep: not a fixture config')
+        elif isinstance(event, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+            depth -= 1
 
 
 def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureConfig:
@@ -187,11 +229,14 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
                           optional=('density', 'yield_strength'))
         materials[name] = Material(
             name=str(name),
-            youngs_modulus=r.positive(props['youngs_modulus'], f'{p}.youngs_modulus'),
-            poisson_ratio=r.number(props['poisson_ratio'], f'{p}.poisson_ratio', -1.0, 0.5),
-            density=(r.positive(props['density'], f'{p}.density')
+            youngs_modulus=r.ranged(props['youngs_modulus'], f'{p}.youngs_modulus',
+                                    'youngs_modulus'),
+            poisson_ratio=r.ranged(props['poisson_ratio'], f'{p}.poisson_ratio',
+                                   'poisson_ratio'),
+            density=(r.ranged(props['density'], f'{p}.density', 'density')
                      if props.get('density') is not None else None),
-            yield_strength=(r.positive(props['yield_strength'], f'{p}.yield_strength')
+            yield_strength=(r.ranged(props['yield_strength'], f'{p}.yield_strength',
+                                     'yield_strength')
                             if props.get('yield_strength') is not None else None))
 
     def material(node: Any, path: str) -> Material:
@@ -211,10 +256,10 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
     if 'box' in shape_node:
         box = r.mapping(shape_node['box'], 'workpiece.shape.box', required=('size',),
                         optional=('center',))
-        size = r.vector(box['size'], 'workpiece.shape.box.size')
+        size = r.vector(box['size'], 'workpiece.shape.box.size', quantity='length')
         if np.any(size <= 0):
             r.fail('workpiece.shape.box.size', f'edge lengths must be > 0, got {size.tolist()}')
-        center = (r.vector(box['center'], 'workpiece.shape.box.center')
+        center = (r.vector(box['center'], 'workpiece.shape.box.center', quantity='coordinate')
                   if box.get('center') is not None else np.zeros(3))
         shape: BoxShape | MeshShape = BoxShape(size=size, center=center)
     else:
@@ -222,7 +267,7 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
     workpiece = Workpiece(material=wp_material, shape=shape)
 
     friction = r.mapping(top['friction'], 'friction', required=('static',))
-    mu = r.number(friction['static'], 'friction.static', low=0.0, low_open=True)
+    mu = r.ranged(friction['static'], 'friction.static', 'friction')
 
     types = {}
     r.table(top['element_types'], 'element_types')
@@ -232,14 +277,17 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
         body = r.mapping(node['body'], f'{p}.body', required=('shape', 'diameter', 'length'))
         types[name] = ElementType(
             name=str(name), material=material(node['material'], f'{p}.material'),
-            tip_radius=r.positive(node['tip_radius'], f'{p}.tip_radius'),
+            tip_radius=r.ranged(node['tip_radius'], f'{p}.tip_radius', 'length'),
             body=ElementBody(
                 shape=r.choice(body['shape'], f'{p}.body.shape', ('cylinder',)),
-                diameter=r.positive(body['diameter'], f'{p}.body.diameter'),
-                length=r.positive(body['length'], f'{p}.body.length')))
+                diameter=r.ranged(body['diameter'], f'{p}.body.diameter', 'length'),
+                length=r.ranged(body['length'], f'{p}.body.length', 'length')))
 
     if not isinstance(top['elements'], list) or not top['elements']:
         r.fail('elements', 'expected a non-empty list of locators and clamps')
+    if len(top['elements']) > MAX_ELEMENTS:
+        r.fail('elements', f'{len(top["elements"])} elements, more than the {MAX_ELEMENTS} '
+               'the static model is built for (its cost grows as the cube of the contacts)')
     elements = []
     names: set[str] = set()
     for i, node in enumerate(top['elements']):
@@ -257,17 +305,18 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
         if type_name not in types:
             r.fail(f'{p}.type', f'unknown element type {type_name!r} (defined: '
                    f'{", ".join(types) or "none"})')
-        position = r.vector(node['position'], f'{p}.position')
+        position = r.vector(node['position'], f'{p}.position', quantity='coordinate')
         normal = r.unit_vector(node['normal'], f'{p}.normal')
-        radius = (r.positive(node['surface_radius'], f'{p}.surface_radius')
+        radius = (r.ranged(node['surface_radius'], f'{p}.surface_radius', 'surface_radius')
                   if node.get('surface_radius') is not None else math.inf)
         force = force_range = None
         if role == 'clamp':
             for key in ('force', 'force_range'):
                 if node.get(key) is None:
                     r.fail(f'{p}.{key}', 'missing value (required for a clamp)')
-            force = r.number(node['force'], f'{p}.force', low=0.0)
-            lo, hi = r.vector(node['force_range'], f'{p}.force_range', length=2)
+            force = r.ranged(node['force'], f'{p}.force', 'force')
+            lo, hi = r.vector(node['force_range'], f'{p}.force_range', length=2,
+                              quantity='force')
             if not 0.0 <= lo < hi:
                 r.fail(f'{p}.force_range', f'expected 0 <= min < max, got [{lo:g}, {hi:g}]')
             if not lo <= force <= hi:
@@ -318,14 +367,15 @@ def parse_config(data: Any, source: str | pathlib.Path = '<config>') -> FixtureC
         model = ModelOptions(
             yield_limit=node.get('yield_limit', False),
             criterion=r.choice(node.get('criterion', 'thesis'), 'model.criterion', CRITERIA),
-            damping_ratio=r.number(node.get('damping_ratio', 0.0), 'model.damping_ratio',
-                                   0.0, 1.0),
+            damping_ratio=r.ranged(node.get('damping_ratio', 0.0), 'model.damping_ratio',
+                                   'damping_ratio'),
             static=r.choice(node.get('static', 'optimum'), 'model.static', STATIC_VARIANTS))
 
     config = FixtureConfig(
         name=r.string(top['name'], 'name'),
         description=str(top.get('description') or ''),
-        gravity=r.vector(top['gravity'], 'gravity'), materials=materials, workpiece=workpiece,
+        gravity=r.vector(top['gravity'], 'gravity', quantity='gravity'), materials=materials,
+        workpiece=workpiece,
         friction_static=mu, element_types=types, elements=tuple(elements), sensors=sensors,
         operation=operation, model=model,
         source=pathlib.Path(source) if source != '<config>' else None)
@@ -348,19 +398,20 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
         t = r.mapping(node['tool'], f'{p}.tool', required=(
             'diameter', 'flutes'), optional=('id', 'flute_length', 'corner_radius',
                                              'helix_angle'))
-        diameter = r.positive(t['diameter'], f'{p}.tool.diameter')
+        diameter = r.ranged(t['diameter'], f'{p}.tool.diameter', 'length')
         tool = Tool(
             id=str(t.get('id', '')), diameter=diameter,
-            flute_length=(r.positive(t['flute_length'], f'{p}.tool.flute_length')
+            flute_length=(r.ranged(t['flute_length'], f'{p}.tool.flute_length', 'length')
                           if t.get('flute_length') is not None else 2.0 * diameter),
             corner_radius=r.number(t.get('corner_radius', 0.0), f'{p}.tool.corner_radius',
                                    0.0, diameter / 2.0),
             flutes=r.integer(t['flutes'], f'{p}.tool.flutes', low=1),
-            helix_angle=r.number(t.get('helix_angle', 0.0), f'{p}.tool.helix_angle',
-                                 0.0, math.pi / 2.0))
+            helix_angle=r.ranged(t.get('helix_angle', 0.0), f'{p}.tool.helix_angle',
+                                 'helix_angle'))
 
-    def opt_positive(key: str) -> float | None:
-        return r.positive(node[key], f'{p}.{key}') if node.get(key) is not None else None
+    def opt_ranged(key: str, quantity: str) -> float | None:
+        return r.ranged(node[key], f'{p}.{key}', quantity) if node.get(key) is not None \
+            else None
 
     by_pass = {}
     if node.get('clamp_forces_by_pass') is not None:
@@ -368,23 +419,26 @@ def _parse_operation(r: _Reader, node: Any, n_clamps: int) -> Operation:
         for key, forces in table.items():
             kp = f'{p}.clamp_forces_by_pass.{key}'
             index = r.integer(key, kp, low=1)
-            by_pass[index] = tuple(float(f) for f in r.vector(forces, kp, length=n_clamps))
+            by_pass[index] = tuple(float(f) for f in r.vector(forces, kp, length=n_clamps,
+                                                              quantity='force'))
     direction = None
     if node.get('feed_direction') is not None:
         direction = r.unit_vector(node['feed_direction'], f'{p}.feed_direction')
     return Operation(
-        tool=tool, spindle_speed=opt_positive('spindle_speed'),
-        feed_per_tooth=opt_positive('feed_per_tooth'), radial_depth=opt_positive('radial_depth'),
-        axial_depth=opt_positive('axial_depth'),
+        tool=tool, spindle_speed=opt_ranged('spindle_speed', 'spindle_speed'),
+        feed_per_tooth=opt_ranged('feed_per_tooth', 'feed_per_tooth'),
+        radial_depth=opt_ranged('radial_depth', 'length'),
+        axial_depth=opt_ranged('axial_depth', 'length'),
         milling_mode=(r.choice(node['milling_mode'], f'{p}.milling_mode', MILLING_MODES)
                       if node.get('milling_mode') is not None else None),
         feed_direction=direction,
         passes=r.integer(node['passes'], f'{p}.passes', 1) if node.get('passes') else None,
-        machining_point=(r.vector(node['machining_point'], f'{p}.machining_point')
+        machining_point=(r.vector(node['machining_point'], f'{p}.machining_point',
+                                  quantity='coordinate')
                          if node.get('machining_point') is not None else None),
         material_preset=(r.string(node['material_preset'], f'{p}.material_preset')
                          if node.get('material_preset') is not None else None),
-        work_offset=(r.vector(node['work_offset'], f'{p}.work_offset')
+        work_offset=(r.vector(node['work_offset'], f'{p}.work_offset', quantity='coordinate')
                      if node.get('work_offset') is not None else None),
         clamp_forces_by_pass=by_pass)
 
@@ -401,6 +455,12 @@ def _load_mesh(r: _Reader, path: pathlib.Path) -> MeshShape:
         r.fail('workpiece.shape.mesh', f'{path.name} is not a closed solid (watertight mesh '
                'with positive volume)')
     return MeshShape(path=path, mesh=mesh)
+
+
+def _short(node: Any, width: int = 60) -> str:
+    """repr of a YAML value, cut to ``width`` characters (one line)."""
+    text = repr(node)
+    return text if len(text) <= width else text[:width - 3] + '...'
 
 
 def _fmt(v: np.ndarray) -> str:

@@ -36,6 +36,56 @@ class ConfigError(ValueError):
 
 
 @dataclasses.dataclass(frozen=True)
+class Range:
+    """The admissible values of a physical quantity: finite, within [low, high] (``low``
+    excluded when ``low_open``), in SI ``unit``. The ranges are wide (no real fixture is
+    near their ends); they refuse what no model here can compute with (1e300 kg/m^3)."""
+
+    low: float
+    high: float
+    unit: str = ''
+    low_open: bool = False
+
+    def problem(self, value: float) -> str | None:
+        """Why ``value`` is not admissible (one phrase), or None."""
+        unit = f' {self.unit}' if self.unit else ''
+        if not math.isfinite(value):
+            return f'not a finite number ({value})'
+        if value < self.low or (self.low_open and value == self.low):
+            return f'must be {">" if self.low_open else ">="} {self.low:g}{unit}, got {value:g}'
+        if value > self.high:
+            return f'must be <= {self.high:g}{unit}, got {value:g}'
+        return None
+
+
+# The one table of admissible values, used by the config loader and by the command line's
+# options (cli/options.py), so that both refuse the same values.
+RANGES: dict[str, Range] = {
+    'youngs_modulus': Range(0.0, 1.0e13, 'Pa', low_open=True),      # diamond: 1.2e12
+    'poisson_ratio': Range(-1.0, 0.5),
+    'density': Range(0.0, 1.0e5, 'kg/m^3', low_open=True),          # osmium: 2.26e4
+    'yield_strength': Range(0.0, 1.0e11, 'Pa', low_open=True),
+    'length': Range(0.0, 100.0, 'm', low_open=True),                 # sizes, radii, depths
+    'surface_radius': Range(0.0, 1.0e6, 'm', low_open=True),
+    'coordinate': Range(-100.0, 100.0, 'm'),                         # positions [m]
+    'gravity': Range(-1000.0, 1000.0, 'm/s^2'),
+    'friction': Range(0.0, 10.0, low_open=True),                     # mu_s
+    'force': Range(0.0, 1.0e7, 'N'),                                 # clamp forces
+    'spindle_speed': Range(0.0, 1.0e4, 'rad/s', low_open=True),      # 95,000 rev/min
+    'feed_per_tooth': Range(0.0, 0.01, 'm', low_open=True),
+    'damping_ratio': Range(0.0, 1.0),
+    'helix_angle': Range(0.0, math.pi / 2.0, 'rad'),
+}
+
+
+# Largest nesting of lists and mappings in a config file, and most elements (the static
+# model's cost grows as the cube of the contacts: 64 of them take about a minute).
+MAX_DEPTH = 32
+MAX_ELEMENTS = 64
+MAX_BYTES = 16 * 2 ** 20
+
+
+@dataclasses.dataclass(frozen=True)
 class Material:
     name: str
     youngs_modulus: float            # [Pa]

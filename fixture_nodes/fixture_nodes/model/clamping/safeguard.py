@@ -1,0 +1,95 @@
+"""The clamp planner's global safeguard: a grid of the bounds box, refined where a lower
+stable norm can still be, and the best stable point evaluated.
+
+Why a safeguard: the boundary search (:mod:`.ray`) is local. Undamped (the thesis's model
+and the bundled configs), the stable set of clamp forces is not one region but islands
+between resonance bands: a natural frequency rises with the preload and crosses a
+tooth-passing harmonic. On the Chapter 3 fixture with 0.02 mm/tooth the rays end on an
+island at |F| = 10.3 kN while one at 3.8 kN exists. No black-box search proves a global
+optimum; what the planner can prove is the least-norm stable point among those it
+evaluated, at the resolution it searched, and this module makes that search global.
+
+:func:`refine_grid`: level 0 is a grid of k points per clamp over the bounds (k^n about
+``points``). On each level, of the cells that can hold a stable point below the best norm
+found so far (their lowest corner is below it: the norm grows along every axis in the
+positive orthant), the ``keep`` cells whose corners come closest to stability (lowest worst
+margin) are halved along every axis and their new corners evaluated; the next level
+refines among their children. Three levels take the spacing from the grid's (Ch. 3: 1 kN)
+to an eighth of it. A narrow island that no corner of the level-0 grid comes close to can
+still be missed: the resolution is in the plan's note.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+
+import numpy as np
+
+from fixture_nodes.model.clamping.problem import ClampProblem, Evaluation
+
+
+@dataclasses.dataclass(frozen=True)
+class GridSearch:
+    """What :func:`refine_grid` searched: evaluations it asked for, points per clamp of
+    the level-0 grid, and the finest spacing reached [N] (per clamp)."""
+
+    evaluations: int
+    points_per_clamp: int
+    finest_spacing: np.ndarray
+
+
+def best_stable(problem: ClampProblem) -> Evaluation | None:
+    """The least-norm stable evaluation of ``problem`` so far (its cache), or None."""
+    stable = [e for e in problem.cache.values() if e.feasible]
+    return min(stable, key=lambda e: float(np.linalg.norm(e.forces))) if stable else None
+
+
+def _margin(e: Evaluation) -> float:
+    return e.margin if math.isfinite(e.margin) else 1e6
+
+
+def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
+                keep: int | None = None) -> GridSearch:
+    """Evaluate the refined grid of the bounds box (see the module docstring); the
+    results are in ``problem.cache``. ``keep`` cells per level (default: 4, fewer when a
+    cell has many corners: about ``points`` new evaluations per level at most)."""
+    n = problem.lower.size
+    k = min(max(2, int(math.floor(points ** (1.0 / n) + 1e-9))), 17)
+    new_corners = 3 ** n - 2 ** n
+    if keep is None:
+        keep = max(1, min(4, points // new_corners))
+    before = problem.evaluations
+    lower, spacing = problem.lower, (problem.upper - problem.lower) / (k - 1)
+    corners = np.array(list(itertools.product((0, 1), repeat=n)))
+
+    def evaluate(level: int, index: np.ndarray) -> Evaluation:
+        return problem.evaluate(lower + index * spacing / 2 ** level)
+
+    for index in itertools.product(range(k), repeat=n):
+        evaluate(0, np.array(index))
+    cells = [np.array(c) for c in itertools.product(range(k - 1), repeat=n)]
+    level = 0
+    for level in range(levels):
+        best = best_stable(problem)
+        limit = math.inf if best is None else float(np.linalg.norm(best.forces))
+        scored = []
+        for cell in cells:
+            if float(np.linalg.norm(lower + cell * spacing / 2 ** level)) >= limit:
+                continue                      # every point of the cell is above the best
+            closest = min(_margin(evaluate(level, cell + c)) for c in corners)
+            scored.append((closest, tuple(cell)))
+        if not scored:
+            break
+        scored.sort()
+        cells = []
+        for _, parent in scored[:keep]:
+            for c in corners:
+                child = 2 * np.array(parent) + c
+                for corner in corners:
+                    evaluate(level + 1, child + corner)
+                cells.append(child)
+    else:
+        level = levels
+    return GridSearch(problem.evaluations - before, k, spacing / 2 ** level)
