@@ -1,5 +1,11 @@
 """Benchmark: clamp force planning per pass, both methods in one run (prints only).
 
+``python bench/bench_clamps.py``: the fixed passes below; ``--random`` the 20 random passes
+of the optimality test (tests/clampcases.py), with the boundary search alone, the default
+(boundary search + global safeguard) and PSO each on a fresh problem: evaluations, seconds
+and |F| per pass, the evaluations ratio to PSO, and the tool's time on a pass of the
+Chapter 7 step path (what the node can afford to plan the next pass ahead).
+
 Chapter 3 fixture with a 0.1 mm/tooth cut (first pass); the Chapter 7 fixture's last pass
 of a 215.9 x 125 mm step (29.9 % removed), with 4 % damping and undamped; the Chapter 7
 first and last passes with a quarter of the preset's cutting coefficients. PSO with seed 0.
@@ -10,6 +16,7 @@ Targets of the ray search: <= 1/10 of PSO's evaluations, objective no worse than
 import dataclasses
 import os
 import pathlib
+import sys
 import time
 
 # One BLAS thread, set before numpy loads (as scripts/env.sh): with the default threading a
@@ -19,7 +26,12 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from fixture_nodes.model.clamping import ClampProblem, optimize_clamps, pass_load  # noqa: E402
+from fixture_nodes.model.clamping import (  # noqa: E402
+    ClampProblem,
+    optimize_clamps,
+    pass_load,
+    ray_search,
+)
 from fixture_nodes.model.config import load_config  # noqa: E402
 from fixture_nodes.model.machining import geometry as geo  # noqa: E402
 from fixture_nodes.model.machining.milling import CuttingCoefficients, MillingCondition  # noqa: E402
@@ -74,5 +86,49 @@ def main() -> None:
           f'per pass (target <= 2 s)')
 
 
+def pass_time() -> float:
+    """[s] the shortest time from entering a pass to entering the next on the Ch. 7 step
+    path: the time the node has to plan pass k + 1 while the tool is on pass k."""
+    ch7 = load_config(CONFIGS / 'deng2006_ch7.yaml')
+    cond7 = MillingCondition.from_operation(ch7.operation)
+    path = step_milling(ch7, 0.2159, 0.125, cond7.radial_depth, cond7.axial_depth)
+    starts = [float(path.time_from_start[np.argmax(path.pass_index == k)])
+              for k in range(1, int(path.pass_index.max()) + 1)]
+    return float(np.min(np.diff(starts)))
+
+
+def random_passes() -> None:
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
+    from clampcases import random_cases
+    methods = {'ray alone': ray_search, 'ray + safeguard': lambda p: optimize_clamps(p, 'ray'),
+               'pso': lambda p: optimize_clamps(p, 'pso')}
+    totals = {m: [0, 0.0] for m in methods}
+    ratios, worst = [], {m: 0.0 for m in methods}
+    for case in random_cases():
+        row = {}
+        for name, run in methods.items():
+            problem = case.problem()
+            t0 = time.perf_counter()
+            plan = run(problem)
+            seconds = time.perf_counter() - t0
+            row[name] = (plan, seconds)
+            totals[name][0] += plan.evaluations
+            totals[name][1] += seconds
+            worst[name] = max(worst[name], seconds)
+        best = min((p.objective for p, _ in row.values() if p.feasible), default=np.inf)
+        ratios.append(row['ray + safeguard'][0].evaluations / row['pso'][0].evaluations)
+        print(case.label + ': ' + '; '.join(
+            f'{name} ' + (f'{p.objective:.0f} N' if p.feasible else 'infeasible')
+            + f' {p.evaluations} ev {s:.1f} s' for name, (p, s) in row.items())
+            + (f' (best {best:.0f} N)' if np.isfinite(best) else ''), flush=True)
+    n = len(ratios)
+    print(f'over {n} passes: ' + '; '.join(
+        f'{name} {ev / n:.0f} evaluations, {sec / n:.1f} s per pass (worst {worst[name]:.1f} s)'
+        for name, (ev, sec) in totals.items()))
+    print(f'evaluations ratio (ray + safeguard / pso): mean {np.mean(ratios):.2f}, worst '
+          f'{max(ratios):.2f}; ray alone / pso {totals["ray alone"][0] / totals["pso"][0]:.2f}')
+    print(f'the tool on the longest Ch. 7 step pass: {pass_time():.1f} s')
+
+
 if __name__ == '__main__':
-    main()
+    random_passes() if '--random' in sys.argv else main()

@@ -51,3 +51,35 @@ def test_an_impossible_pass_is_reported_with_the_limiting_contact(problem):
     assert plan.note.startswith('infeasible') and plan.evaluation.limiting in (
         [e.name for e in config.elements])
     assert np.all(plan.forces <= 3000.0)
+
+
+@pytest.fixture(scope='module')
+def light_cut():
+    """The issue's pass: the Ch. 3 config (undamped, as written) with 0.02 mm/tooth, over
+    the clamps' ranges. Its stable set is islands between resonance bands."""
+    from fixture_nodes.model.clamping import pass_load
+    from fixture_nodes.model.config import load_config
+
+    from conftest import CONFIG_DIR
+    config = load_config(CONFIG_DIR / 'deng2006_ch3.yaml')
+    cond = MillingCondition.from_operation(config.operation, feed_per_tooth=2e-5)
+    lo = np.array([e.force_range[0] for e in config.clamps])
+    hi = np.array([e.force_range[1] for e in config.clamps])
+    problem = ClampProblem(config, pass_load(config, cond, 1), lo, hi)
+    return problem, optimize_clamps(problem, 'ray')
+
+
+def test_the_default_method_is_not_stuck_on_a_far_island(light_cut):
+    # The boundary search alone ends at 9,771 / 3,193 N (|F| 10,280 N); PSO (seed 0, Table
+    # 7.4) finds 3,936 / 1,892 N (|F| 4,368 N). The default method must be no worse.
+    problem, plan = light_cut
+    assert plan.feasible and problem.evaluate(plan.forces).feasible
+    assert plan.objective <= 4368.0 * 1.01
+    assert 'least-norm stable point of' in plan.note and 'grid refined to' in plan.note
+
+
+def test_the_plan_is_the_best_stable_point_evaluated(light_cut):
+    problem, plan = light_cut
+    stable = [np.linalg.norm(e.forces) for e in problem.cache.values() if e.feasible]
+    assert min(stable) == pytest.approx(plan.objective, rel=1e-12)
+    assert np.all(plan.forces <= problem.upper) and np.all(plan.forces >= problem.lower)

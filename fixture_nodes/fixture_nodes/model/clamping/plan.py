@@ -44,10 +44,13 @@ def _safeguarded(problem: ClampProblem) -> ClampPlan:
                 f'{upper.limiting}')
         return ClampPlan(problem.load.pass_index, 'ray', upper.forces, _norm(upper), False,
                          upper, problem.evaluations, history, note)
-    note = ''
+    # What is proven: no point evaluated is stable below the plan; the grid's resolution.
+    note = (f'least-norm stable point of {problem.evaluations} evaluated (boundary search, '
+            f'{grid.points_per_clamp}-point-per-clamp grid refined to {finest:.0f} N, SQP '
+            f'from its {len(starts)} best)')
     if _norm(best) < ray_norm * (1.0 - 1e-3):
-        note = ('the safeguard found a lower stable norm than the boundary search ('
-                + (f'{ray_norm:.0f} N' if np.isfinite(ray_norm) else 'none') + ')')
+        note += ('; the boundary search alone ended at '
+                 + (f'{ray_norm:.0f} N' if np.isfinite(ray_norm) else 'no stable point'))
     history.append(_norm(best))
     return ClampPlan(problem.load.pass_index, 'ray', best.forces, _norm(best), True, best,
                      problem.evaluations, history, note)

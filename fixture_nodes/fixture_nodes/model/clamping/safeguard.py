@@ -54,7 +54,14 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
                 keep: int | None = None) -> GridSearch:
     """Evaluate the refined grid of the bounds box (see the module docstring); the
     results are in ``problem.cache``. ``keep`` cells per level (default: 4, fewer when a
-    cell has many corners: about ``points`` new evaluations per level at most)."""
+    cell has many corners: about ``points`` new evaluations per level at most).
+
+    A point whose norm is not below the best stable norm known when the grid starts (the
+    boundary search's) is not evaluated: it cannot improve the plan. So after a good
+    boundary search the grid costs a few evaluations, and the full k^n only when nothing
+    stable is known. (Pruning at the grid's own best as it improves was tried: the
+    refinement then lacks the margins that lead it to a narrow island, and on the Ch. 3
+    light cut it ended at 4,359 N instead of 3,590 N.)"""
     n = problem.lower.size
     k = min(max(2, int(math.floor(points ** (1.0 / n) + 1e-9))), 17)
     new_corners = 3 ** n - 2 ** n
@@ -63,9 +70,13 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     before = problem.evaluations
     lower, spacing = problem.lower, (problem.upper - problem.lower) / (k - 1)
     corners = np.array(list(itertools.product((0, 1), repeat=n)))
+    known = best_stable(problem)
+    bound = math.inf if known is None else float(np.linalg.norm(known.forces))
 
-    def evaluate(level: int, index: np.ndarray) -> Evaluation:
-        return problem.evaluate(lower + index * spacing / 2 ** level)
+    def evaluate(level: int, index: np.ndarray) -> Evaluation | None:
+        """The evaluation at a grid point, None where its norm is not below ``bound``."""
+        x = lower + index * spacing / 2 ** level
+        return None if float(np.linalg.norm(x)) >= bound else problem.evaluate(x)
 
     for index in itertools.product(range(k), repeat=n):
         evaluate(0, np.array(index))
@@ -78,8 +89,10 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
         for cell in cells:
             if float(np.linalg.norm(lower + cell * spacing / 2 ** level)) >= limit:
                 continue                      # every point of the cell is above the best
-            closest = min(_margin(evaluate(level, cell + c)) for c in corners)
-            scored.append((closest, tuple(cell)))
+            margins = [_margin(e) for e in (evaluate(level, cell + c) for c in corners)
+                       if e is not None]
+            if margins:
+                scored.append((min(margins), tuple(cell)))
         if not scored:
             break
         scored.sort()

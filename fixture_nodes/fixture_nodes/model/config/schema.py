@@ -78,8 +78,9 @@ RANGES: dict[str, Range] = {
 }
 
 
-# Largest nesting of lists and mappings in a config file, and most elements (the static
-# model's cost grows as the cube of the contacts: 64 of them take about a minute).
+# Largest nesting of lists and mappings in a config file, most elements (the static model's
+# cost grows faster than the square of the contacts: 64 take 4 s, 128 22 s, 2,000 hours;
+# the thesis's fixtures have 8-10) and largest file.
 MAX_DEPTH = 32
 MAX_ELEMENTS = 64
 MAX_BYTES = 16 * 2 ** 20
