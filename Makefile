@@ -4,9 +4,11 @@
 SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
-PYTEST_ARGS ?=
+# The slow tests (minutes each: the planner's optimality over 20 random passes) run with
+# `make test-slow`.
+PYTEST_ARGS ?= -m 'not slow'
 
-.PHONY: all setup demo test lint bench params clean distclean
+.PHONY: all setup demo test test-slow lint bench params clean distclean
 
 all: test
 
@@ -18,6 +20,9 @@ demo: setup
 
 test: setup
 	@$(ENV) python -m pytest $(PYTEST_ARGS)
+
+test-slow: setup
+	@$(ENV) python -m pytest -m slow
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py

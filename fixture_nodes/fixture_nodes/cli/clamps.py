@@ -24,9 +24,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--lower', metavar='F1,F2,..', help='[N] (default: force_range)')
     parser.add_argument('--upper', metavar='F1,F2,..', help='[N] (default: rated force)')
     parser.add_argument('--liftoff-margin', type=float, default=0.0,
-                        help='[m] safety margin')
-    parser.add_argument('--slip-margin', type=float, default=0.0, help='[N] safety margin')
-    parser.add_argument('--mu-factor', type=float, default=1.0,
+                        action=options.NonNegative, help='[m] safety margin')
+    parser.add_argument('--slip-margin', type=float, default=0.0, action=options.NonNegative,
+                        help='[N] safety margin')
+    parser.add_argument('--mu-factor', type=float, default=1.0, action=options.Positive,
                         help='friction coefficient factor (e.g. 0.9: mu - 10 %%)')
     parser.add_argument('--step-width', type=float, default=0.254,
                         help='step of the operation for the later passes [m]')
