@@ -130,6 +130,10 @@
     # ray (the boundary search, checked by its global safeguard) or pso (the thesis's
     # particle swarm); read when a pass is planned
     method: "ray"
+    # level-0 grid points of the ray method's global safeguard (docs/clamping.md); 0: the
+    # boundary search alone (about 10x fewer evaluations, a local optimum that can be 2-3x
+    # the least forces); read when a pass is planned
+    safeguard_points: 64
     # service requests that wait for the planner; when that many wait, a request is
     # answered at once with success false, 'busy: N requests queued'
     queue_depth: 64

@@ -13,6 +13,7 @@ import numpy as np
 from fixture_nodes.cli import options, tables
 from fixture_nodes.cli.command import Command
 from fixture_nodes.cli.options import UsageError
+from fixture_nodes.model.clamping import SAFEGUARD_POINTS
 from fixture_nodes.model.config import load_config
 
 
@@ -21,6 +22,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--passes', default='first,last', help='first, last or numbers')
     parser.add_argument('--method', choices=['ray', 'pso', 'both'], default='both')
     parser.add_argument('--seed', type=int, default=0, help='PSO seed')
+    parser.add_argument('--safeguard-points', type=int, default=SAFEGUARD_POINTS,
+                        action=options.NonNegative,
+                        help="level-0 grid points of the ray method's global safeguard "
+                        f'(default {SAFEGUARD_POINTS}; 0: the boundary search alone, local; '
+                        'docs/clamping.md)')
     parser.add_argument('--lower', metavar='F1,F2,..', help='[N] (default: force_range)')
     parser.add_argument('--upper', metavar='F1,F2,..', help='[N] (default: rated force)')
     parser.add_argument('--liftoff-margin', type=float, default=0.0,
@@ -166,7 +172,8 @@ def run(args: argparse.Namespace) -> int:
             except ValueError as exc:
                 raise UsageError(str(exc)) from None
             t0 = time.perf_counter()
-            plan = optimize_clamps(problem, method, seed=args.seed)
+            plan = optimize_clamps(problem, method, seed=args.seed,
+                                   safeguard_points=args.safeguard_points)
             elapsed = time.perf_counter() - t0
             e = plan.evaluation
             out.append({'pass': label, 'pass_index': load.pass_index, 'method': plan.method,

@@ -332,7 +332,8 @@ class ClampPlannerNode(CellNode):
         problem = ClampProblem(self.config, load, lower, upper, self._p('liftoff_margin'),
                                self._p('slip_margin'), self._p('mu_factor'),
                                damping_ratio=None if damping < 0 else damping)
-        plan = optimize_clamps(problem, self._p('method'))
+        plan = optimize_clamps(problem, self._p('method'),
+                               safeguard_points=self._p('safeguard_points'))
         e = plan.evaluation
         sp = ClampSetpoints(pass_index=pass_index, clamp_name=[c.name for c in clamps],
                             force=plan.forces.tolist(), liftoff_margin=float(e.liftoff),

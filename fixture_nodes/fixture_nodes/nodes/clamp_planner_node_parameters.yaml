@@ -6,6 +6,12 @@ clamp_planner_node:
     description: "ray (the boundary search, checked by its global safeguard) or pso (the thesis's particle swarm); read when a pass is planned"
     validation:
       one_of<>: [["ray", "pso"]]
+  safeguard_points:
+    type: int
+    default_value: 64
+    description: "level-0 grid points of the ray method's global safeguard (docs/clamping.md); 0: the boundary search alone (about 10x fewer evaluations, a local optimum that can be 2-3x the least forces); read when a pass is planned"
+    validation:
+      bounds<>: [0, 4096]
   queue_depth:
     type: int
     default_value: 64

@@ -83,3 +83,11 @@ def test_the_plan_is_the_best_stable_point_evaluated(light_cut):
     stable = [np.linalg.norm(e.forces) for e in problem.cache.values() if e.feasible]
     assert min(stable) == pytest.approx(plan.objective, rel=1e-12)
     assert np.all(plan.forces <= problem.upper) and np.all(plan.forces >= problem.lower)
+
+
+def test_without_the_safeguard_the_plan_says_it_is_local(light_cut):
+    problem, plan = light_cut
+    alone = optimize_clamps(ClampProblem(problem.config, problem.load, problem.lower,
+                                         problem.upper), 'ray', safeguard_points=0)
+    assert alone.feasible and alone.objective > 2.0 * plan.objective   # the far island
+    assert 'safeguard off' in alone.note

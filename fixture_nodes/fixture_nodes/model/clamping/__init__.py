@@ -12,6 +12,7 @@ from fixture_nodes.model.clamping.passes import (
 )
 from fixture_nodes.model.clamping.plan import (
     optimize_clamps,
+    SAFEGUARD_POINTS,
 )
 from fixture_nodes.model.clamping.problem import (
     ClampPlan,
@@ -39,5 +40,6 @@ __all__ = [
     'best_stable', 'ClampPlan', 'ClampProblem', 'Evaluation', 'ForceSegmentCollector',
     'GridSearch', 'LIFTOFF_SCALE', 'MIN_SEGMENT_SAMPLES', 'optimize_clamps', 'particle_swarm',
     'pass_load', 'PassEvents', 'PassLoad', 'PassTracker', 'ray_search', 'RecordedForce',
-    'refine_grid', 'SEGMENT_TEETH', 'SLIP_SCALE', 'STEADY_FRACTION', 'TRACK_DISTANCE',
+    'refine_grid', 'SAFEGUARD_POINTS', 'SEGMENT_TEETH', 'SLIP_SCALE', 'STEADY_FRACTION',
+    'TRACK_DISTANCE',
 ]

@@ -11,19 +11,24 @@ from fixture_nodes.model.clamping.ray import descend, ray_search
 from fixture_nodes.model.clamping.safeguard import best_stable, refine_grid
 
 POLISH_STARTS = 3     # lowest-norm stable points of the safeguard that SQP starts from
+SAFEGUARD_POINTS = 64  # level-0 grid points of the safeguard (8 per clamp for two clamps)
 
 
 def _norm(e: Evaluation) -> float:
     return float(np.linalg.norm(e.forces))
 
 
-def _safeguarded(problem: ClampProblem) -> ClampPlan:
-    """The ray search, then the global safeguard (:func:`refine_grid`), then SQP
-    (:func:`descend`) from the lowest-norm stable points the safeguard found; the plan is
-    the least-norm stable point of all of it."""
+def _safeguarded(problem: ClampProblem, points: int) -> ClampPlan:
+    """The ray search, then the global safeguard (:func:`refine_grid` of about ``points``
+    level-0 points), then SQP (:func:`descend`) from the lowest-norm stable points the
+    safeguard found; the plan is the least-norm stable point of all of it."""
     plan = ray_search(problem)
+    if points <= 0:
+        plan.note = plan.note or ('boundary search alone (safeguard off): a local optimum, '
+                                  'not checked over the bounds box')
+        return plan
     ray_norm = plan.objective if plan.feasible else np.inf
-    grid = refine_grid(problem)
+    grid = refine_grid(problem, points=points)
     finest = float(np.max(grid.finest_spacing))
     stable = sorted((e for e in problem.cache.values() if e.feasible), key=_norm)
     starts: list[Evaluation] = []
@@ -56,12 +61,14 @@ def _safeguarded(problem: ClampProblem) -> ClampPlan:
                      problem.evaluations, history, note)
 
 
-def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0) -> ClampPlan:
+def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0,
+                    safeguard_points: int = SAFEGUARD_POINTS) -> ClampPlan:
     """Minimum-norm stable clamp forces for the problem's pass: 'ray' (the boundary search
-    with the global safeguard, the default) or 'pso' (the thesis's swarm). Either way the
-    plan is the least-norm stable point evaluated."""
+    with the global safeguard of about ``safeguard_points`` level-0 grid points, the
+    default; 0: the boundary search alone, local) or 'pso' (the thesis's swarm). Either
+    way the plan is the least-norm stable point evaluated."""
     if method == 'ray':
-        return _safeguarded(problem)
+        return _safeguarded(problem, safeguard_points)
     if method != 'pso':
         raise ValueError(f'method must be ray or pso, got {method!r}')
     plan = particle_swarm(problem, seed=seed)
