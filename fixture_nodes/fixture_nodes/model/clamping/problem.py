@@ -11,7 +11,7 @@ Two methods behind :func:`optimize_clamps`:
 - ``'pso'``: particle swarm, the thesis's reference (Table 7.4: 30 particles, inertia
   weight 0.9 -> 0.4, c1 = c2 = 1, at most 50 iterations, stop after 8 without improvement),
   seedable; infeasible particles are penalised.
-- ``'ray'``: along a ray F_c = s d (d a direction in the positive orthant) a larger scale
+- ``'ray'`` (the default): along a ray F_c = s d (d a direction in the positive orthant) a larger scale
   means more preload and more contact stiffness, so the stability margin improves with s
   and the feasible set is crossed once (the structural assumption). The method works on
   that boundary: (1) a coarse (5 %) boundary scale on the nominal forces' direction, the
@@ -25,9 +25,13 @@ Two methods behind :func:`optimize_clamps`:
   falsi, to 0.2 %). Every iterate is a stable boundary point and ||F|| only decreases;
   it stops at a KKT point (no predicted descent) or when the radius collapses. Because
   the lower level is a max over contacts, the QP carries every nearly active contact's
-  constraint separately, so a corner where two contacts limit does not zigzag. If no
-  direction reaches a stable boundary the pass is infeasible; if the result were unstable
-  PSO is run instead and the result says so.
+  constraint separately, so a corner where two contacts limit does not zigzag. Every
+  iterate is stable. The monotonicity holds with damping; undamped, resonance bands cut
+  the stable set into islands, so the search is local and
+  :func:`~fixture_nodes.model.clamping.plan.optimize_clamps` checks it against a global
+  safeguard (:mod:`.safeguard`: a refined grid of the bounds box, SQP from its best
+  points); the plan is the least-norm stable point evaluated, and infeasible only if no
+  evaluated point is stable.
 
 Every evaluation is cached by the forces (rounded to 0.01 N) and counted."""
 
