@@ -9,14 +9,18 @@ island at |F| = 10.3 kN while one at 3.8 kN exists. No black-box search proves a
 optimum; what the planner can prove is the least-norm stable point among those it
 evaluated, at the resolution it searched, and this module makes that search global.
 
-:func:`refine_grid`: level 0 is a grid of k points per clamp over the bounds (k^n about
-``points``). On each level, of the cells that can hold a stable point below the best norm
-found so far (their lowest corner is below it: the norm grows along every axis in the
-positive orthant), the ``keep`` cells whose corners come closest to stability (lowest worst
-margin) are halved along every axis and their new corners evaluated; the next level
-refines among their children. Three levels take the spacing from the grid's (Ch. 3: 1 kN)
-to an eighth of it. A narrow island that no corner of the level-0 grid comes close to can
-still be missed: the resolution is in the plan's note.
+:func:`refine_grid`: level 0 is a grid of k points per clamp (k^n about ``points``) over
+the box that can hold a point below the best stable norm known. On each level, of the
+cells that can hold a stable point below the best norm found so far (their lowest corner is
+below it: the norm grows along every axis in the positive orthant) and that have no stable
+corner yet (from a stable corner the SQP polish searches), the ``keep`` cells whose corners
+come closest to stability (lowest worst margin) are halved along every axis and their new
+corners evaluated: the refinement looks for islands not found yet. Three levels take the
+spacing to an eighth of the grid's. A narrow island that no corner of the grid comes close
+to can still be missed: the resolution is in the plan's note. (Refining the cells closest
+to stability including those with a stable corner spent the levels on the neighbourhood
+of the best point: on one undamped Ch. 3 pass it ended at 5,410 N, with a stable point at
+3,517 N that this rule finds.)
 """
 
 from __future__ import annotations
@@ -57,8 +61,10 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     cell has many corners: about ``points`` new evaluations per level at most).
 
     A point whose norm is not below the best stable norm known when the grid starts (the
-    boundary search's) is not evaluated: it cannot improve the plan. So after a good
-    boundary search the grid costs a few evaluations, and the full k^n only when nothing
+    boundary search's) cannot improve the plan: the grid spans only the box that holds the
+    points below it (each clamp from its lower bound to where the norm reaches the bound,
+    the others at theirs), and its points above the bound are not evaluated. So the better
+    the boundary search, the finer and cheaper the grid; the whole bounds box when nothing
     stable is known. (Pruning at the grid's own best as it improves was tried: the
     refinement then lacks the margins that lead it to a narrow island, and on the Ch. 3
     light cut it ended at 4,359 N instead of 3,590 N.)"""
@@ -68,10 +74,17 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     if keep is None:
         keep = max(1, min(4, points // new_corners))
     before = problem.evaluations
-    lower, spacing = problem.lower, (problem.upper - problem.lower) / (k - 1)
-    corners = np.array(list(itertools.product((0, 1), repeat=n)))
+    lower = problem.lower
     known = best_stable(problem)
     bound = math.inf if known is None else float(np.linalg.norm(known.forces))
+    top = problem.upper
+    if math.isfinite(bound):
+        # The box that holds every point below the bound: along clamp j at most
+        # sqrt(bound^2 - sum of the other clamps' lower bounds squared).
+        others = float(np.dot(lower, lower)) - lower ** 2
+        top = np.clip(np.sqrt(np.maximum(bound ** 2 - others, 0.0)), lower, problem.upper)
+    spacing = (top - lower) / (k - 1)
+    corners = np.array(list(itertools.product((0, 1), repeat=n)))
 
     def evaluate(level: int, index: np.ndarray) -> Evaluation | None:
         """The evaluation at a grid point, None where its norm is not below ``bound``."""
@@ -89,10 +102,11 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
         for cell in cells:
             if float(np.linalg.norm(lower + cell * spacing / 2 ** level)) >= limit:
                 continue                      # every point of the cell is above the best
-            margins = [_margin(e) for e in (evaluate(level, cell + c) for c in corners)
-                       if e is not None]
-            if margins:
-                scored.append((min(margins), tuple(cell)))
+            found = [e for e in (evaluate(level, cell + c) for c in corners) if e is not None]
+            if found and not any(e.feasible for e in found):
+                # Where a corner is stable, SQP from it searches; refine where stability is
+                # near but not found yet (another island).
+                scored.append((min(_margin(e) for e in found), tuple(cell)))
         if not scored:
             break
         scored.sort()
