@@ -12,8 +12,9 @@ Two methods behind :func:`optimize_clamps`:
   weight 0.9 -> 0.4, c1 = c2 = 1, at most 50 iterations, stop after 8 without improvement),
   seedable; infeasible particles are penalised.
 - ``'ray'`` (the default): along a ray F_c = s d (d a direction in the positive orthant) a
-  larger scale means more preload and more contact stiffness, so the stability margin improves with s
-  and the feasible set is crossed once (the structural assumption). The method works on
+  larger scale means more preload and more contact stiffness, so the stability margin
+  improves with s and the feasible set is crossed once (the structural assumption). The
+  method works on
   that boundary: (1) a coarse (5 %) boundary scale on the nominal forces' direction, the
   upper bounds' direction and a few grid directions (5 for two clamps, 3 x 3 for three),
   each line search warm-started at the previous boundary (the boundary is not convex:
