@@ -127,7 +127,8 @@ def random_passes() -> None:
         for name, (ev, sec) in totals.items()))
     print(f'evaluations ratio (ray + safeguard / pso): mean {np.mean(ratios):.2f}, worst '
           f'{max(ratios):.2f}; ray alone / pso {totals["ray alone"][0] / totals["pso"][0]:.2f}')
-    print(f'the tool on the longest Ch. 7 step pass: {pass_time():.1f} s')
+    print(f'time between pass entries on the Ch. 7 step path (the node plans pass k + 1 '
+          f'while the tool is on pass k): at least {pass_time():.1f} s')
 
 
 if __name__ == '__main__':
