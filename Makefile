@@ -7,6 +7,8 @@ DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
 # The slow tests (minutes each: the planner's optimality over 20 random passes) run with
 # `make test-slow`.
 PYTEST_ARGS ?= -m 'not slow'
+# test workers: one per core (pytest-xdist); PYTEST_WORKERS=0 runs in this process
+PYTEST_WORKERS ?= auto
 
 .PHONY: all setup demo test test-slow lint bench params clean distclean
 
@@ -19,13 +21,14 @@ demo: setup
 	@$(ENV) fixture-cell demo
 
 test: setup
-	@$(ENV) python -m pytest $(PYTEST_ARGS)
+	@$(ENV) python -m pytest -n $(PYTEST_WORKERS) --dist worksteal $(PYTEST_ARGS)
 
 test-slow: setup
-	@$(ENV) python -m pytest -m slow
+	@$(ENV) python -m pytest -n $(PYTEST_WORKERS) --dist worksteal -m slow
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py
+	@$(ENV) python bench/bench_statics.py
 	@$(ENV) python bench/bench_geometry.py
 	@$(ENV) python bench/bench_replay.py
 	@$(ENV) python bench/bench_clamps.py
