@@ -4,11 +4,13 @@
 SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
-PYTEST_ARGS ?=
+# The slow tests (minutes each: the planner's optimality over 20 random passes) run with
+# `make test-slow`.
+PYTEST_ARGS ?= -m 'not slow'
 # test workers: one per core (pytest-xdist); PYTEST_WORKERS=0 runs in this process
 PYTEST_WORKERS ?= auto
 
-.PHONY: all setup demo test lint bench params clean distclean
+.PHONY: all setup demo test test-slow lint bench params clean distclean
 
 all: test
 
@@ -20,6 +22,9 @@ demo: setup
 
 test: setup
 	@$(ENV) python -m pytest -n $(PYTEST_WORKERS) --dist worksteal $(PYTEST_ARGS)
+
+test-slow: setup
+	@$(ENV) python -m pytest -n $(PYTEST_WORKERS) --dist worksteal -m slow
 
 bench: setup
 	@$(ENV) python bench/bench_dynamics.py

@@ -3,9 +3,22 @@ clamp_planner_node:
   method:
     type: string
     default_value: "ray"
-    description: "ray (the fast boundary search) or pso (the thesis's particle swarm); read when a pass is planned"
+    description: "ray (the boundary search, checked by its global safeguard) or pso (the thesis's particle swarm); read when a pass is planned"
     validation:
       one_of<>: [["ray", "pso"]]
+  safeguard_points:
+    type: int
+    default_value: 64
+    description: "level-0 grid points of the ray method's global safeguard (docs/clamping.md); 0: the boundary search alone (about 10x fewer evaluations, a local optimum that can be 2-3x the least forces); read when a pass is planned"
+    validation:
+      bounds<>: [0, 4096]
+  queue_depth:
+    type: int
+    default_value: 64
+    description: "service requests that wait for the planner; when that many wait, a request is answered at once with success false, 'busy: N requests queued'"
+    read_only: true
+    validation:
+      bounds<>: [1, 100000]
   liftoff_margin:
     type: double
     default_value: 6.0e-6
