@@ -84,11 +84,17 @@ for i, (fresh, stored) in enumerate(zip(small.results, committed, strict=False))
         old = stored.checks[static]
         for kind in ('liftoff', 'slip'):
             a, b = check.truth_time(kind), old.truth_time(kind)
-            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) < 1e-9, (i, static, kind)
+            # One truth sample (10 us) of slack: the committed study's statics were solved by
+            # SLSQP, today's by the conic solver (1e-6 apart), which can move an event that
+            # starts at once (a contact unloaded at rest) by a sample.
+            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) < 1e-5 + 1e-9, \
+                (i, static, kind, a, b)
+        # The two static solvers agree to 1e-4 of the applied load (tests/model/mechanics/
+        # test_statics.py), i.e. 10 nm of lift-off and 1 N of slip here.
         for form, p in check.predictions.items():
-            np.testing.assert_allclose([p.liftoff, p.slip], [old.predictions[form].liftoff,
-                                                             old.predictions[form].slip],
-                                       rtol=1e-4, atol=1e-11)
+            q = old.predictions[form]
+            np.testing.assert_allclose(p.liftoff, q.liftoff, rtol=1e-4, atol=1e-8)
+            np.testing.assert_allclose(p.slip, q.slip, rtol=1e-4, atol=1.0)
 for v in study.summarize(small.results):
     c = v.confusion['any']
     print(f'   {v.static:<13} {v.criterion:<7} either: TP {c.tp:2d} FN {c.fn:2d} FP {c.fp:2d} '
