@@ -4,8 +4,9 @@
 SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
-# The slow tests (minutes each: the planner's optimality over 20 random passes) run with
-# `make test-slow`.
+# The slow tests (the planner's optimality over 20 random passes with its references
+# recomputed, ~15 min) run with `make test-slow`; `make test` checks the plan against the
+# stored references (tests/data/clamp_references.json, `python tests/clampcases.py`).
 PYTEST_ARGS ?= -m 'not slow'
 # test workers: one per core (pytest-xdist); PYTEST_WORKERS=0 runs in this process
 PYTEST_WORKERS ?= auto

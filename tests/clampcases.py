@@ -52,3 +52,47 @@ def random_cases(count: int = 20, seed: int = SEED) -> list[Case]:
         cases.append(Case(f'{name} {feed * 1e3:.4f} mm/tooth {rpm:.0f} rpm zeta {zeta:g}',
                           config, pass_load(config, condition, 1), zeta))
     return cases
+
+
+REFERENCES = pathlib.Path(__file__).resolve().parent / 'data' / 'clamp_references.json'
+
+
+def reference(index: int, grid: dict[int, int]) -> dict:
+    """The references of case ``index``: the least-norm stable point of the dense grid
+    (``grid[n]`` points per clamp) and the best of PSO with many particles, each with its
+    forces [N] and norm [N] (None when it found no stable point)."""
+    import itertools
+
+    from fixture_nodes.model.clamping import particle_swarm
+    case = random_cases(max(index + 1, 20))[index]
+    problem = case.problem()
+    n = problem.lower.size
+    axes = [np.linspace(lo, hi, grid[n]) for lo, hi in zip(problem.lower, problem.upper,
+                                                          strict=True)]
+    points = np.array(list(itertools.product(*axes)))
+    norms = np.linalg.norm(points, axis=1)
+    best_grid = next((points[j] for j in np.argsort(norms)
+                      if problem.evaluate(points[j]).feasible), None)
+    swarm = particle_swarm(case.problem(), seed=index, particles=50, iterations=40,
+                           patience=10)
+
+    def entry(forces):
+        return None if forces is None else {'forces': [float(f) for f in forces],
+                                             'norm': float(np.linalg.norm(forces))}
+    return {'label': case.label, 'grid': entry(best_grid),
+            'pso': entry(swarm.forces if swarm.feasible else None)}
+
+
+if __name__ == '__main__':      # python tests/clampcases.py: writes REFERENCES (minutes)
+    import json
+    import multiprocessing
+    import sys
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+    from functools import partial
+    grid = {2: 41, 3: 21}
+    with multiprocessing.Pool(2) as pool:
+        refs = pool.map(partial(reference, grid=grid), range(20))
+    REFERENCES.parent.mkdir(exist_ok=True)
+    REFERENCES.write_text(json.dumps({'grid_points_per_clamp': grid, 'cases': refs},
+                                     indent=1) + '\n')
+    print(f'wrote {REFERENCES}')
