@@ -62,11 +62,13 @@ def test_unusable_values_exit_2_with_the_option_named(capsys):
     assert main(['play', 'some.mcap', '--rate', '0']) == 2
     err = capsys.readouterr().err.splitlines()
     assert err[0].startswith('usage: fixture-cell play ')
-    assert err[-1] == 'fixture-cell play: error: --rate must be > 0'
+    assert err[-1] == 'fixture-cell play: error: --rate must be finite and > 0, got 0.0'
     assert main(['play', 'some.mcap', '--start-offset', 'nan']) == 2
-    assert 'error: --start-offset must be >= 0' in capsys.readouterr().err
+    assert 'error: --start-offset must be finite and >= 0, got nan' in capsys.readouterr().err
     assert main(['record', '--topics', '/x', '--duration', '-1']) == 2
-    assert 'error: --duration must be > 0' in capsys.readouterr().err
+    assert 'error: --duration must be finite and > 0' in capsys.readouterr().err
+    assert main(['clamps', 'some.yaml', '--mu-factor', 'inf']) == 2
+    assert 'error: --mu-factor must be finite and > 0, got inf' in capsys.readouterr().err
     assert main(['nonesuch']) == 2
     assert "invalid choice: 'nonesuch'" in capsys.readouterr().err
     assert main([]) == 2

@@ -37,13 +37,14 @@ class _Bound(argparse.Action):
 
     def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
                  values, option_string: str | None = None) -> None:
-        if not self.ok(values):
-            parser.error(f'{option_string or self.dest} must be {self.requirement}')
+        if not (math.isfinite(values) and self.ok(values)):
+            parser.error(f'{option_string or self.dest} must be finite and {self.requirement}, '
+                         f'got {values}')
         setattr(namespace, self.dest, values)
 
 
 class Positive(_Bound):
-    """An option whose value must be > 0 (NaN is refused)."""
+    """An option whose value must be finite and > 0 (NaN and inf are refused)."""
 
     requirement = '> 0'
 
@@ -52,7 +53,7 @@ class Positive(_Bound):
 
 
 class NonNegative(_Bound):
-    """An option whose value must be >= 0 (NaN is refused)."""
+    """An option whose value must be finite and >= 0 (NaN and inf are refused)."""
 
     requirement = '>= 0'
 
