@@ -9,6 +9,7 @@ sys.path, so that every test module imports this conftest, msgsamples and lightc
 import contextlib
 import os
 import pathlib
+import shutil
 
 import pytest
 
@@ -22,12 +23,37 @@ ROS_DIRS = ('bag', 'cell', 'nodes', 'ros')
 _GRAPH = contextlib.ExitStack()
 
 
+# FE compliance and geometry schedules that many tests share (replays at MRE5, the thesis
+# examples, the truth checks), keyed by geometry, options and cache version: copied into
+# the suite's disk cache when missing, so that a fresh clone does not solve them once per
+# worker (about 3 of its 6 minutes). The FE and geometry tests themselves solve into their
+# own empty caches. Regenerate: rm -r tests/data/cache; FIXTURE_CELL_CACHE=$PWD/tests/data/
+# cache make test.
+SHARED_CACHE = pathlib.Path(__file__).parent / 'data' / 'cache'
+
+
+def _seed_cache():
+    from fixture_nodes.model.machining.geometry import cache_root
+    root = cache_root()
+    if root.resolve() == SHARED_CACHE.resolve():
+        return
+    root.mkdir(parents=True, exist_ok=True)
+    for src in SHARED_CACHE.glob('*.npz'):
+        dst = root / src.name
+        if not dst.exists():
+            tmp = dst.with_suffix(f'.{os.getpid()}.tmp')    # the other workers copy too
+            shutil.copyfile(src, tmp)
+            os.replace(tmp, dst)
+
+
 def pytest_configure(config):
     """The in-process rclpy tests on a private graph: a domain id held (lock file) for the
     whole session, so that no other test run, replay or live cell on this machine shares
-    it (each replay takes one more of its own), and discovery on this host only."""
+    it (each replay takes one more of its own), and discovery on this host only. The
+    shared disk cache seeded (SHARED_CACHE)."""
     from fixture_nodes.ros.graph import private_domain
     os.environ['ROS_DOMAIN_ID'] = str(_GRAPH.enter_context(private_domain()))
+    _seed_cache()
 
 
 def pytest_unconfigure(config):
