@@ -190,3 +190,19 @@ def test_generalized_force_is_force_and_moment_about_the_cg():
     assert_allclose(dynamics.generalized_force(force, torque, points, cg), expect)
     assert_allclose(dynamics.generalized_force(force, None, point, cg)[:, 3:],
                     np.cross(point - cg, force))
+
+
+def test_the_warm_up_compiles_the_signatures_a_stream_uses(ch3_model):
+    """kernels.warm_up() (run when a stream is built) loads the very specialisations that
+    a batch then calls: no second compilation in the first batch."""
+    from fixture_nodes.model.mechanics import kernels
+    kernels.warm_up()
+    before = (len(kernels.modal_recursion.signatures), len(kernels.worst_margins.signatures))
+    integ = dynamics.StreamingIntegrator(1e-4)
+    m = ch3_model
+    integ.set_system(m.mass_matrix, m.velocity_matrix, m.stiffness_matrix)
+    q, _, _ = integ.step(np.ones((200, 6)))
+    m.criteria().evaluate(q)
+    assert min(before) >= 1
+    assert (len(kernels.modal_recursion.signatures),
+            len(kernels.worst_margins.signatures)) == before

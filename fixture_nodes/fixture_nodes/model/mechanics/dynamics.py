@@ -236,6 +236,7 @@ class StreamingIntegrator:
         self.kernel = kernel
         if kernel == 'compiled':        # numba loads here, not with the package
             from fixture_nodes.model.mechanics import kernels
+            kernels.warm_up()           # at construction, not in the first batch
             self._recursion = kernels.modal_recursion
         self._system: dict[str, Any] | None = None
         self.reset()

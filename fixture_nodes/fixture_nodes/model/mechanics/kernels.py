@@ -98,3 +98,21 @@ def _track(value, k, row, c, worst, index):
     if value > worst[row, c] or value != value:
         worst[row, c] = value
         index[row, c] = k
+
+
+_WARM = False
+
+
+def warm_up() -> None:
+    """Load (or compile) both kernels now, on a one-sample problem, so that the first
+    batch of a stream does not pay for it (about 0.4 s per process; more when the machine
+    code is not cached yet)."""
+    global _WARM
+    if _WARM:
+        return
+    out = np.empty((1, 8))
+    modal_recursion(np.zeros((1, 1), dtype=np.complex128), np.zeros((3, 1), dtype=np.complex128),
+                    np.zeros((2, 1), dtype=np.complex128), np.zeros((1, 6)), out)
+    worst_margins(np.zeros((1, 3)), np.zeros((8, 1)), THESIS, 1, np.empty((2, 1)),
+                  np.empty((2, 1), dtype=np.int64), np.empty(1, dtype=np.uint8))
+    _WARM = True

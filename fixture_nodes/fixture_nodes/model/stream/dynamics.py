@@ -101,6 +101,8 @@ class DynamicsStream:
                  max_gap: float = 0.05, resync_jump: float = 1.0,
                  clamp_resolution: float = 0.5, expected: tuple[str, ...] = (),
                  workpiece_stiffness: Callable[[MassState], object] | None = None):
+        from fixture_nodes.model.mechanics import kernels
+        kernels.warm_up()       # the compiled predictor loads now, not in the first batch
         unknown = set(expected) - set(STREAMS)
         if unknown:
             raise ValueError(f'unknown expected streams {sorted(unknown)} (known: {STREAMS})')

@@ -120,6 +120,8 @@ class StabilityStream:
     def __init__(self, n_contacts: int, criteria: Callable[[object], StabilityCriteria],
                  window: float = 0.01, exact: bool = False, reorder_window: float = 0.05,
                  resync_jump: float = 1.0):
+        from fixture_nodes.model.mechanics import kernels
+        kernels.warm_up()       # the compiled criteria load now, not in the first window
         if not window > 0:
             raise ValueError(f'window must be > 0 s, got {window}')
         self.n = n_contacts
