@@ -10,6 +10,7 @@ import contextlib
 import os
 import pathlib
 import shutil
+import time
 
 import pytest
 
@@ -58,6 +59,16 @@ def pytest_configure(config):
 
 def pytest_unconfigure(config):
     _GRAPH.close()
+
+
+def wait(predicate, timeout: float = 20.0, period: float = 0.01) -> bool:
+    """Poll ``predicate`` until it is true (True) or ``timeout`` [s] has passed (False)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(period)
+    return False
 
 
 def pytest_collection_modifyitems(config, items):

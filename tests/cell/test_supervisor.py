@@ -12,7 +12,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import pytest
 import rclpy
 
-from conftest import CONFIG_DIR
+from conftest import CONFIG_DIR, wait
 
 CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 
@@ -30,12 +30,7 @@ def _alive(pid: int) -> bool:
 
 
 def _wait(predicate, timeout=60.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
+    return wait(predicate, timeout, period=0.05)
 
 
 def test_a_child_that_exits_is_reported_and_restarted_with_back_off():

@@ -1,7 +1,6 @@
 """The live suite in-process: a probe node that publishes inputs and collects every output,
 and wrench batches of the Ch. 3 cut."""
 
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
@@ -20,7 +19,7 @@ from fixture_msgs.msg import (
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
 from fixture_nodes.ros import seconds_to_stamp
 
-from conftest import CONFIG_DIR
+from conftest import CONFIG_DIR, wait  # noqa: F401 - the node tests take it from here
 
 CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 DT = 1e-4
@@ -59,14 +58,6 @@ class Probe:
     def messages(self, level=None):
         return [s.message for s in self.diag if level is None or s.level == level]
 
-
-def wait(predicate, timeout=20.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.01)
-    return False
 
 
 def wrench_batches(config, n_batches, scale=1.0, frame='dynamometer'):

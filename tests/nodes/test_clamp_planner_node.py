@@ -26,6 +26,7 @@ from fixture_nodes.model.machining.toolpath import step_milling
 from fixture_nodes.nodes.clamp_planner_node import ClampPlannerNode
 from fixture_nodes.ros import LATCHED, seconds_to_stamp, STREAM, toolpath_to_msg
 
+from conftest import wait
 from lightcut import BATCH, library_plan, RATE, TRUTH, write_wrench_bag
 
 # The node's default margins (from the criterion study, docs/studies.md); the library's
@@ -149,10 +150,7 @@ def _stop(node, peer, executor, thread):
 
 
 def _wait(predicate, timeout=180.0, what=''):
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert time.monotonic() < deadline, f'timed out waiting for {what}'
-        time.sleep(0.02)
+    assert wait(predicate, timeout, period=0.02), f'timed out waiting for {what}'
 
 
 def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):

@@ -21,6 +21,7 @@ from fixture_nodes.nodes.geometry_node import GeometryNode
 from fixture_nodes.nodes.toolpath_publisher import main, ToolPathPublisher
 from fixture_nodes.ros import CellNode, toolpath_from_msg
 
+import conftest
 from conftest import CONFIG_DIR
 
 CH6 = CONFIG_DIR / 'deng2006_ch6_layout1.yaml'
@@ -45,12 +46,7 @@ M30
 
 
 def wait(predicate, timeout=30.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.02)
-    return False
+    return conftest.wait(predicate, timeout, period=0.02)
 
 
 class Spin:

@@ -3,7 +3,6 @@ on /diagnostics naming the topic and the exception; the message is dropped, the 
 the executor that serves the other nodes go on."""
 
 import threading
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import rclpy
@@ -11,6 +10,8 @@ from rclpy.executors import SingleThreadedExecutor
 from std_msgs.msg import String
 
 from fixture_nodes.ros import CellNode
+
+from conftest import wait
 
 
 class Fragile(CellNode):
@@ -24,14 +25,6 @@ class Fragile(CellNode):
             raise KeyError('a bug')
         self.taken.append(msg.data)
 
-
-def _wait(predicate, timeout=20.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.01)
-    return False
 
 
 def test_an_exception_in_a_callback_is_an_error_and_the_node_goes_on(ros_context):
@@ -49,12 +42,12 @@ def test_an_exception_in_a_callback_is_an_error_and_the_node_goes_on(ros_context
     thread = threading.Thread(target=executor.spin, daemon=True)
     thread.start()
     try:
-        assert _wait(lambda: pub.get_subscription_count() == 2)
+        assert wait(lambda: pub.get_subscription_count() == 2)
         for data in ('good', 'bad', 'bad', 'after'):
             pub.publish(String(data=data))
-        assert _wait(lambda: fragile.taken == ['good', 'after'] and len(echoed) == 4)
+        assert wait(lambda: fragile.taken == ['good', 'after'] and len(echoed) == 4)
         assert fragile.callback_errors == 2 and thread.is_alive()
-        assert _wait(lambda: any(s.level == DiagnosticStatus.ERROR for s in statuses))
+        assert wait(lambda: any(s.level == DiagnosticStatus.ERROR for s in statuses))
         error = next(s for s in statuses if s.level == DiagnosticStatus.ERROR)
         assert error.name == 'fragile_node: fragile'
         assert error.message == ("in: message dropped after an internal error KeyError: "

@@ -15,15 +15,13 @@ import math
 import pathlib
 import time
 
-import numpy as np
 from rosbags.rosbag2 import Reader
 
 from fixture_nodes.analysis.replay_check import outputs_from
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.model import compliance
-from fixture_nodes.model.config import FixtureConfig, Tool
+from fixture_nodes.model.config import FixtureConfig
 from fixture_nodes.model.machining.geometry import cached_schedule
-from fixture_nodes.model.machining.toolpath import ToolPath
 from fixture_nodes.model.mechanics.system import MassState
 from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.dynamics import DynamicsStream, MotionOutput, StateOutput
@@ -55,22 +53,6 @@ class StreamOutputs:
     notices: list
     wall_time: float = 0.0
     rejected_samples: int = 0
-
-
-def toolpath_from_message(msg) -> ToolPath:
-    """The model's ToolPath from a ToolPath message read by rosbags or rclpy."""
-    t = msg.tool
-    path = ToolPath(operation_id=msg.operation_id,
-                    tool=Tool(t.id, t.diameter, t.flute_length, t.corner_radius, t.flutes,
-                              t.helix_angle),
-                    spindle_speed=msg.spindle_speed, feed_rate=msg.feed_rate,
-                    x=np.asarray(msg.x, dtype=float), y=np.asarray(msg.y, dtype=float),
-                    z=np.asarray(msg.z, dtype=float),
-                    time_from_start=np.asarray(msg.time_from_start, dtype=float),
-                    pass_index=np.asarray(msg.pass_index, dtype=np.uint32),
-                    cutting=np.asarray(msg.cutting, dtype=bool))
-    path.validate()
-    return path
 
 
 def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
@@ -157,7 +139,7 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
                 elif topic == TOPICS['clamps']:
                     dyn.add_clamps(*inputs.clamp_state(msg, clamp_names))
                 elif topic == TOPICS['path']:
-                    path = toolpath_from_message(msg)
+                    path = inputs.tool_path(msg)
                     if fe is not None:
                         fe['levels'] = compliance.compliance_for_path(
                             config, path, fe_every_passes or None, fe_fraction_step or None,

@@ -27,7 +27,6 @@ import time
 
 from geometry_msgs.msg import PointStamped
 import numpy as np
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
@@ -51,14 +50,8 @@ from fixture_nodes.ros import (
     WARN,
 )
 from fixture_nodes.ros.markers import scene_markers, tf_message
+from fixture_nodes.ros.qos import TF, TF_STATIC
 
-# The QoS of tf2_ros's broadcasters, so that every TF listener hears these.
-TF_QOS = QoSProfile(depth=100, history=HistoryPolicy.KEEP_LAST,
-                    reliability=ReliabilityPolicy.RELIABLE,
-                    durability=DurabilityPolicy.VOLATILE)
-TF_STATIC_QOS = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
-                           reliability=ReliabilityPolicy.RELIABLE,
-                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
 MOTION_KEPT = 4.0       # [s] of data time of motion batches kept for the marker arrays
 POSITIONS_KEPT = 4.0    # [s] of tool positions kept
 
@@ -92,8 +85,8 @@ class ViewNode(CellNode):
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
-        self.tf_pub = self.create_publisher(TFMessage, '/tf', TF_QOS)
-        self.tf_static_pub = self.create_publisher(TFMessage, '/tf_static', TF_STATIC_QOS)
+        self.tf_pub = self.create_publisher(TFMessage, '/tf', TF)
+        self.tf_static_pub = self.create_publisher(TFMessage, '/tf_static', TF_STATIC)
         self.markers_pub = self.create_publisher(MarkerArray, 'cell/markers', STREAM)
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',

@@ -13,12 +13,9 @@ import numpy as np
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import Tool as ToolMsg
 from fixture_msgs.msg import ToolPath as ToolPathMsg
-from fixture_nodes.model.config import Tool
 from fixture_nodes.model.machining.toolpath import ToolPath
-
-FIXTURE_FRAME = 'fixture'
-
-
+from fixture_nodes.model.stream import inputs
+from fixture_nodes.model.stream.inputs import FIXTURE_FRAME
 
 
 def float_array(values) -> array.array:
@@ -45,21 +42,9 @@ def seconds_to_stamp(seconds: float) -> Time:
 
 
 def toolpath_from_msg(msg: ToolPathMsg) -> ToolPath:
-    """The model's ToolPath from the message (validated; ValueError names the problem)."""
-    if msg.header.frame_id not in ('', FIXTURE_FRAME):
-        raise ValueError(f'tool path frame {msg.header.frame_id!r} is not {FIXTURE_FRAME!r}')
-    t = msg.tool
-    path = ToolPath(
-        operation_id=msg.operation_id,
-        tool=Tool(t.id, t.diameter, t.flute_length, t.corner_radius, t.flutes, t.helix_angle),
-        spindle_speed=msg.spindle_speed, feed_rate=msg.feed_rate,
-        x=np.asarray(msg.x, dtype=float), y=np.asarray(msg.y, dtype=float),
-        z=np.asarray(msg.z, dtype=float),
-        time_from_start=np.asarray(msg.time_from_start, dtype=float),
-        pass_index=np.asarray(msg.pass_index, dtype=np.uint32),
-        cutting=np.asarray(msg.cutting, dtype=bool))
-    path.validate()
-    return path
+    """The model's ToolPath from the message (validated; ValueError names the problem):
+    the stream inputs' reader, which the offline replay uses too."""
+    return inputs.tool_path(msg)
 
 
 def toolpath_to_msg(path: ToolPath) -> ToolPathMsg:

@@ -65,3 +65,9 @@ def qos_compatible(publisher, subscription) -> bool:
     """Can a publisher with this profile serve a subscription with that one?"""
     from rclpy.qos import qos_check_compatible, QoSCompatibility
     return qos_check_compatible(publisher, subscription)[0] != QoSCompatibility.ERROR
+
+
+# tf2_ros's broadcaster profiles, so that every TF listener hears the view node: /tf is
+# STREAM's (reliable, volatile, depth 100), /tf_static LATCHED's (transient local, depth 1).
+TF = STREAM
+TF_STATIC = LATCHED

@@ -13,7 +13,8 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model.config import FixtureConfig
+from fixture_nodes.model.config import FixtureConfig, Tool
+from fixture_nodes.model.machining.toolpath import ToolPath
 from fixture_nodes.model.mechanics.system import MassState
 
 FIXTURE_FRAME = 'fixture'
@@ -247,3 +248,23 @@ def mass_properties(msg) -> tuple[int, MassInput]:
     e = getattr(msg, 'engagement_offset', None)
     engagement = np.array([e.x, e.y, e.z]) if e is not None else np.full(3, np.nan)
     return stamp_ns(msg.header.stamp), MassInput(state, point, engagement)
+
+
+def tool_path(msg) -> ToolPath:
+    """The model's ToolPath from a ToolPath message (rclpy or rosbags), validated; an
+    InputError (a ValueError) names a frame that is not ``fixture``, ValueError the rest."""
+    if msg.header.frame_id not in ('', FIXTURE_FRAME):
+        raise InputError('header.frame_id', f'tool path frame {msg.header.frame_id!r} is not '
+                                            f'{FIXTURE_FRAME!r}')
+    t = msg.tool
+    path = ToolPath(
+        operation_id=msg.operation_id,
+        tool=Tool(t.id, t.diameter, t.flute_length, t.corner_radius, t.flutes, t.helix_angle),
+        spindle_speed=msg.spindle_speed, feed_rate=msg.feed_rate,
+        x=np.asarray(msg.x, dtype=float), y=np.asarray(msg.y, dtype=float),
+        z=np.asarray(msg.z, dtype=float),
+        time_from_start=np.asarray(msg.time_from_start, dtype=float),
+        pass_index=np.asarray(msg.pass_index, dtype=np.uint32),
+        cutting=np.asarray(msg.cutting, dtype=bool))
+    path.validate()
+    return path
