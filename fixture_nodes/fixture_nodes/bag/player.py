@@ -17,6 +17,7 @@ import threading
 import time
 from typing import Any, TextIO
 
+import numpy as np
 from rclpy.context import Context
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -306,7 +307,6 @@ class Coalescer:
         if not (ok and period > 0.0 and period == period):
             return -1
         # A batch with a NaN/inf sample passes alone: the node rejects it, and only it.
-        import numpy as np
         fields = ((msg.force_x, msg.force_y, msg.force_z, msg.torque_x, msg.torque_y,
                    msg.torque_z) if msg.__msgtype__.endswith('WrenchBatch')
                   else (msg.accel_x, msg.accel_y, msg.accel_z))
@@ -321,7 +321,6 @@ class Coalescer:
         if msg.__msgtype__.endswith('WrenchBatch') and \
                 (len(msg.torque_x) > 0) != (len(last.torque_x) > 0):
             return False
-        import numpy as np
         start = first.header.stamp.sec * 1_000_000_000 + first.header.stamp.nanosec
         stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         k = np.arange(count, count + n)
@@ -329,7 +328,6 @@ class Coalescer:
         return bool(np.array_equal(mine, start + np.round(k * period * 1e9).astype(np.int64)))
 
     def _flush(self, topic: str) -> tuple[Connection, int, bytes]:
-        import numpy as np
         conn, t_ns, raw, msgs, _ = self._held.pop(topic)
         if len(msgs) == 1:
             return conn, t_ns, raw
