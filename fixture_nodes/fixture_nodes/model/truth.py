@@ -45,6 +45,9 @@ the transitions or grinds on them, and it cannot carry the anchors as states wit
 event per stick-slip transition. With the highest natural frequency f_max of these
 fixtures (<= 1.4 kHz) the step gives 2 pi f_max h < 0.1 (phase error below 1e-3, far from
 the stability limit 2); the cutting force is evaluated at every internal step.
+The step loop is compiled (numba, :func:`_verlet_steps`, as the predictor's kernels): it
+is sequential and branchy (return mapping, lift-off), where numpy can only pay its
+per-call overhead for every 6-vector; the cutting wrench is evaluated in chunks in numpy.
 
 Events: a contact lifts off when its normal force reaches 0 (locators only); it
 macro-slips when its anchor has travelled more than ``slip_threshold`` (default 20 um)
@@ -63,6 +66,7 @@ from collections.abc import Callable, Sequence
 import dataclasses
 import math
 
+import numba
 import numpy as np
 
 from fixture_nodes.model.config import FixtureConfig
@@ -292,55 +296,17 @@ class TruthModel:
                 pc = np.asarray(clamp_forces(times), dtype=float)
             return load, pc, f, np.column_stack((g, r))
 
-        def contact_wrench(q: np.ndarray, pc: np.ndarray, t: float) -> np.ndarray:
-            """Contact forces at q, with the friction return mapping; their wrench at the CG."""
-            nonlocal anchor
-            d = (q @ s).reshape(n, 3)                       # (n, 3) d = [S]^T q
-            normal = forces[:, 2]
-            normal[springs] = _normal_force(u0 - d[springs, 2], c_n, k_zf, self._newton_steps)
-            if clamp_idx.size:
-                normal[clamp_idx] = pc
-            d_t = d[:, :2]
-            trial = -k_t * (d_t - anchor)
-            magnitude = np.hypot(trial[:, 0], trial[:, 1])
-            cap = mu * normal
-            over = magnitude > cap
-            if over.any():
-                trial[over] *= (cap[over] / magnitude[over])[:, None]
-                moved = d_t + trial / k_t
-                step = np.hypot(*(moved - anchor).T)
-                travel[:] += np.where(normal > 0.0, step, 0.0)
-                anchor = moved
-                new = (travel > threshold) & np.isnan(slip_time)
-                if new.any():
-                    slip_time[new] = t
-            forces[:, :2] = trial
-            if normal[springs].min() <= 0.0:
-                new = springs & (normal <= 0.0) & np.isnan(liftoff_time)
-                liftoff_time[new] = t
-            return s @ forces.ravel()
-
-        load, pc, f_chunk, gr_chunk = loads(0)
-        base = 0
-        total_force = load[0] + contact_wrench(q, pc[0], 0.0)
-        a = m_inv @ (total_force - c_d @ v)
-        for step in range(total):
-            j = step - base
-            if j >= load.shape[0]:
-                base = step
-                load, pc, f_chunk, gr_chunk = loads(step)
-                j = 0
-            if step > 0:
-                v_half = v + 0.5 * h * a
-                q = q + h * v_half
-                total_force = load[j] + contact_wrench(q, pc[j], step * h)
-                v = v_solve @ (m @ v_half + 0.5 * h * total_force)
-                a = m_inv @ (total_force - c_d @ v)
-            if step % sub == 0:
-                k = step // sub
-                out_q[k], out_v[k], out_a[k] = q, v, a
-                out_f[k], out_g[k], out_m[k] = f_chunk[j], gr_chunk[j, :3], gr_chunk[j, 3:]
-                out_n[k], out_t[k], out_s[k] = forces[:, 2], forces[:, :2], travel
+        spring_idx = np.flatnonzero(springs)
+        mu_n = np.broadcast_to(np.asarray(mu, dtype=float), (n,)).copy()
+        state = (q, v, np.zeros(6), anchor, forces, travel, liftoff_time, slip_time)
+        model = (s, spring_idx, clamp_idx, c_n, k_zf, u0, k_t, mu_n, threshold,
+                 self._newton_steps, m, m_inv, c_d, v_solve)
+        outputs = (out_q, out_v, out_a, out_f, out_g, out_m, out_n, out_t, out_s)
+        for base in range(0, total, _CHUNK):
+            load, pc, f_chunk, gr_chunk = loads(base)
+            _verlet_steps(base, sub, h, load, np.ascontiguousarray(pc),
+                          np.ascontiguousarray(f_chunk),
+                          np.ascontiguousarray(gr_chunk), *state, *model, *outputs)
 
         events = [ContactEvent(self.names[i], LIFTOFF, float(liftoff_time[i]))
                   for i in range(n) if not np.isnan(liftoff_time[i])]
@@ -364,3 +330,137 @@ def _normal_force(approach: np.ndarray, c: np.ndarray, k: np.ndarray,
         w = s / k
         s = s - (s * s * (c + w) - u) / (s * (2.0 * c + 3.0 * w))
     return np.where(approach > 0.0, s * s * s, 0.0)
+
+
+@numba.njit(cache=True, nogil=True)
+def _contact_wrench(q, pc, t, anchor, forces, travel, liftoff_time, slip_time, s, spring_idx,
+                    clamp_idx, c_n, k_zf, u0, k_t, mu, threshold, newton_steps, wrench):
+    """Contact forces at q with the friction return mapping (the module docstring's
+    contact laws), written into ``forces`` (n, 3) = (T_x, T_y, N); their wrench at the CG
+    into ``wrench`` (6,); ``anchor``, ``travel`` and the event times updated at time t."""
+    n = forces.shape[0]
+    d = np.zeros((n, 3))
+    for i in range(n):
+        for j in range(3):
+            acc = 0.0
+            for r in range(6):
+                acc += q[r] * s[r, 3 * i + j]
+            d[i, j] = acc
+    for jj in range(spring_idx.size):
+        i = spring_idx[jj]
+        forces[i, 2] = _hertz_series_force(u0[jj] - d[i, 2], c_n[jj], k_zf[jj], newton_steps)
+    for jj in range(clamp_idx.size):
+        forces[clamp_idx[jj], 2] = pc[jj]
+    trial = np.empty((n, 2))
+    any_over = False
+    for i in range(n):
+        tx = -k_t[i, 0] * (d[i, 0] - anchor[i, 0])
+        ty = -k_t[i, 1] * (d[i, 1] - anchor[i, 1])
+        magnitude = math.hypot(tx, ty)
+        cap = mu[i] * forces[i, 2]
+        if magnitude > cap:
+            tx *= cap / magnitude
+            ty *= cap / magnitude
+            any_over = True
+        trial[i, 0] = tx
+        trial[i, 1] = ty
+    if any_over:
+        # Every anchor follows (moved = anchor for a sticking contact, up to rounding).
+        for i in range(n):
+            mx = d[i, 0] + trial[i, 0] / k_t[i, 0]
+            my = d[i, 1] + trial[i, 1] / k_t[i, 1]
+            if forces[i, 2] > 0.0:
+                travel[i] += math.hypot(mx - anchor[i, 0], my - anchor[i, 1])
+            anchor[i, 0] = mx
+            anchor[i, 1] = my
+            if travel[i] > threshold and slip_time[i] != slip_time[i]:
+                slip_time[i] = t
+    for i in range(n):
+        forces[i, 0] = trial[i, 0]
+        forces[i, 1] = trial[i, 1]
+    for jj in range(spring_idx.size):
+        i = spring_idx[jj]
+        if forces[i, 2] <= 0.0 and liftoff_time[i] != liftoff_time[i]:
+            liftoff_time[i] = t
+    for r in range(6):
+        acc = 0.0
+        for i in range(n):
+            for j in range(3):
+                acc += s[r, 3 * i + j] * forces[i, j]
+        wrench[r] = acc
+
+
+@numba.njit(cache=True, nogil=True, inline='always')
+def _hertz_series_force(approach, c, k, steps):
+    """P [N] with approach = c P^(2/3) + P / k, 0 for approach <= 0 (:func:`_normal_force`
+    for one contact)."""
+    if not approach > 0.0:
+        return 0.0
+    s = math.sqrt(approach / c)
+    for _ in range(steps):
+        w = s / k
+        s = s - (s * s * (c + w) - approach) / (s * (2.0 * c + 3.0 * w))
+    return s * s * s
+
+
+@numba.njit(cache=True, nogil=True)
+def _verlet_steps(base, sub, h, load, pc, f_chunk, gr_chunk, q, v, a, anchor, forces, travel,
+                  liftoff_time, slip_time, s, spring_idx, clamp_idx, c_n, k_zf, u0, k_t, mu,
+                  threshold, newton_steps, m, m_inv, c_d, v_solve, out_q, out_v, out_a, out_f,
+                  out_g, out_m, out_n, out_t, out_s):
+    """Internal steps base .. base + len(load) - 1 of :meth:`TruthModel.simulate` (velocity
+    Verlet, damping implicit over the half step), state arrays updated in place, every
+    ``sub``-th step written to the outputs. Step 0 only evaluates the initial
+    acceleration."""
+    wrench = np.empty(6)
+    v_half = np.empty(6)
+    rhs = np.empty(6)
+    for j in range(load.shape[0]):
+        step = base + j
+        if step == 0:
+            _contact_wrench(q, pc[j], 0.0, anchor, forces, travel, liftoff_time, slip_time, s,
+                            spring_idx, clamp_idx, c_n, k_zf, u0, k_t, mu, threshold,
+                            newton_steps, wrench)
+        else:
+            for r in range(6):
+                v_half[r] = v[r] + 0.5 * h * a[r]
+                q[r] = q[r] + h * v_half[r]
+            _contact_wrench(q, pc[j], step * h, anchor, forces, travel, liftoff_time,
+                            slip_time, s, spring_idx, clamp_idx, c_n, k_zf, u0, k_t, mu,
+                            threshold, newton_steps, wrench)
+            for r in range(6):
+                acc = 0.0
+                for c in range(6):
+                    acc += m[r, c] * v_half[c]
+                rhs[r] = acc + 0.5 * h * (load[j, r] + wrench[r])
+            for r in range(6):
+                acc = 0.0
+                for c in range(6):
+                    acc += v_solve[r, c] * rhs[c]
+                v[r] = acc
+        for r in range(6):
+            rhs[r] = load[j, r] + wrench[r]
+            acc = 0.0
+            for c in range(6):
+                acc += c_d[r, c] * v[c]
+            rhs[r] -= acc
+        for r in range(6):
+            acc = 0.0
+            for c in range(6):
+                acc += m_inv[r, c] * rhs[c]
+            a[r] = acc
+        if step % sub == 0:
+            k = step // sub
+            for r in range(6):
+                out_q[k, r] = q[r]
+                out_v[k, r] = v[r]
+                out_a[k, r] = a[r]
+            for r in range(3):
+                out_f[k, r] = f_chunk[j, r]
+                out_g[k, r] = gr_chunk[j, r]
+                out_m[k, r] = gr_chunk[j, 3 + r]
+            for i in range(forces.shape[0]):
+                out_n[k, i] = forces[i, 2]
+                out_t[k, i, 0] = forces[i, 0]
+                out_t[k, i, 1] = forces[i, 1]
+                out_s[k, i] = travel[i]
