@@ -40,11 +40,34 @@ def configuration_matrix(positions: np.ndarray, normals: np.ndarray,
 
     ``positions`` and ``normals`` are (L+C) x 3 in the fixture frame [m]; the moment
     arms are taken about ``center_of_mass`` [m] (the fixture origin when omitted).
-    Columns 3i..3i+2 belong to contact i, in the order x_i, y_i, z_i.
+    Columns 3i..3i+2 belong to contact i, in the order x_i, y_i, z_i: the blocks of
+    :func:`contact_configuration_matrix` with the frames of :func:`contact_frame`, computed
+    for every contact at once (the studies and the clamp planner build [S] per case).
     """
     positions = np.atleast_2d(np.asarray(positions, dtype=float))
     normals = np.atleast_2d(np.asarray(normals, dtype=float))
+    if positions.shape != normals.shape or positions.shape[1:] != (3,):
+        raise ValueError(f'positions {positions.shape} and normals {normals.shape} must both '
+                         'be (L+C) x 3')
     cg = np.zeros(3) if center_of_mass is None else np.asarray(center_of_mass, dtype=float)
-    blocks = [contact_configuration_matrix(p - cg, contact_frame(n))
-              for p, n in zip(positions, normals, strict=True)]
-    return np.hstack(blocks)
+    z = normals / np.sqrt(np.einsum('ij,ij->i', normals, normals))[:, None]
+    seed = _SEED_AXES[np.argmin(np.abs(z), axis=1)]
+    x = seed - np.einsum('ij,ij->i', seed, z)[:, None] * z
+    x /= np.sqrt(np.einsum('ij,ij->i', x, x))[:, None]
+    y = _cross(z, x)
+    axes = np.stack((x, y, z), axis=1)               # (n, 3 axes, 3 components)
+    arm = (positions - cg)[:, None, :]
+    moments = _cross(np.broadcast_to(arm, axes.shape), axes)
+    n = positions.shape[0]
+    # Column 3i + k: (s_k, p x s_k) of contact i.
+    return np.concatenate((axes, moments), axis=2).reshape(3 * n, 6).T.copy()
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b over the last axis (np.cross without its per-call axis handling, which costs
+    more than the product for 3-vectors)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
