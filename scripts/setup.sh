@@ -43,7 +43,9 @@ if [ "$(cat "$venv/.setup-stamp" 2>/dev/null)" != "$want" ]; then
       "$python" -m venv "$venv"
     fi
   fi
-  pip=("$venv/bin/python" -m pip install --quiet --disable-pip-version-check)
+  # --no-compile: Python compiles what is imported on first use; pip would compile every
+  # module of every package (about 40 % of the install time here).
+  pip=("$venv/bin/python" -m pip install --quiet --no-compile --disable-pip-version-check)
   if [ $system_ros = 1 ]; then
     say "using the system ROS 2 $ROS_DISTRO; installing the Python libraries"
     "${pip[@]}" -r requirements/python.txt
