@@ -63,3 +63,25 @@ def test_recorded_load_refuses_short_or_gapped_records(ch7):
     with pytest.raises(ValueError, match='not uniformly sampled'):
         PassLoad.from_record(1, mass, RecordedForce(gapped, np.ones((100, 3))),
                              config.operation.machining_point, cond.spindle_speed)
+
+
+@pytest.mark.parametrize('index', [0, 1, 4])
+def test_evaluations_reusing_the_pass_equal_the_reference_path(index):
+    """ClampProblem reuses [S], [M], the pass's generalised force and the integrator
+    between evaluations (reuse=True, the default); every value equals the reference path
+    that builds a FixtureModel per evaluation, bit for bit, stable or not."""
+    from clampcases import random_cases
+    case = random_cases(index + 1)[index]
+    fast, reference = case.problem(), case.problem()
+    reference.reuse = False
+    rng = np.random.default_rng(index)
+    points = fast.lower + rng.random((12, fast.lower.size)) * (fast.upper - fast.lower)
+    kinds = set()
+    for x in points:
+        a, b = fast.evaluate(x), reference.evaluate(x)
+        assert (a.feasible, a.kind, a.limiting) == (b.feasible, b.kind, b.limiting)
+        assert a.liftoff == b.liftoff and a.slip == b.slip
+        assert np.array_equal(a.constraints, b.constraints)
+        kinds.add(a.feasible)
+    assert fast._base is not None and reference._base is None
+    assert kinds == {True, False}       # both sides of the boundary were compared

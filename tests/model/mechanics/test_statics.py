@@ -6,6 +6,7 @@ from numpy.testing import assert_allclose
 import pytest
 from scipy import optimize
 
+from fixture_nodes.model.mechanics import statics
 from fixture_nodes.model.mechanics.contact import (
     contact_radius,
     ContactLaw,
@@ -16,7 +17,7 @@ from fixture_nodes.model.mechanics.statics import (
     solve_static_kkt,
     StaticModelError,
 )
-from fixture_nodes.model.mechanics.system import FixtureModel
+from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
 
 def _static_inputs(config, **kw):
@@ -281,3 +282,35 @@ def test_static_solution_that_is_not_finite_is_an_error(ch3):
             with pytest.raises(StaticModelError, match='finite|range'):
                 solve_static(s, law, mask, clamps, weight * scale, ch3.friction_static,
                              yield_limit=False, method=method)
+
+
+@pytest.mark.parametrize('variant', ['optimum', 'clamp-loads', 'frictionless'])
+def test_a_kept_conic_programme_gives_the_solution_of_a_new_one(ch3, variant):
+    """The conic programme is kept between solves with the same [S], law and friction
+    (statics.CONIC_PROGRAMS) and only its clamp-force terms are filled in: bit for bit the
+    solution of the programme built anew, and a change of [S] is a new programme."""
+    s, law, mask, clamps, weight = _static_inputs(ch3)
+    rng = np.random.default_rng(7)
+    forces = [clamps * f for f in rng.uniform(0.3, 1.2, 6)]
+    kept, size = statics.CONIC_PROGRAMS, statics.CONIC_PROGRAMS.size
+    # Another CG (material removed off-centre): other moment arms, other forces.
+    moved = ch3.configuration_matrix(MassState.initial(ch3).center_of_mass
+                                     + np.array([0.01, -0.005, 0.0]))
+    try:
+        kept.size = 8
+        kept.clear()
+        warm = [solve_static(config, law, mask, f, weight, ch3.friction_static,
+                             yield_limit=False, variant=variant)
+                for config in (s, moved) for f in forces]
+        kept.size = 0
+        new = [solve_static(config, law, mask, f, weight, ch3.friction_static,
+                            yield_limit=False, variant=variant)
+               for config in (s, moved) for f in forces]
+        for w, n in zip(warm, new, strict=True):
+            assert w.method == n.method == 'conic'
+            assert np.array_equal(w.forces, n.forces)
+            assert w.iterations == n.iterations
+        assert not np.allclose(warm[0].forces, warm[len(forces)].forces)
+    finally:
+        kept.size = size
+        kept.clear()

@@ -62,3 +62,20 @@ def test_steady_state_is_the_response_from_rest_once_the_transient_has_died(ch3)
     a = simulate_operation(bare, condition, point, revolutions=2).margins
     b = simulate_operation(bare, condition, point, revolutions=2, steady_state=True).margins
     assert not np.allclose(a.slip, b.slip)
+
+
+@pytest.mark.parametrize('damping', [0.0, 0.04])
+def test_other_clamp_forces_on_the_same_model_equal_a_new_model(ch3, damping):
+    """with_clamp_forces (the clamp planner's evaluations) shares [S], the law and [M]:
+    the same static solution, stiffness, modes and damping as a model built anew."""
+    base = FixtureModel(ch3, damping_ratio=damping)
+    forces = base.clamp_forces * np.array([0.6, 1.3])
+    other = base.with_clamp_forces(forces, warm_start=base.static)
+    new = FixtureModel(ch3, clamp_forces=forces, damping_ratio=damping)
+    for name in ('stiffness_matrix', 'mass_matrix', 'velocity_matrix', 'local_stiffness',
+                 'configuration', 'clamp_forces'):
+        assert np.array_equal(getattr(other, name), getattr(new, name)), name
+    assert np.array_equal(other.static.forces, new.static.forces)
+    assert np.array_equal(other.natural_frequencies, new.natural_frequencies)
+    assert not np.array_equal(other.static.forces, base.static.forces)   # base unchanged
+    assert np.array_equal(base.clamp_forces, FixtureModel(ch3).clamp_forces)

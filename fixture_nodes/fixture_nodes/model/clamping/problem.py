@@ -45,6 +45,7 @@ import numpy as np
 
 from fixture_nodes.model.config import FixtureConfig
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.mechanics.dynamics import StreamingIntegrator
 from fixture_nodes.model.mechanics.statics import StaticModelError, StaticSolution
 from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
@@ -155,7 +156,14 @@ class ClampProblem:
     def __init__(self, config: FixtureConfig, load: PassLoad, lower: np.ndarray,
                  upper: np.ndarray, liftoff_margin: float = 0.0, slip_margin: float = 0.0,
                  friction_factor: float = 1.0, criterion: str | None = None,
-                 damping_ratio: float | None = None):
+                 damping_ratio: float | None = None, reuse: bool = True):
+        """``reuse`` (default) evaluates with what does not depend on the clamp forces
+        computed once per problem: the configuration [S], contact law and [M] of the pass's
+        part (:meth:`FixtureModel.with_clamp_forces`), the generalised force of the pass's
+        load (eq. 3.9: it depends on the force record, the machining point and the centre
+        of mass, all fixed for the pass) and the integrator; False builds everything per
+        evaluation (the reference path: the same numbers, bench/bench_clamps.py's
+        baseline)."""
         self.config = config
         self.load = load
         self.lower = np.asarray(lower, dtype=float)
@@ -177,6 +185,10 @@ class ClampProblem:
         self.damping_ratio = damping_ratio
         self.cache: dict[tuple, Evaluation] = {}
         self._warm: StaticSolution | None = None
+        self.reuse = reuse
+        self._base: FixtureModel | None = None          # a model of the pass (reuse)
+        self._load: np.ndarray | None = None            # Q(t) (N, 6) of the pass (reuse)
+        self._integrator: StreamingIntegrator | None = None
 
     @property
     def evaluations(self) -> int:
@@ -189,19 +201,14 @@ class ClampProblem:
         if hit is not None:
             return hit
         try:
-            model = FixtureModel(self.config, clamp_forces=forces,
-                                 mass_state=self.load.mass_state, friction=self.friction,
-                                 criterion=self.criterion, damping_ratio=self.damping_ratio,
-                                 warm_start=self._warm)
+            model = self._model(forces)
         except (StaticModelError, ValueError) as exc:
             result = Evaluation(forces, False, math.inf, math.inf, '', f'static: {exc}',
                                 math.nan)
             self.cache[key] = result
             return result
         self._warm = model.static
-        load = model.generalized_force(self.load.force, self.load.torque,
-                                       self.load.machining_point)
-        q, _, _ = model.integrator(self.load.dt).step(load)
+        q = self._response(model)
         m = model.criteria().evaluate(q)
         lift = m.liftoff + self.liftoff_margin
         slip = m.slip + self.slip_margin
@@ -214,6 +221,34 @@ class ClampProblem:
                             np.concatenate((lift / LIFTOFF_SCALE, slip / SLIP_SCALE)))
         self.cache[key] = result
         return result
+
+    def _model(self, forces: np.ndarray) -> FixtureModel:
+        """The fixture model of the pass's part with clamp forces ``forces`` [N]."""
+        if self.reuse and self._base is not None:
+            return self._base.with_clamp_forces(forces, warm_start=self._warm)
+        model = FixtureModel(self.config, clamp_forces=forces,
+                             mass_state=self.load.mass_state, friction=self.friction,
+                             criterion=self.criterion, damping_ratio=self.damping_ratio,
+                             warm_start=self._warm)
+        if self.reuse:
+            self._base = model
+        return model
+
+    def _response(self, model: FixtureModel) -> np.ndarray:
+        """q (N, 6) [m, rad] over the pass's load from rest (eq. 3.8)."""
+        if not self.reuse:
+            load = model.generalized_force(self.load.force, self.load.torque,
+                                           self.load.machining_point)
+            return model.integrator(self.load.dt).step(load)[0]
+        if self._load is None:
+            self._load = model.generalized_force(self.load.force, self.load.torque,
+                                                 self.load.machining_point)
+            self._integrator = StreamingIntegrator(self.load.dt)
+        assert self._integrator is not None
+        self._integrator.reset()                        # from rest
+        self._integrator.set_system(model.mass_matrix, model.velocity_matrix,
+                                    model.stiffness_matrix)
+        return self._integrator.step(self._load)[0]
 
     def penalised(self, forces) -> float:
         """PSO objective: ||F|| when stable, else ||F|| + a penalty that grows with the

@@ -35,7 +35,9 @@ contacts carry after clamping depends on how the part was seated. Three readings
 
 from __future__ import annotations
 
+import collections
 import dataclasses
+import threading
 
 import clarabel
 import numpy as np
@@ -183,6 +185,26 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         x_full[free] = z
         return x_full
 
+    with np.errstate(over='ignore'):     # an absurd weight overflows: the check below says so
+        applied = float(np.linalg.norm(weight) + clamp_forces.sum())
+    tol = 1e-6 * max(applied, 1.0)
+
+    if not np.isfinite(applied) or not np.all(np.isfinite(b)):
+        raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range the '
+                               f'static model can represent')
+    if method == 'conic':
+        conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
+        if conic is not None:
+            forces = unpack(conic[0]).copy() * s
+            residual = float(np.linalg.norm(configuration @ forces + wrench))
+            f = forces.reshape(-1, 3)
+            q_norm = np.hypot(f[:, 0], f[:, 1])
+            if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
+                energy = _energy_and_gradient(unpack(conic[0]), law, coef)[0]
+                return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
+                                 yield_force, variant, 'conic')
+
+    # SLSQP: the fallback when the conic programme is not certified, and the reference.
     def objective(z):
         value, grad = _energy_and_gradient(unpack(z), law, coef)
         return value, grad[free]
@@ -227,10 +249,6 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
         if k % 3 == 2:
             z0[j] = min(max(z0[j], 1e-3), bounds[j][1])
 
-    with np.errstate(over='ignore'):     # an absurd weight overflows: the check below says so
-        applied = float(np.linalg.norm(weight) + clamp_forces.sum())
-    tol = 1e-6 * max(applied, 1.0)
-
     def attempt(start):
         for restart in range(2):
             result = optimize.minimize(
@@ -251,20 +269,6 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
             start = result.x
         return ok, result, residual, f, q_norm
 
-    if not np.isfinite(applied) or not np.all(np.isfinite(b)):
-        raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range the '
-                               f'static model can represent')
-    if method == 'conic':
-        conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
-        if conic is not None:
-            forces = unpack(conic[0]).copy() * s
-            residual = float(np.linalg.norm(configuration @ forces + wrench))
-            f = forces.reshape(-1, 3)
-            q_norm = np.hypot(f[:, 0], f[:, 1])
-            if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
-                energy = _energy_and_gradient(unpack(conic[0]), law, coef)[0]
-                return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
-                                 yield_force, variant, 'conic')
     ok, result, residual, f, q_norm = attempt(z0)
     if not ok:
         # From a least-squares start SLSQP can stall on an infeasible linearisation
@@ -322,95 +326,18 @@ def _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction):
     springs' quadratic terms; the friction cone |Q| <= mu P is second-order; P >= 0 and
     P <= P_y are linear; equilibrium is the zero cone. Returns (free components [kN],
     iterations) or None when Clarabel did not solve it to a certified optimum.
+
+    The programme's structure (:class:`_ConicProgram`) does not depend on the clamp forces;
+    it is kept for the next call with the same [S], contact law and friction
+    (:data:`CONIC_PROGRAMS`), and only the clamp-force terms are filled in per call.
     """
-    n = configuration.shape[1] // 3
-    normal, tangential, spring = coef
-    col = np.full(3 * n, -1)
-    col[free] = np.arange(free.size)
-    nv = free.size
-    quad = 2.0 * spring.ravel()[free]             # (1/2) z' P z = spring f^2
-    linear: list[tuple[int, float]] = []
-    rows: list[int] = []
-    cols: list[int] = []
-    vals: list[float] = []
-    rhs: list[float] = []
-    cones: list = []
-
-    def row(entries, value=0.0):
-        r = len(rhs)
-        for c, v in entries:
-            rows.append(r)
-            cols.append(c)
-            vals.append(v)
-        rhs.append(value)
-
-    # Equilibrium: a_free z + b = 0  ->  s = -b - a_free z = 0.
-    a_free = configuration[:, free]
-    for i in range(6):
-        row([(j, a_free[i, j]) for j in range(nv) if a_free[i, j] != 0.0], -b[i])
-    cones.append(clarabel.ZeroConeT(6))
-    bounds = 0
-    for i in range(n):
-        p = col[3 * i + 2]
-        if p >= 0:
-            row([(p, -1.0)])                                       # P >= 0
-            bounds += 1
-            limit = law.yield_force[i] / FORCE_SCALE
-            if np.isfinite(limit):
-                row([(p, 1.0)], limit)                               # P <= P_y
-                bounds += 1
-    cones.append(clarabel.NonnegativeConeT(bounds))
-    extra = nv
-
-    def new_var(cost):
-        nonlocal extra
-        linear.append((extra, cost))
-        extra += 1
-        return extra - 1
-
-    for i in range(n):
-        p, qx, qy = col[3 * i + 2], col[3 * i], col[3 * i + 1]
-        if p >= 0:
-            t = new_var(normal[i])
-            row([(t, -1.0)])
-            row([], 1.0)
-            row([(p, -1.0)])
-            cones.append(clarabel.PowerConeT(0.6))               # t^(3/5) >= |P|
-        if no_friction[i] or qx < 0:
-            continue
-        if p >= 0:
-            u = new_var(tangential[i])
-            w = new_var(0.0)
-            row([(p, -1.0)])
-            row([], 1.0)
-            row([(w, -1.0)])
-            cones.append(clarabel.PowerConeT(1.0 / 3.0))         # P^(1/3) >= |w|
-            row([(u, -1.0), (w, -1.0)])
-            row([(qx, -2.0)])
-            row([(qy, -2.0)])
-            row([(u, -1.0), (w, 1.0)])
-            cones.append(clarabel.SecondOrderConeT(4))           # u w >= |Q|^2
-            row([(p, -mu[i])])
-        else:                                # P fixed: the tangential energy is quadratic
-            p_fixed = x_full[3 * i + 2]
-            quad[qx] += 2.0 * tangential[i] / np.cbrt(p_fixed)
-            quad[qy] += 2.0 * tangential[i] / np.cbrt(p_fixed)
-            row([], mu[i] * p_fixed)
-        row([(qx, -1.0)])
-        row([(qy, -1.0)])
-        cones.append(clarabel.SecondOrderConeT(3))               # |Q| <= mu P
-    size = extra
-    p_mat = sparse.csc_matrix((np.concatenate((quad, np.zeros(size - nv))),
-                               (np.arange(size), np.arange(size))), shape=(size, size))
-    q_vec = np.zeros(size)
-    for j, c in linear:
-        q_vec[j] = c
-    a_mat = sparse.csc_matrix((vals, (rows, cols)), shape=(len(rhs), size))
+    program = CONIC_PROGRAMS.get(configuration, law, coef, free, mu, no_friction)
+    p_mat, q_vec, a_mat, rhs, cones = program.data(x_full, b)
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
     try:
-        solver = clarabel.DefaultSolver(p_mat, q_vec, a_mat, np.array(rhs), cones, settings)
+        solver = clarabel.DefaultSolver(p_mat, q_vec, a_mat, rhs, cones, settings)
         solution = solver.solve()
     except (ValueError, RuntimeError):    # data it cannot take: SLSQP gets the problem
         return None
@@ -420,7 +347,158 @@ def _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction):
     if (solution.status != clarabel.SolverStatus.Solved or not np.isfinite(gap)
             or gap > GAP_TOLERANCE * max(abs(solution.obj_val), 1e-9)):
         return None
-    return np.asarray(solution.x[:nv]), int(solution.iterations)
+    return np.asarray(solution.x[:program.free_count]), int(solution.iterations)
+
+
+class _ConicProgram:
+    """The conic programme of :func:`_solve_conic` without its clamp-force terms: the
+    matrices and cones for one [S], contact law, set of free components and friction.
+    :meth:`data` fills in what the fixed (clamp) normal forces change: the equilibrium
+    right-hand side, and for a clamp that carries friction its quadratic tangential energy
+    T Q^2 / P^(1/3) and its cone radius mu P."""
+
+    def __init__(self, configuration, law, coef, free, mu, no_friction):
+        n = configuration.shape[1] // 3
+        normal, tangential, spring = coef
+        col = np.full(3 * n, -1)
+        col[free] = np.arange(free.size)
+        nv = free.size
+        self.free_count = nv
+        quad = 2.0 * spring.ravel()[free]             # (1/2) z' P z = spring f^2
+        linear: list[tuple[int, float]] = []
+        rows: list[int] = []
+        cols: list[int] = []
+        vals: list[float] = []
+        rhs: list[float] = []
+        cones: list = []
+        # (contact, rhs row of its cone radius, Q_x and Q_y columns) of the clamps whose P
+        # is fixed and that carry friction.
+        fixed_friction: list[tuple[int, int, int, int]] = []
+
+        def row(entries, value=0.0):
+            r = len(rhs)
+            for c, v in entries:
+                rows.append(r)
+                cols.append(c)
+                vals.append(v)
+            rhs.append(value)
+
+        # Equilibrium: a_free z + b = 0  ->  s = -b - a_free z = 0 (b filled in by data()).
+        a_free = configuration[:, free]
+        for i in range(6):
+            row([(j, a_free[i, j]) for j in range(nv) if a_free[i, j] != 0.0])
+        cones.append(clarabel.ZeroConeT(6))
+        bounds = 0
+        for i in range(n):
+            p = col[3 * i + 2]
+            if p >= 0:
+                row([(p, -1.0)])                                       # P >= 0
+                bounds += 1
+                limit = law.yield_force[i] / FORCE_SCALE
+                if np.isfinite(limit):
+                    row([(p, 1.0)], limit)                               # P <= P_y
+                    bounds += 1
+        cones.append(clarabel.NonnegativeConeT(bounds))
+        extra = nv
+
+        def new_var(cost):
+            nonlocal extra
+            linear.append((extra, cost))
+            extra += 1
+            return extra - 1
+
+        for i in range(n):
+            p, qx, qy = col[3 * i + 2], col[3 * i], col[3 * i + 1]
+            if p >= 0:
+                t = new_var(normal[i])
+                row([(t, -1.0)])
+                row([], 1.0)
+                row([(p, -1.0)])
+                cones.append(clarabel.PowerConeT(0.6))               # t^(3/5) >= |P|
+            if no_friction[i] or qx < 0:
+                continue
+            if p >= 0:
+                u = new_var(tangential[i])
+                w = new_var(0.0)
+                row([(p, -1.0)])
+                row([], 1.0)
+                row([(w, -1.0)])
+                cones.append(clarabel.PowerConeT(1.0 / 3.0))         # P^(1/3) >= |w|
+                row([(u, -1.0), (w, -1.0)])
+                row([(qx, -2.0)])
+                row([(qy, -2.0)])
+                row([(u, -1.0), (w, 1.0)])
+                cones.append(clarabel.SecondOrderConeT(4))           # u w >= |Q|^2
+                row([(p, -mu[i])])
+            else:                            # P fixed: the tangential energy is quadratic
+                fixed_friction.append((i, len(rhs), qx, qy))
+                row([])                                               # mu P (data())
+            row([(qx, -1.0)])
+            row([(qy, -1.0)])
+            cones.append(clarabel.SecondOrderConeT(3))               # |Q| <= mu P
+        size = extra
+        self.quad = np.concatenate((quad, np.zeros(size - nv)))
+        self.q_vec = np.zeros(size)
+        for j, c in linear:
+            self.q_vec[j] = c
+        self.a_mat = sparse.csc_matrix((vals, (rows, cols)), shape=(len(rhs), size))
+        self.rhs = np.array(rhs)
+        self.cones = cones
+        self.tangential = np.asarray(tangential, dtype=float)
+        self.mu = np.asarray(mu, dtype=float)
+        self.fixed_friction = fixed_friction
+
+    def data(self, x_full, b):
+        """(P, q, A, b, cones) of Clarabel for the fixed components ``x_full`` [kN] and the
+        equilibrium offset ``b`` [kN] (a_free z + b = 0)."""
+        quad = self.quad.copy()
+        rhs = self.rhs.copy()
+        rhs[:6] = -b
+        for i, r, qx, qy in self.fixed_friction:
+            p_fixed = x_full[3 * i + 2]
+            quad[qx] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
+            quad[qy] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
+            rhs[r] = self.mu[i] * p_fixed
+        size = quad.size
+        p_mat = sparse.csc_matrix((quad, np.arange(size), np.arange(size + 1)),
+                                  shape=(size, size))
+        return p_mat, self.q_vec, self.a_mat, rhs, self.cones
+
+
+class _ProgramCache:
+    """The last ``size`` conic programmes (:class:`_ConicProgram`), by the exact bytes of
+    what defines them. ``size`` 0 builds every programme anew (the reference path of the
+    benchmarks). Thread-safe: nodes may solve in worker threads."""
+
+    def __init__(self, size: int = 8):
+        self.size = size
+        self._programs: collections.OrderedDict = collections.OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, configuration, law, coef, free, mu, no_friction) -> _ConicProgram:
+        if self.size <= 0:
+            return _ConicProgram(configuration, law, coef, free, mu, no_friction)
+        key = b''.join(np.ascontiguousarray(a, dtype=float).tobytes() for a in (
+            configuration, *coef, free, mu, no_friction, law.yield_force)) + \
+            repr(np.shape(configuration)).encode()
+        with self._lock:
+            program = self._programs.get(key)
+            if program is not None:
+                self._programs.move_to_end(key)
+                return program
+        program = _ConicProgram(configuration, law, coef, free, mu, no_friction)
+        with self._lock:
+            self._programs[key] = program
+            while len(self._programs) > self.size:
+                self._programs.popitem(last=False)
+        return program
+
+    def clear(self) -> None:
+        with self._lock:
+            self._programs.clear()
+
+
+CONIC_PROGRAMS = _ProgramCache()   # the conic programmes kept between solves
 
 
 def _feasible_start(configuration, wrench, x_fixed, free, mu, no_friction, yield_force,

@@ -9,6 +9,7 @@ imports rclpy.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import math
 from typing import Any
@@ -103,19 +104,39 @@ class FixtureModel:
         self.static_variant = static_variant or options.static
         self.law = ContactLaw.from_config(config)
         self.configuration = config.configuration_matrix(self.mass_state.center_of_mass)
-        static_configuration = (self.configuration if static_state is current else
-                                config.configuration_matrix(static_state.center_of_mass))
-        weight = static_state.mass * config.gravity
-        self.static = solve_static(
-            static_configuration, self.law, self.clamp_mask, self.clamp_forces, weight,
-            self.friction, self.names, x0=None if warm_start is None else warm_start.forces,
-            yield_limit=self.yield_limit, variant=self.static_variant)
-        self.local_stiffness = self.law.stiffness(self.static.normal_force, workpiece_stiffness)
-        self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
-                                                          self.local_stiffness)
+        self._static_configuration = (
+            self.configuration if static_state is current else
+            config.configuration_matrix(static_state.center_of_mass))
+        self._weight = static_state.mass * config.gravity
         ms = self.mass_state
         self.mass_matrix = dynamics.mass_matrix(ms.mass, ms.inertia)
         self.mass_rate_matrix = dynamics.mass_rate_matrix(ms.mass_rate, ms.inertia_rate)
+        self._clamped(warm_start)
+
+    def with_clamp_forces(self, clamp_forces, warm_start: StaticSolution | None = None,
+                          ) -> FixtureModel:
+        """The same fixture state with other clamp forces [N] (one per clamp): the static
+        solution (3.19) and what depends on it (stiffness, modes, damping) anew; the
+        configuration [S], contact law and [M], [dM/dt] shared with this model (they do not
+        depend on the clamp forces). Equal to a new FixtureModel with the same arguments
+        and these clamp forces; the clamp planner's evaluations use it."""
+        other = copy.copy(self)
+        other.clamp_forces = np.asarray(clamp_forces, dtype=float)
+        other._clamped(warm_start)
+        return other
+
+    def _clamped(self, warm_start: StaticSolution | None) -> None:
+        """The parts that depend on the clamp forces: static solution (3.19), local and
+        system stiffness (3.27, 3.26), modes and modal damping."""
+        self.static = solve_static(
+            self._static_configuration, self.law, self.clamp_mask, self.clamp_forces,
+            self._weight, self.friction, self.names,
+            x0=None if warm_start is None else warm_start.forces,
+            yield_limit=self.yield_limit, variant=self.static_variant)
+        self.local_stiffness = self.law.stiffness(self.static.normal_force,
+                                                  self.workpiece_stiffness)
+        self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
+                                                          self.local_stiffness)
         self.modes = dynamics.modal_analysis(self.stiffness_matrix, self.mass_matrix)
         self.damping_matrix = (dynamics.modal_damping(self.stiffness_matrix, self.mass_matrix,
                                                       self.damping_ratio)
