@@ -2,9 +2,13 @@
 
 ``python bench/bench_clamps.py``: the fixed passes below; ``--random`` the 20 random passes
 of the optimality test (tests/clampcases.py), with the boundary search alone, the default
-(boundary search + global safeguard) and PSO each on a fresh problem: evaluations, seconds
-and |F| per pass, the evaluations ratio to PSO, and the tool's time on a pass of the
-Chapter 7 step path (what the node can afford to plan the next pass ahead).
+(boundary search + global safeguard) and PSO each on a fresh problem, each on the baseline
+evaluation path (a FixtureModel per evaluation, the conic programme built per static solve:
+``ClampProblem(reuse=False)``, ``statics.CONIC_PROGRAMS.size = 0``) and the current one in
+the same run: evaluations, seconds and |F| per pass, the time to the first plan (the
+boundary search, ``optimize_clamps(first_plan=...)``), the targets beside the measured
+values, and the tool's time on a pass of the Chapter 7 step path (what the node can afford
+to plan the next pass ahead). ``--profile``: cProfile of one default plan on both paths.
 
 Chapter 3 fixture with a 0.1 mm/tooth cut (first pass); the Chapter 7 fixture's last pass
 of a 215.9 x 125 mm step (29.9 % removed), with 4 % damping and undamped; the Chapter 7
@@ -13,6 +17,7 @@ Targets of the ray search: <= 1/10 of PSO's evaluations, objective no worse than
 <= 2 s per pass.
 """
 
+import contextlib
 import dataclasses
 import os
 import pathlib
@@ -36,6 +41,7 @@ from fixture_nodes.model.config import load_config  # noqa: E402
 from fixture_nodes.model.machining import geometry as geo  # noqa: E402
 from fixture_nodes.model.machining.milling import CuttingCoefficients, MillingCondition  # noqa: E402
 from fixture_nodes.model.machining.toolpath import step_milling  # noqa: E402
+from fixture_nodes.model.mechanics import statics  # noqa: E402
 
 CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
 
@@ -97,39 +103,110 @@ def pass_time() -> float:
     return float(np.min(np.diff(starts)))
 
 
+@contextlib.contextmanager
+def evaluation_path(baseline: bool):
+    """The reference evaluation path (``baseline``: a FixtureModel per evaluation, the
+    conic programme built per static solve, as before #17 item 3) or the current one."""
+    size = statics.CONIC_PROGRAMS.size
+    statics.CONIC_PROGRAMS.size = 0 if baseline else size
+    statics.CONIC_PROGRAMS.clear()
+    try:
+        yield
+    finally:
+        statics.CONIC_PROGRAMS.size = size
+
+
 def random_passes() -> None:
+    """The 20 random passes, each method on a fresh problem, on the baseline evaluation
+    path and the current one in the same run (the plans must be the same)."""
     sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
     from clampcases import random_cases
-    methods = {'ray alone': ray_search, 'ray + safeguard': lambda p: optimize_clamps(p, 'ray'),
+    first_at: list[float] = []
+    methods = {'ray alone': ray_search,
+               'ray + safeguard': lambda p: optimize_clamps(
+                   p, 'ray', first_plan=lambda _: first_at.append(time.perf_counter())),
                'pso': lambda p: optimize_clamps(p, 'pso')}
-    totals = {m: [0, 0.0] for m in methods}
-    ratios, worst = [], {m: 0.0 for m in methods}
+    paths = ('baseline', 'now')
+    runs = {(m, path): [] for m in methods for path in paths}   # (evaluations, seconds)
+    first: dict[str, list[float]] = {path: [] for path in paths}
+    ratios = []
     for case in random_cases():
         row = {}
         for name, run in methods.items():
-            problem = case.problem()
-            t0 = time.perf_counter()
-            plan = run(problem)
-            seconds = time.perf_counter() - t0
-            row[name] = (plan, seconds)
-            totals[name][0] += plan.evaluations
-            totals[name][1] += seconds
-            worst[name] = max(worst[name], seconds)
-        best = min((p.objective for p, _ in row.values() if p.feasible), default=np.inf)
-        ratios.append(row['ray + safeguard'][0].evaluations / row['pso'][0].evaluations)
+            for path in paths:
+                problem = case.problem()
+                problem.reuse = path == 'now'
+                with evaluation_path(path == 'baseline'):
+                    first_at.clear()
+                    t0 = time.perf_counter()
+                    plan = run(problem)
+                    seconds = time.perf_counter() - t0
+                if first_at:
+                    first[path].append(first_at[0] - t0)
+                runs[name, path].append((plan.evaluations, seconds))
+                row[name, path] = (plan, seconds)
+            a, b = row[name, 'baseline'][0], row[name, 'now'][0]
+            assert np.array_equal(a.forces, b.forces) and a.evaluations == b.evaluations, (
+                f'{case.label} {name}: the plan changed with the evaluation path')
+        best = min((p.objective for (_, path), (p, _) in row.items()
+                    if path == 'now' and p.feasible), default=np.inf)
+        ratios.append(row['ray + safeguard', 'now'][0].evaluations
+                      / row['pso', 'now'][0].evaluations)
         print(case.label + ': ' + '; '.join(
             f'{name} ' + (f'{p.objective:.0f} N' if p.feasible else 'infeasible')
-            + f' {p.evaluations} ev {s:.1f} s' for name, (p, s) in row.items())
+            + f' {p.evaluations} ev {s:.2f} s (baseline {row[name, "baseline"][1]:.2f} s)'
+            for (name, path), (p, s) in row.items() if path == 'now')
             + (f' (best {best:.0f} N)' if np.isfinite(best) else ''), flush=True)
     n = len(ratios)
-    print(f'over {n} passes: ' + '; '.join(
-        f'{name} {ev / n:.0f} evaluations, {sec / n:.1f} s per pass (worst {worst[name]:.1f} s)'
-        for name, (ev, sec) in totals.items()))
+    print(f'\nover {n} passes (mean, worst), the same plans on both paths:')
+    for name in methods:
+        ev = np.array([e for e, _ in runs[name, 'now']])
+        now = np.array([s for _, s in runs[name, 'now']])
+        base = np.array([s for _, s in runs[name, 'baseline']])
+        print(f'  {name}: {ev.mean():.0f}, {ev.max()} evaluations; {now.mean():.3f}, '
+              f'{now.max():.3f} s per pass (baseline {base.mean():.3f}, {base.max():.3f} s; '
+              f'ratio {now.sum() / base.sum():.2f}); {1e3 * now.sum() / ev.sum():.2f} ms per '
+              f'evaluation (baseline {1e3 * base.sum() / ev.sum():.2f} ms)')
+    ev = np.array([e for e, _ in runs['ray + safeguard', 'now']])
+    now = np.array([s for _, s in runs['ray + safeguard', 'now']])
+    f_now, f_base = np.array(first['now']), np.array(first['baseline'])
+    print(f'target: default plan <= 0.2 s per pass: {now.mean():.3f} s mean, {now.max():.3f} s '
+          f'worst ({"met" if now.max() <= 0.2 else "not met"}); it would need '
+          f'{1e3 * 0.2 / ev.mean():.2f} ms per evaluation at the mean count, '
+          f'{1e3 * 0.2 / ev.max():.2f} ms at the worst')
+    print(f'target: first plan (boundary search, first_plan) <= 0.2 s: {f_now.mean():.3f} s '
+          f'mean, {f_now.max():.3f} s worst, {np.mean(f_now <= 0.2) * 100:.0f} % of passes '
+          f'within 0.2 s (baseline {f_base.mean():.3f}, {f_base.max():.3f} s)')
     print(f'evaluations ratio (ray + safeguard / pso): mean {np.mean(ratios):.2f}, worst '
-          f'{max(ratios):.2f}; ray alone / pso {totals["ray alone"][0] / totals["pso"][0]:.2f}')
+          f'{max(ratios):.2f}')
     print(f'time between pass entries on the Ch. 7 step path (the node plans pass k + 1 '
           f'while the tool is on pass k): at least {pass_time():.1f} s')
 
 
+def profile(index: int = 1, rows: int = 18) -> None:
+    """cProfile of one default plan (random pass ``index``) on each evaluation path."""
+    import cProfile
+    import pstats
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
+    from clampcases import random_cases
+    case = random_cases()[index]
+    optimize_clamps(case.problem(), 'ray', safeguard_points=0)     # numba, imports
+    for path in ('baseline', 'now'):
+        problem = case.problem()
+        problem.reuse = path == 'now'
+        with evaluation_path(path == 'baseline'):
+            pr = cProfile.Profile()
+            pr.enable()
+            plan = optimize_clamps(problem, 'ray')
+            pr.disable()
+        print(f'--- {path}: {case.label}, {plan.evaluations} evaluations')
+        pstats.Stats(pr).sort_stats('tottime').print_stats(rows)
+
+
 if __name__ == '__main__':
-    random_passes() if '--random' in sys.argv else main()
+    if '--profile' in sys.argv:
+        profile()
+    elif '--random' in sys.argv:
+        random_passes()
+    else:
+        main()

@@ -91,3 +91,21 @@ def test_without_the_safeguard_the_plan_says_it_is_local(light_cut):
                                          problem.upper), 'ray', safeguard_points=0)
     assert alone.feasible and alone.objective > 2.0 * plan.objective   # the far island
     assert 'safeguard off' in alone.note
+
+
+def test_the_first_plan_is_the_boundary_search_and_the_final_plan_is_unchanged(light_cut):
+    """Two stages: the callback gets the boundary search's plan (the far island here)
+    before the safeguard runs; the returned plan is the one computed without it."""
+    problem, plan = light_cut
+    first = []
+    fresh = ClampProblem(problem.config, problem.load, problem.lower, problem.upper)
+    final = optimize_clamps(fresh, 'ray', first_plan=first.append)
+    alone = optimize_clamps(ClampProblem(problem.config, problem.load, problem.lower,
+                                         problem.upper), 'ray', safeguard_points=0)
+    assert len(first) == 1 and first[0].feasible
+    assert np.array_equal(first[0].forces, alone.forces)
+    assert first[0].evaluations == alone.evaluations < final.evaluations
+    assert 'first plan' in first[0].note and 'safeguarded plan follows' in first[0].note
+    assert np.array_equal(final.forces, plan.forces) and final.note == plan.note
+    assert final.objective < 0.5 * first[0].objective     # the safeguard's island
+    assert first[0].history != final.history              # a copy, not the final's list

@@ -3,6 +3,9 @@ never worse than the best stable point the search evaluated."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+import dataclasses
+
 import numpy as np
 
 from fixture_nodes.model.clamping.problem import ClampPlan, ClampProblem, Evaluation
@@ -18,11 +21,18 @@ def _norm(e: Evaluation) -> float:
     return float(np.linalg.norm(e.forces))
 
 
-def _safeguarded(problem: ClampProblem, points: int) -> ClampPlan:
+def _safeguarded(problem: ClampProblem, points: int,
+                 first_plan: Callable[[ClampPlan], None] | None = None) -> ClampPlan:
     """The ray search, then the global safeguard (:func:`refine_grid` of about ``points``
     level-0 points), then SQP (:func:`descend`) from the lowest-norm stable points the
-    safeguard found; the plan is the least-norm stable point of all of it."""
+    safeguard found; the plan is the least-norm stable point of all of it. ``first_plan``
+    gets the ray search's plan before the safeguard starts."""
     plan = ray_search(problem)
+    if first_plan is not None and points > 0:
+        first_plan(dataclasses.replace(
+            plan, history=list(plan.history), note=plan.note or (
+                'first plan: the boundary search alone, a local optimum; the safeguarded '
+                'plan follows')))
     if points <= 0:
         plan.note = plan.note or ('boundary search alone (safeguard off): a local optimum, '
                                   'not checked over the bounds box')
@@ -62,13 +72,21 @@ def _safeguarded(problem: ClampProblem, points: int) -> ClampPlan:
 
 
 def optimize_clamps(problem: ClampProblem, method: str = 'ray', seed: int = 0,
-                    safeguard_points: int = SAFEGUARD_POINTS) -> ClampPlan:
+                    safeguard_points: int = SAFEGUARD_POINTS,
+                    first_plan: Callable[[ClampPlan], None] | None = None) -> ClampPlan:
     """Minimum-norm stable clamp forces for the problem's pass: 'ray' (the boundary search
     with the global safeguard of about ``safeguard_points`` level-0 grid points, the
     default; 0: the boundary search alone, local) or 'pso' (the thesis's swarm). Either
-    way the plan is the least-norm stable point evaluated."""
+    way the plan is the least-norm stable point evaluated.
+
+    Two stages ('ray' with the safeguard): ``first_plan`` is called with the boundary
+    search's plan (a copy; its note says it is local) as soon as it is known, about a
+    sixth of the evaluations, then the safeguard runs on the same evaluations and the
+    returned plan is the same as without the callback. The first plan may be infeasible
+    where the safeguard then finds stable forces; it is never below the final plan's
+    norm when both are feasible."""
     if method == 'ray':
-        return _safeguarded(problem, safeguard_points)
+        return _safeguarded(problem, safeguard_points, first_plan)
     if method != 'pso':
         raise ValueError(f'method must be ray or pso, got {method!r}')
     plan = particle_swarm(problem, seed=seed)
