@@ -130,7 +130,10 @@ def random_passes() -> None:
     runs = {(m, path): [] for m in methods for path in paths}   # (evaluations, seconds)
     first: dict[str, list[float]] = {path: [] for path in paths}
     ratios = []
-    for case in random_cases():
+    cases = random_cases()
+    optimize_clamps(cases[0].problem(), 'ray', safeguard_points=0)   # numba, imports
+    cpu = {path: 0.0 for path in paths}      # [s] process time of all runs (load-proof)
+    for case in cases:
         row = {}
         for name, run in methods.items():
             for path in paths:
@@ -138,9 +141,10 @@ def random_passes() -> None:
                 problem.reuse = path == 'now'
                 with evaluation_path(path == 'baseline'):
                     first_at.clear()
-                    t0 = time.perf_counter()
+                    c0, t0 = time.process_time(), time.perf_counter()
                     plan = run(problem)
                     seconds = time.perf_counter() - t0
+                    cpu[path] += time.process_time() - c0
                 if first_at:
                     first[path].append(first_at[0] - t0)
                 runs[name, path].append((plan.evaluations, seconds))
@@ -177,14 +181,17 @@ def random_passes() -> None:
     print(f'target: first plan (boundary search, first_plan) <= 0.2 s: {f_now.mean():.3f} s '
           f'mean, {f_now.max():.3f} s worst, {np.mean(f_now <= 0.2) * 100:.0f} % of passes '
           f'within 0.2 s (baseline {f_base.mean():.3f}, {f_base.max():.3f} s)')
+    print(f'process time of all runs: {cpu["now"]:.1f} s, baseline {cpu["baseline"]:.1f} s '
+          f'(ratio {cpu["now"] / cpu["baseline"]:.2f}; wall-clock ratios vary with the load)')
     print(f'evaluations ratio (ray + safeguard / pso): mean {np.mean(ratios):.2f}, worst '
           f'{max(ratios):.2f}')
     print(f'time between pass entries on the Ch. 7 step path (the node plans pass k + 1 '
           f'while the tool is on pass k): at least {pass_time():.1f} s')
 
 
-def profile(index: int = 1, rows: int = 18) -> None:
-    """cProfile of one default plan (random pass ``index``) on each evaluation path."""
+def profile(index: int = 1, rows: int = 45) -> None:
+    """cProfile (process time) of one default plan (random pass ``index``) on each
+    evaluation path; ``--profile cumulative`` sorts by cumulative time."""
     import cProfile
     import pstats
     sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
@@ -195,12 +202,12 @@ def profile(index: int = 1, rows: int = 18) -> None:
         problem = case.problem()
         problem.reuse = path == 'now'
         with evaluation_path(path == 'baseline'):
-            pr = cProfile.Profile()
+            pr = cProfile.Profile(time.process_time)   # CPU time: robust to the load
             pr.enable()
             plan = optimize_clamps(problem, 'ray')
             pr.disable()
         print(f'--- {path}: {case.label}, {plan.evaluations} evaluations')
-        pstats.Stats(pr).sort_stats('tottime').print_stats(rows)
+        pstats.Stats(pr).sort_stats(sys.argv[2] if len(sys.argv) > 2 else 'tottime').print_stats(rows)
 
 
 if __name__ == '__main__':
