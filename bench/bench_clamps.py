@@ -207,7 +207,8 @@ def profile(index: int = 1, rows: int = 45) -> None:
             plan = optimize_clamps(problem, 'ray')
             pr.disable()
         print(f'--- {path}: {case.label}, {plan.evaluations} evaluations')
-        pstats.Stats(pr).sort_stats(sys.argv[2] if len(sys.argv) > 2 else 'tottime').print_stats(rows)
+        order = sys.argv[2] if len(sys.argv) > 2 else 'tottime'
+        pstats.Stats(pr).sort_stats(order).print_stats(rows)
 
 
 if __name__ == '__main__':
