@@ -55,6 +55,19 @@ def pytest_configure(config):
     from fixture_nodes.ros.graph import private_domain
     os.environ['ROS_DOMAIN_ID'] = str(_GRAPH.enter_context(private_domain()))
     _seed_cache()
+    if not hasattr(config, 'workerinput'):
+        _compile_kernels()
+
+
+def _compile_kernels():
+    """Compile the numba kernels once, in the process that starts the test workers: on a
+    fresh clone every worker (and every subprocess started before the machine code is
+    cached) would compile them itself, about 10 s of CPU each. A no-op once cached."""
+    from fixture_nodes.model.config import load_config
+    from fixture_nodes.model.mechanics import kernels
+    from fixture_nodes.model.truth import TruthModel
+    kernels.warm_up()
+    TruthModel(load_config(CONFIG_DIR / 'deng2006_ch3.yaml')).simulate(1e-4, 2)
 
 
 def pytest_unconfigure(config):
