@@ -20,10 +20,12 @@ Two integrators:
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy import linalg
+
+from fixture_nodes.model.mechanics.stability import Margins, NEWTON_STEPS, StabilityCriteria
 
 
 def mass_matrix(mass: float, inertia: np.ndarray) -> np.ndarray:
@@ -213,6 +215,52 @@ def _hillis_steele(y: np.ndarray, decay: np.ndarray) -> np.ndarray:
     return y
 
 
+class Prediction(NamedTuple):
+    """One batch of :meth:`StreamingIntegrator.predict`: (N, 6) q [m, rad], q' and q''
+    (None without the derivatives), (N, 3) accelerometer signal [m/s^2] in the sensor frame
+    (None without a sensor) and the batch's margins (None without criteria)."""
+
+    motion: np.ndarray
+    velocity: np.ndarray | None
+    acceleration: np.ndarray | None
+    accelerometer: np.ndarray | None
+    margins: Margins | None
+
+
+def _kernels():
+    """The compiled kernels, loaded (numba) and warmed up on first use."""
+    from fixture_nodes.model.mechanics import kernels
+    kernels.warm_up()
+    return kernels
+
+
+def _real_rows(rows: np.ndarray) -> np.ndarray:
+    """(k, m) complex -> (2k, m) real: Re and Im of each row in turn."""
+    out = np.empty((2 * rows.shape[0], rows.shape[1]))
+    out[0::2], out[1::2] = rows.real, rows.imag
+    return out
+
+
+def _interleave(a: np.ndarray) -> np.ndarray:
+    """(r, m) complex -> (r, 2m) real with the columns Re, Im of each in turn."""
+    out = np.empty((a.shape[0], 2 * a.shape[1]))
+    out[:, 0::2], out[:, 1::2] = a.real, a.imag
+    return out
+
+
+def _c_array(a) -> np.ndarray:
+    """``a`` as a writeable C-contiguous float array (the one layout the kernels are
+    compiled for; a copy only when it is not one already)."""
+    a = np.asarray(a, dtype=float)
+    return a if a.flags.c_contiguous and a.flags.writeable else np.array(a, order='C')
+
+
+_NO_ACCEL = np.empty((0, 3))
+_NO_SENSOR = (np.zeros(3), np.eye(3))
+_NO_CRITERIA = (np.zeros((6, 0)), np.zeros((8, 0)), 0, np.empty((1, 0)))
+_NO_MARGINS = (np.empty((2, 0)), np.empty((2, 0), dtype=np.int64), np.empty(0, dtype=np.uint8))
+
+
 class StreamingIntegrator:
     """Exact streaming solution of eq. 3.8 for batches of samples.
 
@@ -235,10 +283,10 @@ class StreamingIntegrator:
         self.dt = float(dt)
         self.kernel = kernel
         if kernel == 'compiled':        # numba loads here, not with the package
-            from fixture_nodes.model.mechanics import kernels
-            kernels.warm_up()           # at construction, not in the first batch
-            self._recursion = kernels.modal_recursion
+            self._recursion = _kernels().modal_recursion    # warmed up: not in a batch
         self._system: dict[str, Any] | None = None
+        self._work: tuple[np.ndarray, ...] | None = None   # predict()'s per-chunk arrays
+        self._values: dict[int, np.ndarray] = {}           # and criteria values, by 3n
         self.reset()
 
     def reset(self, state: np.ndarray | None = None) -> None:
@@ -291,12 +339,20 @@ class StreamingIntegrator:
         combined[:-6, :12] = output_ri
         combined[:-6, 12:] = output_ri @ acc_state
         combined[-6:, 12:] = acc_load
+        coefficients = np.vstack((decay, h * (phi1 - phi2), h * phi2))
         self._system = dict(
             mass=mass, damping=damping, stiffness=stiffness, eigenvalues=lam, w_inv=w_inv,
             decay=decay, gamma0=h * (phi1 - phi2), gamma1=h * phi2, modal_input=modal_input,
             input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state,
             combined=combined, no_gamma=np.zeros(keep.size, dtype=complex),
-            coefficients=np.vstack((decay, h * (phi1 - phi2), h * phi2)))
+            coefficients=coefficients, coefficients_ri=_real_rows(coefficients),
+            decay_ri=_real_rows(decay[None, :]),
+            forcing=np.hstack((_interleave(modal_input.T * (h * (phi1 - phi2))),
+                               _interleave(modal_input.T * (h * phi2)))),
+            combined_q=np.ascontiguousarray(combined[:, :6]),
+            w_inv_c=np.ascontiguousarray(w_inv))
+        if self._work is not None and self._work[0].shape[1] != combined.shape[0]:
+            self._work = None           # predict() allocates them for the new mode count
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -326,14 +382,7 @@ class StreamingIntegrator:
         else:
             decay0, gamma0, gamma1 = sys_['decay'], sys_['gamma0'], sys_['gamma1']
             if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
-                if not first_interval > 0:
-                    raise ValueError(f'interval to the batch must be > 0 s, got '
-                                     f'{first_interval}')
-                lam_h = sys_['eigenvalues'] * first_interval
-                phi1, phi2 = _phi(lam_h)
-                decay0 = np.exp(lam_h)
-                gamma1 = first_interval * phi2
-                gamma0 = first_interval * (phi1 - phi2)
+                decay0, gamma0, gamma1 = self._first_coefficients(first_interval)
             z_first = decay0 * z_state + gamma0 * (sys_['modal_input'] @ self.last_load)
             gamma_first = gamma1
         if self.kernel == 'compiled':
@@ -353,6 +402,88 @@ class StreamingIntegrator:
         self.state = x[-1].copy()
         self.last_load = load[-1].copy()
         return x[:, :6], x[:, 6:], acc
+
+    def predict(self, wrench: np.ndarray, machining_point: np.ndarray,
+                center_of_mass: np.ndarray, first_interval: float | None = None, *,
+                derivatives: bool = True, criteria: StabilityCriteria | None = None,
+                sensor: tuple[np.ndarray, np.ndarray] | None = None) -> Prediction:
+        """The whole predictor for one batch in one compiled call (:func:`kernels.predict`):
+        the generalised force (eq. 3.9, as :func:`generalized_force`), :meth:`step`, the
+        accelerometer signal (eq. 5.1) and the criteria's worst values (eq. 3.1, as
+        :meth:`StabilityCriteria.evaluate`), the same numbers to rounding.
+
+        ``wrench`` (N, 3) force [N] or (N, 6) force and torque [N m] about the machining
+        point, fixture frame; ``machining_point`` M [m], (3,) or (N, 3); ``center_of_mass``
+        (3,) [m]. ``derivatives`` False leaves out q' and q'' (only q is formed);
+        ``criteria`` adds the margins of the batch; ``sensor`` (position [m], rotation
+        sensor -> fixture) adds the accelerometer signal in the sensor frame (needs the
+        derivatives). ``first_interval`` as in :meth:`step`.
+        """
+        sys_ = self._system
+        if sys_ is None:
+            raise RuntimeError('set_system() first')
+        wrench = _c_array(wrench)
+        if wrench.ndim != 2 or wrench.shape[0] == 0 or wrench.shape[1] not in (3, 6):
+            raise ValueError(f'a batch is (N >= 1, 3 or 6) force (and torque), got '
+                             f'{wrench.shape}')
+        n = wrench.shape[0]
+        points = np.asarray(machining_point, dtype=float)
+        if points.ndim == 1 or points.strides[0] == 0:
+            points = _c_array(points.reshape(-1, 3)[:1])
+        else:
+            points = _c_array(points)
+            if points.shape != (n, 3):
+                raise ValueError(f'machining points are (3,) or ({n}, 3), got {points.shape}')
+        first = sys_['coefficients_ri']
+        if (self.last_load is not None and first_interval is not None
+                and abs(first_interval - self.dt) > 1e-12 * self.dt):
+            first = _real_rows(self._first_coefficients(first_interval))
+        started = self.last_load is not None
+        if not started:
+            self.last_load = np.zeros(6)
+        if sensor is not None and not derivatives:
+            raise ValueError('the accelerometer signal needs the derivatives')
+        out = np.empty((n, 18 if derivatives else 6))
+        accel = np.empty((n, 3)) if sensor is not None else _NO_ACCEL
+        position, rotation = (_NO_SENSOR if sensor is None else
+                              (_c_array(sensor[0]), _c_array(sensor[1])))
+        k = _kernels()
+        if self._work is None:
+            size = sys_['combined'].shape[0]
+            self._work = (np.empty((k.CHUNK, size)), np.empty((k.CHUNK, 6)),
+                          np.empty((k.CHUNK, 2 * (size - 6))), np.empty((k.CHUNK, 6)))
+        if criteria is None:
+            projection, params, code, values = _NO_CRITERIA
+            worst, index, status = _NO_MARGINS
+        else:
+            projection, params, code = criteria.compiled_form()
+            nc = params.shape[1]
+            values = self._values.get(nc)
+            if values is None:
+                values = self._values[nc] = np.empty((k.CHUNK, 3 * nc))
+            worst, index = np.empty((2, nc)), np.empty((2, nc), dtype=np.int64)
+            status = np.empty(nc, dtype=np.uint8)
+        operand, load, b, q = self._work
+        k.predict(wrench, wrench.shape[1] == 6, points, _c_array(center_of_mass),
+                  sys_['input_ri'], sys_['forcing'], sys_['decay_ri'], first, sys_['w_inv_c'],
+                  sys_['combined'], sys_['combined'] if derivatives else sys_['combined_q'],
+                  self.state, self.last_load, started, position, rotation, projection,
+                  params, code, NEWTON_STEPS, operand, load, b, q, values, out, accel,
+                  worst, index, status)
+        margins = (None if criteria is None else
+                   Margins(worst[0], worst[1], status, index[0], index[1]))
+        if derivatives:
+            return Prediction(out[:, :6], out[:, 6:12], out[:, 12:],
+                              None if sensor is None else accel, margins)
+        return Prediction(out, None, None, None, margins)
+
+    def _first_coefficients(self, interval: float) -> np.ndarray:
+        """(3, m) e^(lambda T), gamma0, gamma1 for an interval T [s] other than dt."""
+        if not interval > 0:
+            raise ValueError(f'interval to the batch must be > 0 s, got {interval}')
+        lam_h = self.eigenvalues * interval
+        phi1, phi2 = _phi(lam_h)
+        return np.vstack((np.exp(lam_h), interval * (phi1 - phi2), interval * phi2))
 
 
 def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,

@@ -43,7 +43,7 @@ from fixture_nodes.model.mechanics.statics import StaticSolution
 
 STICK, SLIP, LIFTOFF = 0, 1, 2
 CRITERIA = _CRITERIA      # the forms, the config's model.criterion
-_NEWTON_STEPS = 4          # exact normal force: relative error < 1e-12 with e P <~ 0.2 u
+NEWTON_STEPS = 4           # exact normal force: relative error < 1e-12 with e P <~ 0.2 u
 
 
 @dataclasses.dataclass(frozen=True)
@@ -104,6 +104,17 @@ class StabilityCriteria:
         self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
         self._code = 0
 
+    def compiled_form(self) -> tuple[np.ndarray, np.ndarray, int]:
+        """(projection (6, 3n), params (8, n), criterion code): the criteria as the
+        compiled kernels take them (:func:`kernels.worst_margins`, :func:`kernels.predict`).
+        """
+        if self._worst is None:
+            from fixture_nodes.model.mechanics import kernels
+            self._worst = kernels.worst_margins
+            self._code = {'thesis': kernels.THESIS, 'force': kernels.FORCE,
+                          'hertz': kernels.HERTZ}[self.criterion]
+        return self._projection, self._params, self._code
+
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""
         return (np.asarray(motion) @ self.configuration).reshape(len(motion), -1, 3)
@@ -124,7 +135,7 @@ class StabilityCriteria:
         u = self.approach - d_z
         with np.errstate(divide='ignore', invalid='ignore'):
             s = np.sqrt(np.maximum(u, 0.0) / delta_z)
-            for _ in range(_NEWTON_STEPS):
+            for _ in range(NEWTON_STEPS):
                 s = s - (s * s * (delta_z + pe * s) - u) / (s * (2.0 * delta_z + 3.0 * pe * s))
         return np.where((u > 0) & (p > 0), p * np.nan_to_num(s) ** 3, 0.0)
 
@@ -164,16 +175,12 @@ class StabilityCriteria:
         if motion.shape[1] != 6:
             raise ValueError(f'motion is (N, 6) q, got {motion.shape}')
         if compiled:
-            if self._worst is None:
-                from fixture_nodes.model.mechanics import kernels
-                self._worst = kernels.worst_margins
-                self._code = {'thesis': kernels.THESIS, 'force': kernels.FORCE,
-                              'hertz': kernels.HERTZ}[self.criterion]
+            self.compiled_form()
             n = self.mu.size
             worst, index = np.empty((2, n)), np.empty((2, n), dtype=np.int64)
             status = np.empty(n, dtype=np.uint8)
             self._worst(np.asarray(motion, dtype=float) @ self._projection, self._params,
-                        self._code, _NEWTON_STEPS, worst, index, status)
+                        self._code, NEWTON_STEPS, worst, index, status)
             return Margins(worst[0], worst[1], status, index[0], index[1])
         liftoff, slip = self.values(motion)
         li, si = np.argmax(liftoff, axis=0), np.argmax(slip, axis=0)
