@@ -248,15 +248,7 @@ def _interleave(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _c_array(a) -> np.ndarray:
-    """``a`` as a writeable C-contiguous float array (the one layout the kernels are
-    compiled for; a copy only when it is not one already)."""
-    a = np.asarray(a, dtype=float)
-    return a if a.flags.c_contiguous and a.flags.writeable else np.array(a, order='C')
-
-
-_NO_ACCEL = np.empty((0, 3))
-_NO_SENSOR = (np.zeros(3), np.eye(3))
+_NO_SENSOR = (np.zeros(3), np.eye(3), np.empty((0, 3)))
 _NO_CRITERIA = (np.zeros((6, 0)), np.zeros((8, 0)), 0, np.empty((1, 0)))
 _NO_MARGINS = (np.empty((2, 0)), np.empty((2, 0), dtype=np.int64), np.empty(0, dtype=np.uint8))
 
@@ -285,8 +277,8 @@ class StreamingIntegrator:
         if kernel == 'compiled':        # numba loads here, not with the package
             self._recursion = _kernels().modal_recursion    # warmed up: not in a batch
         self._system: dict[str, Any] | None = None
-        self._work: tuple[np.ndarray, ...] | None = None   # predict()'s per-chunk arrays
-        self._values: dict[int, np.ndarray] = {}           # and criteria values, by 3n
+        self._fused_system: tuple | None = None   # predict()'s arguments for the system
+        self._values: dict[int, np.ndarray] = {}  # its work array of criteria values, by n
         self.reset()
 
     def reset(self, state: np.ndarray | None = None) -> None:
@@ -350,9 +342,8 @@ class StreamingIntegrator:
             forcing=np.hstack((_interleave(modal_input.T * (h * (phi1 - phi2))),
                                _interleave(modal_input.T * (h * phi2)))),
             combined_q=np.ascontiguousarray(combined[:, :6]),
-            w_inv_c=np.ascontiguousarray(w_inv))
-        if self._work is not None and self._work[0].shape[1] != combined.shape[0]:
-            self._work = None           # predict() allocates them for the new mode count
+            w_inv_c=np.ascontiguousarray(w_inv, dtype=complex))
+        self._fused_system = None       # predict()'s arguments, made on its first call
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -419,63 +410,69 @@ class StreamingIntegrator:
         sensor -> fixture) adds the accelerometer signal in the sensor frame (needs the
         derivatives). ``first_interval`` as in :meth:`step`.
         """
-        sys_ = self._system
-        if sys_ is None:
-            raise RuntimeError('set_system() first')
-        wrench = _c_array(wrench)
+        fused = self._fused_system or self._fuse()
+        wrench = np.asarray(wrench, dtype=float)
         if wrench.ndim != 2 or wrench.shape[0] == 0 or wrench.shape[1] not in (3, 6):
             raise ValueError(f'a batch is (N >= 1, 3 or 6) force (and torque), got '
-                             f'{wrench.shape}')
+                             f'{np.shape(wrench)}')
         n = wrench.shape[0]
         points = np.asarray(machining_point, dtype=float)
-        if points.ndim == 1 or points.strides[0] == 0:
-            points = _c_array(points.reshape(-1, 3)[:1])
-        else:
-            points = _c_array(points)
-            if points.shape != (n, 3):
-                raise ValueError(f'machining points are (3,) or ({n}, 3), got {points.shape}')
-        first = sys_['coefficients_ri']
-        if (self.last_load is not None and first_interval is not None
-                and abs(first_interval - self.dt) > 1e-12 * self.dt):
-            first = _real_rows(self._first_coefficients(first_interval))
+        if points.ndim == 1:
+            points = points.reshape(1, 3)
+        elif points.shape != (n, 3):
+            raise ValueError(f'machining points are (3,) or ({n}, 3), got {points.shape}')
         started = self.last_load is not None
-        if not started:
+        first = fused[2]
+        if started:
+            if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
+                first = _real_rows(self._first_coefficients(first_interval))
+        else:
             self.last_load = np.zeros(6)
-        if sensor is not None and not derivatives:
+        if sensor is None:
+            position, rotation, accel = _NO_SENSOR
+        elif not derivatives:
             raise ValueError('the accelerometer signal needs the derivatives')
-        out = np.empty((n, 18 if derivatives else 6))
-        accel = np.empty((n, 3)) if sensor is not None else _NO_ACCEL
-        position, rotation = (_NO_SENSOR if sensor is None else
-                              (_c_array(sensor[0]), _c_array(sensor[1])))
-        k = _kernels()
-        if self._work is None:
-            size = sys_['combined'].shape[0]
-            self._work = (np.empty((k.CHUNK, size)), np.empty((k.CHUNK, 6)),
-                          np.empty((k.CHUNK, 2 * (size - 6))), np.empty((k.CHUNK, 6)))
+        else:
+            position, rotation = sensor
+            accel = np.empty((n, 3))
+        out = np.empty((n, 18)) if derivatives else np.empty((n, 6))
         if criteria is None:
             projection, params, code, values = _NO_CRITERIA
             worst, index, status = _NO_MARGINS
         else:
             projection, params, code = criteria.compiled_form()
             nc = params.shape[1]
-            values = self._values.get(nc)
-            if values is None:
-                values = self._values[nc] = np.empty((k.CHUNK, 3 * nc))
+            if nc not in self._values:
+                self._values[nc] = np.empty((self._kernels.CHUNK, 3 * nc))
+            values = self._values[nc]
             worst, index = np.empty((2, nc)), np.empty((2, nc), dtype=np.int64)
             status = np.empty(nc, dtype=np.uint8)
-        operand, load, b, q = self._work
-        k.predict(wrench, wrench.shape[1] == 6, points, _c_array(center_of_mass),
-                  sys_['input_ri'], sys_['forcing'], sys_['decay_ri'], first, sys_['w_inv_c'],
-                  sys_['combined'], sys_['combined'] if derivatives else sys_['combined_q'],
-                  self.state, self.last_load, started, position, rotation, projection,
-                  params, code, NEWTON_STEPS, operand, load, b, q, values, out, accel,
-                  worst, index, status)
+        self._kernels.predict(
+            wrench, wrench.shape[1] == 6, points, np.asarray(center_of_mass, dtype=float),
+            fused[0], fused[1], fused[3], first, fused[4], fused[5],
+            fused[5] if derivatives else fused[6], self.state, self.last_load, started,
+            np.asarray(position, dtype=float), np.asarray(rotation, dtype=float), projection,
+            params, code, NEWTON_STEPS, *fused[7], values, out, accel, worst, index, status)
         margins = (None if criteria is None else
                    Margins(worst[0], worst[1], status, index[0], index[1]))
         if derivatives:
             return Prediction(out[:, :6], out[:, 6:12], out[:, 12:],
                               None if sensor is None else accel, margins)
         return Prediction(out, None, None, None, margins)
+
+    def _fuse(self) -> tuple:
+        """predict()'s arguments for the current system, and its work arrays."""
+        sys_ = self._system
+        if sys_ is None:
+            raise RuntimeError('set_system() first')
+        self._kernels = k = _kernels()
+        size = sys_['combined'].shape[0]        # 2m + 6
+        work = (np.empty((k.CHUNK, size)), np.empty((k.CHUNK, 6)),
+                np.empty((k.CHUNK, 2 * (size - 6))), np.empty((k.CHUNK, 6)))
+        self._fused_system = (sys_['input_ri'], sys_['forcing'], sys_['coefficients_ri'],
+                              sys_['decay_ri'], sys_['w_inv_c'], sys_['combined'],
+                              sys_['combined_q'], work)
+        return self._fused_system
 
     def _first_coefficients(self, interval: float) -> np.ndarray:
         """(3, m) e^(lambda T), gamma0, gamma1 for an interval T [s] other than dt."""

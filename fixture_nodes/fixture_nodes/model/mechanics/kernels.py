@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numba
+from numba import types
 import numpy as np
 
 THESIS, FORCE, HERTZ = 0, 1, 2     # criterion codes of :func:`worst_margins`
@@ -51,10 +52,131 @@ def modal_recursion(b, coefficients, first, load, out):
             out[k, 2 * m + j] = load[k, j]
 
 
+@numba.njit(cache=True, nogil=True)
+def worst_margins(values, params, criterion, newton_steps, worst, index, status):
+    """Worst lift-off and slip value per contact over the window (eq. 3.1, the forms of
+    :mod:`stability`), the first sample index of each (as np.argmax: a NaN is the worst
+    value) and the worst state (0 stick, 1 slip, 2 lift-off; NaN is not a stick).
+
+    ``values`` (N, 3n): q @ [k_x S_x, k_y S_y, S_z] per contact; ``params`` (8, n) the
+    rows o_x, o_y, o_z (offsets), mu k_z, mu, and for HERTZ P, delta_z, P e [N, m, m].
+    Writes ``worst`` (2, n) lift-off [m] and slip [N], ``index`` (2, n), ``status`` (n,).
+    """
+    _start_margins(worst, index)
+    _add_margins(values, values.shape[0], 0, params, criterion, newton_steps, worst, index)
+    _finish_margins(worst, status)
+
+
+@numba.njit(cache=True, inline='always')
+def _start_margins(worst, index):
+    for c in range(worst.shape[1]):
+        worst[0, c] = -math.inf
+        worst[1, c] = -math.inf
+        index[0, c] = 0
+        index[1, c] = 0
+
+
+@numba.njit(cache=True, inline='always')
+def _add_margins(values, n_samples, first, params, criterion, newton_steps, worst, index):
+    """Fold the first ``n_samples`` rows of ``values`` (sample indices ``first`` + k) into
+    the running worst values."""
+    n = params.shape[1]
+    for k in range(n_samples):
+        for c in range(n):
+            tx = values[k, c] - params[0, c]
+            ty = values[k, n + c] - params[1, c]
+            dz = values[k, 2 * n + c] - params[2, c]
+            tangential = math.sqrt(tx * tx + ty * ty)
+            if criterion == THESIS:
+                slip = tangential - params[3, c] * abs(dz)
+            elif criterion == FORCE:
+                slip = tangential + params[3, c] * dz
+            else:
+                u = -dz                       # the approach left, u_0 - d_z [m]
+                normal = 0.0
+                p, delta_z, pe = params[5, c], params[6, c], params[7, c]
+                if u > 0.0 and p > 0.0:
+                    s = math.sqrt(u / delta_z)
+                    for _ in range(newton_steps):
+                        s = s - ((s * s * (delta_z + pe * s) - u)
+                                 / (s * (2.0 * delta_z + 3.0 * pe * s)))
+                    normal = p * s * s * s
+                slip = tangential - params[4, c] * normal
+            _track(dz, first + k, 0, c, worst, index)
+            _track(slip, first + k, 1, c, worst, index)
+
+
+@numba.njit(cache=True, inline='always')
+def _first_sample(z, load, modal_input, first, last_load, started):
+    """z at a batch's first sample from z at the previous one: e^(lambda T) z + gamma0(T)
+    b(Q_last) + gamma1(T) b(Q_0); the first sample ever keeps the state as it is."""
+    if not started:
+        return
+    for i in range(modal_input.shape[1] // 2):
+        br = 0.0
+        bi = 0.0
+        pr = 0.0
+        pi = 0.0
+        for j in range(6):
+            br += load[j] * modal_input[j, 2 * i]
+            bi += load[j] * modal_input[j, 2 * i + 1]
+            pr += last_load[j] * modal_input[j, 2 * i]
+            pi += last_load[j] * modal_input[j, 2 * i + 1]
+        zr, zi = z[2 * i], z[2 * i + 1]
+        z[2 * i] = (first[0, i] * zr - first[1, i] * zi + first[2, i] * pr
+                    - first[3, i] * pi + first[4, i] * br - first[5, i] * bi)
+        z[2 * i + 1] = (first[0, i] * zi + first[1, i] * zr + first[2, i] * pi
+                        + first[3, i] * pr + first[4, i] * bi + first[5, i] * br)
+
+
+@numba.njit(cache=True, inline='always')
+def _advance(z, decay, previous, current, out):
+    """z <- e^(lambda h) z + gamma0 b_(k-1) + gamma1 b_k per mode, into ``out`` too;
+    ``previous`` holds gamma0 b_(k-1) (first 2m), ``current`` gamma1 b_k (last 2m)."""
+    m = decay.shape[1]
+    for i in range(m):
+        cr = previous[2 * i] + current[2 * m + 2 * i]
+        ci = previous[2 * i + 1] + current[2 * m + 2 * i + 1]
+        zr, zi = z[2 * i], z[2 * i + 1]
+        zr, zi = decay[0, i] * zr - decay[1, i] * zi + cr, decay[0, i] * zi + decay[1, i] * zr + ci
+        z[2 * i] = zr
+        z[2 * i + 1] = zi
+        out[2 * i] = zr
+        out[2 * i + 1] = zi
+
+
+@numba.njit(cache=True, inline='always')
+def _finish_margins(worst, status):
+    for c in range(worst.shape[1]):
+        status[c] = 2 if not worst[0, c] <= 0.0 else 1 if not worst[1, c] <= 0.0 else 0
+
+
+@numba.njit(cache=True, inline='always')
+def _track(value, k, row, c, worst, index):
+    """Keep the largest value and its first index, like np.argmax (a NaN wins)."""
+    if worst[row, c] != worst[row, c]:
+        return
+    if value > worst[row, c] or value != value:
+        worst[row, c] = value
+        index[row, c] = k
+
+
 CHUNK = 256    # samples per pass of :func:`predict`: its work arrays stay in the L1/L2 cache
 
+# predict()'s one signature, compiled when this module loads: the inputs of any layout and
+# read-only (strided, broadcast or message views need no copy), everything else C arrays.
+_IN1, _IN2 = (types.Array(types.float64, d, 'A', readonly=True) for d in (1, 2))
+_C1, _C2 = types.float64[::1], types.float64[:, ::1]
+_PREDICT = types.void(
+    _IN2, types.boolean, _IN2, _IN1,                       # wrench, has_torque, points, CG
+    _C2, _C2, _C2, _C2, types.complex128[:, ::1], _C2, _C2,  # system
+    _C1, _C1, types.boolean,                               # state, last_load, started
+    _IN1, _IN2, _C2, _C2, types.int64, types.int64,        # sensor, criteria
+    _C2, _C2, _C2, _C2, _C2,                               # work arrays
+    _C2, _C2, _C2, types.int64[:, ::1], types.uint8[::1])  # outputs
 
-@numba.njit(cache=True, nogil=True)
+
+@numba.njit(_PREDICT, cache=True, nogil=True)
 def predict(wrench, has_torque, points, center, modal_input, forcing, decay, first, w_inv,
             combined, outputs, state, last_load, started, sensor, rotation, projection,
             params, criterion, newton_steps, operand, load, b, q, values, out, accel, worst,
@@ -89,8 +211,6 @@ def predict(wrench, has_torque, points, center, modal_input, forcing, decay, fir
     one_point = points.shape[0] == 1
     z = np.empty(m2)        # [Re z_i, Im z_i] at the previous sample
     carry = np.empty(m2)    # gamma0 b there, across chunks
-    lift = np.empty(n_contacts)
-    slip = np.empty(n_contacts)
     for i in range(m):
         re = 0.0
         im = 0.0
@@ -161,8 +281,7 @@ def predict(wrench, has_torque, points, center, modal_input, forcing, decay, fir
                     for j in range(6):
                         q[k, j] = block[k, j]
                 np.dot(q[:rows], projection, values[:rows])
-            _add_margins(values, rows, c0, params, criterion, newton_steps, worst, index,
-                         lift, slip)
+            _add_margins(values, rows, c0, params, criterion, newton_steps, worst, index)
     if n_contacts:
         _finish_margins(worst, status)
     last = n - 1 - (n - 1) // chunk * chunk        # the last sample's row in the work arrays
@@ -176,128 +295,6 @@ def predict(wrench, has_torque, points, center, modal_input, forcing, decay, fir
             state[j] = acc
     for j in range(6):
         last_load[j] = operand[last, m2 + j]
-
-
-@numba.njit(cache=True, nogil=True)
-def worst_margins(values, params, criterion, newton_steps, worst, index, status):
-    """Worst lift-off and slip value per contact over the window (eq. 3.1, the forms of
-    :mod:`stability`), the first sample index of each (as np.argmax: a NaN is the worst
-    value) and the worst state (0 stick, 1 slip, 2 lift-off; NaN is not a stick).
-
-    ``values`` (N, 3n): q @ [k_x S_x, k_y S_y, S_z] per contact; ``params`` (8, n) the
-    rows o_x, o_y, o_z (offsets), mu k_z, mu, and for HERTZ P, delta_z, P e [N, m, m].
-    Writes ``worst`` (2, n) lift-off [m] and slip [N], ``index`` (2, n), ``status`` (n,).
-    """
-    _start_margins(worst, index)
-    _add_margins(values, values.shape[0], 0, params, criterion, newton_steps, worst, index,
-                 np.empty(params.shape[1]), np.empty(params.shape[1]))
-    _finish_margins(worst, status)
-
-
-@numba.njit(cache=True, inline='always')
-def _start_margins(worst, index):
-    for c in range(worst.shape[1]):
-        worst[0, c] = -math.inf
-        worst[1, c] = -math.inf
-        index[0, c] = 0
-        index[1, c] = 0
-
-
-@numba.njit(cache=True, inline='always')
-def _add_margins(values, n_samples, first, params, criterion, newton_steps, worst, index,
-                 lift, slip):
-    """Fold the first ``n_samples`` rows of ``values`` (sample indices ``first`` + k) into
-    the running worst values; ``lift`` and ``slip`` (n,) are scratch."""
-    n = params.shape[1]
-    for k in range(n_samples):
-        row = values[k]
-        if criterion == THESIS:
-            for c in range(n):
-                tx = row[c] - params[0, c]
-                ty = row[n + c] - params[1, c]
-                dz = row[2 * n + c] - params[2, c]
-                lift[c] = dz
-                slip[c] = math.sqrt(tx * tx + ty * ty) - params[3, c] * abs(dz)
-        elif criterion == FORCE:
-            for c in range(n):
-                tx = row[c] - params[0, c]
-                ty = row[n + c] - params[1, c]
-                dz = row[2 * n + c] - params[2, c]
-                lift[c] = dz
-                slip[c] = math.sqrt(tx * tx + ty * ty) + params[3, c] * dz
-        else:
-            for c in range(n):
-                tx = row[c] - params[0, c]
-                ty = row[n + c] - params[1, c]
-                dz = row[2 * n + c] - params[2, c]
-                u = -dz                       # the approach left, u_0 - d_z [m]
-                normal = 0.0
-                p, delta_z, pe = params[5, c], params[6, c], params[7, c]
-                if u > 0.0 and p > 0.0:
-                    s = math.sqrt(u / delta_z)
-                    for _ in range(newton_steps):
-                        s = s - ((s * s * (delta_z + pe * s) - u)
-                                 / (s * (2.0 * delta_z + 3.0 * pe * s)))
-                    normal = p * s * s * s
-                lift[c] = dz
-                slip[c] = math.sqrt(tx * tx + ty * ty) - params[4, c] * normal
-        for c in range(n):
-            _track(lift[c], first + k, 0, c, worst, index)
-            _track(slip[c], first + k, 1, c, worst, index)
-
-
-@numba.njit(cache=True, inline='always')
-def _first_sample(z, load, modal_input, first, last_load, started):
-    """z at a batch's first sample from z at the previous one: e^(lambda T) z + gamma0(T)
-    b(Q_last) + gamma1(T) b(Q_0); the first sample ever keeps the state as it is."""
-    if not started:
-        return
-    for i in range(modal_input.shape[1] // 2):
-        br = 0.0
-        bi = 0.0
-        pr = 0.0
-        pi = 0.0
-        for j in range(6):
-            br += load[j] * modal_input[j, 2 * i]
-            bi += load[j] * modal_input[j, 2 * i + 1]
-            pr += last_load[j] * modal_input[j, 2 * i]
-            pi += last_load[j] * modal_input[j, 2 * i + 1]
-        zr, zi = z[2 * i], z[2 * i + 1]
-        z[2 * i] = (first[0, i] * zr - first[1, i] * zi + first[2, i] * pr
-                    - first[3, i] * pi + first[4, i] * br - first[5, i] * bi)
-        z[2 * i + 1] = (first[0, i] * zi + first[1, i] * zr + first[2, i] * pi
-                        + first[3, i] * pr + first[4, i] * bi + first[5, i] * br)
-
-
-@numba.njit(cache=True, inline='always')
-def _advance(z, decay, previous, current, out):
-    """z <- e^(lambda h) z + gamma0 b_(k-1) + gamma1 b_k per mode, into ``out`` too;
-    ``previous`` holds gamma0 b_(k-1) (first 2m), ``current`` gamma1 b_k (last 2m)."""
-    m = decay.shape[1]
-    for i in range(m):
-        cr = previous[2 * i] + current[2 * m + 2 * i]
-        ci = previous[2 * i + 1] + current[2 * m + 2 * i + 1]
-        zr, zi = z[2 * i], z[2 * i + 1]
-        zr, zi = decay[0, i] * zr - decay[1, i] * zi + cr, decay[0, i] * zi + decay[1, i] * zr + ci
-        z[2 * i] = zr
-        z[2 * i + 1] = zi
-        out[2 * i] = zr
-        out[2 * i + 1] = zi
-
-
-@numba.njit(cache=True, inline='always')
-def _finish_margins(worst, status):
-    for c in range(worst.shape[1]):
-        status[c] = 2 if not worst[0, c] <= 0.0 else 1 if not worst[1, c] <= 0.0 else 0
-
-
-@numba.njit(cache=True, inline='always')
-def _track(value, k, row, c, worst, index):
-    """Keep the largest value and its first index, like np.argmax (a NaN wins)."""
-    w = worst[row, c]
-    take = (value > w) | ((value != value) & (w == w))
-    worst[row, c] = value if take else w
-    index[row, c] = k if take else index[row, c]
 
 
 _WARM = False
@@ -316,12 +313,4 @@ def warm_up() -> None:
     worst, index, status = (np.empty((2, 1)), np.empty((2, 1), dtype=np.int64),
                             np.empty(1, dtype=np.uint8))
     worst_margins(np.zeros((1, 3)), np.zeros((8, 1)), THESIS, 1, worst, index, status)
-    combined = np.zeros((8, 18))
-    predict(np.zeros((1, 6)), True, np.zeros((1, 3)), np.zeros(3), np.zeros((6, 2)),
-            np.zeros((6, 4)), np.zeros((2, 1)), np.zeros((6, 1)),
-            np.zeros((1, 12), dtype=np.complex128),
-            combined, combined, np.zeros(12), np.zeros(6), False, np.zeros(3), np.eye(3),
-            np.zeros((6, 3)), np.ones((8, 1)), THESIS, 1, np.empty((CHUNK, 8)),
-            np.empty((CHUNK, 6)), np.empty((CHUNK, 4)), np.empty((CHUNK, 6)),
-            np.empty((CHUNK, 3)), np.empty((1, 18)), np.empty((1, 3)), worst, index, status)
-    _WARM = True
+    _WARM = True                # predict() has its signature: compiled at import

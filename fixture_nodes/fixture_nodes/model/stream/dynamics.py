@@ -83,6 +83,14 @@ class MotionOutput:
     state_stamp: int                # [ns] the fixture state in force at the last sample
 
 
+def _joined(parts: list[Any]) -> Any:
+    """The pieces' arrays as one (the predictor's own array when there is one piece: no
+    state change inside the run); None when they are None."""
+    if parts[0] is None:
+        return None
+    return parts[0] if len(parts) == 1 else np.vstack(parts)
+
+
 @dataclasses.dataclass
 class _Applied:
     """The state the models are built from."""
@@ -293,22 +301,18 @@ class DynamicsStream:
                 self._change(applied, stamp, reason, None)
             self._emit_state(batch.stamp, 'initial', out)
         points = self._machining_points(stamps)
-        force = values[:, :3]
-        torque = values[:, 3:6] if batch.has_torque else None
-        q, v, a = np.empty((n, 6)), np.empty((n, 6)), np.empty((n, 6))
-        acc = np.empty((n, 3))
+        # force [N] (and torque [N m]) as the one compiled predictor call per piece takes it
+        wrench = values if batch.has_torque or values.shape[1] == 3 else values[:, :3]
+        mount = self.accelerometer
+        sensor = (None if mount is None or mount.position is None else
+                  (mount.position, mount.rotation))
+        pieces: list[dynamics.Prediction] = []
 
         def integrate(i0: int, i1: int) -> None:
             model = self.model
-            load = model.generalized_force(force[i0:i1],
-                                           None if torque is None else torque[i0:i1],
-                                           points[i0:i1])
-            q[i0:i1], v[i0:i1], a[i0:i1] = self._integrator(dt, model).step(
-                load, first_interval if i0 == 0 else None)
-            sensor = self.accelerometer
-            if sensor is not None and sensor.position is not None:
-                acc[i0:i1] = dynamics.accelerometer_acceleration(
-                    sensor.position, model.mass_state.center_of_mass, v[i0:i1], a[i0:i1])
+            pieces.append(self._integrator(dt, model).predict(
+                wrench[i0:i1], points[i0:i1], model.mass_state.center_of_mass,
+                first_interval if i0 == 0 else None, sensor=sensor))
 
         # Each batch's output follows the state changes before its last sample.
         bounds = np.cumsum([0] + [len(b) for b in run])
@@ -325,13 +329,13 @@ class DynamicsStream:
         if i < n:
             integrate(i, n)
         state_at_end += [self._current_state] * (len(run) - k)
-        sensor = acc @ self.accelerometer.rotation if self.accelerometer is not None else None
+        q, v, a, acc = (_joined([p[j] for p in pieces]) for j in range(4))
         self._processed = int(stamps[-1])
         self._next = run[-1].next
         states = iter(state_at_end)
         for b, j0, j1 in zip(run, bounds[:-1], bounds[1:], strict=True):
             out.append(MotionOutput(b.stamp, dt, q[j0:j1], v[j0:j1], a[j0:j1],
-                                    None if sensor is None else sensor[j0:j1], next(states)))
+                                    None if acc is None else acc[j0:j1], next(states)))
         self._forget(self._processed - 2 * 10 ** 9)
 
     @property
