@@ -5,19 +5,26 @@ Prints measured numbers and ratios against baselines run in the same process; it
 nothing (speed targets are not tests).
 
 1. Streaming: Chapter 3 fixture, 10 kHz wrench batches -> generalised force (eq. 3.9) ->
-   StreamingIntegrator (exact, modal) -> stability criteria (eq. 3.1) per batch, with each
-   kernel: 'compiled' (numba recursion and criteria pass, the default) and 'scan' (numpy
-   prefix scan and numpy criteria, the previous default). Baseline: a plain
-   implementation of the same work (real modal coordinates q = Phi eta, one
-   scipy.signal.lfilter call per mode with the exact first-order-hold filter and its state
-   carried between batches, both criteria per contact in numpy); the claim is the ratio.
+   StreamingIntegrator (exact, modal) -> stability criteria (eq. 3.1) per batch:
+   'fused' is the call the dynamics stream core makes per batch
+   (StreamingIntegrator.predict: wrench, machining point and CG in; q, q', q'' and the
+   accelerometer signal (eq. 5.1) out) with the margins formed in the same compiled call;
+   'unfused' the previous path (generalized_force -> step -> evaluate: numba recursion and
+   criteria pass between numpy/BLAS calls), the same-run baseline of the target; 'scan'
+   the numpy prefix scan and numpy criteria. A second baseline: a plain implementation of
+   the same work (real modal coordinates q = Phi eta, one scipy.signal.lfilter call per
+   mode with the exact first-order-hold filter and its state carried between batches, both
+   criteria per contact in numpy). Rates are per core: samples per second of this
+   process's CPU time (best of 3 interleaved repeats; wall time on a shared machine counts
+   the other jobs too), one BLAS thread. The timed runs drop each batch's outputs once
+   used, as the stream does after publishing: keeping 20 s of outputs made every batch
+   write fresh memory (page faults), which cost as much as the predictor at batch 200.
    A second, slow baseline: the batches integrated one by one with solve_ivp (RK45,
    tolerances tightened until it matches the streaming result to 1e-6 relative).
 (The static model's solve time: bench_statics.py.)
 """
 
 import argparse
-import functools
 import os
 import pathlib
 import time
@@ -46,7 +53,7 @@ def wrench_stream(model: FixtureModel, seconds: float) -> tuple[np.ndarray, np.n
     return force, torque
 
 
-def run_streaming(model, force, torque, point, batch, kernel='compiled'):
+def run_streaming(model, force, torque, point, batch, kernel='compiled', keep=False):
     integ = StreamingIntegrator(1.0 / RATE, kernel=kernel)
     integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
     crit = model.criteria()
@@ -57,8 +64,28 @@ def run_streaming(model, force, torque, point, batch, kernel='compiled'):
         load = model.generalized_force(force[i:i + batch], torque[i:i + batch], point)
         q, _, _ = integ.step(load)
         worst = max(worst, float(crit.evaluate(q, compiled=compiled).slip.max()))
-        out.append(q)
-    return np.vstack(out), worst
+        if keep:
+            out.append(q)
+    return (np.vstack(out) if keep else q), worst
+
+
+def run_fused(model, wrench, point, batch, keep=False):
+    """The stream core's call (dynamics_stream: predict() with the (N, 6) wrench of the
+    message, the accelerometer signal, q' and q'') with the margins in the same call."""
+    integ = StreamingIntegrator(1.0 / RATE)
+    integ.set_system(model.mass_matrix, model.velocity_matrix, model.stiffness_matrix)
+    crit = model.criteria()
+    sensor = model.config.sensors['accelerometer']
+    mount = (sensor.position, sensor.rotation)
+    cg = model.mass_state.center_of_mass
+    worst = -np.inf
+    out = []
+    for i in range(0, len(wrench), batch):
+        p = integ.predict(wrench[i:i + batch], point, cg, criteria=crit, sensor=mount)
+        worst = max(worst, float(p.margins.slip.max()))
+        if keep:
+            out.append(p.motion)
+    return (np.vstack(out) if keep else p.motion), worst
 
 
 class PlainPredictor:
@@ -98,14 +125,15 @@ class PlainPredictor:
         return q, liftoff, slip
 
 
-def run_plain(model, force, torque, point, batch):
+def run_plain(model, force, torque, point, batch, keep=False):
     plain = PlainPredictor(model, 1.0 / RATE)
     out = []
     for i in range(0, len(force), batch):
         load = model.generalized_force(force[i:i + batch], torque[i:i + batch], point)
         q, _, _ = plain.step(load)
-        out.append(q)
-    return np.vstack(out)
+        if keep:
+            out.append(q)
+    return np.vstack(out) if keep else q
 
 
 def run_naive(model, force, torque, point, batch, rtol, atol):
@@ -150,44 +178,57 @@ def main() -> None:
     force, torque = wrench_stream(model, args.seconds)
     n = len(force)
     print(f'streaming predict + margins, Chapter 3 fixture, {RATE / 1e3:g} kHz, '
-          f'{n} samples; samples/s (target 5e6 per core at batch 200)')
-    q_plain = run_plain(model, force[:20000], torque[:20000], point, 200)
-    q_check = run_streaming(model, force[:20000], torque[:20000], point, 200)[0]
+          f'{n} samples; samples/s per core (target 5e6 at batch 200, more at larger ones)')
+    q_plain = run_plain(model, force[:20000], torque[:20000], point, 200, keep=True)
+    wrench = np.hstack((force, torque))
+    q_check = run_fused(model, wrench[:20000], point, 200, keep=True)[0]
     # lfilter starts from zero input history, the integrator from rest at the first sample:
     # compare the second second, where that start-up difference has decayed (zeta 3 %).
     diff = np.abs(q_plain[10000:] - q_check[10000:]).max() / np.abs(q_check).max()
     print(f'  (the plain baseline and the streaming result agree to {diff:.1e} relative '
           f'after the start-up transient)')
-    print(f'  {"batch":>6} {"compiled":>10} {"scan":>10} {"plain":>10} {"compiled/plain":>15}'
-          f' {"scan/plain":>11}  target')
+    q_fused, worst_fused = q_check, run_fused(model, wrench[:20000], point, 200)[1]
+    q_ref, worst_ref = run_streaming(model, force[:20000], torque[:20000], point, 200, keep=True)
+    agree = np.abs(q_fused - q_ref).max() / np.abs(q_ref).max()
+    print(f'  (fused and unfused agree to {agree:.1e} relative in q, worst slip '
+          f'{worst_fused:.6g} / {worst_ref:.6g} N)')
+    print(f'  {"batch":>6} {"fused":>10} {"unfused":>10} {"scan":>10} {"plain":>10}'
+          f' {"fused/unfused":>14} {"fused/plain":>12}  target (per core)')
     rates = {}
-    for batch in (100, 200, 1000, 10000):
-        row = {}
+    runs = (('fused', lambda k, b: run_fused(model, wrench[:k], point, b)),
+            ('unfused', lambda k, b: run_streaming(model, force[:k], torque[:k], point, b)),
+            ('scan', lambda k, b: run_streaming(model, force[:k], torque[:k], point, b,
+                                                kernel='scan')),
+            ('plain', lambda k, b: run_plain(model, force[:k], torque[:k], point, b)))
+    for batch in (120, 200, 1000, 10000):
+        row: dict[str, float] = {}
+        wall = 0.0
         # Interleaved repeats, best of each: the machine is shared.
         for _ in range(3):
-            for name, fn in (('compiled', run_streaming), ('scan', functools.partial(
-                    run_streaming, kernel='scan')), ('plain', run_plain)):
-                fn(model, force[:batch * 3], torque[:batch * 3], point, batch)  # warm-up
-                t0 = time.perf_counter()
-                result = fn(model, force, torque, point, batch)
-                row[name] = max(row.get(name, 0.0), n / (time.perf_counter() - t0))
-                if name == 'compiled':
-                    q_stream = result[0]
-        rates[batch] = row['compiled']
-        target = f'5e6: {row["compiled"] / 5e6:.2f} of it' if batch == 200 else ''
-        print(f'  {batch:>6} {row["compiled"]:10.3e} {row["scan"]:10.3e} {row["plain"]:10.3e}'
-              f' {row["compiled"] / row["plain"]:15.2f} {row["scan"] / row["plain"]:11.2f}'
-              f'  {target}')
+            for name, fn in runs:
+                fn(batch * 3, batch)                                  # warm-up
+                c0, t0 = time.process_time(), time.perf_counter()
+                fn(n, batch)
+                row[name] = max(row.get(name, 0.0), n / (time.process_time() - c0))
+                if name == 'fused':
+                    wall = max(wall, n / (time.perf_counter() - t0))
+        rates[batch] = row['fused']
+        target = (f'5e6: {"met" if row["fused"] >= 5e6 else "NOT met"} '
+                  f'({row["fused"] / 5e6:.2f} x; wall {wall:.2e})' if batch == 200 else
+                  f'more than at 200: {row["fused"] / 1e6:.2f}e6' if batch > 200 else
+                  f'(the live batch; wall {wall:.2e})')
+        print(f'  {batch:>6} {row["fused"]:10.3e} {row["unfused"]:10.3e} {row["scan"]:10.3e}'
+              f' {row["plain"]:10.3e} {row["fused"] / row["unfused"]:14.2f}'
+              f' {row["fused"] / row["plain"]:12.2f}  {target}')
 
     # Baseline on a shorter stretch: tighten solve_ivp until it matches to 1e-6.
     m = 40 * 200
-    ref = q_stream[:m] if len(q_stream) >= m else run_streaming(model, force[:m], torque[:m],
-                                                                point, 200)[0]
+    ref = q_check[:m]
     scale = np.abs(ref).max()
     for rtol in (1e-6, 1e-8, 1e-10):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         q_naive = run_naive(model, force[:m], torque[:m], point, 200, rtol, rtol * scale)
-        elapsed = time.perf_counter() - t0
+        elapsed = time.process_time() - t0
         err = np.abs(q_naive - ref).max() / scale
         if err <= 1e-6:
             break
