@@ -162,3 +162,47 @@ def test_any_batch_length_gives_the_margins_of_200_sample_batches(config, states
             assert_allclose(x.slip, y.slip, rtol=1e-12, atol=1e-9)
             assert_array_equal(x.status, y.status)
             assert_array_equal(x.liftoff_time, y.liftoff_time)
+
+
+@pytest.mark.parametrize('criterion', ['thesis', 'force', 'hertz'])
+def test_the_compiled_windows_equal_the_per_sample_values(config, states, criterion):
+    """The windows from one compiled pass per run of samples (window_margins) equal the
+    windows from the values of every sample (the numpy path, kept for criteria that only
+    give values()): worst values to rounding, their times, states and sample counts; with
+    a state change inside a window and a period that does not divide the window."""
+    build = criteria_builder(config, criterion)
+
+    class ValuesOnly:                   # the same criteria, without window_margins
+        def __init__(self, state):
+            self.values = build(state).values
+
+    period_ns = 83_333
+    q = motion(3000, seed=3) * 40
+    change = T0 + 1234 * period_ns + 1000      # inside a window
+
+    def windows(criteria, sizes):
+        s = StabilityStream(len(config.elements), criteria, exact=True)
+        s.add_state(T0, states[0])
+        s.add_state(change, states[1])
+        out, i = [], 0
+        for size in sizes:
+            s.add_motion(Samples(T0 + round(i * period_ns), period_ns * 1e-9,
+                                 q[i:i + size]), T0)
+            out += s.poll()
+            i += size
+        return out + s.poll(flush=True)
+
+    ref = windows(ValuesOnly, [3000])
+    for sizes in ([3000], [1] * 7 + [137] * 21 + [116], [256, 257, 2487]):
+        got = windows(build, sizes)
+        assert len(got) == len(ref) == 25         # 250 ms in windows of 10 ms
+        for g, r in zip(got, ref, strict=True):
+            assert (g.start, g.end, g.samples) == (r.start, r.end, r.samples)
+            for name in ('liftoff', 'slip'):
+                scale = np.abs(getattr(r, name)).max()
+                assert_allclose(getattr(g, name), getattr(r, name), rtol=0,
+                                atol=1e-12 * scale)
+            assert_array_equal(g.liftoff_time, r.liftoff_time)
+            assert_array_equal(g.slip_time, r.slip_time)
+            assert_array_equal(g.status, r.status)
+    assert len({tuple(w.slip_time - w.start) for w in ref}) > 1     # not trivial

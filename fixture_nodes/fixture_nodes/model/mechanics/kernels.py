@@ -297,6 +297,50 @@ def predict(wrench, has_torque, points, center, modal_input, forcing, decay, fir
         last_load[j] = operand[last, m2 + j]
 
 
+_WINDOWS = types.int64(
+    _IN2, types.Array(types.int64, 1, 'A', readonly=True), types.int64, types.int64,
+    _C2, _C2, types.int64, types.int64,                    # projection, params, criterion
+    types.int64[::1], types.int64[::1], types.int64[::1],  # window, first and last row
+    types.float64[:, :, ::1], types.int64[:, :, ::1])      # worst values, their rows
+
+
+@numba.njit(_WINDOWS, cache=True, nogil=True)
+def window_margins(motion, stamps, half, window, projection, params, criterion,
+                   newton_steps, segment, first_row, last_row, worst, index):
+    """Worst lift-off and slip values (as :func:`worst_margins`) of each run of samples
+    that fall in one window of data time: sample k is in window (stamps[k] + half) //
+    window [ns]. ``motion`` (N, 6) q, any layout. Writes, per run s in order,
+    ``segment[s]`` the window, ``first_row[s]`` .. ``last_row[s]`` its rows,
+    ``worst[s]`` (2, n) and ``index[s]`` (2, n) the worst values and their rows; returns
+    the number of runs (the arrays have room for one per window the stamps span)."""
+    n = motion.shape[0]
+    values = np.empty((CHUNK, projection.shape[1]))
+    q = np.empty((CHUNK, 6))
+    runs = 0
+    for c0 in range(0, n, CHUNK):
+        rows = min(CHUNK, n - c0)
+        for k in range(rows):
+            for j in range(6):
+                q[k, j] = motion[c0 + k, j]
+        np.dot(q[:rows], projection, values[:rows])
+        a = 0
+        while a < rows:
+            key = (stamps[c0 + a] + half) // window
+            if runs == 0 or key != segment[runs - 1]:
+                segment[runs] = key
+                first_row[runs] = c0 + a
+                _start_margins(worst[runs], index[runs])
+                runs += 1
+            b = a + 1
+            while b < rows and (stamps[c0 + b] + half) // window == key:
+                b += 1
+            _add_margins(values[a:b], b - a, c0 + a, params, criterion, newton_steps,
+                         worst[runs - 1], index[runs - 1])
+            last_row[runs - 1] = c0 + b - 1
+            a = b
+    return runs
+
+
 _WARM = False
 
 

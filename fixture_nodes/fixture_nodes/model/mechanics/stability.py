@@ -102,6 +102,7 @@ class StabilityCriteria:
                             self.approach)
         self._params = np.vstack((*self._offset, self.mu * k[:, 2], self.mu, *self._hertz))
         self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
+        self._windows: Any = None
         self._code = 0
 
     def compiled_form(self) -> tuple[np.ndarray, np.ndarray, int]:
@@ -111,9 +112,28 @@ class StabilityCriteria:
         if self._worst is None:
             from fixture_nodes.model.mechanics import kernels
             self._worst = kernels.worst_margins
+            self._windows = kernels.window_margins
             self._code = {'thesis': kernels.THESIS, 'force': kernels.FORCE,
                           'hertz': kernels.HERTZ}[self.criterion]
         return self._projection, self._params, self._code
+
+    def window_margins(self, motion: np.ndarray, stamps: np.ndarray, window: int,
+                       half: int = 0) -> tuple[np.ndarray, ...]:
+        """The worst values of each run of consecutive samples in one window of data time
+        (sample k in window (stamps[k] + half) // window, stamps and window [ns]), in one
+        compiled pass (:func:`kernels.window_margins`): (window (S,), first row (S,),
+        last row (S,), worst (S, 2, n) lift-off [m] and slip [N], their rows (S, 2, n)),
+        the maxima and first rows of :meth:`values` (a NaN is the worst value)."""
+        projection, params, code = self.compiled_form()
+        stamps = np.asarray(stamps, dtype=np.int64)
+        runs = int((stamps[-1] + half) // window - (stamps[0] + half) // window) + 1
+        n = params.shape[1]
+        segment, first, last = (np.empty(runs, dtype=np.int64) for _ in range(3))
+        worst, index = np.empty((runs, 2, n)), np.empty((runs, 2, n), dtype=np.int64)
+        count = self._windows(np.asarray(motion, dtype=float), stamps, half, window,
+                              projection, params, code, NEWTON_STEPS, segment, first, last,
+                              worst, index)
+        return segment[:count], first[:count], last[:count], worst[:count], index[:count]
 
     def contact_displacement(self, motion: np.ndarray) -> np.ndarray:
         """d(t) = [S]^T q(t) (eq. 3.21): (N, n, 3) from motion q (N, 6)."""

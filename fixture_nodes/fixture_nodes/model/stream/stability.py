@@ -98,18 +98,47 @@ class _Window:
             self.start = start
         self.end = end
         self.samples += count
-        better = liftoff > self.liftoff
+        # as np.argmax: larger, or a NaN (a diverged prediction) where there was none
+        better = ~(liftoff <= self.liftoff) & (self.liftoff == self.liftoff)
         self.liftoff = np.where(better, liftoff, self.liftoff)
         self.liftoff_time = np.where(better, liftoff_time, self.liftoff_time)
-        better = slip > self.slip
+        better = ~(slip <= self.slip) & (self.slip == self.slip)
         self.slip = np.where(better, slip, self.slip)
         self.slip_time = np.where(better, slip_time, self.slip_time)
 
     def result(self) -> MarginWindow:
-        status = np.where(self.liftoff > 0, LIFTOFF, np.where(self.slip > 0, SLIP, STICK))
+        # A NaN value is never a stick: not (value <= 0).
+        status = np.where(~(self.liftoff <= 0), LIFTOFF,
+                          np.where(~(self.slip <= 0), SLIP, STICK))
         return MarginWindow(self.start, self.end, self.liftoff, self.slip,
                             status.astype(np.uint8), self.liftoff_time, self.slip_time,
                             self.samples)
+
+
+def window_runs(stamps: np.ndarray, half: int, window: int, n: int,
+                liftoff: np.ndarray | None = None, slip: np.ndarray | None = None
+                ) -> tuple[np.ndarray, ...]:
+    """:meth:`StabilityCriteria.window_margins` in numpy, from the (N, n) lift-off and slip
+    values of every sample (None: samples without values, -inf, that still count in their
+    windows): the worst value and its first row per run of samples in one window."""
+    index = (stamps + half) // window
+    n_samples = len(stamps)
+    starts = np.flatnonzero(np.r_[True, index[1:] != index[:-1]])
+    last = np.r_[starts[1:] - 1, n_samples - 1]
+    runs = len(starts)
+    if liftoff is None or slip is None:
+        return (index[starts], starts, last, np.full((runs, 2, n), -np.inf),
+                np.broadcast_to(starts[:, None, None], (runs, 2, n)))
+    counts = last - starts + 1
+    rows = np.arange(n_samples)[:, None]
+    worst = np.empty((runs, 2, n))
+    at = np.empty((runs, 2, n), dtype=np.int64)
+    for j, values in enumerate((liftoff, slip)):
+        worst[:, j] = np.maximum.reduceat(values, starts, axis=0)
+        first = np.minimum.reduceat(np.where(values == np.repeat(worst[:, j], counts, axis=0),
+                                             rows, n_samples), starts, axis=0)
+        at[:, j] = np.minimum(first, n_samples - 1)
+    return index[starts], starts, last, worst, at
 
 
 class StabilityStream:
@@ -208,11 +237,9 @@ class StabilityStream:
                 and self._current is not None:
             out.append(self._close())       # a gap ends the window
         half = int(round(samples.period_ns / 2))
-        index = (stamps + half) // self.window
         q = samples.values
-        # The criteria values of every sample, by the state in force at its stamp.
-        liftoff = np.full((n_samples, self.n), -np.inf)
-        slip = np.full((n_samples, self.n), -np.inf)
+        # The worst values of every run of samples in one window, each sample by the state
+        # in force at its stamp (a state change splits a run), in one compiled pass each.
         cuts = {int(np.searchsorted(stamps, s, side='left'))
                 for s, _ in self.states.between(int(stamps[0]), int(stamps[-1]))}
         bounds = [0] + sorted(c for c in cuts if 0 < c < n_samples) + [n_samples]
@@ -221,28 +248,21 @@ class StabilityStream:
             if criteria is None:
                 self._notice(WARN, 'no_state', 'motion samples before any fixture state: '
                              'not evaluated')
-                continue
-            liftoff[i0:i1], slip[i0:i1] = criteria.values(q[i0:i1])
-        # The worst value and its first sample in every run of one window (reduceat).
-        starts = np.flatnonzero(np.r_[True, index[1:] != index[:-1]])
-        counts = np.diff(np.r_[starts, n_samples])
-        rows = np.arange(n_samples)[:, None]
-        worst_l = np.maximum.reduceat(liftoff, starts, axis=0)
-        worst_s = np.maximum.reduceat(slip, starts, axis=0)
-        at_l = np.minimum.reduceat(np.where(liftoff == np.repeat(worst_l, counts, axis=0),
-                                            rows, n_samples), starts, axis=0)
-        at_s = np.minimum.reduceat(np.where(slip == np.repeat(worst_s, counts, axis=0),
-                                            rows, n_samples), starts, axis=0)
-        at_l, at_s = np.minimum(at_l, n_samples - 1), np.minimum(at_s, n_samples - 1)
-        for w, k in enumerate(starts):
-            key = int(index[k])
-            if self._current is not None and self._current.index != key:
-                out.append(self._close())
-            if self._current is None:
-                self._current = _Window(key, self.n)
-            self._current.merge(int(stamps[k]), int(stamps[k + counts[w] - 1]),
-                                int(counts[w]), worst_l[w], stamps[at_l[w]], worst_s[w],
-                                stamps[at_s[w]])
+                runs = window_runs(stamps[i0:i1], half, self.window, self.n)
+            elif hasattr(criteria, 'window_margins'):
+                runs = criteria.window_margins(q[i0:i1], stamps[i0:i1], self.window, half)
+            else:       # criteria that only give the values of every sample (duck-typed)
+                runs = window_runs(stamps[i0:i1], half, self.window, self.n,
+                                   *criteria.values(q[i0:i1]))
+            for key, first, last, worst, at in zip(*runs, strict=True):
+                key = int(key)
+                if self._current is not None and self._current.index != key:
+                    out.append(self._close())
+                if self._current is None:
+                    self._current = _Window(key, self.n)
+                t = stamps[i0:i1]
+                self._current.merge(int(t[first]), int(t[last]), int(last - first + 1),
+                                    worst[0], t[at[0]], worst[1], t[at[1]])
         self._next = samples.next
         # The window is complete when the next sample would belong to the next one.
         if self._current is not None and (samples.next + half) // self.window != \
