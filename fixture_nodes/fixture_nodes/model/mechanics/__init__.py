@@ -32,6 +32,7 @@ from fixture_nodes.model.mechanics.dynamics import (
     Modes,
     newmark,
     periodic_response,
+    Prediction,
     StreamingIntegrator,
     system_stiffness,
 )
@@ -69,7 +70,8 @@ __all__ = [
     'FixtureModel', 'FORCE_SCALE', 'generalized_force', 'harmonic_response', 'harmonic_sweep',
     'hertz_deformation', 'hertz_stiffness', 'LIFTOFF', 'Margins', 'mass_matrix',
     'mass_rate_matrix', 'MassState', 'mindlin_stiffness', 'modal_analysis', 'modal_damping',
-    'Modes', 'newmark', 'OperationResult', 'periodic_response', 'relative_radius',
+    'Modes', 'newmark', 'OperationResult', 'periodic_response', 'Prediction',
+    'relative_radius',
     'RESIDUAL_TOLERANCE', 'simulate_operation', 'SLIP', 'solve_static', 'solve_static_kkt',
     'StabilityCriteria', 'STATIC_VARIANTS', 'StaticModelError', 'StaticSolution', 'STICK',
     'StreamingIntegrator',

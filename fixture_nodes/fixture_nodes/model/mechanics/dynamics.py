@@ -15,6 +15,9 @@ Two integrators:
   compiled loop (:mod:`kernels`, the default) or, with ``kernel='scan'``, evaluated for a
   whole batch by a parallel prefix scan in numpy (log2 N vector operations; no compiler).
   docs/performance.md has the measurements that chose the default.
+  :meth:`StreamingIntegrator.predict` runs a whole batch from the wrench (eq. 3.9, the
+  recursion, q, q', q'', the accelerometer signal of eq. 5.1 and the margins of eq. 3.1)
+  in one compiled call: the stream core's path; ``step`` is the same integration from Q.
 """
 
 from __future__ import annotations
