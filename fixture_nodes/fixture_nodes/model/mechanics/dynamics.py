@@ -15,15 +15,20 @@ Two integrators:
   compiled loop (:mod:`kernels`, the default) or, with ``kernel='scan'``, evaluated for a
   whole batch by a parallel prefix scan in numpy (log2 N vector operations; no compiler).
   docs/performance.md has the measurements that chose the default.
+  :meth:`StreamingIntegrator.predict` runs a whole batch from the wrench (eq. 3.9, the
+  recursion, q, q', q'', the accelerometer signal of eq. 5.1 and the margins of eq. 3.1)
+  in one compiled call: the stream core's path; ``step`` is the same integration from Q.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy import linalg
+
+from fixture_nodes.model.mechanics.stability import Margins, NEWTON_STEPS, StabilityCriteria
 
 
 def mass_matrix(mass: float, inertia: np.ndarray) -> np.ndarray:
@@ -213,6 +218,44 @@ def _hillis_steele(y: np.ndarray, decay: np.ndarray) -> np.ndarray:
     return y
 
 
+class Prediction(NamedTuple):
+    """One batch of :meth:`StreamingIntegrator.predict`: (N, 6) q [m, rad], q' and q''
+    (None without the derivatives), (N, 3) accelerometer signal [m/s^2] in the sensor frame
+    (None without a sensor) and the batch's margins (None without criteria)."""
+
+    motion: np.ndarray
+    velocity: np.ndarray | None
+    acceleration: np.ndarray | None
+    accelerometer: np.ndarray | None
+    margins: Margins | None
+
+
+def _kernels():
+    """The compiled kernels, loaded (numba) and warmed up on first use."""
+    from fixture_nodes.model.mechanics import kernels
+    kernels.warm_up()
+    return kernels
+
+
+def _real_rows(rows: np.ndarray) -> np.ndarray:
+    """(k, m) complex -> (2k, m) real: Re and Im of each row in turn."""
+    out = np.empty((2 * rows.shape[0], rows.shape[1]))
+    out[0::2], out[1::2] = rows.real, rows.imag
+    return out
+
+
+def _interleave(a: np.ndarray) -> np.ndarray:
+    """(r, m) complex -> (r, 2m) real with the columns Re, Im of each in turn."""
+    out = np.empty((a.shape[0], 2 * a.shape[1]))
+    out[:, 0::2], out[:, 1::2] = a.real, a.imag
+    return out
+
+
+_NO_SENSOR = (np.zeros(3), np.eye(3), np.empty((0, 3)))
+_NO_CRITERIA = (np.zeros((6, 0)), np.zeros((8, 0)), 0, np.empty((1, 0)))
+_NO_MARGINS = (np.empty((2, 0)), np.empty((2, 0), dtype=np.int64), np.empty(0, dtype=np.uint8))
+
+
 class StreamingIntegrator:
     """Exact streaming solution of eq. 3.8 for batches of samples.
 
@@ -235,10 +278,10 @@ class StreamingIntegrator:
         self.dt = float(dt)
         self.kernel = kernel
         if kernel == 'compiled':        # numba loads here, not with the package
-            from fixture_nodes.model.mechanics import kernels
-            kernels.warm_up()           # at construction, not in the first batch
-            self._recursion = kernels.modal_recursion
+            self._recursion = _kernels().modal_recursion    # warmed up: not in a batch
         self._system: dict[str, Any] | None = None
+        self._fused_system: tuple | None = None   # predict()'s arguments for the system
+        self._values: dict[int, np.ndarray] = {}  # its work array of criteria values, by n
         self.reset()
 
     def reset(self, state: np.ndarray | None = None) -> None:
@@ -291,12 +334,19 @@ class StreamingIntegrator:
         combined[:-6, :12] = output_ri
         combined[:-6, 12:] = output_ri @ acc_state
         combined[-6:, 12:] = acc_load
+        coefficients = np.vstack((decay, h * (phi1 - phi2), h * phi2))
         self._system = dict(
             mass=mass, damping=damping, stiffness=stiffness, eigenvalues=lam, w_inv=w_inv,
             decay=decay, gamma0=h * (phi1 - phi2), gamma1=h * phi2, modal_input=modal_input,
             input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state,
             combined=combined, no_gamma=np.zeros(keep.size, dtype=complex),
-            coefficients=np.vstack((decay, h * (phi1 - phi2), h * phi2)))
+            coefficients=coefficients, coefficients_ri=_real_rows(coefficients),
+            decay_ri=_real_rows(decay[None, :]),
+            forcing=np.hstack((_interleave(modal_input.T * (h * (phi1 - phi2))),
+                               _interleave(modal_input.T * (h * phi2)))),
+            combined_q=np.ascontiguousarray(combined[:, :6]),
+            w_inv_c=np.ascontiguousarray(w_inv, dtype=complex))
+        self._fused_system = None       # predict()'s arguments, made on its first call
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -326,14 +376,7 @@ class StreamingIntegrator:
         else:
             decay0, gamma0, gamma1 = sys_['decay'], sys_['gamma0'], sys_['gamma1']
             if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
-                if not first_interval > 0:
-                    raise ValueError(f'interval to the batch must be > 0 s, got '
-                                     f'{first_interval}')
-                lam_h = sys_['eigenvalues'] * first_interval
-                phi1, phi2 = _phi(lam_h)
-                decay0 = np.exp(lam_h)
-                gamma1 = first_interval * phi2
-                gamma0 = first_interval * (phi1 - phi2)
+                decay0, gamma0, gamma1 = self._first_coefficients(first_interval)
             z_first = decay0 * z_state + gamma0 * (sys_['modal_input'] @ self.last_load)
             gamma_first = gamma1
         if self.kernel == 'compiled':
@@ -353,6 +396,94 @@ class StreamingIntegrator:
         self.state = x[-1].copy()
         self.last_load = load[-1].copy()
         return x[:, :6], x[:, 6:], acc
+
+    def predict(self, wrench: np.ndarray, machining_point: np.ndarray,
+                center_of_mass: np.ndarray, first_interval: float | None = None, *,
+                derivatives: bool = True, criteria: StabilityCriteria | None = None,
+                sensor: tuple[np.ndarray, np.ndarray] | None = None) -> Prediction:
+        """The whole predictor for one batch in one compiled call (:func:`kernels.predict`):
+        the generalised force (eq. 3.9, as :func:`generalized_force`), :meth:`step`, the
+        accelerometer signal (eq. 5.1) and the criteria's worst values (eq. 3.1, as
+        :meth:`StabilityCriteria.evaluate`), the same numbers to rounding.
+
+        ``wrench`` (N, 3) force [N] or (N, 6) force and torque [N m] about the machining
+        point, fixture frame; ``machining_point`` M [m], (3,) or (N, 3); ``center_of_mass``
+        (3,) [m]. ``derivatives`` False leaves out q' and q'' (only q is formed);
+        ``criteria`` adds the margins of the batch; ``sensor`` (position [m], rotation
+        sensor -> fixture) adds the accelerometer signal in the sensor frame (needs the
+        derivatives). ``first_interval`` as in :meth:`step`.
+        """
+        fused = self._fused_system or self._fuse()
+        wrench = np.asarray(wrench, dtype=float)
+        if wrench.ndim != 2 or wrench.shape[0] == 0 or wrench.shape[1] not in (3, 6):
+            raise ValueError(f'a batch is (N >= 1, 3 or 6) force (and torque), got '
+                             f'{np.shape(wrench)}')
+        n = wrench.shape[0]
+        points = np.asarray(machining_point, dtype=float)
+        if points.ndim == 1:
+            points = points.reshape(1, 3)
+        elif points.shape != (n, 3):
+            raise ValueError(f'machining points are (3,) or ({n}, 3), got {points.shape}')
+        started = self.last_load is not None
+        first = fused[2]
+        if started:
+            if first_interval is not None and abs(first_interval - self.dt) > 1e-12 * self.dt:
+                first = _real_rows(self._first_coefficients(first_interval))
+        else:
+            self.last_load = np.zeros(6)
+        if sensor is None:
+            position, rotation, accel = _NO_SENSOR
+        elif not derivatives:
+            raise ValueError('the accelerometer signal needs the derivatives')
+        else:
+            position, rotation = sensor
+            accel = np.empty((n, 3))
+        out = np.empty((n, 18)) if derivatives else np.empty((n, 6))
+        if criteria is None:
+            projection, params, code, values = _NO_CRITERIA
+            worst, index, status = _NO_MARGINS
+        else:
+            projection, params, code = criteria.compiled_form()
+            nc = params.shape[1]
+            if nc not in self._values:
+                self._values[nc] = np.empty((self._kernels.CHUNK, 3 * nc))
+            values = self._values[nc]
+            worst, index = np.empty((2, nc)), np.empty((2, nc), dtype=np.int64)
+            status = np.empty(nc, dtype=np.uint8)
+        self._kernels.predict(
+            wrench, wrench.shape[1] == 6, points, np.asarray(center_of_mass, dtype=float),
+            fused[0], fused[1], fused[3], first, fused[4], fused[5],
+            fused[5] if derivatives else fused[6], self.state, self.last_load, started,
+            np.asarray(position, dtype=float), np.asarray(rotation, dtype=float), projection,
+            params, code, NEWTON_STEPS, *fused[7], values, out, accel, worst, index, status)
+        margins = (None if criteria is None else
+                   Margins(worst[0], worst[1], status, index[0], index[1]))
+        if derivatives:
+            return Prediction(out[:, :6], out[:, 6:12], out[:, 12:],
+                              None if sensor is None else accel, margins)
+        return Prediction(out, None, None, None, margins)
+
+    def _fuse(self) -> tuple:
+        """predict()'s arguments for the current system, and its work arrays."""
+        sys_ = self._system
+        if sys_ is None:
+            raise RuntimeError('set_system() first')
+        self._kernels = k = _kernels()
+        size = sys_['combined'].shape[0]        # 2m + 6
+        work = (np.empty((k.CHUNK, size)), np.empty((k.CHUNK, 6)),
+                np.empty((k.CHUNK, 2 * (size - 6))), np.empty((k.CHUNK, 6)))
+        self._fused_system = (sys_['input_ri'], sys_['forcing'], sys_['coefficients_ri'],
+                              sys_['decay_ri'], sys_['w_inv_c'], sys_['combined'],
+                              sys_['combined_q'], work)
+        return self._fused_system
+
+    def _first_coefficients(self, interval: float) -> np.ndarray:
+        """(3, m) e^(lambda T), gamma0, gamma1 for an interval T [s] other than dt."""
+        if not interval > 0:
+            raise ValueError(f'interval to the batch must be > 0 s, got {interval}')
+        lam_h = self.eigenvalues * interval
+        phi1, phi2 = _phi(lam_h)
+        return np.vstack((np.exp(lam_h), interval * (phi1 - phi2), interval * phi2))
 
 
 def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,
