@@ -133,3 +133,36 @@ def test_recorder_closes_the_bag_on_sigint(ros_node, tmp_path):
     with Reader(out) as reader:
         got = [plain(store.deserialize_cdr(raw, c.msgtype)) for c, _, raw in reader.messages()]
     assert got == [plain(m) for m in msgs]
+
+
+def test_recorder_on_an_events_executor(tmp_path):
+    """log_time 'header' on rclpy's EventsExecutor (which fails on a callback that takes
+    message info): every message recorded, at its header stamp."""
+    from geometry_msgs.msg import PointStamped
+    from rclpy.context import Context
+    from rclpy.experimental import EventsExecutor
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('rec_events', context=context)
+    executor = EventsExecutor(context=context)
+    executor.add_node(node)
+    out = tmp_path / 'rec'
+    recorder = Recorder(out, ['/rec/position'], node=node, discovery_period=0.1,
+                        log_time='header')
+    try:
+        pub = node.create_publisher(PointStamped, '/rec/position', RELIABLE)
+        recorder.start()
+        assert spin_until(executor, lambda: pub.get_subscription_count() >= 1, 20.0)
+        for k in range(20):
+            msg = PointStamped()
+            msg.header.stamp.sec, msg.header.stamp.nanosec = 100 + k, 5
+            pub.publish(msg)
+        assert spin_until(executor, lambda: recorder.counts.get('/rec/position') == 20,
+                          20.0), recorder.counts
+    finally:
+        recorder.stop()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    with Reader(out) as reader:
+        stamps = [t for _, t, _ in reader.messages()]
+    assert stamps == [(100 + k) * 10**9 + 5 for k in range(20)]

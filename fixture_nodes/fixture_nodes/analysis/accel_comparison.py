@@ -43,8 +43,10 @@ class AccelComparator:
         self._measured: deque = deque()     # (t (n,) [s], dt [s], (n, 3)) not yet paired
         self._predicted: deque = deque()
         # Paired samples in chunks (one per matched batch pair): (t (k,), m^2 (k, 3),
-        # p^2 (k, 3), (m - p)^2 (k, 3)).
+        # p^2 (k, 3), (m - p)^2 (k, 3)), and each chunk's sums over its samples (3 of (3,)),
+        # computed once (the window's sums add them up in order, as before).
         self._chunks: deque = deque()
+        self._sums: deque = deque()
 
     def add_measured(self, t0: float, dt: float, accel: np.ndarray) -> ComparisonWindow | None:
         """A measured batch from ``t0`` [s] every ``dt`` [s]: the comparison if new pairs
@@ -78,7 +80,9 @@ class AccelComparator:
             ok = (im >= 0) & (im < len(tm))
             if np.any(ok):
                 m, p = am[im[ok]], ap[ok]
-                self._chunks.append((tp[ok], m * m, p * p, (m - p) ** 2))
+                chunk = (tp[ok], m * m, p * p, (m - p) ** 2)
+                self._chunks.append(chunk)
+                self._sums.append(self._chunk_sums(chunk))
                 paired = True
             # Whichever batch ends first is done.
             if tm[-1] <= tp[-1]:
@@ -87,17 +91,23 @@ class AccelComparator:
                 self._predicted.popleft()
         return self._result() if paired else None
 
+    @staticmethod
+    def _chunk_sums(chunk: tuple) -> tuple:
+        return tuple(chunk[k].sum(axis=0) for k in (1, 2, 3))
+
     def _result(self) -> ComparisonWindow:
         t_end = float(self._chunks[-1][0][-1])
         start = t_end - self.window
         while self._chunks and self._chunks[0][0][-1] < start:
             self._chunks.popleft()
+            self._sums.popleft()
         first = self._chunks[0]
         if first[0][0] < start:                 # trim the oldest chunk to the window
             keep = first[0] >= start
             self._chunks[0] = tuple(a[keep] for a in first)
+            self._sums[0] = self._chunk_sums(self._chunks[0])
         count = sum(len(c[0]) for c in self._chunks)
-        sums = [sum(c[k].sum(axis=0) for c in self._chunks) for k in (1, 2, 3)]
+        sums = [sum(s[k] for s in self._sums) for k in range(3)]
         rms_m, rms_p, rms_e = (np.sqrt(v / count) for v in sums)
         with np.errstate(divide='ignore', invalid='ignore'):
             rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)

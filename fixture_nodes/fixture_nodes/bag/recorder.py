@@ -229,8 +229,15 @@ class Recorder:
         self.types[topic] = msgtype
         self._stamped[topic] = _stamp_offset(store, msgtype)
 
-        def callback(raw: bytes, info: Any, topic: str = topic) -> None:
-            self._write(topic, raw, info)
+        if self.log_time == 'receive':
+            def callback(raw: bytes, info: Any, topic: str = topic) -> None:
+                self._write(topic, raw, info)
+        else:
+            # No message info: rclpy's EventsExecutor (7.1.5) fails on a callback that takes
+            # it (SystemError in spin_once), and log time 'header' needs it only for a
+            # message without a stamp (then the time it is taken, instead of received).
+            def callback(raw: bytes, topic: str = topic) -> None:   # type: ignore[misc]
+                self._write(topic, raw, None)
 
         self._subscriptions[topic] = self.node.create_subscription(
             cls, topic, callback, subscription_qos(offers, self.depth), raw=True)

@@ -59,8 +59,10 @@ class Cell:
         # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
         # build crashes; the slow work (static re-solve, geometry schedule) already runs in
         # the nodes' own worker threads.
-        if executor == 'events' and any(node.guards for node in self.nodes):
-            executor = 'single'         # the EventsExecutor takes no guard conditions
+        # The EventsExecutor takes no guard conditions. (``Node.guards`` is a generator,
+        # always true: the count is what tells.)
+        if executor == 'events' and any(any(True for _ in node.guards) for node in self.nodes):
+            executor = 'single'
         self.executor = make_executor(executor, self.context)
         self.executor_kind = executor
         self._stopping = threading.Event()
