@@ -87,6 +87,31 @@ def test_the_window_keeps_the_latest_samples():
     assert c.add_predicted(t[0], DT, signal(t)).samples == 301     # what was left, grown
 
 
+def test_every_comparison_is_that_of_the_samples_in_its_window():
+    # Random batches, the window trimmed mid-chunk and shrunk on the way: each result is the
+    # RMS over exactly the pairs stamped within the window of its last one.
+    rng = np.random.default_rng(3)
+    c = AccelComparator(window=0.031)
+    t_all, m_all, p_all = [], [], []
+    for k in range(60):
+        t = (T0 + k * 100 * DT) + DT * np.arange(100)      # the comparator's stamps
+        m, p = rng.normal(size=(100, 3)), rng.normal(size=(100, 3))
+        if k == 30:
+            c.window = 0.013         # shrinks: applies from this batch
+        c.add_measured(t[0], DT, m)
+        result = c.add_predicted(t[0], DT, p)
+        t_all.append(t), m_all.append(m), p_all.append(p)
+        ts, ms, ps = (np.concatenate(v) for v in (t_all, m_all, p_all))
+        inside = ts >= ts[-1] - c.window
+        assert result.samples == inside.sum()
+        assert_allclose(result.rms_measured, np.sqrt((ms[inside] ** 2).mean(axis=0)),
+                        rtol=1e-12)
+        assert_allclose(result.rms_predicted, np.sqrt((ps[inside] ** 2).mean(axis=0)),
+                        rtol=1e-12)
+        assert_allclose(result.rms_error, np.sqrt(((ms - ps)[inside] ** 2).mean(axis=0)),
+                        rtol=1e-12)
+
+
 def test_each_prediction_pairs_with_the_measured_sample_within_half_a_period():
     # Measured stamps 0.4 periods late: every predicted sample finds its own.
     near = feed(AccelComparator(window=1.0), batches(0, 200, 100, offset=0.4 * DT),

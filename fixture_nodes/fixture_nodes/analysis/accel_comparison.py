@@ -43,8 +43,8 @@ class AccelComparator:
         self._measured: deque = deque()     # (t (n,) [s], dt [s], (n, 3)) not yet paired
         self._predicted: deque = deque()
         # Paired samples in chunks (one per matched batch pair): (t (k,), m^2 (k, 3),
-        # p^2 (k, 3), (m - p)^2 (k, 3)), and each chunk's sums over its samples (3 of (3,)),
-        # computed once (the window's sums add them up in order, as before).
+        # p^2 (k, 3), (m - p)^2 (k, 3)), and each chunk's sums over its samples (9 floats),
+        # computed once.
         self._chunks: deque = deque()
         self._sums: deque = deque()
 
@@ -92,8 +92,9 @@ class AccelComparator:
         return self._result() if paired else None
 
     @staticmethod
-    def _chunk_sums(chunk: tuple) -> tuple:
-        return tuple(chunk[k].sum(axis=0) for k in (1, 2, 3))
+    def _chunk_sums(chunk: tuple) -> list[float]:
+        """Sums over a chunk's samples of m^2, p^2 and (m - p)^2, 3 axes each (9)."""
+        return np.concatenate([chunk[k].sum(axis=0) for k in (1, 2, 3)]).tolist()
 
     def _result(self) -> ComparisonWindow:
         t_end = float(self._chunks[-1][0][-1])
@@ -107,7 +108,12 @@ class AccelComparator:
             self._chunks[0] = tuple(a[keep] for a in first)
             self._sums[0] = self._chunk_sums(self._chunks[0])
         count = sum(len(c[0]) for c in self._chunks)
-        sums = [sum(s[k] for s in self._sums) for k in range(3)]
+        # Added up chunk after chunk, as numpy adds the chunks' (3,) sums: the same floats.
+        totals = [0.0] * 9
+        for chunk_sums in self._sums:
+            for j, v in enumerate(chunk_sums):
+                totals[j] += v
+        sums = np.array(totals).reshape(3, 3)
         rms_m, rms_p, rms_e = (np.sqrt(v / count) for v in sums)
         with np.errstate(divide='ignore', invalid='ignore'):
             rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
