@@ -44,3 +44,35 @@ def test_tf_message_of_the_static_frames(ros_context):
         np.testing.assert_allclose([p.x, p.y, p.z], e.position)
     a = by_child['accelerometer'].transform.translation
     np.testing.assert_allclose([a.x, a.y, a.z], config.sensors['accelerometer'].position)
+
+
+def test_scene_markers_are_whole_independent_markers(ros_context):
+    """Markers built from the template: every field a fresh Marker has, set as drawn, and no
+    sub-message shared between two markers (a change to one never shows in another)."""
+    import numpy as np
+    from visualization_msgs.msg import Marker
+
+    from fixture_nodes.analysis.scene import ContactView
+    from fixture_nodes.ros import seconds_to_stamp
+    from fixture_nodes.ros.markers import scene_markers
+
+    views = [ContactView(f'L{i}', 'locator', np.array([0.01 * i, 0.0, 0.0]),
+                         np.array([0.0, 0.0, 100.0 * i]), 0.5, 'stick', f'L{i}: reserve')
+             for i in range(3)]
+    array = scene_markers(views, seconds_to_stamp(12.5), contact_radius=0.003,
+                          force_scale=1e-4, tool_position=np.zeros(3),
+                          remaining_path=np.zeros((2, 3)))
+    assert len(array.markers) == 3 * 3 + 2
+    fields = ('header', 'pose', 'scale', 'color', 'lifetime', 'points', 'colors',
+              'uv_coordinates')
+    ids = [id(getattr(m, f)) for m in array.markers for f in fields]
+    assert len(set(ids)) == len(ids)
+    sphere = array.markers[0]
+    fresh = Marker(ns='contacts', id=0, type=Marker.SPHERE, action=Marker.ADD)
+    fresh.header.stamp, fresh.header.frame_id = seconds_to_stamp(12.5), 'fixture'
+    fresh.pose.orientation.w = 1.0
+    fresh.scale.x = fresh.scale.y = fresh.scale.z = 0.006
+    fresh.color = sphere.color
+    assert sphere == fresh
+    array.markers[0].pose.position.x = 1.0
+    assert array.markers[3].pose.position.x == 0.01 and Marker().pose.position.x == 0.0

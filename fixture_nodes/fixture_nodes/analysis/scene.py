@@ -62,17 +62,24 @@ class ContactView:
     text: str                   # label: name and what it is close to
 
 
+def contact_frames(normals) -> list[np.ndarray]:
+    """The 3x3 contact frame of each inward normal (:func:`~fixture_nodes.model.kinematics.
+    contact_frame`), for a caller that draws the same contacts many times."""
+    return [contact_frame(n) for n in normals]
+
+
 def contact_views(names, roles, positions, normals, forces_local, liftoff, slip, status,
                   deformation_z, normal_force, friction: float,
-                  amber_reserve: float) -> list[ContactView]:
+                  amber_reserve: float, frames=None) -> list[ContactView]:
     """One :class:`ContactView` per contact. ``forces_local`` (n, 3) are (Q_x, Q_y, N) in
-    the contact frames [N]; the other arrays are per contact (config order)."""
+    the contact frames [N]; the other arrays are per contact (config order). ``frames``:
+    the contact frames of ``normals`` if already known (:func:`contact_frames`)."""
     r_lift, r_slip = reserves(liftoff, slip, deformation_z, normal_force, friction)
     reserve = np.minimum(r_lift, r_slip)
     states = classify(status, reserve, amber_reserve)
     views = []
     for i, name in enumerate(names):
-        frame = contact_frame(normals[i])
+        frame = contact_frame(normals[i]) if frames is None else frames[i]
         force = frame @ np.asarray(forces_local[i], dtype=float)
         if status[i] == 2:
             what = 'LIFT-OFF'

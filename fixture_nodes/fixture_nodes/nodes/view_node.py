@@ -32,7 +32,7 @@ from visualization_msgs.msg import MarkerArray
 
 from fixture_msgs.msg import ClampSetpoints, ContactMargins, FixtureState, WorkpieceMotionBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
-from fixture_nodes.analysis.scene import contact_views, PathProgress
+from fixture_nodes.analysis.scene import contact_frames, contact_views, PathProgress
 from fixture_nodes.model import frames
 from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
@@ -69,6 +69,7 @@ class ViewNode(CellNode):
         self.roles = [e.role for e in cfg.elements]
         self.positions = np.array([e.position for e in cfg.elements], dtype=float)
         self.normals = np.array([e.normal for e in cfg.elements], dtype=float)
+        self.frames = contact_frames(self.normals)
         self.force_criteria = criteria_builder(cfg, 'force')
         self.states: list[tuple[int, FixtureStateData, object]] = []  # by stamp
         self.motion: collections.deque = collections.deque()  # (t0, t_end, period, q)
@@ -244,7 +245,8 @@ class ViewNode(CellNode):
         views = contact_views(self.names, self.roles, self.positions, self.normals, forces,
                               np.asarray(msg.liftoff), np.asarray(msg.slip),
                               np.asarray(msg.status), data.static.contact_deformation[:, 2],
-                              data.static.normal_force, data.friction, self.amber_reserve)
+                              data.static.normal_force, data.friction, self.amber_reserve,
+                              frames=self.frames)
         tool = self._tool_at(end)
         remaining = None
         if tool is not None and self.progress is not None:

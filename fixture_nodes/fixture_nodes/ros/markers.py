@@ -3,10 +3,12 @@
 
 from __future__ import annotations
 
+import copy
+
 from builtin_interfaces.msg import Duration, Time
-from geometry_msgs.msg import Point, TransformStamped
+from geometry_msgs.msg import Point, Pose, Quaternion, TransformStamped, Vector3
 import numpy as np
-from std_msgs.msg import ColorRGBA
+from std_msgs.msg import ColorRGBA, Header
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -33,15 +35,24 @@ def tf_message(transforms: list[Transform], stamp: Time) -> TFMessage:
     return msg
 
 
+# A Marker's constructor builds its dozen sub-messages one import and setter at a time
+# (20 us; a scene has 25 markers, drawn at up to 100 Hz): a marker is a shallow copy of this
+# one (3 us) with new sub-messages for every field it sets. Its texture and mesh_file, which
+# no marker here uses, stay the template's (empty; never written).
+_TEMPLATE = Marker(action=Marker.ADD, frame_locked=False)
+
+
 def _marker(ns: str, marker_id: int, kind: int, stamp: Time, rgba, frame: str = FIXTURE,
             lifetime: float = 0.0) -> Marker:
-    m = Marker(ns=ns, id=marker_id, type=kind, action=Marker.ADD)
-    m.header.stamp, m.header.frame_id = stamp, frame
-    m.pose.orientation.w = 1.0
+    m = copy.copy(_TEMPLATE)
+    m.ns, m.id, m.type = ns, marker_id, kind
+    m.header = Header(stamp=stamp, frame_id=frame)
+    m.pose = Pose(orientation=Quaternion(w=1.0))
+    m.scale = Vector3()
     m.color = ColorRGBA(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]),
                         a=float(rgba[3]))
     m.lifetime = Duration(sec=int(lifetime), nanosec=int((lifetime % 1) * 1e9))
-    m.frame_locked = False
+    m.points, m.colors, m.uv_coordinates = [], [], []
     return m
 
 
