@@ -171,6 +171,16 @@ class Recorder:
             self._thread.start()
         return self
 
+    def stop_discovery(self) -> None:
+        """Subscribe what has appeared and stop looking for new topics (a caller that knows
+        every publisher exists, e.g. a replay once its nodes are up: no more graph queries
+        and wake-ups every ``discovery_period``)."""
+        self.discover()
+        with self._lock:
+            if self._timer is not None and self._node is not None:
+                self._node.destroy_timer(self._timer)
+                self._timer = None
+
     def _spin(self) -> None:
         executor = self._executor
         assert executor is not None

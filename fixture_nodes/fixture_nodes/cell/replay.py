@@ -250,13 +250,18 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         recorder.start()
         cell.start()
         deadline = time.monotonic() + 30.0
+        # Every output topic that a node of the cell publishes, subscribed by the recorder.
+        published = {'/cell/workpiece/motion_batch', '/cell/contacts/margins'} | (
+            {p.topic_name for node in cell.nodes for p in node.publishers} & set(OUTPUTS))
         while not (dyn.motion_pub.get_subscription_count() >= 1
                    and stab.pub.get_subscription_count() >= 1
-                   and {'/cell/workpiece/motion_batch', '/cell/contacts/margins'}
-                   <= recorder.counts.keys()):
+                   and published <= recorder.counts.keys()):
             if time.monotonic() > deadline:
                 raise ReplayError('the nodes and the recorder did not connect within 30 s')
             time.sleep(0.02)
+        # Nothing new will appear (the nodes make their publishers when they are made): no
+        # more graph queries every 0.1 s.
+        recorder.stop_discovery()
         # The latched tool path first, so that the schedule exists before the positions.
         geo_node = next((n for n in cell.nodes if n.get_name() == 'geometry_node'), None)
         if '/cell/tool/path' in info.topics and geo_node is not None:

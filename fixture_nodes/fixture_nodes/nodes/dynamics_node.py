@@ -132,8 +132,11 @@ class DynamicsNode(CellNode):
                                  input_qos(self.wrench_qos))
         self.create_subscription(WrenchStamped, 'cell/dynamometer/wrench', self.on_single,
                                  input_qos(self.wrench_qos))
-        self.create_timer(max(0.01, min(self.reorder_window, self.input_patience) / 2),
-                          self.on_tick)
+        # Only batches left waiting when the inputs stop need it: it runs from the last input
+        # on (each input resets it) until nothing waits, then it is cancelled (no wake-ups
+        # while the data flows or when there is nothing to flush).
+        self._tick = self.create_timer(
+            max(0.01, min(self.reorder_window, self.input_patience) / 2), self.on_tick)
         # Only MRE5 computes FE levels in a worker (and rclpy's EventsExecutor takes no
         # guard conditions).
         self._fe_done = (self.create_guard_condition(self._after_fe) if self.mre_level == 5
@@ -201,6 +204,7 @@ class DynamicsNode(CellNode):
             return
         now = time.monotonic()
         self._last_input, self._armed = now, False
+        self._tick.reset()
         if wrench:
             self._last_wrench = now
         self._publish(self.core.poll())
@@ -218,6 +222,7 @@ class DynamicsNode(CellNode):
         any input, seen on two ticks in a row (a tick that the executor serves before
         queued messages does not count)."""
         if self.core is None or not self.core.pending:
+            self._tick.cancel()         # until the next input
             return
         now = time.monotonic()
         if self.exact:
@@ -351,6 +356,7 @@ class DynamicsNode(CellNode):
         self.core.compliance_changed()
         self.core.blocked = False
         self._publish(self.core.poll())
+        self._tick.reset()              # what still waits goes out if no input follows
 
 
 main = DynamicsNode.main

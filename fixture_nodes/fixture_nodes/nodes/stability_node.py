@@ -63,7 +63,9 @@ class StabilityNode(CellNode):
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
                                  self.on_motion, LOSSLESS)
-        self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
+        # Closes the last open window once the motion stops: runs from the last motion batch
+        # on (each resets it) until nothing is open, then it is cancelled.
+        self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state')
 
     # --- parameters --------------------------------------------------------------------
@@ -112,11 +114,15 @@ class StabilityNode(CellNode):
         state = getattr(msg, 'fixture_state_stamp', None)
         stamp = inputs.stamp_ns(state) if state is not None else None
         self._last_input = time.monotonic()
+        self._tick.reset()
         self.core.add_motion(samples, stamp or None)
         self._publish(self.core.poll())
 
     def on_tick(self) -> None:
-        if self.core is not None and time.monotonic() - self._last_input > self.input_patience:
+        if self.core is None or self.core.idle:
+            self._tick.cancel()         # until the next motion batch
+            return
+        if time.monotonic() - self._last_input > self.input_patience:
             self._publish(self.core.poll(flush=True))
 
     # --- outputs -----------------------------------------------------------------------

@@ -99,13 +99,15 @@ class ViewNode(CellNode):
         self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(ClampSetpoints, 'cell/clamps/setpoints', self.on_setpoints,
                                  LATCHED)
-        self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
+        # Draws what waits for its motion once the inputs stop: runs from the last input on
+        # (each resets it) until nothing waits, then it is cancelled.
+        self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state', log=False)
 
     # --- inputs ------------------------------------------------------------------------
 
     def on_state(self, msg: FixtureState) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         if list(msg.contact_name) != self.names:
             self.diagnostics.set(WARN, f'fixture state for contacts {list(msg.contact_name)} '
                                  f'does not match the config {self.names}: ignored')
@@ -132,7 +134,7 @@ class ViewNode(CellNode):
         self._drain()
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         n = len(msg.dx)
         q = np.column_stack([np.asarray(getattr(msg, f), dtype=float)
                              for f in ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')])
@@ -157,7 +159,7 @@ class ViewNode(CellNode):
         self._drain()
 
     def on_margins(self, msg: ContactMargins) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         if list(msg.contact_name) != self.names:
             self.diagnostics.set(WARN, 'margins for other contacts than the config: ignored')
             return
@@ -201,8 +203,15 @@ class ViewNode(CellNode):
         if again is not None:
             self._draw(*again, record=False)
 
+    def _input_seen(self) -> None:
+        self._last_input = time.monotonic()
+        self._tick.reset()
+
     def on_tick(self) -> None:
-        if self.waiting and time.monotonic() - self._last_input > self.input_patience:
+        if not self.waiting:
+            self._tick.cancel()         # until the next input
+            return
+        if time.monotonic() - self._last_input > self.input_patience:
             self._drain(flush=True)
 
     # --- outputs -----------------------------------------------------------------------

@@ -1,0 +1,114 @@
+"""When the inputs stop: what waits goes out after ``input_patience`` of wall time without
+input, not before, after every pause (the stall timers run from the last input on and are
+cancelled once nothing waits: no wake-ups while idle)."""
+
+import time
+
+from fixture_msgs.msg import ContactMargins
+from fixture_nodes.cell.suite import Cell
+from fixture_nodes.model.config import load_config
+from fixture_nodes.ros import LOSSLESS, seconds_to_stamp
+
+from .probe import BATCH, CH3, DT, Probe, T0, wait, wrench_batches
+
+PATIENCE = 0.25         # [s] input_patience of cell_params.yaml
+
+
+def start(context, nodes, overrides):
+    cell = Cell(str(CH3), nodes, context=context, overrides=overrides)
+    probe = Probe(context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    return cell, probe
+
+
+def burst(probe, batches):
+    """Publish ``batches``; the monotonic time [s] after the last."""
+    for msg in batches:
+        probe.wrench.publish(msg)
+    return time.monotonic()
+
+
+def shifted(config, n, k0):
+    """``n`` wrench batches from batch index ``k0`` on (continuing the stream)."""
+    batches, _ = wrench_batches(config, k0 + n)
+    return batches[k0:]
+
+
+def test_the_last_open_window_goes_out_after_the_patience_after_every_pause(ros_context):
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('dynamics', 'stability'),
+                        {'stability': {'window': 0.03}})
+    stab = cell.node('stability_node')
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and stab.pub.get_subscription_count() >= 1)
+        # The 30 ms grid of absolute time passes T0 + 20, 50, 80, 110, 140 ms: the first 7
+        # batches of 10 ms leave [50, 70) ms open, the next 8 [140, 150).
+        for k0, n, expect in ((0, 7, 3), (7, 8, 7)):
+            sent = burst(probe, shifted(config, n, k0))
+            assert wait(lambda e=expect: len(probe.margins) >= e - 1)
+            time.sleep(max(0.0, sent + 0.6 * PATIENCE - time.monotonic()))
+            assert len(probe.margins) == expect - 1, 'the open window went out too early'
+            assert wait(lambda e=expect: len(probe.margins) == e, timeout=5.0)
+            assert time.monotonic() - sent >= PATIENCE
+            end = probe.margins[-1].header.stamp
+            t_end = T0 + (k0 + n) * BATCH * DT - DT
+            assert abs(end.sec + end.nanosec * 1e-9 - t_end) < 1e-6
+            # Nothing open: the timer is off until the next motion batch.
+            assert wait(lambda: stab._tick.is_canceled(), timeout=2.0)
+        # The second burst continued the first: its first window starts at its first sample
+        # (the first's open window was closed at its last one).
+        assert [m.window_start for m in probe.margins][3] == seconds_to_stamp(
+            T0 + 7 * BATCH * DT)
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
+def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros_context):
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('dynamics',),
+                        {'dynamics': {'exact': True, 'expected_inputs': ['clamp_state']}})
+    dyn = cell.node('dynamics_node')
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        topic = dyn.topics['dynamometer/wrench_batch']
+        for k0 in (0, 5):
+            sent = burst(probe, shifted(config, 5, k0))
+            assert wait(lambda k=k0: dyn.received.get(topic, 0) == k + 5)
+            time.sleep(max(0.0, sent + 0.6 * PATIENCE - time.monotonic()))
+            assert len(probe.motion) == k0, 'batches went out before the patience'
+            assert wait(lambda k=k0: len(probe.motion) == k + 5, timeout=5.0)
+            assert time.monotonic() - sent >= PATIENCE
+            assert wait(lambda: dyn._tick.is_canceled(), timeout=2.0)
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
+def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context):
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('view',), {})
+    view = cell.node('view_node')
+    pub = probe.node.create_publisher(ContactMargins, '/cell/contacts/margins', LOSSLESS)
+    try:
+        assert wait(lambda: pub.get_subscription_count() >= 1)
+        names = [e.name for e in config.elements]
+        for k in range(2):
+            msg = ContactMargins(contact_name=names, liftoff=[-1e-6] * len(names),
+                                 slip=[-1.0] * len(names), status=[0] * len(names),
+                                 stable=True)
+            msg.header.stamp = seconds_to_stamp(T0 + k)
+            pub.publish(msg)
+            sent = time.monotonic()
+            assert wait(lambda: len(view.waiting) == 1)
+            time.sleep(max(0.0, sent + 0.6 * PATIENCE - time.monotonic()))
+            assert len(view.waiting) == 1
+            assert wait(lambda: not view.waiting, timeout=5.0)
+            assert time.monotonic() - sent >= PATIENCE
+            assert wait(lambda: view._tick.is_canceled(), timeout=2.0)
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
