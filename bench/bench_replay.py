@@ -7,16 +7,25 @@ Run: ``make bench``. Prints only.
    fixture_nodes.cell.replay) through the player, dynamics and stability nodes and the
    recorder (the target's chain), then through the whole monitoring suite (+ geometry and
    accelerometer monitor), as a multiple of real time.
-2. Latency: batches published at real-time rate (100 Hz) into dynamics_node ->
+2. Live (rate 1.0) through the whole monitoring suite with player and recorder: CPU time
+   from /proc over the replay's wall time, with rclpy's EventsExecutor (measured) and the
+   SingleThreadedExecutor (baseline, the cell's default executor), and a third, profiled
+   run: callbacks per second and CPU per callback of every subscription and timer, CPU per
+   thread (/proc/self/task), and the floor: CPU per message of rclpy alone (empty
+   callbacks, the same message rate, both executors).
+3. Latency: batches published at real-time rate (100 Hz) into dynamics_node ->
    stability_node; time from publishing a batch to receiving its ContactMargins (p50, p99).
    The batches are made before the clock starts (making them while publishing held the
    GIL for the first second and queued ~100 batches: the old "one-time stall").
 """
 
+import collections
 import dataclasses
+import functools
 import os
 import pathlib
 import tempfile
+import threading
 import time
 
 import numpy as np
@@ -31,7 +40,7 @@ from fixture_nodes.cell.replay import replay
 from fixture_nodes.cell.suite import Cell, MONITORING
 from fixture_nodes.model.config import load_config
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
-from fixture_nodes.ros import LOSSLESS, seconds_to_stamp, stamp_to_seconds
+from fixture_nodes.ros import LeanNode, LOSSLESS, seconds_to_stamp, stamp_to_seconds
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
@@ -104,14 +113,24 @@ class Run:
 
 class PlayStart:
     """A progress stream for the player that notes the CPU time [s] at its first line (the
-    start of playback: the start-up of the nodes is not counted)."""
+    start of playback: the start-up of the nodes is not counted) and, with ``until_end``,
+    the CPU and wall time [s] at each line (the last is the end of playback: the replay's
+    work after it, reading the recorded outputs back and summarising them, is not live)."""
 
-    def __init__(self):
+    def __init__(self, until_end: bool = False, threads: bool = False):
         self.cpu: float | None = None
+        self.until_end, self.per_thread = until_end, threads
+        self.start = self.end = self.end_cpu = 0.0
+        self.threads: tuple[dict, dict] = ({}, {})     # at the first and the last line
 
     def write(self, text: str) -> None:
         if self.cpu is None:
-            self.cpu = cpu_seconds()
+            self.cpu, self.start = cpu_seconds(), time.monotonic()
+            self.threads = (thread_cpu() if self.per_thread else {}, {})
+        elif self.until_end:
+            self.end_cpu, self.end = cpu_seconds(), time.monotonic()
+            if self.per_thread:
+                self.threads = (self.threads[0], thread_cpu())
 
     def flush(self) -> None:
         pass
@@ -146,14 +165,128 @@ def best(runs) -> Run:
 
 def live_cpu(bag: pathlib.Path, executor: str) -> float:
     """Share of one core [%] the whole monitoring suite + player + recorder use replaying
-    ``bag`` at real time (CPU time from /proc over the replay's wall time)."""
-    mark = PlayStart()
-    result = replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor, progress=mark)
-    cpu = cpu_seconds() - mark.cpu
+    ``bag`` at real time: CPU time of the process from /proc over the wall time, both from
+    the first message played to the last (see :class:`PlayStart`)."""
+    mark = PlayStart(until_end=True)
+    replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor, progress=mark)
+    cpu, wall = mark.end_cpu - mark.cpu, mark.end - mark.start
     print(f'  live (rate 1.0) through the whole monitoring suite, {executor} executor: '
-          f'{cpu:.2f} s CPU from the first message on, over {result.wall_time:.2f} s of '
-          f'replay = {100 * cpu / result.wall_time:.0f} % of one core')
-    return 100 * cpu / result.wall_time
+          f'{cpu:.2f} s CPU over {wall:.2f} s of playback = {100 * cpu / wall:.0f} % of one '
+          f"core ({cpu_seconds() - mark.cpu:.2f} s with the replay's work after it)")
+    return 100 * cpu / wall
+
+
+def thread_cpu() -> dict[int, tuple[str, float]]:
+    """{thread id: (name, CPU time [s])} of this process (/proc/self/task/*/stat)."""
+    out = {}
+    for task in pathlib.Path('/proc/self/task').iterdir():
+        try:
+            stat = (task / 'stat').read_text()
+        except OSError:
+            continue
+        fields = stat.rsplit(')', 1)[1].split()
+        out[int(task.name)] = (stat[stat.index('(') + 1:stat.rindex(')')],
+                               (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK'))
+    return out
+
+
+def live_profile(bag: pathlib.Path, executor: str = 'events') -> int:
+    """A live replay with every subscription and timer callback of the suite counted and
+    timed (thread CPU time inside it), and the CPU of each thread; prints the table and
+    returns the callbacks per second."""
+    counts, cost = collections.Counter(), collections.Counter()
+    plain = LeanNode.guarded
+
+    def guarded(node, callback, what):
+        inner, key = plain(node, callback, what), f'{node.get_name()}: {what}'
+
+        @functools.wraps(callback)
+        def call(*args):
+            counts[key] += 1
+            t = time.thread_time()
+            try:
+                return inner(*args)
+            finally:
+                cost[key] += time.thread_time() - t
+        return call
+
+    LeanNode.guarded = guarded
+    try:
+        mark = PlayStart(until_end=True, threads=True)
+        replay(bag, CH3, nodes=MONITORING, rate=1.0, executor=executor, progress=mark)
+    finally:
+        LeanNode.guarded = plain
+    wall = mark.end - mark.start
+    before, after = mark.threads
+    print(f'  profiled live run ({executor} executor, {wall:.2f} s): callbacks per second, '
+          f'CPU per callback, share of one core:')
+    for key, n in counts.most_common():
+        if n / wall >= 0.5:
+            print(f'    {n / wall:7.1f} /s  {1e3 * cost[key] / n:6.3f} ms  '
+                  f'{100 * cost[key] / wall:5.1f} %  {key}')
+    total = sum(counts.values())
+    print(f'    {total / wall:7.0f} /s in all, {100 * sum(cost.values()) / wall:.1f} % of one '
+          f'core inside the callbacks')
+    rows = sorted(((c - before.get(tid, (name, 0.0))[1], tid, name)
+                   for tid, (name, c) in after.items()), reverse=True)
+    print(f'  CPU per thread over the playback ({mark.end_cpu - mark.cpu:.2f} s in all): '
+          + ', '.join(f'{name} {tid} {c:.2f} s' for c, tid, name in rows[:5] if c >= 0.01)
+          + f' (this thread, the player: {threading.get_native_id()})')
+    return int(total / wall)
+
+
+def floor(rate: float, executor: str, seconds: float = 3.0) -> float:
+    """CPU [ms] per message of rclpy alone: ``rate`` [1/s] WrenchBatch messages of 120
+    samples published from this thread to 12 subscriptions with empty callbacks, on one
+    executor in another thread (what is left above this in the suite is the nodes' work)."""
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental import EventsExecutor
+    subs = 12
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('floor', context=context)
+    got = [0]
+
+    def take(msg):
+        got[0] += 1
+    for _ in range(subs):
+        node.create_subscription(WrenchBatch, '/floor', take, LOSSLESS)
+    pub = node.create_publisher(WrenchBatch, '/floor', LOSSLESS)
+    ex = (SingleThreadedExecutor if executor == 'single' else EventsExecutor)(context=context)
+    ex.add_node(node)
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            ex.spin_once(timeout_sec=0.05)
+    thread = threading.Thread(target=spin, daemon=True)
+    thread.start()
+    try:
+        while pub.get_subscription_count() < subs:
+            time.sleep(0.01)
+        msg = WrenchBatch(sample_period=1 / RATE)
+        msg.force_x = msg.force_y = msg.force_z = [0.1] * BATCH
+        n = int(seconds * rate / subs)
+        start, c0 = time.perf_counter(), cpu_seconds()
+        for k in range(n):
+            pause = start + k * subs / rate - time.perf_counter()
+            if pause > 0:
+                time.sleep(pause)
+            pub.publish(msg)
+        while got[0] < n * subs and time.perf_counter() < start + seconds + 5:
+            time.sleep(0.01)
+        cpu = cpu_seconds() - c0
+    finally:
+        stop.set()
+        thread.join()
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    per = 1e3 * cpu / max(got[0], 1)
+    print(f'  rclpy floor, {executor} executor: {got[0]} callbacks at {rate:.0f} /s (empty, '
+          f'{subs} subscriptions of one publisher): {per:.3f} ms CPU per callback, '
+          f'{100 * cpu / (time.perf_counter() - start):.1f} % of one core')
+    return per
 
 
 def latency(config, seconds: float, executor: str = 'single') -> tuple[float, float]:
@@ -224,6 +357,8 @@ def main() -> None:
         print('live, at real time:')
         cpu_base = live_cpu(bag, 'single')
         cpu_new = live_cpu(bag, 'events')
+        rate = live_profile(bag, 'events')
+    floor_new, floor_base = floor(rate, 'events'), floor(rate, 'single')
     p99_base, _ = latency(config, 8.0, 'single')
     p99_new, _ = latency(config, 8.0, 'events')
     print()
@@ -242,6 +377,9 @@ def main() -> None:
     row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
     row('live whole monitoring suite CPU (with player and recorder)', '<= 20 % of one core',
         cpu_new, cpu_base, '%', higher=False)
+    print(f"  (rclpy alone at the suite's {rate} callbacks/s: {rate * floor_new / 10:.0f} % "
+          f'with the EventsExecutor, {rate * floor_base / 10:.0f} % with the '
+          f"SingleThreadedExecutor; the rest is the nodes' own work)")
     print('(the ratio is the claim: absolute rates follow the load of the shared cores)')
 
 

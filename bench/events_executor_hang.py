@@ -1,5 +1,5 @@
-"""Minimal reproduction: the two failures of rclpy's experimental EventsExecutor (Jazzy,
-rclpy 7.1.5) that kept the cell on the SingleThreadedExecutor.
+"""Minimal reproduction: the three failures of rclpy's experimental EventsExecutor (Jazzy,
+rclpy 7.1.5) that the cell works around.
 
 Run: ``python bench/events_executor_hang.py`` (private domain, this host only). Prints one
 line per case; each case runs in a child process with a 10 s limit.
@@ -10,7 +10,10 @@ line per case; each case runs in a child process with a 10 s limit.
 2. ``shutdown``: ``spin()`` in a thread while the main thread publishes (what a replay
    does: the player publishes, the cell spins): the publishing loop hangs before its
    end, and ``shutdown()`` from another thread does not end ``spin()`` either.
-3. ``spin_once``: the workaround used by :func:`fixture_nodes.cell.suite.spin_events`:
+3. ``info``: a subscription whose callback takes the message info (``callback(msg, info)``):
+   ``spin_once`` raises ``SystemError: null argument to internal routine`` when the message
+   comes (the recorder therefore takes none with log time 'header').
+4. ``spin_once``: the workaround used by :func:`fixture_nodes.cell.suite.spin_events`:
    ``spin_once(timeout)`` in a loop that checks a stop flag, ``shutdown()`` after the
    spinning thread has ended. Works; also prints the time to take N messages against
    the SingleThreadedExecutor (the reason to use it).
@@ -37,6 +40,8 @@ node.create_subscription(String, 't', lambda m: got.append(1), N)
 pub = node.create_publisher(String, 't', N)
 if case == 'guard':
     node.create_guard_condition(lambda: None)
+if case == 'info':
+    node.create_subscription(String, 't', lambda m, info: got.append(1), N)
 ex = SingleThreadedExecutor(context=ctx) if case == 'single' else EventsExecutor(context=ctx)
 ex.add_node(node)
 stop = threading.Event()
@@ -46,6 +51,17 @@ if case == 'guard':
         print('guard: no error')
     except RuntimeError as exc:
         print(f'guard: spin_once raised RuntimeError: {exc}')
+    sys.exit(0)
+if case == 'info':
+    while pub.get_subscription_count() < 2:
+        time.sleep(0.01)
+    pub.publish(String(data='x'))
+    try:
+        for _ in range(20):
+            ex.spin_once(timeout_sec=0.05)
+        print(f'info: no error ({len(got)} messages)')
+    except SystemError as exc:
+        print(f'info: spin_once raised SystemError: {exc}')
     sys.exit(0)
 def loop():
     if case == 'shutdown':
@@ -84,7 +100,7 @@ rclpy.try_shutdown(context=ctx)
 def main() -> None:
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     domain = 150 + os.getpid() % 50
-    for case in ('guard', 'shutdown', 'spin_once', 'single'):
+    for case in ('guard', 'info', 'shutdown', 'spin_once', 'single'):
         try:
             proc = subprocess.run([sys.executable, '-c', CHILD, case, str(domain)], env=env,
                                   capture_output=True, text=True, timeout=10)

@@ -518,7 +518,9 @@ class BagPlayer(Node):
                     f'{stats.total:8d} msgs  {pct:5.1f} %  ')
 
     def _publish_clock(self, t_ns: int, force: bool = False) -> None:
-        if self._clock_pub is None:
+        # Nobody follows /clock (e.g. a replay whose nodes run on wall time): no ticks; a
+        # subscriber that comes later gets the next one (/clock is volatile).
+        if self._clock_pub is None or self._clock_pub.get_subscription_count() == 0:
             return
         last = self._last_clock
         if not force and last is not None and (
