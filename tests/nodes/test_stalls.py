@@ -112,3 +112,45 @@ def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context)
     finally:
         cell.stop()
         probe.node.destroy_node()
+
+
+def test_live_batches_go_out_when_the_wrench_stops_while_positions_still_flow(ros_context):
+    """Live (not exact): the pause that counts is the wrench stream's. Batches waiting for a
+    silent clamp-state stream go out one reorder window after the last wrench batch, also
+    while tool positions keep coming (they must not hold the timer back)."""
+    from geometry_msgs.msg import PointStamped
+
+    from fixture_msgs.msg import ClampState
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('dynamics',), {})
+    dyn = cell.node('dynamics_node')
+    positions = probe.node.create_publisher(PointStamped, '/cell/tool/position', LOSSLESS)
+    try:
+        assert not dyn.exact
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and positions.get_subscription_count() >= 1
+                    and probe.clamps.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        clamp = ClampState(name=['C1', 'C2'], force=[9000.0, 8000.0])
+        clamp.header.stamp = seconds_to_stamp(T0 - 0.1)       # seen, never past the batches
+        probe.clamps.publish(clamp)
+        topic = dyn.topics['clamps/state']
+        assert wait(lambda: dyn.received.get(topic, 0) == 1)
+        sent = burst(probe, shifted(config, 5, 0))
+        point = config.operation.machining_point
+        k, out = 0, None
+        while time.monotonic() < sent + 1.0:            # positions at 100 Hz throughout
+            msg = PointStamped()
+            msg.header.frame_id = 'fixture'
+            msg.header.stamp = seconds_to_stamp(T0 + 0.01 * k)
+            msg.point.x, msg.point.y, msg.point.z = (float(v) for v in point)
+            positions.publish(msg)
+            k += 1
+            if out is None and len(probe.motion) == 5:
+                out = time.monotonic() - sent
+            time.sleep(0.01)
+        assert out is not None, f'{len(probe.motion)} of 5 batches out while positions flow'
+        assert out < 0.6
+    finally:
+        cell.stop()
+        probe.node.destroy_node()

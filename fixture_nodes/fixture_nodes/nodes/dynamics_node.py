@@ -204,9 +204,10 @@ class DynamicsNode(CellNode):
             return
         now = time.monotonic()
         self._last_input, self._armed = now, False
-        self._tick.reset()
         if wrench:
             self._last_wrench = now
+        if wrench or self.exact:        # what on_tick measures its pause from
+            self._tick.reset()
         self._publish(self.core.poll())
 
     def _reject(self, topic: str, text: str, samples: int = 0) -> None:
