@@ -1,8 +1,10 @@
 """When the inputs stop: what waits goes out after ``input_patience`` of wall time without
 input, not before, after every pause (the stall timers run from the last input on and are
-cancelled once nothing waits: no wake-ups while idle)."""
+cancelled once nothing waits: no wake-ups while idle), on both executors."""
 
 import time
+
+import pytest
 
 from fixture_msgs.msg import ContactMargins
 from fixture_nodes.cell.suite import Cell
@@ -12,10 +14,12 @@ from fixture_nodes.ros import LOSSLESS, seconds_to_stamp
 from .probe import BATCH, CH3, DT, Probe, T0, wait, wrench_batches
 
 PATIENCE = 0.25         # [s] input_patience of cell_params.yaml
+EXECUTORS = pytest.mark.parametrize('executor', ['single', 'events'])
 
 
-def start(context, nodes, overrides):
-    cell = Cell(str(CH3), nodes, context=context, overrides=overrides)
+def start(context, nodes, overrides, executor):
+    cell = Cell(str(CH3), nodes, context=context, overrides=overrides, executor=executor)
+    assert cell.executor_kind == executor
     probe = Probe(context)
     cell.executor.add_node(probe.node)
     cell.start()
@@ -35,10 +39,11 @@ def shifted(config, n, k0):
     return batches[k0:]
 
 
-def test_the_last_open_window_goes_out_after_the_patience_after_every_pause(ros_context):
+@EXECUTORS
+def test_the_last_open_window_goes_out_after_the_patience_after_every_pause(ros_context, executor):
     config = load_config(CH3)
     cell, probe = start(ros_context, ('dynamics', 'stability'),
-                        {'stability': {'window': 0.03}})
+                        {'stability': {'window': 0.03}}, executor)
     stab = cell.node('stability_node')
     try:
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
@@ -66,10 +71,13 @@ def test_the_last_open_window_goes_out_after_the_patience_after_every_pause(ros_
         probe.node.destroy_node()
 
 
-def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros_context):
+@EXECUTORS
+def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros_context,
+                                                                             executor):
     config = load_config(CH3)
     cell, probe = start(ros_context, ('dynamics',),
-                        {'dynamics': {'exact': True, 'expected_inputs': ['clamp_state']}})
+                        {'dynamics': {'exact': True, 'expected_inputs': ['clamp_state']}},
+                        executor)
     dyn = cell.node('dynamics_node')
     try:
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
@@ -88,9 +96,10 @@ def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros
         probe.node.destroy_node()
 
 
-def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context):
+@EXECUTORS
+def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context, executor):
     config = load_config(CH3)
-    cell, probe = start(ros_context, ('view',), {})
+    cell, probe = start(ros_context, ('view',), {}, executor)
     view = cell.node('view_node')
     pub = probe.node.create_publisher(ContactMargins, '/cell/contacts/margins', LOSSLESS)
     try:
@@ -114,7 +123,9 @@ def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context)
         probe.node.destroy_node()
 
 
-def test_live_batches_go_out_when_the_wrench_stops_while_positions_still_flow(ros_context):
+@EXECUTORS
+def test_live_batches_go_out_when_the_wrench_stops_while_positions_still_flow(ros_context,
+                                                                              executor):
     """Live (not exact): the pause that counts is the wrench stream's. Batches waiting for a
     silent clamp-state stream go out one reorder window after the last wrench batch, also
     while tool positions keep coming (they must not hold the timer back)."""
@@ -122,7 +133,7 @@ def test_live_batches_go_out_when_the_wrench_stops_while_positions_still_flow(ro
 
     from fixture_msgs.msg import ClampState
     config = load_config(CH3)
-    cell, probe = start(ros_context, ('dynamics',), {})
+    cell, probe = start(ros_context, ('dynamics',), {}, executor)
     dyn = cell.node('dynamics_node')
     positions = probe.node.create_publisher(PointStamped, '/cell/tool/position', LOSSLESS)
     try:
