@@ -32,7 +32,7 @@ from visualization_msgs.msg import MarkerArray
 
 from fixture_msgs.msg import ClampSetpoints, ContactMargins, FixtureState, WorkpieceMotionBatch
 from fixture_msgs.msg import ToolPath as ToolPathMsg
-from fixture_nodes.analysis.scene import contact_views, PathProgress
+from fixture_nodes.analysis.scene import contact_frames, contact_views, PathProgress
 from fixture_nodes.model import frames
 from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
@@ -69,6 +69,7 @@ class ViewNode(CellNode):
         self.roles = [e.role for e in cfg.elements]
         self.positions = np.array([e.position for e in cfg.elements], dtype=float)
         self.normals = np.array([e.normal for e in cfg.elements], dtype=float)
+        self.frames = contact_frames(self.normals)
         self.force_criteria = criteria_builder(cfg, 'force')
         self.states: list[tuple[int, FixtureStateData, object]] = []  # by stamp
         self.motion: collections.deque = collections.deque()  # (t0, t_end, period, q)
@@ -98,13 +99,15 @@ class ViewNode(CellNode):
         self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(ClampSetpoints, 'cell/clamps/setpoints', self.on_setpoints,
                                  LATCHED)
-        self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
+        # Draws what waits for its motion once the inputs stop: runs from the last input on
+        # (each resets it) until nothing waits, then it is cancelled.
+        self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state', log=False)
 
     # --- inputs ------------------------------------------------------------------------
 
     def on_state(self, msg: FixtureState) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         if list(msg.contact_name) != self.names:
             self.diagnostics.set(WARN, f'fixture state for contacts {list(msg.contact_name)} '
                                  f'does not match the config {self.names}: ignored')
@@ -131,7 +134,7 @@ class ViewNode(CellNode):
         self._drain()
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         n = len(msg.dx)
         q = np.column_stack([np.asarray(getattr(msg, f), dtype=float)
                              for f in ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')])
@@ -156,7 +159,7 @@ class ViewNode(CellNode):
         self._drain()
 
     def on_margins(self, msg: ContactMargins) -> None:
-        self._last_input = time.monotonic()
+        self._input_seen()
         if list(msg.contact_name) != self.names:
             self.diagnostics.set(WARN, 'margins for other contacts than the config: ignored')
             return
@@ -200,8 +203,15 @@ class ViewNode(CellNode):
         if again is not None:
             self._draw(*again, record=False)
 
+    def _input_seen(self) -> None:
+        self._last_input = time.monotonic()
+        self._tick.reset()
+
     def on_tick(self) -> None:
-        if self.waiting and time.monotonic() - self._last_input > self.input_patience:
+        if not self.waiting:
+            self._tick.cancel()         # until the next input
+            return
+        if time.monotonic() - self._last_input > self.input_patience:
             self._drain(flush=True)
 
     # --- outputs -----------------------------------------------------------------------
@@ -244,7 +254,8 @@ class ViewNode(CellNode):
         views = contact_views(self.names, self.roles, self.positions, self.normals, forces,
                               np.asarray(msg.liftoff), np.asarray(msg.slip),
                               np.asarray(msg.status), data.static.contact_deformation[:, 2],
-                              data.static.normal_force, data.friction, self.amber_reserve)
+                              data.static.normal_force, data.friction, self.amber_reserve,
+                              frames=self.frames)
         tool = self._tool_at(end)
         remaining = None
         if tool is not None and self.progress is not None:
