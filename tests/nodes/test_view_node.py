@@ -35,11 +35,15 @@ def test_view_frames_pose_and_markers(ros_context):
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
                     and view.markers_pub.get_subscription_count() >= 1)
         batches, _ = wrench_batches(config, 12, scale=8.0)      # unstable: 8 x the cut
+        for msg in batches[:5]:                                  # no cut first
+            for axis in ('force_x', 'force_y', 'force_z'):
+                setattr(msg, axis, [0.0] * len(getattr(msg, axis)))
         for msg in batches:
             probe.wrench.publish(msg)
         assert wait(lambda: len(probe.margins) == 12 and len(probe.motion) == 12)
+        # Every /tf received too: the counter leaves out the pose at rest sent with /tf_static.
         assert wait(lambda: not view.waiting and len(markers) == view.published['markers']
-                    and len(markers) >= 3)
+                    and len(markers) >= 3 and len(tf) > view.published['tf'])
         # /tf_static: the sensors and one frame per contact, stamped with data time.
         (static,) = tf_static
         names = {t.child_frame_id for t in static.transforms}
@@ -61,6 +65,7 @@ def test_view_frames_pose_and_markers(ros_context):
         # Markers at the stamps of margins windows; red exactly where a window is unstable.
         windows = {stamp_ns(m.header.stamp): m for m in probe.margins}
         assert any(not m.stable for m in windows.values())
+        assert any(m.stable for m in windows.values())
         for array in markers:
             spheres = [m for m in array.markers if m.ns == 'contacts']
             window = windows[stamp_ns(spheres[0].header.stamp)]
@@ -70,8 +75,19 @@ def test_view_frames_pose_and_markers(ros_context):
                     assert_allclose(rgba, UNSTABLE_COLOUR)
                 else:
                     assert not np.allclose(rgba, UNSTABLE_COLOUR)
+        # Drawn: every window whose contact states differ from the window before (the
+        # alarm's onset and changes), and otherwise the first window of each marker_period.
         shown = {stamp_ns(a.markers[0].header.stamp) for a in markers}
-        assert all(t in shown for t, w in windows.items() if not w.stable)
+        ordered = sorted(windows.items())
+        changes = {t for (t, w), (_, before) in zip(ordered[1:], ordered, strict=False)
+                   if list(w.status) != list(before.status)}
+        assert changes and changes <= shown, sorted(changes - shown)
+        grid, drawn_cells = view.marker_period * 1e9, set()
+        for t, _ in ordered:
+            if t in shown:
+                drawn_cells.add(t // grid)
+            else:       # left out only when its state is unchanged and its cell was drawn
+                assert t not in changes and t // grid in drawn_cells, t
     finally:
         cell.stop()
         probe.node.destroy_node()

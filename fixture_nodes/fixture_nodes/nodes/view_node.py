@@ -5,7 +5,8 @@ Publishes ``/tf_static`` (fixture -> dynamometer, accelerometer and one ``contac
 frame per locator and clamp, z along the inward normal; :mod:`fixture_nodes.model.frames`)
 with the first fixture state, ``/tf`` fixture -> workpiece (the predicted pose, magnified
 by ``magnification``) every ``pose_period`` of data time, and ``/cell/markers``
-(visualization_msgs/MarkerArray) every ``marker_period`` of data time: every contact as a
+(visualization_msgs/MarkerArray) every ``marker_period`` of data time and for every margins
+window whose contact states differ from the window before: every contact as a
 sphere coloured by its margin (green; amber within ``amber_reserve`` of the limit; red
 lift-off or macro-slip) with its name, the contact force as an arrow, the tool and the rest
 of its path, and the clamp setpoints beside the clamps (what they show:
@@ -83,6 +84,7 @@ class ViewNode(CellNode):
         self.setpoints: ClampSetpoints | None = None
         self._pose_index = -math.inf
         self._marker_index = -math.inf
+        self._last_status: tuple | None = None      # contact states of the last window
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
@@ -165,9 +167,13 @@ class ViewNode(CellNode):
             return
         end = inputs.stamp_ns(msg.header.stamp)
         index = math.floor(end / (self.marker_period * 1e9))
-        if index <= self._marker_index and msg.stable:
+        status = tuple(msg.status)
+        changed, self._last_status = status != self._last_status, status
+        # Drawn on the marker_period grid, and whenever a contact's state differs from the
+        # window before (the onset, every change and the end of an alarm are seen at their
+        # window; a lasting alarm is redrawn on the grid, not for each 10 ms window).
+        if index <= self._marker_index and not changed:
             return
-        # An unstable window is always drawn (the alarm must be seen), the others on the grid.
         self._marker_index = max(index, self._marker_index)
         self.waiting.append((end, msg))
         self._drain()
