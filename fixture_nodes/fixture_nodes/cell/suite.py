@@ -78,12 +78,16 @@ class Cell:
         self.thread.start()
         return self
 
+    def spin(self) -> None:
+        """Spin the cell's executor in this thread until :meth:`stop` or shutdown."""
+        if self.executor_kind == 'events':
+            spin_events(self.executor, self._stopping)
+        else:
+            self.executor.spin()
+
     def _spin(self) -> None:
         try:
-            if self.executor_kind == 'events':
-                spin_events(self.executor, self._stopping)
-            else:
-                self.executor.spin()
+            self.spin()
         except ExternalShutdownException:
             pass
 

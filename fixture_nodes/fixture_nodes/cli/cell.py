@@ -247,6 +247,10 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--namespace', metavar='NS',
                         help='run the cell in this namespace (e.g. /cellB): its topics and '
                         'service are cell/... in it, so two cells share one graph')
+    parser.add_argument('--executor', choices=('single', 'events'), default='single',
+                        help="one process: rclpy's SingleThreadedExecutor (default) or its "
+                        'experimental EventsExecutor (less CPU per message, a shorter latency '
+                        'tail under load; docs/performance.md)')
 
 
 def run(args: argparse.Namespace) -> int:
@@ -274,10 +278,12 @@ def run(args: argparse.Namespace) -> int:
                                    *(['-r', f'__ns:={args.namespace}'] if args.namespace
                                      else [])]
                                for n in nodes})
-    cell = Cell(args.config, nodes, args.use_sim_time, params, namespace=args.namespace)
-    print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process; Ctrl-C stops')
+    cell = Cell(args.config, nodes, args.use_sim_time, params, namespace=args.namespace,
+                executor=args.executor)
+    print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process '
+          f'({cell.executor_kind} executor); Ctrl-C stops')
     try:
-        cell.executor.spin()
+        cell.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

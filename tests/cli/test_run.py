@@ -1,0 +1,41 @@
+"""`fixture-cell run` in one process: the nodes come up on the graph and publish their
+diagnostics with either executor, and Ctrl-C stops them with exit code 0."""
+
+import signal
+import subprocess
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray
+import pytest
+import rclpy
+
+from conftest import CONFIG_DIR, wait
+
+pytestmark = pytest.mark.ros
+
+
+@pytest.mark.parametrize('executor', ['single', 'events'])
+def test_run_in_one_process_with_either_executor(ros_context, executor):
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'fixture_nodes.cli', 'run', str(CONFIG_DIR / 'deng2006_ch3.yaml'),
+         '--nodes', 'stability,accel_monitor', '--executor', executor],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    node = rclpy.create_node('run_probe', context=ros_context)
+    seen = set()
+    node.create_subscription(DiagnosticArray, '/diagnostics',
+                             lambda m: seen.update(s.name for s in m.status), 100)
+    spinner = rclpy.executors.SingleThreadedExecutor(context=ros_context)
+    spinner.add_node(node)
+    try:
+        line = proc.stdout.readline()
+        assert f'({executor} executor)' in line, line
+        assert wait(lambda: spinner.spin_once(timeout_sec=0.05) or
+                    {'stability_node', 'accel_monitor_node'} <= {n.split(':')[0] for n in seen},
+                    30), seen
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=20) == 0
+        assert 'Traceback' not in proc.stderr.read()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        node.destroy_node()
