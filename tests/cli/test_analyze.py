@@ -1,8 +1,11 @@
 """`fixture-cell analyze` and `harmonic`: what they print, write and exit with."""
 
+import contextlib
+import io
 import json
 import subprocess
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -15,12 +18,18 @@ CH3 = CONFIG_DIR / 'deng2006_ch3.yaml'
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, '-m', 'fixture_nodes.cli', *args],
-                          capture_output=True, text=True, timeout=120)
+    """``fixture-cell ARGS`` in this process (main() is the console script's body): its exit
+    code and what it printed. One test below runs the real command in a subprocess."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(list(args))
+    return types.SimpleNamespace(returncode=code, stdout=out.getvalue(),
+                                 stderr=err.getvalue())
 
 
 def test_cli_analyze_prints_converged_static_solution_and_frequencies():
-    result = run_cli('analyze', str(CH3))
+    result = subprocess.run([sys.executable, '-m', 'fixture_nodes.cli', 'analyze', str(CH3)],
+                            capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert 'static solution (eq. 3.19): residual' in result.stdout
     assert 'natural frequencies [Hz]:' in result.stdout
