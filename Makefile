@@ -33,6 +33,7 @@ bench: setup
 	@$(ENV) python bench/bench_geometry.py
 	@$(ENV) python bench/bench_replay.py
 	@$(ENV) python bench/bench_clamps.py
+	@$(ENV) python bench/bench_clamps.py --random
 	@$(ENV) python bench/bench_study.py
 	@$(ENV) python bench/bench_compliance.py
 
