@@ -240,11 +240,12 @@ def _twelve_contacts(ch3):
 @pytest.mark.parametrize('variant', ['optimum', 'clamp-loads', 'frictionless'])
 @pytest.mark.parametrize('layout', ['ch3', 'twelve'])
 def test_conic_solution_is_the_slsqp_optimum(ch3, variant, layout):
-    """Clarabel's conic programme and SLSQP give the same contact forces for every static
-    variant; the conic one is in equilibrium, inside the cones, and its energy is not
-    above SLSQP's (both solve the same convex programme). Where SLSQP from its cold start
-    stalls (twelve contacts, clamp-loads: "Inequality constraints incompatible"), SLSQP
-    started at the conic solution must stay there."""
+    """Clarabel's conic programme, its Newton polish (the default) and SLSQP give the same
+    contact forces for every static variant; the polished one is in equilibrium to
+    rounding, on or inside the cones, and its energy is not above the conic one's nor
+    SLSQP's (the same convex programme). Where SLSQP from its cold start stalls (twelve
+    contacts, clamp-loads: "Inequality constraints incompatible"), SLSQP started at the
+    conic solution must stay there."""
     config = ch3 if layout == 'ch3' else _twelve_contacts(ch3)
     s, law, mask, clamps, weight = _static_inputs(config)
     args = (s, law, mask, clamps, weight, config.friction_static)
@@ -255,20 +256,26 @@ def test_conic_solution_is_the_slsqp_optimum(ch3, variant, layout):
             solve_static(*args, yield_limit=False, variant=variant, method='slsqp')
         assert str(ref_exc.value) == str(exc) and 'cannot hold' in str(exc)
         return
+    conic = solve_static(*args, yield_limit=False, variant=variant, method='conic')
     try:
         ref = solve_static(*args, yield_limit=False, variant=variant, method='slsqp')
     except StaticModelError:
         assert (layout, variant) == ('twelve', 'clamp-loads')
         ref = solve_static(*args, yield_limit=False, variant=variant, method='slsqp',
-                           x0=sol.forces)
-    assert sol.method == 'conic' and ref.method == 'slsqp'
-    assert sol.relative_residual <= 1e-9
-    assert np.all(sol.friction_utilisation <= 1 + 1e-6)
+                           x0=conic.forces)
+    assert sol.method == 'conic+newton' and conic.method == 'conic' and ref.method == 'slsqp'
+    assert sol.relative_residual <= 1e-12
+    assert np.all(sol.friction_utilisation <= 1 + 1e-11)
     assert np.all(sol.normal_force >= 0)
     # SLSQP accepts cone violations up to 1e-6 of the load, which can lower its energy.
+    assert sol.complementary_energy <= conic.complementary_energy * (1 + statics.GAP_TOLERANCE)
     assert sol.complementary_energy <= ref.complementary_energy * (1 + 1e-6)
-    assert sol.complementary_energy >= ref.complementary_energy * (1 - 1e-7)
-    assert_allclose(sol.forces, ref.forces, atol=1e-4 * sol.applied_load)
+    assert sol.complementary_energy >= ref.complementary_energy * (1 - 1e-9)
+    # The interior point stops inside the cones (1e-6 of the load here, 1e-4 allowed
+    # before the polish); SLSQP stops at its ftol (measured <= 3e-7 of the load on every
+    # bundled config, tests/model/mechanics/test_statics_newton.py).
+    assert_allclose(sol.forces, conic.forces, atol=1e-5 * sol.applied_load)
+    assert_allclose(sol.forces, ref.forces, atol=1e-6 * sol.applied_load)
     assert_allclose(complementary_energy(sol.forces, law), sol.complementary_energy,
                     rtol=1e-12)
 
@@ -278,7 +285,7 @@ def test_static_solution_that_is_not_finite_is_an_error(ch3):
     that is an error with its reason, never a solution with an inf/NaN residual."""
     s, law, mask, clamps, weight = _static_inputs(ch3)
     for scale in (1e296, np.inf):
-        for method in ('conic', 'slsqp'):
+        for method in statics.METHODS:
             with pytest.raises(StaticModelError, match='finite|range'):
                 solve_static(s, law, mask, clamps, weight * scale, ch3.friction_static,
                              yield_limit=False, method=method)
@@ -300,11 +307,11 @@ def test_a_kept_conic_programme_gives_the_solution_of_a_new_one(ch3, variant):
         kept.size = 8
         kept.clear()
         warm = [solve_static(config, law, mask, f, weight, ch3.friction_static,
-                             yield_limit=False, variant=variant)
+                             yield_limit=False, variant=variant, method='conic')
                 for config in (s, moved) for f in forces]
         kept.size = 0
         new = [solve_static(config, law, mask, f, weight, ch3.friction_static,
-                            yield_limit=False, variant=variant)
+                            yield_limit=False, variant=variant, method='conic')
                for config in (s, moved) for f in forces]
         for w, n in zip(warm, new, strict=True):
             assert w.method == n.method == 'conic'

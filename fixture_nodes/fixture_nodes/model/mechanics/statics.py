@@ -42,6 +42,7 @@ import threading
 import clarabel
 import numpy as np
 from scipy import optimize, sparse
+from scipy.linalg import lapack
 
 from fixture_nodes.model.config import STATIC_VARIANTS as _VARIANTS
 from fixture_nodes.model.mechanics.contact import ContactLaw
@@ -50,8 +51,15 @@ FORCE_SCALE = 1.0e3      # N per solver unit (kN)
 ENERGY_SCALE = 1.0e3     # solver units per J (mJ)
 RESIDUAL_TOLERANCE = 1.0e-6   # equilibrium residual / applied load
 STATIC_VARIANTS = _VARIANTS   # readings of (3.19), the config's model.static
-METHODS = ('conic', 'slsqp')  # how solve_static solves (3.19)
+METHODS = ('newton', 'conic', 'slsqp')  # how solve_static solves (3.19)
 GAP_TOLERANCE = 1.0e-7        # conic: primal-dual objective gap / objective (optimality)
+# Newton's guess of the active set (tolerance, lift): a cone is active when |Q| >= (1 -
+# tolerance) mu P, a locator lifted when P <= lift x the applied load; at a warm start (a
+# verified solution: on the cone to rounding) and at the conic solution (an interior
+# point stops inside the cones and a hair off P = 0; a contact may carry 2e-5 of the load).
+ACTIVE_TOLERANCE = (1.0e-9, 1.0e-12)
+CONIC_ACTIVE_TOLERANCE = (1.0e-4, 1.0e-8)
+ACTIVE_SET_CHANGES = 2        # corrected active sets tried before falling back
 # Smoothing of |Q| in the cone constraint [kN]; keeps its gradient finite at Q = 0.
 _CONE_EPS = 1.0e-9
 
@@ -104,9 +112,13 @@ def _coefficients(law: ContactLaw):
     return normal, tangential, spring
 
 
-def _energy_and_gradient(x: np.ndarray, law: ContactLaw, coef=None):
-    """Energy [mJ] and its gradient for the scaled force vector x [kN]."""
-    normal, tangential, spring = coef if coef is not None else _coefficients(law)
+def _energy_and_gradient(x: np.ndarray, law: ContactLaw | None, coef=None):
+    """Energy [mJ] and its gradient for the scaled force vector x [kN] (``coef`` the
+    :func:`_coefficients` of ``law``, computed when not given)."""
+    if coef is None:
+        assert law is not None
+        coef = _coefficients(law)
+    normal, tangential, spring = coef
     f = x.reshape(-1, 3)
     qx, qy, p = f[:, 0], f[:, 1], np.maximum(f[:, 2], 1e-12)
     q2 = qx * qx + qy * qy
@@ -126,7 +138,7 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
                  clamp_forces: np.ndarray, weight: np.ndarray, friction: float | np.ndarray,
                  names: list[str] | None = None, x0: np.ndarray | None = None,
                  yield_limit: bool = True, variant: str = 'optimum',
-                 method: str = 'conic') -> StaticSolution:
+                 method: str = 'newton') -> StaticSolution:
     """Solve the static model (eq. 3.19).
 
     ``configuration`` is [S] (6 x 3n) about the CG, ``clamp_mask`` (n,) marks the clamps
@@ -169,9 +181,10 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
 
     no_friction = _no_friction_mask(variant, clamp_mask)      # (n,) Q fixed to 0
     fixed = 3 * clamp_idx + 2                  # clamp normal components
-    zero = np.concatenate((3 * np.flatnonzero(no_friction), 3 * np.flatnonzero(no_friction)
-                           + 1))
-    free = np.setdiff1d(np.arange(3 * n), np.concatenate((fixed, zero)))
+    is_free = np.ones((n, 3), dtype=bool)
+    is_free[clamp_idx, 2] = False
+    is_free[no_friction, :2] = False
+    free = np.flatnonzero(is_free)             # ascending, as [S]'s columns
     s = FORCE_SCALE
     a_free = configuration[:, free]
     wrench = np.concatenate((weight, np.zeros(3)))
@@ -192,7 +205,25 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     if not np.isfinite(applied) or not np.all(np.isfinite(b)):
         raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range the '
                                f'static model can represent')
-    if method == 'conic':
+    kkt = None
+    if method == 'newton':
+        kkt = _Kkt(configuration, wrench / s, free, x_full.copy(), coef, mu, no_friction,
+                   clamp_mask, law.yield_force / s, max(applied, 1.0) / s,
+                   NEWTON_SYSTEMS.get(configuration, law, coef, free, mu, no_friction))
+        start = None if x0 is None else np.asarray(x0, dtype=float)
+        if start is not None and start.shape == (3 * n,) and np.all(np.isfinite(start)):
+            start = start / s
+            warm, changes = _newton_solve(kkt, start, kkt.guess(start, *ACTIVE_TOLERANCE),
+                                          ACTIVE_SET_CHANGES)
+            NEWTON_STATS.add('set-changes', changes)
+            solution = None if warm.failure else _checked(
+                configuration, wrench, warm.x * s, applied, tol, law, coef, mu, yield_force,
+                variant, 'newton', warm.iterations)
+            if solution is not None:
+                NEWTON_STATS.add('warm')
+                return solution
+            NEWTON_STATS.add('warm-fallback')
+    if method in ('newton', 'conic'):
         conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
         if conic is not None:
             forces = unpack(conic[0]).copy() * s
@@ -201,6 +232,19 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
             q_norm = np.hypot(f[:, 0], f[:, 1])
             if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
                 energy = _energy_and_gradient(unpack(conic[0]), law, coef)[0]
+                if kkt is not None:
+                    x_conic = forces / s
+                    polish, changes = _newton_solve(
+                        kkt, x_conic, kkt.guess(x_conic, *CONIC_ACTIVE_TOLERANCE),
+                        ACTIVE_SET_CHANGES, reference_energy=energy)
+                    NEWTON_STATS.add('set-changes', changes)
+                    solution = None if polish.failure else _checked(
+                        configuration, wrench, polish.x * s, applied, tol, law, coef, mu,
+                        yield_force, variant, 'conic+newton', conic[1] + polish.iterations)
+                    if solution is not None:
+                        NEWTON_STATS.add('polish')
+                        return solution
+                    NEWTON_STATS.add('polish-rejected')
                 return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
                                  yield_force, variant, 'conic')
 
@@ -289,6 +333,21 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
                                          no_friction, variant))
     return _solution(f, q_norm, residual, applied, float(result.fun), int(result.nit), law,
                      mu, yield_force, variant, 'slsqp')
+
+
+def _checked(configuration, wrench, forces, applied, tol, law, coef, mu, yield_force,
+             variant, method, iterations) -> StaticSolution | None:
+    """The StaticSolution of a Newton solution ``forces`` (3n,) [N], checked as every other
+    (equilibrium, compression, cones, finiteness); None if it fails (never seen: the KKT
+    verification is stricter)."""
+    residual = float(np.linalg.norm(configuration @ forces + wrench))
+    f = forces.reshape(-1, 3)
+    q_norm = np.hypot(f[:, 0], f[:, 1])
+    if not _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
+        return None
+    energy = _energy_and_gradient(forces / FORCE_SCALE, law, coef)[0]
+    return _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force,
+                     variant, method)
 
 
 def _acceptable(residual: float, f: np.ndarray, cone_violation: np.ndarray, applied: float,
@@ -456,8 +515,9 @@ class _ConicProgram:
         rhs[:6] = -b
         for i, r, qx, qy in self.fixed_friction:
             p_fixed = x_full[3 * i + 2]
-            quad[qx] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
-            quad[qy] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
+            if p_fixed > 0:                  # else the cone (radius 0) fixes Q = 0
+                quad[qx] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
+                quad[qy] += 2.0 * self.tangential[i] / np.cbrt(p_fixed)
             rhs[r] = self.mu[i] * p_fixed
         size = quad.size
         p_mat = sparse.csc_matrix((quad, np.arange(size), np.arange(size + 1)),
@@ -466,18 +526,20 @@ class _ConicProgram:
 
 
 class _ProgramCache:
-    """The last ``size`` conic programmes (:class:`_ConicProgram`), by the exact bytes of
-    what defines them. ``size`` 0 builds every programme anew (the reference path of the
-    benchmarks). Thread-safe: nodes may solve in worker threads."""
+    """The last ``size`` programmes built by ``factory`` (:class:`_ConicProgram`; the Newton
+    systems' structures per active set), by the exact bytes of what defines them. ``size``
+    0 builds every programme anew (the reference path of the benchmarks). Thread-safe:
+    nodes may solve in worker threads."""
 
-    def __init__(self, size: int = 8):
+    def __init__(self, size: int = 8, factory=None):
         self.size = size
+        self.factory = factory or _ConicProgram
         self._programs: collections.OrderedDict = collections.OrderedDict()
         self._lock = threading.Lock()
 
-    def get(self, configuration, law, coef, free, mu, no_friction) -> _ConicProgram:
+    def get(self, configuration, law, coef, free, mu, no_friction):
         if self.size <= 0:
-            return _ConicProgram(configuration, law, coef, free, mu, no_friction)
+            return self.factory(configuration, law, coef, free, mu, no_friction)
         key = b''.join(np.ascontiguousarray(a, dtype=float).tobytes() for a in (
             configuration, *coef, free, mu, no_friction, law.yield_force)) + \
             repr(np.shape(configuration)).encode()
@@ -486,7 +548,7 @@ class _ProgramCache:
             if program is not None:
                 self._programs.move_to_end(key)
                 return program
-        program = _ConicProgram(configuration, law, coef, free, mu, no_friction)
+        program = self.factory(configuration, law, coef, free, mu, no_friction)
         with self._lock:
             self._programs[key] = program
             while len(self._programs) > self.size:
@@ -499,6 +561,8 @@ class _ProgramCache:
 
 
 CONIC_PROGRAMS = _ProgramCache()   # the conic programmes kept between solves
+# The Newton systems' structures (:class:`_Linearisation` by active set) kept between solves.
+NEWTON_SYSTEMS = _ProgramCache(factory=lambda *args: {})
 
 
 def _feasible_start(configuration, wrench, x_fixed, free, mu, no_friction, yield_force,
@@ -632,3 +696,473 @@ def solve_static_kkt(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.
         raise StaticModelError(f'KKT solve did not converge: {sol.message}')
     x_full[free] = sol.x[:free.size]
     return x_full * FORCE_SCALE, sol.x[free.size:] / lam_scale
+
+
+# --- Newton on the KKT conditions of (3.19) (active set) ---------------------------------
+
+_GESV = lapack.dgesv     # LU solve of the Newton system (no condition checks: the result is)
+
+
+class _Stats:
+    """Counts of how the Newton stage ended (:data:`NEWTON_STATS`), thread-safe."""
+
+    KEYS = ('warm', 'warm-fallback', 'polish', 'polish-rejected', 'set-changes')
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self.counts: collections.Counter[str] = collections.Counter()
+
+    def add(self, key: str, value: int = 1) -> None:
+        with self._lock:
+            self.counts[key] += value
+
+    def snapshot(self) -> dict[str, int]:
+        with self._lock:
+            return {k: self.counts[k] for k in self.KEYS}
+
+    def clear(self) -> None:
+        with self._lock:
+            self.counts.clear()
+
+
+NEWTON_STATS = _Stats()
+
+
+@dataclasses.dataclass
+class _ActiveSet:
+    """Which inequalities of (3.19) hold as equalities: the friction cone |Q_i| = mu P_i
+    (``cone``), lift-off P_i = 0 = Q_i (``lifted``), the yield limit P_i = P_y
+    (``at_yield``); (n,) each."""
+
+    cone: np.ndarray
+    lifted: np.ndarray
+    at_yield: np.ndarray
+
+    def key(self) -> bytes:
+        return self.cone.tobytes() + self.lifted.tobytes() + self.at_yield.tobytes()
+
+
+@dataclasses.dataclass
+class _Kkt:
+    """The KKT system of (3.19) in solver units (kN, mJ) for one solve: [S], the scaled
+    weight wrench, the free components, the fixed ones (clamp normals, the variant's zero
+    tangential components) in ``x_fixed``, energy coefficients, friction, yield limits."""
+
+    configuration: np.ndarray     # (6, 3n)
+    wrench: np.ndarray            # (6,) [kN, kN m]
+    free: np.ndarray              # indices of the free components
+    x_fixed: np.ndarray           # (3n,) [kN], the fixed components set, the free ones 0
+    coef: tuple
+    mu: np.ndarray                # (n,)
+    no_friction: np.ndarray       # (n,) Q fixed to 0
+    clamp_mask: np.ndarray        # (n,) P fixed
+    yield_force: np.ndarray       # (n,) [kN], inf where not enforced
+    load: float                   # applied load [kN] (>= 1 N)
+
+    linearisations: dict          # _Linearisation by active set (NEWTON_SYSTEMS)
+
+    @property
+    def n(self) -> int:
+        return self.mu.size
+
+    def linearisation(self, active: _ActiveSet) -> _Linearisation:
+        key = active.key()
+        lin = self.linearisations.get(key)
+        if lin is None:
+            lin = self.linearisations[key] = _Linearisation(self, active)
+        return lin
+
+    def guess(self, x: np.ndarray, tolerance: float, lift: float) -> _ActiveSet:
+        """The active set of a point x (3n,) [kN]: cones with |Q| >= (1 - tolerance) mu P,
+        free normal forces below ``lift`` x the load (lifted) or within ``tolerance`` of
+        P_y."""
+        f = x.reshape(-1, 3)
+        p = f[:, 2]
+        q = np.hypot(f[:, 0], f[:, 1])
+        locator = ~self.clamp_mask
+        lifted = locator & (p <= lift * self.load)
+        zero_clamp = self.clamp_mask & (p <= 0.0)
+        at_yield = locator & ~lifted & (p >= (1.0 - tolerance) * self.yield_force)
+        cone = (~self.no_friction & ~lifted & ~zero_clamp
+                & (q >= (1.0 - tolerance) * self.mu * p) & (q > 0))
+        return _ActiveSet(cone, lifted | zero_clamp, at_yield)
+
+    def start(self, x: np.ndarray, active: _ActiveSet) -> np.ndarray:
+        """x (3n,) [kN] with the fixed components, the active bounds and P > 0 imposed."""
+        x = x.copy()
+        fixed = np.ones(x.size, dtype=bool)
+        fixed[self.free] = False
+        x[fixed] = self.x_fixed[fixed]
+        f = x.reshape(-1, 3)
+        f[active.lifted] = 0.0
+        f[active.at_yield, 2] = self.yield_force[active.at_yield]
+        floor = 1e-6 * self.load
+        low = ~active.lifted & ~self.clamp_mask & (f[:, 2] < floor)
+        f[low, 2] = floor
+        return x
+
+
+def _energy_derivatives(f: np.ndarray, normal: np.ndarray, tangential: np.ndarray,
+                        spring2: np.ndarray, dead: np.ndarray | None, hessian: bool = True):
+    """Gradient (n, 3) and Hessian blocks (n, 9: row-major 3 x 3) of the energy [mJ, kN]
+    N P^(5/3) + T |Q|^2 P^(-1/3) + sum_j (1/2) spring2_j f_j^2 at forces f (n, 3) (eq.
+    3.11-3.13 per contact). ``dead`` (n,) marks contacts with P = 0 = Q (lifted; their
+    ``normal`` and ``tangential`` must be 0): their rows are the springs' (zero)."""
+    qx, qy, p0 = f[:, 0], f[:, 1], f[:, 2]
+    p = p0 if dead is None else np.where(dead, 1.0, p0)
+    q2 = qx * qx + qy * qy
+    p13 = np.cbrt(p)
+    a2 = 2.0 * tangential / p13             # 2 T P^(-1/3)
+    b = a2 / p                              # 2 T P^(-4/3)
+    hxx = a2 + spring2[:, 0]
+    hyy = a2 + spring2[:, 1]
+    bq2 = b * q2
+    grad = np.empty((f.shape[0], 3))
+    grad[:, 0] = hxx * qx
+    grad[:, 1] = hyy * qy
+    grad[:, 2] = 5.0 / 3.0 * normal * p13 * p13 - bq2 / 6.0 + spring2[:, 2] * p0
+    if not hessian:
+        return grad, None
+    hess = np.zeros((f.shape[0], 9))
+    hess[:, 0] = hxx
+    hess[:, 4] = hyy
+    hess[:, 2] = hess[:, 6] = b * qx / -3.0
+    hess[:, 5] = hess[:, 7] = b * qy / -3.0
+    hess[:, 8] = 10.0 / 9.0 * normal / p13 + 2.0 / 9.0 * bq2 / p + spring2[:, 2]
+    return grad, hess
+
+
+@dataclasses.dataclass
+class _NewtonResult:
+    x: np.ndarray                  # (3n,) [kN]
+    displacement: np.ndarray       # (6,) lambda [mJ/kN = 1e-6 m]: the static rigid-body
+    #                                displacement (solve_static_kkt)
+    cone_multiplier: np.ndarray    # (n,) nu_i [mJ/kN] on the active cones, 0 elsewhere
+    iterations: int
+    failure: str                   # '' when the KKT conditions are verified
+    converged: bool = False        # Newton converged (the failure, if any, is the KKT check)
+    active: _ActiveSet | None = None   # the active set it ended on
+
+
+class _Linearisation:
+    """The Newton system of (3.19) on one active set, its structure built once: the
+    variables (the free components less the lifted contacts and the P at their yield
+    limit), the active cones' rows, and where the Hessian blocks go."""
+
+    def __init__(self, kkt: _Kkt, active: _ActiveSet):
+        n = kkt.n
+        var = np.zeros(3 * n, dtype=bool)
+        var[kkt.free] = True
+        var &= ~np.repeat(active.lifted, 3)
+        var[3 * np.flatnonzero(active.at_yield) + 2] = False
+        self.var = var
+        self.v = v = np.flatnonzero(var)
+        self.cones = cones = np.flatnonzero(active.cone)
+        self.live = ~active.lifted
+        nv, m = v.size, cones.size
+        self.nv, self.m = nv, m
+        self.size = nv + 6 + m
+        self.p_rows = np.flatnonzero(v % 3 == 2)
+        self.a_v = kkt.configuration[:, v]
+        contact = v // 3
+        rows, cols = np.nonzero(contact[:, None] == contact[None, :])
+        self.h_rows, self.h_cols = rows, cols
+        self.h_src = contact[rows] * 9 + (v[rows] % 3) * 3 + v[cols] % 3
+        pos = np.full(3 * n, -1)
+        pos[v] = np.arange(nv)
+        self.c_rows = nv + 6 + np.arange(m)
+        self.c_qx, self.c_qy, c_p = pos[3 * cones], pos[3 * cones + 1], pos[3 * cones + 2]
+        has_p = c_p >= 0
+        self.template = np.zeros((self.size, self.size))
+        self.template[:nv, nv:nv + 6] = self.a_v.T
+        self.template[nv:nv + 6, :nv] = self.a_v
+        self.template[self.c_rows[has_p], c_p[has_p]] = -kkt.mu[cones[has_p]]
+        self.template[c_p[has_p], self.c_rows[has_p]] = -kkt.mu[cones[has_p]]
+        self.mu_c = kkt.mu[cones]
+        normal, tangential, spring = kkt.coef
+        self.dead = active.lifted if active.lifted.any() else None
+        self.normal = np.where(active.lifted, 0.0, normal)
+        self.tangential = np.where(active.lifted, 0.0, tangential)
+        self.spring2 = 2.0 * spring
+        self.inactive_cones = np.flatnonzero(~active.cone & ~active.lifted & ~kkt.no_friction)
+        # The live normal forces that are free: P > 0, and P < P_y unless at the limit.
+        self.p_live = np.flatnonzero(~kkt.clamp_mask & ~active.lifted & ~active.at_yield)
+        self.lifted_locators = np.flatnonzero(active.lifted & ~kkt.clamp_mask)
+        self.at_yield = np.flatnonzero(active.at_yield)
+        self.live_idx = np.flatnonzero(~active.lifted)
+        self.s_t = np.ascontiguousarray(kkt.configuration.T)
+        # A square system needs at least as many variables as equations.
+        self.solvable = nv >= 6 + m
+
+    def derivatives(self, f: np.ndarray, hessian: bool = True):
+        """The energy's gradient (n, 3) and Hessian blocks (n, 9) at forces f (n, 3)."""
+        return _energy_derivatives(f, self.normal, self.tangential, self.spring2, self.dead,
+                                   hessian)
+
+    def gradient_scale(self, grad: np.ndarray) -> float:
+        """The largest energy gradient component of the live contacts [mJ/kN]."""
+        return max(float(np.abs(grad[self.live_idx]).max(initial=0.0)), 1e-300)
+
+    def stationarity(self, kkt: _Kkt, f: np.ndarray, grad: np.ndarray, lam: np.ndarray,
+                     nu: np.ndarray) -> tuple[np.ndarray, float]:
+        """The Lagrangian's gradient (n, 3) at forces f with multipliers lambda and nu
+        (m,), and its largest component on the variables relative to the energy gradient's
+        scale."""
+        g = grad + (self.s_t @ lam).reshape(-1, 3)
+        c = self.cones
+        if self.m:
+            qn = np.hypot(f[c, 0], f[c, 1])
+            g[c, 0] += nu * f[c, 0] / qn
+            g[c, 1] += nu * f[c, 1] / qn
+            g[c, 2] -= nu * self.mu_c
+        residual = float(np.abs(g.ravel()[self.v]).max(initial=0.0))
+        return g, residual / self.gradient_scale(grad)
+
+    def multipliers(self, kkt: _Kkt, x: np.ndarray) -> np.ndarray:
+        """nu (m,) of the active cones that best satisfy stationarity at x (least squares
+        with lambda): the start of Newton (its Hessian holds the cones' curvature)."""
+        if not self.m:
+            return np.zeros(0)
+        f = x.reshape(-1, 3)
+        grad, _ = self.derivatives(f, hessian=False)
+        c = self.cones
+        qn = np.hypot(f[c, 0], f[c, 1])
+        if qn.min() <= 0.0:
+            return np.zeros(self.m)
+        jac = self.template[:self.nv, self.nv:].copy()
+        jac[self.c_qx, np.arange(self.m) + 6] = f[c, 0] / qn
+        jac[self.c_qy, np.arange(self.m) + 6] = f[c, 1] / qn
+        # Normal equations: a start, not a result (Newton corrects it).
+        _, _, sol, info = _GESV(jac.T @ jac, -(jac.T @ grad.ravel()[self.v]))
+        if info != 0 or not np.isfinite(sol).all():
+            return np.zeros(self.m)
+        return np.maximum(sol[6:], 0.0)
+
+    def step(self, kkt: _Kkt, x: np.ndarray, nu: np.ndarray):
+        """One Newton step at (x, nu): (dx on the variables, lambda, nu (m,) of the
+        active cones), or None when the system is singular or not finite."""
+        f = x.reshape(-1, 3)
+        grad, hess = self.derivatives(f)
+        c = self.cones
+        qx, qy = f[c, 0], f[c, 1]
+        qn = np.hypot(qx, qy)
+        if self.m and qn.min() <= 0.0:
+            return None
+        ux, uy = qx / qn, qy / qn
+        # Curvature of the active cones |Q_i| - mu P_i: nu_i (I - u u^T) / |Q_i|.
+        w = nu / qn
+        hc = hess[c]
+        hc[:, 0] += w * uy * uy
+        hc[:, 4] += w * ux * ux
+        hc[:, 1] = hc[:, 3] = -w * ux * uy
+        hess[c] = hc
+        k = self.template.copy()
+        k[self.h_rows, self.h_cols] = hess.ravel()[self.h_src]
+        k[self.c_rows, self.c_qx] = k[self.c_qx, self.c_rows] = ux
+        k[self.c_rows, self.c_qy] = k[self.c_qy, self.c_rows] = uy
+        rhs = np.concatenate((-grad.ravel()[self.v], -(kkt.configuration @ x + kkt.wrench),
+                              self.mu_c * f[c, 2] - qn))
+        _, _, sol, info = _GESV(k, rhs, overwrite_a=True, overwrite_b=True)
+        if info != 0 or not np.isfinite(sol).all():
+            return None
+        return sol[:self.nv], sol[self.nv:self.nv + 6], sol[self.nv + 6:]
+
+    def newton(self, kkt: _Kkt, x: np.ndarray, nu: np.ndarray, tolerance: float,
+               max_iterations: int):
+        """Newton on the KKT conditions from (x, nu) until the largest step is below
+        ``tolerance`` [kN]: stationarity grad Pi + [S]^T lambda + sum nu_i grad(|Q_i| -
+        mu P_i) = 0 on the variables, equilibrium [S] f + w = 0, |Q_i| = mu P_i on the
+        active cones. The step is cut so that every live P stays > 0. Returns (x, lambda,
+        nu, iterations, converged)."""
+        lam = np.zeros(6)
+        for it in range(1, max_iterations + 1):
+            out = self.step(kkt, x, nu)
+            if out is None:
+                return x, lam, nu, it, False
+            dx, lam, nu = out
+            step = 1.0
+            dp = dx[self.p_rows]
+            shrink = dp < 0
+            if shrink.any():
+                pv = x[self.v[self.p_rows[shrink]]]
+                step = min(1.0, 0.9 * float(np.min(pv / -dp[shrink])))
+            x = x.copy()
+            x[self.v] += step * dx
+            if step == 1.0 and float(np.max(np.abs(dx), initial=0.0)) <= tolerance:
+                return x, lam, nu, it, True
+        return x, lam, nu, max_iterations, False
+
+
+# The canonical finish: the converged point rounded to a grid of 2^-26 (about 1.5e-8) of
+# the load (the multipliers to 2^-26 of their largest), then Newton from there.
+_SNAP = 2.0 ** -26
+
+
+def _snap(values: np.ndarray, scale: float) -> np.ndarray:
+    if not scale > 0 or not np.isfinite(scale):
+        return values
+    h = 2.0 ** np.floor(np.log2(_SNAP * scale))
+    return np.round(values / h) * h
+
+
+def _kkt_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet,
+               reference_energy: float | None = None,
+               max_changes: int = 0) -> tuple[_NewtonResult, int]:
+    """Newton from x on ``active`` (:meth:`_Linearisation.newton`); where the converged
+    point has a cone multiplier < 0, a cone exceeded or a lifted contact pressed, up to
+    ``max_changes`` corrected active sets (:func:`_correct`), Newton going on from that
+    point. Then the canonical
+    finish: the converged point and multipliers rounded to a grid (:data:`_SNAP`) and
+    Newton steps from there until the stationarity residual is at rounding
+    (:data:`KKT_ROUNDING`; one step as a rule), so that the answer does not depend on the
+    start (bit for bit, unless a component lies within rounding of a grid midpoint, about
+    1e-7 per component). Then the KKT conditions are verified (:func:`_verify`). Returns
+    (the result, the number of set changes)."""
+    lin = kkt.linearisation(active)
+    n = kkt.n
+    if not lin.solvable:
+        return _NewtonResult(x, np.zeros(6), np.zeros(n), 0,
+                             'more active constraints than variables'), 0
+    x1 = kkt.start(x, active)
+    it1 = changes = 0
+    while True:
+        x1, lam1, nu1, it, ok = lin.newton(kkt, x1, lin.multipliers(kkt, x1),
+                                           1e-9 * kkt.load, 30)
+        it1 += it
+        if not ok:
+            return _NewtonResult(x1, np.zeros(6), np.zeros(n), it1,
+                                 'Newton did not converge on the active set'), changes
+        # A contact leaving or reaching its cone: Newton goes on from here on the corrected
+        # set (the verification below sees every set it ends on).
+        nu_full = np.zeros(n)
+        nu_full[lin.cones] = nu1
+        new = _correct(kkt, x1, lam1, nu_full, active) if changes < max_changes else None
+        if new is None:
+            break
+        active, changes = new, changes + 1
+        lin = kkt.linearisation(active)
+        if not lin.solvable:
+            return _NewtonResult(x1, lam1, nu_full, it1,
+                                 'more active constraints than variables'), changes
+        x1 = kkt.start(x1, active)
+    x2 = kkt.start(_snap(x1, kkt.load), active)
+    nu2 = _snap(nu1, float(np.max(np.abs(nu1), initial=0.0)))
+    for it2 in range(1, 4):
+        out = lin.step(kkt, x2, nu2)
+        if out is None:
+            return _NewtonResult(x2, np.zeros(6), np.zeros(n), it1 + it2,
+                                 'Newton did not converge from the rounded point'), changes
+        dx, lam, nu2 = out
+        x2 = x2.copy()
+        x2[lin.v] += dx
+        f = x2.reshape(-1, 3)
+        if lin.p_live.size and f[lin.p_live, 2].min() <= 0.0:
+            return _NewtonResult(x2, lam, np.zeros(n), it1 + it2,
+                                 'a contact lifts off'), changes
+        grad, _ = lin.derivatives(f, hessian=False)
+        g_lagr, stationarity = lin.stationarity(kkt, f, grad, lam, nu2)
+        if stationarity <= KKT_ROUNDING:
+            break
+    nu = np.zeros(n)
+    nu[lin.cones] = nu2
+    result = _NewtonResult(x2, lam, nu, it1 + it2, '', converged=True, active=active)
+    result.failure = _verify(kkt, lin, result, grad, g_lagr, stationarity, reference_energy)
+    return result, changes
+
+
+# Verification tolerances of a Newton solution (rounding is about 1e-15 of each scale).
+KKT_ROUNDING = 1e-12       # the finish's target: |grad L| / the energy gradient's scale
+KKT_STATIONARITY = 1e-10   # |grad of the Lagrangian| / the energy gradient's scale
+KKT_EQUILIBRIUM = 1e-11    # |S f + w| / the applied load
+KKT_FEASIBILITY = 1e-11    # cone and bound violation / the applied load
+
+
+def _verify(kkt: _Kkt, lin: _Linearisation, result: _NewtonResult, grad: np.ndarray,
+            g_lagr: np.ndarray, stationarity: float, reference_energy: float | None) -> str:
+    """'' when x satisfies the KKT conditions of (3.19) (so it is the optimum: the problem
+    is convex), else what failed: stationarity on the variables (``g_lagr`` (n, 3) the
+    gradient of the Lagrangian at x, ``stationarity`` its largest on the variables
+    relative to the energy gradient's ``grad``), equilibrium, nu_i >= 0 on the active
+    cones, the inactive cones and bounds strictly satisfied, the dual cone at a lifted
+    contact ([S]^T lambda separates it), the sign at the yield limit, and the energy not
+    above ``reference_energy`` [mJ] (the conic solution's) when given."""
+    x, lam, nu = result.x, result.displacement, result.cone_multiplier
+    f = x.reshape(-1, 3)
+    if not (np.isfinite(x).all() and np.isfinite(lam).all() and np.isfinite(stationarity)):
+        return 'not finite'
+    if stationarity > KKT_STATIONARITY:
+        return f'stationarity residual {stationarity:.2g}'
+    equilibrium = float(np.linalg.norm(kkt.configuration @ x + kkt.wrench)) / kkt.load
+    if equilibrium > KKT_EQUILIBRIUM:
+        return f'equilibrium residual {equilibrium:.2g} of the load'
+    g_tol = KKT_STATIONARITY * lin.gradient_scale(grad)
+    tol = KKT_FEASIBILITY * kkt.load
+    cones = lin.cones
+    if lin.m and nu[cones].min() < -g_tol:
+        return (f'contact {int(cones[np.argmin(nu[cones])]) + 1} leaves its friction cone '
+                f'(nu < 0)')
+    inactive = lin.inactive_cones
+    if inactive.size:
+        over = np.hypot(f[inactive, 0], f[inactive, 1]) - kkt.mu[inactive] * f[inactive, 2]
+        if over.max() > tol:
+            return f'contact {int(inactive[np.argmax(over)]) + 1} reaches its friction cone'
+    if lin.p_live.size:
+        p = f[lin.p_live, 2]
+        if p.min() <= 0.0:
+            return f'contact {int(lin.p_live[np.argmin(p)]) + 1} lifts off'
+        if (p - kkt.yield_force[lin.p_live]).max() > tol:
+            return 'a contact exceeds its yield limit'
+    # A lifted locator: the separating displacement, [S]^T lambda in the dual cone
+    # (mu |g_Q| <= g_P; g_P >= 0 without friction).
+    if lin.lifted_locators.size:
+        g_sep = (kkt.configuration.T @ lam).reshape(-1, 3)
+        for i in lin.lifted_locators:
+            gq = 0.0 if kkt.no_friction[i] else float(np.hypot(*g_sep[i, :2]))
+            if kkt.mu[i] * gq > g_sep[i, 2] + g_tol:
+                return f'contact {i + 1} is pressed at lift-off (multiplier < 0)'
+    if lin.at_yield.size and g_lagr[lin.at_yield, 2].max() > g_tol:
+        return 'a contact at its yield limit would unload (multiplier < 0)'
+    if reference_energy is not None:
+        energy = _energy_and_gradient(x, None, kkt.coef)[0]
+        # Clarabel certifies its energy to its duality gap, and its point may be a hair
+        # infeasible (below the optimum).
+        if energy > reference_energy + GAP_TOLERANCE * max(abs(reference_energy), 1e-12):
+            return f'energy {energy:.12g} above the conic energy {reference_energy:.12g}'
+    return ''
+
+
+def _correct(kkt: _Kkt, x: np.ndarray, lam: np.ndarray, nu: np.ndarray,
+             active: _ActiveSet) -> _ActiveSet | None:
+    """The active set after Newton converged at x (3n,) [kN] with multipliers lambda and
+    nu (n,): cones with nu_i < 0 released, cones exceeded added, lifted locators that
+    [S]^T lambda presses (outside the dual cone) put back in contact; None when nothing
+    is to change."""
+    f = x.reshape(-1, 3)
+    q = np.hypot(f[:, 0], f[:, 1])
+    g_tol = KKT_STATIONARITY * max(float(np.abs(nu).max(initial=0.0)), 1e-300)
+    cone = active.cone & ~(nu < -g_tol)
+    tol = KKT_FEASIBILITY * kkt.load
+    cone |= ~kkt.no_friction & ~active.lifted & (q - kkt.mu * f[:, 2] > tol)
+    lifted = active.lifted.copy()
+    if lifted.any():
+        g = (kkt.configuration.T @ lam).reshape(-1, 3)
+        gq = np.where(kkt.no_friction, 0.0, np.hypot(g[:, 0], g[:, 1]))
+        lifted &= kkt.clamp_mask | (kkt.mu * gq <= g[:, 2])
+    new = _ActiveSet(cone, lifted, active.at_yield.copy())
+    return None if new.key() == active.key() else new
+
+
+def _newton_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet, changes: int,
+                  reference_energy: float | None = None) -> tuple[_NewtonResult, int]:
+    """:func:`_kkt_solve` with up to ``changes`` active-set changes, and once more from its
+    end point on the set the failed verification implies; (the result, the number of set
+    changes). Every set Newton ends on is verified: a change is never accepted unchecked."""
+    result, done = _kkt_solve(kkt, x, active, reference_energy, changes)
+    if result.failure and result.converged and result.active is not None and done < changes:
+        new = _correct(kkt, result.x, result.displacement, result.cone_multiplier,
+                       result.active)
+        if new is not None:
+            again, more = _kkt_solve(kkt, result.x, new, reference_energy,
+                                     changes - done - 1)
+            return again, done + 1 + more
+    return result, done
