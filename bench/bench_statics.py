@@ -1,11 +1,14 @@
-"""Benchmark: static model (eq. 3.19) solve time, conic (Clarabel) against SLSQP in the same
-run, and the clamp planning pass time (ray method) with each (prints only).
+"""Benchmark: static model (eq. 3.19) solve time, Newton on the KKT conditions (polishing
+Clarabel cold, warm-started from the previous solution warm) against the plain conic
+solve (Clarabel) and SLSQP in the same run, the clamp planner's evaluation cost and pass
+time (ray method) with each (prints only).
 
 Targets (issue #17): <= 5 ms cold and <= 2 ms warm for 8-12 contacts; clamp planning
-<= 0.2 s per pass. Every line prints the target, the measured value, the SLSQP baseline of
-the same run and the ratio: the machine is shared, the ratio is the claim. The conic solver
-has no warm start (an interior point method); its "warm" time is a solve after a 2 % clamp
-change, where SLSQP starts from the previous solution.
+<= 0.2 s per pass. Every line prints the target, the measured value, the baselines of the
+same run and the ratio against the plain conic path: the machine is shared, the ratio is
+the claim. "Warm" is a solve after a 2 % clamp change with x0 the previous solution:
+Newton starts there, SLSQP too; the interior point method ignores it. Times are the
+median of process time (``time.process_time``) over interleaved repetitions.
 """
 
 import functools
@@ -30,19 +33,23 @@ from bench_dynamics import CH3, twelve_contact_config  # noqa: E402
 CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
 
 
-def _median(fn, reps: int) -> float:
-    times = []
+def _medians(fns: dict, reps: int) -> dict:
+    """Median process time [s] of each callable, the calls interleaved (so that a change of
+    the machine's load affects them all alike)."""
+    times: dict = {k: [] for k in fns}
     for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+        for k, fn in fns.items():
+            t0 = time.process_time()
+            fn()
+            times[k].append(time.process_time() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}
 
 
 def solve_times() -> None:
     config = load_config(CH3)
-    print('static model (eq. 3.19), median solve time [ms]: conic (Clarabel) | SLSQP '
-          'baseline | ratio')
+    print('static model (eq. 3.19), median solve time [ms], cold | warm (2 % clamp change): '
+          'conic (Clarabel) | conic + Newton polish | Newton warm start | SLSQP; '
+          'ratio to conic (targets 5 ms cold, 2 ms warm)')
     for label, cfg in (('8 contacts (Ch. 3)', config),
                        ('12 contacts', twelve_contact_config(config))):
         base = FixtureModel(cfg, static_variant='optimum')
@@ -51,24 +58,70 @@ def solve_times() -> None:
                     base.mass_state.mass * cfg.gravity, base.friction)
             kw = dict(yield_limit=base.yield_limit, variant=variant)
             try:
-                first = statics.solve_static(*args, **kw, method='slsqp')
+                first = statics.solve_static(*args, **kw)
             except statics.StaticModelError as exc:
                 print(f'  {label}, {variant}: no solution ({str(exc)[:60]}...)')
                 continue
             moved = (*args[:3], args[3] * 1.02, *args[4:])
-            row = {}
-            for method in statics.METHODS:
-                cold = _median(functools.partial(statics.solve_static, *args, **kw,
-                                                 method=method), 30)
-                warm = _median(functools.partial(statics.solve_static, *moved, **kw,
-                                                 method=method, x0=first.forces), 30)
-                row[method] = cold, warm
-            sol = statics.solve_static(*args, **kw)
-            (cc, cw), (sc, sw) = row['conic'], row['slsqp']
-            print(f'  {label:<19} {variant:<13} cold {cc * 1e3:5.2f} | {sc * 1e3:6.2f} | '
-                  f'{cc / sc:4.2f} (target 5 ms);  warm {cw * 1e3:5.2f} | {sw * 1e3:6.2f} | '
-                  f'{cw / sw:4.2f} (target 2 ms);  solved by {sol.method}, '
-                  f'{sol.iterations} iterations')
+            solve = statics.solve_static
+            fns = {
+                'conic': functools.partial(solve, *args, **kw, method='conic'),
+                'polish': functools.partial(solve, *args, **kw),
+                'slsqp': functools.partial(solve, *args, **kw, method='slsqp'),
+                'conic warm': functools.partial(solve, *moved, **kw, method='conic',
+                                                x0=first.forces),
+                'newton warm': functools.partial(solve, *moved, **kw, x0=first.forces),
+                'slsqp warm': functools.partial(solve, *moved, **kw, method='slsqp',
+                                                x0=first.forces)}
+            t = _medians(fns, 30)
+            warm = fns['newton warm']()
+            cold = fns['polish']()
+            print(f'  {label:<19} {variant:<13} cold {t["conic"] * 1e3:5.2f} | '
+                  f'{t["polish"] * 1e3:5.2f} | - | {t["slsqp"] * 1e3:6.2f} ms '
+                  f'(polish {t["polish"] / t["conic"]:4.2f} x conic, {cold.method});  '
+                  f'warm {t["conic warm"] * 1e3:5.2f} | - | {t["newton warm"] * 1e3:5.2f} | '
+                  f'{t["slsqp warm"] * 1e3:6.2f} ms '
+                  f'(Newton {t["newton warm"] / t["conic warm"]:4.2f} x conic, {warm.method}, '
+                  f'{warm.iterations} iterations)')
+
+
+def evaluation_cost() -> None:
+    """The clamp planner's evaluations (ClampProblem.evaluate: static solve, stiffness,
+    modes, response, criteria) over one default plan, with the static model solved each
+    way: process time per evaluation and of the static solve in it, and how the Newton
+    warm starts ended (NEWTON_STATS)."""
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
+    from fixture_nodes.model.clamping import optimize_clamps
+    from fixture_nodes.model.mechanics import system
+
+    from clampcases import random_cases
+    cases = random_cases(4)
+    optimize_clamps(cases[0].problem(), 'ray')          # warm-up (numba, Clarabel)
+    original = statics.solve_static
+    print('clamp planner evaluations (random passes 2-4, default plan), process time per '
+          'evaluation | of which the static solve [ms]:')
+    rows = {}
+    for method in ('conic', 'newton'):
+        spent = [0.0, 0]
+
+        def timed(*args, method=method, spent=spent, **kw):
+            t0 = time.process_time()
+            sol = original(*args, **kw, method=method)
+            spent[0] += time.process_time() - t0
+            spent[1] += 1
+            return sol
+
+        statics.NEWTON_STATS.clear()
+        with mock.patch.object(system, 'solve_static', timed):
+            t0 = time.process_time()
+            evaluations = sum(optimize_clamps(c.problem(), 'ray').evaluations
+                              for c in cases[1:])
+            total = time.process_time() - t0
+        rows[method] = total / evaluations, spent[0] / spent[1]
+        print(f'  {method:<7} {evaluations} evaluations, {total / evaluations * 1e3:5.2f} | '
+              f'{spent[0] / spent[1] * 1e3:5.2f} ms   {statics.NEWTON_STATS.snapshot()}')
+    (ec, sc), (en, sn) = rows['conic'], rows['newton']
+    print(f'  ratio newton / conic: evaluation {en / ec:4.2f}, static solve {sn / sc:4.2f}')
 
 
 def clamp_pass_times() -> None:
@@ -86,8 +139,8 @@ def clamp_pass_times() -> None:
     last = int(schedule.pass_index.max())
     cases = [('Ch. 3 first pass', ch3, pass_load(ch3, cond3, 1)),
              (f'Ch. 7 last pass ({last})', ch7, pass_load(ch7, cond7, last, schedule))]
-    print('clamp planning, one pass, ray method [s]: conic statics | SLSQP statics | ratio '
-          '(target 0.2 s)')
+    print('clamp planning, one pass, ray method [s]: Newton statics | conic | SLSQP | ratio '
+          'Newton / conic (target 0.2 s)')
     original = statics.solve_static
     # Warm-up: the first pass in a process loads numba's cached kernels and Clarabel.
     warm = ClampProblem(ch3, cases[0][2], np.array([e.force_range[0] for e in ch3.clamps]),
@@ -104,11 +157,13 @@ def clamp_pass_times() -> None:
                 t0 = time.perf_counter()
                 plan = optimize_clamps(problem, 'ray')
                 took[method] = time.perf_counter() - t0, plan
-        (tc, pc), (ts, ps) = took['conic'], took['slsqp']
-        print(f'  {label:<22} {tc:6.3f} | {ts:6.3f} | {tc / ts:4.2f}   ({pc.evaluations} '
-              f'evaluations; |F| {pc.objective:.1f} N | {ps.objective:.1f} N)')
+        (tn, pn), (tc, pc), (ts, ps) = took['newton'], took['conic'], took['slsqp']
+        print(f'  {label:<22} {tn:6.3f} | {tc:6.3f} | {ts:6.3f} | {tn / tc:4.2f}   '
+              f'({pn.evaluations} | {pc.evaluations} evaluations; |F| {pn.objective:.1f} | '
+              f'{pc.objective:.1f} | {ps.objective:.1f} N)')
 
 
 if __name__ == '__main__':
     solve_times()
+    evaluation_cost()
     clamp_pass_times()

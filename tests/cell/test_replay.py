@@ -101,10 +101,10 @@ def test_dynamics_node_runs_with_mre5_on_a_replayed_bag(results, tmp_path):
     rigid = FixtureModel(cfg, clamp_forces=first.clamp_force)
     mre5 = FixtureModel(cfg, clamp_forces=first.clamp_force, workpiece_stiffness=k_w)
     # The node solved the statics of its own inputs (mass from the geometry node, clamps from
-    # the message); the conic solver certifies the energy to a 1e-7 gap, which leaves about
-    # 1e-6 in a small contact force, so 1e-5 here (the rigid part is checked apart below).
-    np.testing.assert_allclose(first.stiffness_z, mre5.local_stiffness[:, 2], rtol=1e-5)
-    np.testing.assert_allclose(first.natural_frequencies, mre5.natural_frequencies, rtol=1e-5)
+    # the message), Newton-polished to rounding like the library's (the rigid part is
+    # checked apart below).
+    np.testing.assert_allclose(first.stiffness_z, mre5.local_stiffness[:, 2], rtol=1e-9)
+    np.testing.assert_allclose(first.natural_frequencies, mre5.natural_frequencies, rtol=1e-9)
     assert np.all(np.asarray(first.natural_frequencies) < rigid.natural_frequencies)
     rigid_run = replay(bag, mre_level=4)
     miss = np.abs(rigid_run.rms_predicted / rigid_run.rms_measured - 1.0)

@@ -10,6 +10,28 @@ cone; :func:`_solve_conic`), with scipy's SLSQP in kN and mJ with analytic gradi
 the fallback and reference (``method='slsqp'``). Every solution is checked against the
 equilibrium residual and the constraints; a non-finite one is an error.
 
+Newton on the KKT conditions (the default, ``method='newton'``; :func:`_kkt_solve`): with
+an active set (contacts on their friction cone |Q_i| = mu P_i as equalities with a
+multiplier nu_i, lifted contacts P_i = Q_i = 0, P_i = P_y at the yield limit) the
+optimum solves stationarity grad Pi + [S]^T lambda + sum nu_i grad(|Q_i| - mu P_i) = 0
+on the free components, equilibrium [S] f + w = 0 and the active cones; lambda is the
+static rigid-body displacement. It is used (a) as a polish of the conic solution (its
+active set read off with the cones within 1e-4 of the surface: an interior point stops
+inside, about 1e-6 of the load here) and (b) as a warm start from ``x0`` (the active set
+of the previous solution), skipping Clarabel. An active-set change (a contact leaving or
+reaching its cone, a lifted one pressed) is seen at the converged point and Newton goes on
+on the corrected set, up to :data:`ACTIVE_SET_CHANGES` times. The result is accepted only
+when the KKT conditions are verified (:func:`_verify`: stationarity to 1e-10 of the
+energy gradient, equilibrium to 1e-11 of the load, nu_i >= 0, the inactive cones and
+bounds strictly satisfied, the dual cone at lifted contacts, the energy not above the
+conic one beyond its certified gap); since (3.19) is convex that proves the optimum.
+Otherwise the polish keeps Clarabel's answer (``method`` 'conic') and the warm start falls
+back to Clarabel + polish; :data:`NEWTON_STATS` counts each outcome. The last Newton steps
+start from the converged point rounded to 2^-26 of the load (the canonical finish), so the
+answer does not depend on the start: a warm start gives the cold solution bit for bit as
+a rule. ``StaticSolution.method`` says which path produced it: 'newton', 'conic+newton',
+'conic' or 'slsqp'.
+
 Force vector layout: contact i owns entries 3i, 3i+1, 3i+2 = (Q_xi, Q_yi, P_i) in its
 contact frame (x_i, y_i, z_i = inward normal), the forces the elements apply to the
 workpiece, the same order as the columns of [S].
@@ -84,7 +106,8 @@ class StaticSolution:
     friction_utilisation: np.ndarray  # (n,) |Q_i| / (mu P_i), <= 1
     yield_utilisation: np.ndarray     # (n,) P_i / (S_y pi a_i^2) (eq. 3.18), <= 1 if enforced
     variant: str = 'optimum'          # which reading of (3.19): STATIC_VARIANTS
-    method: str = 'slsqp'             # the solver that produced it: 'conic' or 'slsqp'
+    method: str = 'slsqp'             # what produced it: 'newton' (warm start), 'conic+newton'
+    #                                   (polished), 'conic' (polish rejected) or 'slsqp'
 
     @property
     def forces(self) -> np.ndarray:
@@ -148,8 +171,11 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     StaticModelError with the reason when no valid solution exists. ``yield_limit``
     False drops constraint (3.18); the solution still reports each contact's yield
     utilisation P / (S_y pi a^2). ``variant`` is one of :data:`STATIC_VARIANTS` (module
-    docstring): which tangential forces are fixed to zero. ``method`` ``'conic'``
-    (Clarabel; SLSQP when it fails) or ``'slsqp'`` (SLSQP only, warm-started from ``x0``).
+    docstring): which tangential forces are fixed to zero. ``method`` ``'newton'`` (the
+    default: Newton on the KKT conditions warm-started from ``x0``, else Clarabel polished
+    by Newton; Clarabel + polish when the warm start is not verified, SLSQP when Clarabel
+    fails), ``'conic'`` (Clarabel, no Newton; SLSQP when it fails) or ``'slsqp'`` (SLSQP
+    only, warm-started from ``x0``).
     """
     if variant not in STATIC_VARIANTS:
         raise ValueError(f'static variant must be one of {", ".join(STATIC_VARIANTS)}, '
