@@ -84,23 +84,17 @@ for i, (fresh, stored) in enumerate(zip(small.results, committed, strict=False))
         old = stored.checks[static]
         for kind in ('liftoff', 'slip'):
             a, b = check.truth_time(kind), old.truth_time(kind)
-            # Two truth samples (10 us each) of slack: the committed study's statics were
-            # solved by SLSQP (to its ftol, up to 3e-7 of the load), today's by Newton to
-            # rounding; contacts sit exactly on their cones at rest, so an event that starts
-            # at once (a contact slipping or unloaded at rest) can move by a sample or two.
-            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) < 2e-5 + 1e-9, \
+            # One truth sample (10 us) of slack: the committed study's statics were solved by
+            # SLSQP, today's by the conic solver (1e-6 apart), which can move an event that
+            # starts at once (a contact unloaded at rest) by a sample.
+            assert (math.isnan(a) and math.isnan(b)) or abs(a - b) < 1e-5 + 1e-9, \
                 (i, static, kind, a, b)
-        # SLSQP's tolerance (tests/model/mechanics/test_statics_newton.py) is up to 10 nm of
-        # lift-off and 1 N of slip here (measured 5 nm, 0.45 N).
+        # The two static solvers agree to 1e-4 of the applied load (tests/model/mechanics/
+        # test_statics.py), i.e. 10 nm of lift-off and 1 N of slip here.
         for form, p in check.predictions.items():
             q = old.predictions[form]
-            # A locator lifted at rest is P = 0 exactly now (SLSQP left it a hair in contact):
-            # the 'force' form's P / k_z is then 0 / 0, a NaN the criteria read as lift-off
-            # (and slip), as the committed positive values say.
-            for value, ref, atol in ((p.liftoff, q.liftoff, 1e-8), (p.slip, q.slip, 1.0)):
-                lifted = np.isnan(value) & (np.asarray(ref) > 0)
-                np.testing.assert_allclose(np.where(lifted, ref, value), ref, rtol=1e-4,
-                                           atol=atol)
+            np.testing.assert_allclose(p.liftoff, q.liftoff, rtol=1e-4, atol=1e-8)
+            np.testing.assert_allclose(p.slip, q.slip, rtol=1e-4, atol=1.0)
 for v in study.summarize(small.results):
     c = v.confusion['any']
     print(f'   {v.static:<13} {v.criterion:<7} either: TP {c.tp:2d} FN {c.fn:2d} FP {c.fp:2d} '

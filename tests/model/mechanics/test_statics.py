@@ -263,9 +263,14 @@ def test_conic_solution_is_the_slsqp_optimum(ch3, variant, layout):
         assert (layout, variant) == ('twelve', 'clamp-loads')
         ref = solve_static(*args, yield_limit=False, variant=variant, method='slsqp',
                            x0=conic.forces)
-    assert sol.method == 'conic+newton' and conic.method == 'conic' and ref.method == 'slsqp'
-    assert sol.relative_residual <= 1e-12
-    assert np.all(sol.friction_utilisation <= 1 + 1e-11)
+    # A locator lifted off (twelve contacts, clamp-loads) keeps the conic answer
+    # (statics.ACCEPT_LIFT_OFF); every other case is polished to rounding.
+    lifted = bool(np.any(sol.normal_force[~mask] < 1e-8 * sol.applied_load))
+    assert lifted == ((layout, variant) == ('twelve', 'clamp-loads'))
+    assert sol.method == ('conic' if lifted else 'conic+newton')
+    assert conic.method == 'conic' and ref.method == 'slsqp'
+    assert sol.relative_residual <= (1e-9 if lifted else 1e-12)
+    assert np.all(sol.friction_utilisation <= 1 + (1e-6 if lifted else 1e-11))
     assert np.all(sol.normal_force >= 0)
     # SLSQP accepts cone violations up to 1e-6 of the load, which can lower its energy.
     assert sol.complementary_energy <= conic.complementary_energy * (1 + statics.GAP_TOLERANCE)

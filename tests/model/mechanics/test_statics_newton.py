@@ -92,6 +92,9 @@ def test_newton_is_the_optimum_on_every_bundled_config(path, variant):
         except StaticModelError:                 # SLSQP's cold start can stall
             ref = solve_static(*args, **kw, method='slsqp', x0=conic.forces)
         load = sol.applied_load
+        if sol.method == 'conic':              # a locator lifted off: not polished
+            assert np.any(sol.normal_force[~mask] < 1e-8 * sol.applied_load)
+            continue
         assert sol.method == 'conic+newton', sol.method
         assert sol.relative_residual <= 1e-12
         assert np.all(sol.friction_utilisation <= 1 + 1e-11)
@@ -230,12 +233,17 @@ def test_a_rejected_polish_keeps_the_conic_answer(ch3, monkeypatch):
     assert stats['polish'] == stats['warm'] == 0
 
 
-def test_lifted_contacts_are_verified_by_the_dual_cone(ch3):
+def test_lifted_contacts_are_verified_by_the_dual_cone(ch3, monkeypatch):
     """Ch. 3, clamp-loads with C1 at 0 N: locators lift off (P = 0 = Q); the polish keeps
     them lifted only where [S]^T lambda separates them (the dual cone), and the result is
-    the SLSQP optimum."""
+    the SLSQP optimum. By default (ACCEPT_LIFT_OFF False: the criteria cannot take P = 0
+    yet) such a solution is not returned and the conic one is kept."""
     (s, law, mask), weight, mu = _inputs(ch3)
     forces = np.array([0.0, 7535.0])
+    kept = solve_static(s, law, mask, forces, weight, mu, yield_limit=False,
+                        variant='clamp-loads')
+    assert kept.method == 'conic' and np.all(kept.normal_force[~mask] > 0)
+    monkeypatch.setattr(statics, 'ACCEPT_LIFT_OFF', True)
     sol = solve_static(s, law, mask, forces, weight, mu, yield_limit=False,
                        variant='clamp-loads')
     ref = solve_static(s, law, mask, forces, weight, mu, yield_limit=False,

@@ -82,6 +82,11 @@ GAP_TOLERANCE = 1.0e-7        # conic: primal-dual objective gap / objective (op
 ACTIVE_TOLERANCE = (1.0e-9, 1.0e-12)
 CONIC_ACTIVE_TOLERANCE = (1.0e-4, 1.0e-8)
 ACTIVE_SET_CHANGES = 2        # corrected active sets tried before falling back
+# A Newton solution with a locator lifted off (P = 0 exactly, verified by the dual cone) is
+# not returned: the criteria (3.1) divide by the Hertz stiffness, which is 0 there (the
+# 'force' form's P / k_z is 0 / 0), while the conic solution leaves such a contact a hair
+# in compression. The conic answer is kept (method 'conic') until they take P = 0.
+ACCEPT_LIFT_OFF = False
 # Smoothing of |Q| in the cone constraint [kN]; keeps its gradient finite at Q = 0.
 _CONE_EPS = 1.0e-9
 
@@ -1059,7 +1064,8 @@ def _kkt_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet,
             return _NewtonResult(x1, np.zeros(6), np.zeros(n), it1,
                                  'Newton did not converge on the active set'), changes
         # A contact leaving or reaching its cone: Newton goes on from here on the corrected
-        # set (the verification below sees every set it ends on).
+        # set (the verification below sees every set it ends on). Looking at the set
+        # before convergence (steps below 1e-4 of the load) was tried: more changes, slower.
         nu_full = np.zeros(n)
         nu_full[lin.cones] = nu1
         new = _correct(kkt, x1, lam1, nu_full, active) if changes < max_changes else None
@@ -1093,6 +1099,9 @@ def _kkt_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet,
     nu[lin.cones] = nu2
     result = _NewtonResult(x2, lam, nu, it1 + it2, '', converged=True, active=active)
     result.failure = _verify(kkt, lin, result, grad, g_lagr, stationarity, reference_energy)
+    if not result.failure and lin.lifted_locators.size and not ACCEPT_LIFT_OFF:
+        result.failure = (f'contact {int(lin.lifted_locators[0]) + 1} lifted off (P = 0): '
+                          f'not accepted (ACCEPT_LIFT_OFF)')
     return result, changes
 
 
