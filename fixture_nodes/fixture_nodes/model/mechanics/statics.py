@@ -24,13 +24,15 @@ on the corrected set, up to :data:`ACTIVE_SET_CHANGES` times. The result is acce
 when the KKT conditions are verified (:func:`_verify`: stationarity to 1e-10 of the
 energy gradient, equilibrium to 1e-11 of the load, nu_i >= 0, the inactive cones and
 bounds strictly satisfied, the dual cone at lifted contacts, the energy not above the
-conic one beyond its certified gap); since (3.19) is convex that proves the optimum.
-Otherwise the polish keeps Clarabel's answer (``method`` 'conic') and the warm start falls
-back to Clarabel + polish; :data:`NEWTON_STATS` counts each outcome. The last Newton steps
-start from the converged point rounded to 2^-26 of the load (the canonical finish), so the
-answer does not depend on the start: a warm start gives the cold solution bit for bit as
-a rule. ``StaticSolution.method`` says which path produced it: 'newton', 'conic+newton',
-'conic' or 'slsqp'.
+conic one beyond its certified gap); since (3.19) is convex that proves the optimum. A
+solution with a locator lifted off (P = 0 exactly) is not returned for now
+(:data:`ACCEPT_LIFT_OFF`: the criteria divide by the Hertz stiffness, 0 there).
+Otherwise the polish keeps Clarabel's answer (``method`` 'conic') and the warm start
+falls back to Clarabel + polish; :data:`NEWTON_STATS` counts each outcome. The last
+Newton steps start from the converged point rounded to 2^-26 of the load (the canonical
+finish), so the answer does not depend on the start: a warm start gives the cold solution
+bit for bit as a rule. ``StaticSolution.method`` says which path produced it: 'newton',
+'conic+newton', 'conic' or 'slsqp'.
 
 Force vector layout: contact i owns entries 3i, 3i+1, 3i+2 = (Q_xi, Q_yi, P_i) in its
 contact frame (x_i, y_i, z_i = inward normal), the forces the elements apply to the
