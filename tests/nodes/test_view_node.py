@@ -75,19 +75,22 @@ def test_view_frames_pose_and_markers(ros_context):
                     assert_allclose(rgba, UNSTABLE_COLOUR)
                 else:
                     assert not np.allclose(rgba, UNSTABLE_COLOUR)
-        # Drawn: every window whose contact states differ from the window before (the
-        # alarm's onset and changes), and otherwise the first window of each marker_period.
+        # Drawn: at once every window in which a contact turns unstable that was not red in
+        # the last array drawn (the alarm's onset), and otherwise the first window of each
+        # marker_period.
         shown = {stamp_ns(a.markers[0].header.stamp) for a in markers}
-        ordered = sorted(windows.items())
-        changes = {t for (t, w), (_, before) in zip(ordered[1:], ordered, strict=False)
-                   if list(w.status) != list(before.status)}
-        assert changes and changes <= shown, sorted(changes - shown)
-        grid, drawn_cells = view.marker_period * 1e9, set()
-        for t, _ in ordered:
+        grid, red, cells, onsets = view.marker_period * 1e9, set(), set(), 0
+        for t, w in sorted(windows.items()):
+            unstable = {i for i, s in enumerate(w.status) if s != 0}
+            if not unstable <= red:
+                assert t in shown, f'the onset at {t} ns was not drawn'
+                onsets += 1
             if t in shown:
-                drawn_cells.add(t // grid)
-            else:       # left out only when its state is unchanged and its cell was drawn
-                assert t not in changes and t // grid in drawn_cells, t
+                cells.add(t // grid)
+                red = unstable
+            else:       # left out only when nothing turned red and its cell was drawn
+                assert t // grid in cells, t
+        assert onsets >= 1 and len(shown) < len(windows)
     finally:
         cell.stop()
         probe.node.destroy_node()

@@ -6,7 +6,7 @@ frame per locator and clamp, z along the inward normal; :mod:`fixture_nodes.mode
 with the first fixture state, ``/tf`` fixture -> workpiece (the predicted pose, magnified
 by ``magnification``) every ``pose_period`` of data time, and ``/cell/markers``
 (visualization_msgs/MarkerArray) every ``marker_period`` of data time and for every margins
-window whose contact states differ from the window before: every contact as a
+window in which a contact turns unstable (not red in the last array): every contact as a
 sphere coloured by its margin (green; amber within ``amber_reserve`` of the limit; red
 lift-off or macro-slip) with its name, the contact force as an arrow, the tool and the rest
 of its path, and the clamp setpoints beside the clamps (what they show:
@@ -84,7 +84,7 @@ class ViewNode(CellNode):
         self.setpoints: ClampSetpoints | None = None
         self._pose_index = -math.inf
         self._marker_index = -math.inf
-        self._last_status: tuple | None = None      # contact states of the last window
+        self._shown_unstable: frozenset = frozenset()   # red in the last array drawn
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
@@ -167,14 +167,14 @@ class ViewNode(CellNode):
             return
         end = inputs.stamp_ns(msg.header.stamp)
         index = math.floor(end / (self.marker_period * 1e9))
-        status = tuple(msg.status)
-        changed, self._last_status = status != self._last_status, status
-        # Drawn on the marker_period grid, and whenever a contact's state differs from the
-        # window before (the onset, every change and the end of an alarm are seen at their
-        # window; a lasting alarm is redrawn on the grid, not for each 10 ms window).
-        if index <= self._marker_index and not changed:
+        unstable = frozenset(i for i, s in enumerate(msg.status) if s != 0)
+        # Drawn on the marker_period grid, and at once when a contact is unstable that was
+        # not red in the last array drawn (every onset is seen at its window; an alarm
+        # that lasts or flickers is redrawn on the grid, not for each 10 ms window).
+        if index <= self._marker_index and unstable <= self._shown_unstable:
             return
         self._marker_index = max(index, self._marker_index)
+        self._shown_unstable = unstable
         self.waiting.append((end, msg))
         self._drain()
 
