@@ -3,6 +3,7 @@ published while the tool is still on the current one, cutting coefficients fitte
 forces measured on the pass cut and used for the next pass, and a pass planned on
 recorded forces."""
 
+import copy
 import dataclasses
 import threading
 import time
@@ -13,6 +14,7 @@ import pytest
 import rclpy
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.parameter import Parameter
+from rclpy.qos import HistoryPolicy, qos_profile_services_default
 
 from fixture_msgs.msg import ClampSetpoints, CuttingCoefficients, WrenchBatch
 from fixture_msgs.srv import RecommendClamps
@@ -42,7 +44,11 @@ def service(ros_context, light_config):
     node = ClampPlannerNode(context=ros_context, parameter_overrides=[
         Parameter('fixture_config', value=str(light_config)), DAMPING])
     client_node = rclpy.create_node('client', context=ros_context)
-    client = client_node.create_client(RecommendClamps, '/cell/clamps/recommend')
+    # A client with many calls in flight keeps all replies (docs/reliability.md): with the
+    # default depth of 10 the client's own history can drop replies it has not taken yet
+    # (45 of 50 arrived once, at load 8; not reproduced at load 3).
+    client = client_node.create_client(RecommendClamps, '/cell/clamps/recommend',
+                                       qos_profile=KEEP_ALL_SERVICE)
     executor = MultiThreadedExecutor(num_threads=2, context=ros_context)
     executor.add_node(node)
     executor.add_node(client_node)
@@ -54,6 +60,10 @@ def service(ros_context, light_config):
     thread.join(timeout=5)
     node.destroy_node()
     client_node.destroy_node()
+
+
+KEEP_ALL_SERVICE = copy.copy(qos_profile_services_default)
+KEEP_ALL_SERVICE.history = HistoryPolicy.KEEP_ALL
 
 
 def call(client, **fields):
