@@ -320,18 +320,6 @@ class TruthModel:
             names=list(self.names), events=events)
 
 
-def _normal_force(approach: np.ndarray, c: np.ndarray, k: np.ndarray,
-                  steps: int = 2) -> np.ndarray:
-    """P [N] with approach = c P^(2/3) + P / k, 0 where approach <= 0 (see
-    :meth:`TruthModel.normal_force`)."""
-    u = np.maximum(approach, 1e-30)
-    s = np.sqrt(u / c)
-    for _ in range(steps):
-        w = s / k
-        s = s - (s * s * (c + w) - u) / (s * (2.0 * c + 3.0 * w))
-    return np.where(approach > 0.0, s * s * s, 0.0)
-
-
 @numba.njit(cache=True, nogil=True)
 def _contact_wrench(q, pc, t, anchor, forces, travel, liftoff_time, slip_time, s, spring_idx,
                     clamp_idx, c_n, k_zf, u0, k_t, mu, threshold, newton_steps, wrench):
@@ -392,8 +380,8 @@ def _contact_wrench(q, pc, t, anchor, forces, travel, liftoff_time, slip_time, s
 
 @numba.njit(cache=True, nogil=True, inline='always')
 def _hertz_series_force(approach, c, k, steps):
-    """P [N] with approach = c P^(2/3) + P / k, 0 for approach <= 0 (:func:`_normal_force`
-    for one contact)."""
+    """P [N] with approach = c P^(2/3) + P / k, 0 for approach <= 0, for one contact (the
+    law of :meth:`TruthModel.normal_force`)."""
     if not approach > 0.0:
         return 0.0
     s = math.sqrt(approach / c)
@@ -401,6 +389,13 @@ def _hertz_series_force(approach, c, k, steps):
         w = s / k
         s = s - (s * s * (c + w) - approach) / (s * (2.0 * c + 3.0 * w))
     return s * s * s
+
+
+@numba.vectorize(['float64(float64, float64, float64, int64)'], cache=True)
+def _normal_force(approach, c, k, steps):
+    """:func:`_hertz_series_force` element-wise: P [N] for arrays of approach [m] and
+    coefficients (see :meth:`TruthModel.normal_force`)."""
+    return _hertz_series_force(approach, c, k, steps)
 
 
 @numba.njit(cache=True, nogil=True)
