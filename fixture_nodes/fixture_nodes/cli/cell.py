@@ -14,6 +14,16 @@ import sys
 from fixture_nodes.cli.command import Command
 
 
+def _interruptible(command: str, body, args: argparse.Namespace) -> int:
+    """``body(args)`` with Ctrl-C as one line and exit code 130 (no traceback)."""
+    try:
+        with _CtrlC():
+            return body(args)
+    except KeyboardInterrupt:
+        print(f'fixture-cell {command}: interrupted', file=sys.stderr)
+        return 130
+
+
 class _CtrlC:
     """Ctrl-C as KeyboardInterrupt, remembered: a library that swallows it (trimesh's
     optional imports catch BaseException) cannot make a replay go on; :meth:`check`
@@ -85,11 +95,7 @@ def demo(args: argparse.Namespace) -> int:
         print(f'fixture-cell demo: error: {exc}', file=sys.stderr)
         return 2
     try:
-        with _CtrlC():
-            return _demo(args)
-    except KeyboardInterrupt:
-        print('fixture-cell demo: interrupted', file=sys.stderr)
-        return 130
+        return _interruptible('demo', _demo, args)
     finally:
         lock.release()
 
@@ -184,12 +190,7 @@ def add_validate_arguments(parser: argparse.ArgumentParser) -> None:
 def validate(args: argparse.Namespace) -> int:
     """PASS or FAIL per bag; exit 1 if one failed, 2 if one could not be replayed, 130 on
     Ctrl-C."""
-    try:
-        with _CtrlC():
-            return _validate(args)
-    except KeyboardInterrupt:
-        print('fixture-cell validate: interrupted', file=sys.stderr)
-        return 130
+    return _interruptible('validate', _validate, args)
 
 
 def _validate(args: argparse.Namespace) -> int:
