@@ -21,14 +21,14 @@ TRUTH = Coefficients(*(PRESETS['al7075_t6_carbide'].as_array()
 
 
 def library_plan(config, condition, pass_index, schedule=None, record=None,
-                 liftoff_margin=0.0, slip_margin=0.0):
+                 liftoff_margin=0.0, slip_margin=0.0, first_plan=None):
     """The library's clamp plan (ray search) of a pass, over the clamps' force ranges."""
     lo = np.array([e.force_range[0] for e in config.clamps])
     hi = np.array([e.force_range[1] for e in config.clamps])
     load = pass_load(config, condition, pass_index, schedule if pass_index > 1 else None,
                      record=record)
     return optimize_clamps(ClampProblem(config, load, lo, hi, liftoff_margin, slip_margin,
-                                        damping_ratio=0.04), 'ray')
+                                        damping_ratio=0.04), 'ray', first_plan=first_plan)
 
 
 def write_wrench_bag(bag, config, condition, seconds=0.3):

@@ -166,6 +166,11 @@ def _wait(predicate, timeout=180.0, what=''):
     assert wait(predicate, timeout, period=0.02), f'timed out waiting for {what}'
 
 
+def final(setpoints, pass_index):
+    """The final (not provisional) setpoints of a pass, in order."""
+    return [s for s in setpoints if s.pass_index == pass_index and not s.provisional]
+
+
 def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
     config = load_config(light_config)
     condition = MillingCondition.from_operation(config.operation)
@@ -201,13 +206,23 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
         for f in np.linspace(0.0, 1.0, 6):
             position(path.points[0] + f * (path.points[1] - path.points[0]))
             on_pass.append(1)
-        _wait(lambda: any(s.pass_index == 2 for s in setpoints), what='pass 2 setpoints')
+        _wait(lambda: final(setpoints, 2), what='pass 2 setpoints')
         assert set(on_pass) == {1}          # no position of pass 2 was ever sent
         schedule = geo.build_schedule(config, path, increment=1.0)
-        early = [s for s in setpoints if s.pass_index == 2][-1]
-        preset_plan = library_plan(config, condition, 2, schedule, **MARGINS)
+        early = final(setpoints, 2)[-1]
+        firsts = []
+        preset_plan = library_plan(config, condition, 2, schedule, **MARGINS,
+                                   first_plan=firsts.append)
         np.testing.assert_allclose(early.force, preset_plan.forces, rtol=1e-9)
         assert early.feasible
+        # The boundary search's plan went out first, same pass and stamp, and stable; the
+        # final plan is never of a larger norm.
+        first = [s for s in setpoints if s.pass_index == 2 and s.provisional]
+        assert len(first) == 1 and setpoints.index(first[0]) < setpoints.index(early)
+        assert first[0].header.stamp == early.header.stamp and first[0].feasible
+        np.testing.assert_allclose(first[0].force, firsts[0].forces, rtol=1e-9)
+        assert np.linalg.norm(early.force) <= np.linalg.norm(first[0].force) * (1 + 1e-12)
+        assert 'first_plan_s' in node.diagnostics.values
 
         # The cut of pass 1 with forces from other coefficients than the preset, stamped
         # by a clock unrelated to the tooth phase.
@@ -236,9 +251,9 @@ def test_setpoints_ahead_and_fitted_coefficients(ros_context, light_config):
         fitted = np.array([fit.ktc, fit.krc, fit.kac, fit.kte, fit.kre, fit.kae])
         np.testing.assert_allclose(fitted[:3], TRUTH.as_array()[:3], rtol=0.03)
         assert fit.relative_residual < 0.1 and fit.samples > 1000
-        _wait(lambda: len([s for s in setpoints if s.pass_index == 2]) >= 2,
+        _wait(lambda: len(final(setpoints, 2)) >= 2,
               what='pass 2 re-planned with the fitted coefficients')
-        late = [s for s in setpoints if s.pass_index == 2][-1]
+        late = final(setpoints, 2)[-1]
         fitted_condition = dataclasses.replace(condition, coefficients=Coefficients(*fitted))
         fitted_plan = library_plan(config, fitted_condition, 2, schedule, **MARGINS)
         np.testing.assert_allclose(late.force, fitted_plan.forces, rtol=1e-9)

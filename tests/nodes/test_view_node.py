@@ -94,3 +94,33 @@ def test_view_frames_pose_and_markers(ros_context):
     finally:
         cell.stop()
         probe.node.destroy_node()
+
+
+def test_a_provisional_plan_never_replaces_the_final_one(ros_context):
+    from rclpy.parameter import Parameter
+
+    from fixture_msgs.msg import ClampSetpoints
+    from fixture_nodes.nodes.view_node import ViewNode
+    from fixture_nodes.ros import seconds_to_stamp
+
+    view = ViewNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3))])
+    try:
+        def plan(pass_index, provisional, t=5.0):
+            sp = ClampSetpoints(pass_index=pass_index, provisional=provisional,
+                                clamp_name=['C1'], force=[1000.0 + provisional])
+            sp.header.stamp = seconds_to_stamp(t)
+            return sp
+
+        final, first = plan(2, False), plan(2, True)
+        view.on_setpoints(first)
+        assert view.setpoints is first
+        view.on_setpoints(final)
+        assert view.setpoints is final
+        view.on_setpoints(plan(2, True))           # late: the same pass and stamp
+        assert view.setpoints is final
+        later = plan(3, True, 6.0)                 # the next pass's first plan
+        view.on_setpoints(later)
+        assert view.setpoints is later
+    finally:
+        view.destroy_node()

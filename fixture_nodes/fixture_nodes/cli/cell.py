@@ -132,6 +132,8 @@ def _demo_outputs(args: argparse.Namespace, bag: pathlib.Path, out: pathlib.Path
     from fixture_nodes.plotting import replay_plots, view_3d
     from fixture_nodes.resources import layout
     for when, sp in read_setpoints(out / 'outputs', result.first_stamp * 1e-9):
+        if sp.provisional:
+            continue            # the first plan of a pass; its final plan follows
         forces = ', '.join(f'{n} {f:.0f} N' for n, f in zip(sp.clamp_name, sp.force,
                                                                strict=True))
         print(f'  clamp planner at t = {when:.4f} s: setpoints for pass {sp.pass_index}: '

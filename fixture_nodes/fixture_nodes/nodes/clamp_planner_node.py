@@ -15,7 +15,11 @@ safeguard) or pso. Subscribes the latched
 ``/cell/dynamometer/wrench_batch`` (the measured cutting force).
 
 Dynamic clamping: when the tool enters pass k the node plans pass k + 1 in its worker
-thread and publishes ``/cell/clamps/setpoints`` while the tool is still on pass k. When
+thread and publishes ``/cell/clamps/setpoints`` while the tool is still on pass k: first
+the boundary search's plan (``provisional: true``; stable, a local optimum, about a sixth
+of the search), then the safeguarded plan of the same pass and stamp (``provisional:
+false``), which supersedes it and is never of a larger norm. The service answers with the
+safeguarded plans only. When
 the tool leaves the cutting move of pass k, the cutting coefficients are fitted by least
 squares to the forces measured on the last ``fit_passes`` passes
 (:func:`fixture_nodes.model.machining.coefficient_fit.fit_measured_forces`, tooth phase
@@ -31,11 +35,13 @@ Which pass is cut and the steady-cut segments of the fit are
 
 from __future__ import annotations
 
+from collections.abc import Callable
 import copy
 import dataclasses
 import math
 import queue
 import threading
+import time
 
 from geometry_msgs.msg import PointStamped
 import numpy as np
@@ -54,6 +60,7 @@ from fixture_msgs.msg import ToolPath as ToolPathMsg
 from fixture_msgs.srv import RecommendClamps
 from fixture_nodes.bag.io import read_recorded_force
 from fixture_nodes.model.clamping import (
+    ClampPlan,
     ClampProblem,
     ForceSegmentCollector,
     optimize_clamps,
@@ -262,13 +269,26 @@ class ClampPlannerNode(CellNode):
                 self._planned.get(pass_index) == self._version:
             return
         self._planned[pass_index] = self._version
+        start = time.monotonic()
+        first: list[float] = []
+
+        def provisional(sp: ClampSetpoints) -> None:
+            self.setpoints_pub.publish(sp)
+            self.published_setpoints += 1
+            first.append(time.monotonic() - start)
+
         try:
-            sp = self.plan(pass_index, None, None, stamp)
+            sp = self.plan(pass_index, None, None, stamp, provisional=provisional)
         except ValueError as exc:
             self.diagnostics.set(WARN, f'pass {pass_index} not planned: {exc}')
             return
         self.setpoints_pub.publish(sp)
         self.published_setpoints += 1
+        # Wall time of the search, for the operator: how far ahead of the pass it can plan.
+        self.diagnostics.values.update(
+            planned_pass=str(pass_index),
+            first_plan_s=f'{first[0]:.3f}' if first else 'none (not stable)',
+            plan_s=f'{time.monotonic() - start:.3f}')
 
     def _fit(self, pass_index: int) -> bool:
         """Fit the coefficients to the passes cut up to ``pass_index``; True if accepted."""
@@ -319,9 +339,12 @@ class ClampPlannerNode(CellNode):
         msg.header.frame_id = FIXTURE_FRAME
         self.coefficients_pub.publish(msg)
 
-    def plan(self, pass_index: int, lower, upper, stamp: int | None = None) -> ClampSetpoints:
+    def plan(self, pass_index: int, lower, upper, stamp: int | None = None,
+             provisional: Callable[[ClampSetpoints], None] | None = None) -> ClampSetpoints:
         """ClampSetpoints of one pass (ValueError names an impossible request), stamped
-        ``stamp`` [ns] (default: the latest data time the node has seen)."""
+        ``stamp`` [ns] (default: the latest data time the node has seen). ``provisional``
+        (method ray) gets the boundary search's plan first when it is stable
+        (``provisional: true``)."""
         clamps = self.config.clamps
         lower = np.array([e.force_range[0] for e in clamps]) if lower is None else lower
         upper = np.array([e.force_range[1] for e in clamps]) if upper is None else upper
@@ -332,14 +355,27 @@ class ClampPlannerNode(CellNode):
         problem = ClampProblem(self.config, load, lower, upper, self._p('liftoff_margin'),
                                self._p('slip_margin'), self._p('mu_factor'),
                                damping_ratio=None if damping < 0 else damping)
+        stamp = self.data_time if stamp is None else stamp
+
+        def message(plan: ClampPlan, first: bool) -> ClampSetpoints:
+            e = plan.evaluation
+            sp = ClampSetpoints(pass_index=pass_index, clamp_name=[c.name for c in clamps],
+                                force=plan.forces.tolist(), liftoff_margin=float(e.liftoff),
+                                slip_margin=float(e.slip), feasible=bool(plan.feasible),
+                                provisional=first)
+            sp.header.stamp = ns_to_stamp(stamp)
+            sp.header.frame_id = FIXTURE_FRAME
+            return sp
+
+        def first_plan(plan: ClampPlan) -> None:
+            if plan.feasible and provisional is not None:
+                provisional(message(plan, True))
+
         plan = optimize_clamps(problem, self._p('method'),
-                               safeguard_points=self._p('safeguard_points'))
+                               safeguard_points=self._p('safeguard_points'),
+                               first_plan=first_plan)
         e = plan.evaluation
-        sp = ClampSetpoints(pass_index=pass_index, clamp_name=[c.name for c in clamps],
-                            force=plan.forces.tolist(), liftoff_margin=float(e.liftoff),
-                            slip_margin=float(e.slip), feasible=bool(plan.feasible))
-        sp.header.stamp = ns_to_stamp(self.data_time if stamp is None else stamp)
-        sp.header.frame_id = FIXTURE_FRAME
+        sp = message(plan, False)
         if not plan.feasible:
             raise ValueError(f'no stable forces for pass {pass_index} within the bounds '
                              f'({e.kind} at {e.limiting}; best {np.round(plan.forces, 1)} N)')

@@ -202,7 +202,12 @@ class ViewNode(CellNode):
 
     def on_setpoints(self, msg: ClampSetpoints) -> None:
         """The planner's setpoints apply from their stamp: the marker array of the window
-        at that data time is drawn again with them (the planner answers after the fact)."""
+        at that data time is drawn again with them (the planner answers after the fact). A
+        provisional plan never replaces the final plan of the same pass and stamp."""
+        held = self.setpoints
+        if msg.provisional and held is not None and not held.provisional and \
+                held.pass_index == msg.pass_index and held.header.stamp == msg.header.stamp:
+            return
         self.setpoints = msg
         stamp = inputs.stamp_ns(msg.header.stamp)
         again = next((d for d in self.drawn if d[0] >= stamp), None)
@@ -268,14 +273,16 @@ class ViewNode(CellNode):
             self.progress.update(tool)
             remaining = self.progress.remaining(tool)
         setpoints = pass_index = None
+        provisional = False
         if self.setpoints is not None and inputs.stamp_ns(self.setpoints.header.stamp) <= end:
             setpoints = dict(zip(self.setpoints.clamp_name, self.setpoints.force, strict=False))
             pass_index = int(self.setpoints.pass_index)
+            provisional = bool(self.setpoints.provisional)
         self.markers_pub.publish(scene_markers(
             views, ns_to_stamp(end), contact_radius=self.contact_radius,
             force_scale=self.force_scale, tool_position=tool,
             tool_diameter=self.tool_diameter, remaining_path=remaining,
-            setpoints=setpoints, setpoint_pass=pass_index))
+            setpoints=setpoints, setpoint_pass=pass_index, provisional=provisional))
         self.published['markers'] += 1
         unstable = [v.name for v in views if v.state == 'unstable']
         self.diagnostics.values.update(markers=str(self.published['markers']),

@@ -64,10 +64,11 @@ def scene_markers(contacts: list[ContactView], stamp: Time, *, contact_radius: f
                   force_scale: float, tool_position=None, tool_diameter: float = 0.01,
                   tool_length: float = 0.03, remaining_path=None,
                   setpoints: dict[str, float] | None = None,
-                  setpoint_pass: int | None = None) -> MarkerArray:
+                  setpoint_pass: int | None = None, provisional: bool = False) -> MarkerArray:
     """Every contact as a sphere coloured by its state with a label, its force as an arrow
     (``force_scale`` [m/N]), the tool as a cylinder above its tip, the rest of the path as
-    a line and the clamp setpoints [N] beside the clamps."""
+    a line and the clamp setpoints [N] beside the clamps (``provisional``: the planner's
+    first plan, its final plan follows)."""
     out = MarkerArray()
     text_size = 1.2 * contact_radius
     for i, c in enumerate(contacts):
@@ -108,7 +109,9 @@ def scene_markers(contacts: list[ContactView], stamp: Time, *, contact_radius: f
             text.pose.position = _point(by_name[name].position
                                         + np.array([0.0, 0.0, -2.5 * contact_radius]))
             text.scale.z = text_size
-            where = f' (pass {setpoint_pass})' if setpoint_pass is not None else ''
+            tags = ([f'pass {setpoint_pass}'] if setpoint_pass is not None else []) + (
+                ['first plan'] if provisional else [])
+            where = f' ({", ".join(tags)})' if tags else ''
             text.text = f'{name} setpoint{where}: {force:.0f} N'
             out.markers.append(text)
     return out
