@@ -7,9 +7,12 @@ Run: ``make bench``. Prints only.
    fixture_nodes.cell.replay) through the player, dynamics and stability nodes and the
    recorder (the target's chain), then through the whole monitoring suite (+ geometry and
    accelerometer monitor), as a multiple of real time.
-2. Live (rate 1.0) through the whole monitoring suite with player and recorder: CPU time
-   from /proc over the replay's wall time, with rclpy's EventsExecutor (measured) and the
-   SingleThreadedExecutor (baseline, the cell's default executor), and a third, profiled
+2. Live (rate 1.0) through the whole monitoring suite: CPU time from /proc over the
+   playback, with rclpy's EventsExecutor (measured) and the SingleThreadedExecutor
+   (baseline, the cell's default executor); first as deployed (the suite in its own
+   process, ``fixture-cell run``; the recorder and the player, the stand-in for the sensor
+   drivers, in others: the target's number is the suite's process), then all in one process
+   with the player and recorder (fixture_nodes.cell.replay), and a third, profiled
    run: callbacks per second and CPU per callback of every subscription and timer, CPU per
    thread (/proc/self/task), and the floor: CPU per message of rclpy alone (empty
    callbacks, the same message rate, both executors).
@@ -46,6 +49,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
 RATE = 12_000.0
 BATCH = 120
+WRENCH_TOPIC = '/cell/dynamometer/wrench_batch'
+ACCEL_TOPIC = '/cell/accelerometer/accel_batch'
 
 
 def batches(config, seconds: float, t0: float = 100.0):
@@ -174,6 +179,110 @@ def live_cpu(bag: pathlib.Path, executor: str) -> float:
           f'{cpu:.2f} s CPU over {wall:.2f} s of playback = {100 * cpu / wall:.0f} % of one '
           f"core ({cpu_seconds() - mark.cpu:.2f} s with the replay's work after it)")
     return 100 * cpu / wall
+
+
+def pid_cpu(pid: int) -> float:
+    """CPU time [s] of process ``pid`` (/proc/<pid>/stat utime + stime)."""
+    fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+class PidMarks(PlayStart):
+    """:class:`PlayStart` that also notes the CPU time [s] of other processes at the first
+    and at each later line of the player's progress."""
+
+    def __init__(self, pids: dict[str, int]):
+        super().__init__(until_end=True)
+        self.pids, self.first, self.last = pids, {}, {}
+
+    def write(self, text: str) -> None:
+        first = self.cpu is None
+        super().write(text)
+        marks = {name: pid_cpu(pid) for name, pid in self.pids.items()}
+        if first:
+            self.first = marks
+        else:
+            self.last = marks
+
+
+def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str, float]:
+    """The deployed layout, live (rate 1.0): the monitoring suite in its own process
+    (``fixture-cell run``, one executor, the default parameters, live: no exact mode), a
+    recorder of every output in another (``fixture-cell record``, as ``ros2 bag record``
+    would be) and the player in this one (the stand-in for the dynamometer and
+    accelerometer drivers), on a private graph. Returns the share of one core [%] of each
+    process over the playback (from /proc, first message to last). A run whose recorder
+    got fewer margins windows than the bag has batches is an error, not a measurement."""
+    import signal
+    import subprocess
+    import sys
+
+    from rosbags.rosbag2 import Reader
+
+    from fixture_nodes.bag.player import BagPlayer
+    from fixture_nodes.cell.replay import OUTPUTS
+    from fixture_nodes.ros.graph import private_domain
+    cli = [sys.executable, '-m', 'fixture_nodes.cli']
+    with private_domain() as domain, tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, ROS_DOMAIN_ID=str(domain),
+                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+        log = open(pathlib.Path(tmp) / 'suite.log', 'w+')     # noqa: SIM115 - closed below
+        suite = subprocess.Popen([*cli, 'run', str(CH3), '--nodes', ','.join(MONITORING),
+                                  '--executor', executor], env=env, stdout=log, stderr=log)
+        out = pathlib.Path(tmp) / 'out'
+        recorder = subprocess.Popen([*cli, 'record', '--topics', *OUTPUTS, '-o', str(out),
+                                     '--quiet'], env=env, stdout=log, stderr=log)
+        context = Context()
+        rclpy.init(context=context, domain_id=domain)
+        node = LeanNode('live_probe', context=context, start_parameter_services=False)
+        marks = PidMarks({'suite': suite.pid, 'recorder': recorder.pid})
+        try:
+            # The suite is up when it takes the streams; the recorder when it takes the
+            # outputs that only it subscribes.
+            deadline = time.monotonic() + 60.0
+            while not (node.count_subscribers(WRENCH_TOPIC) >= 1
+                       and node.count_subscribers(ACCEL_TOPIC) >= 1
+                       and node.count_subscribers('/cell/markers') >= 1
+                       and node.count_subscribers('/cell/accelerometer/comparison') >= 1):
+                if time.monotonic() > deadline or suite.poll() is not None:
+                    log.seek(0)
+                    raise RuntimeError(f'the suite and the recorder did not start: '
+                                       f'{log.read()[-800:]}')
+                time.sleep(0.05)
+            player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0,
+                               clock=False, progress=marks, context=context)
+            try:
+                player.play()
+            finally:
+                player.close()
+            time.sleep(0.5)                 # the last windows reach the recorder
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown(context=context)
+            for proc in (recorder, suite):
+                proc.send_signal(signal.SIGINT)
+            for proc in (recorder, suite):
+                try:
+                    proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+            log.close()
+        with Reader(out) as reader:
+            windows = sum(c.msgcount for c in reader.connections
+                          if c.topic == '/cell/contacts/margins')
+    batches = int(seconds * RATE) // BATCH
+    if windows < batches:
+        raise RuntimeError(f'live run: {windows} margins windows recorded for {batches} '
+                           'batches')
+    wall = marks.end - marks.start
+    share = {name: 100 * (marks.last[name] - marks.first[name]) / wall
+             for name in marks.pids}
+    share['player'] = 100 * (marks.end_cpu - marks.cpu) / wall
+    print(f'  live (rate 1.0), the deployed layout, {executor} executor: over {wall:.2f} s of '
+          f'playback the suite process {share["suite"]:.0f} % of one core, the recorder '
+          f'{share["recorder"]:.0f} %, the player {share["player"]:.0f} % ({windows} margins '
+          'windows recorded)')
+    return share
 
 
 def thread_cpu() -> dict[int, tuple[str, float]]:
@@ -355,6 +464,8 @@ def main() -> None:
         snew = [throughput(bag, MONITORING, DEFAULT_COALESCE, 'single') for _ in range(2)]
         sboth = throughput(bag, MONITORING, DEFAULT_COALESCE, 'events')
         print('live, at real time:')
+        deployed_base = live_processes(bag, 'single', 5.0)
+        deployed_new = live_processes(bag, 'events', 5.0)
         cpu_base = live_cpu(bag, 'single')
         cpu_new = live_cpu(bag, 'events')
         rate = live_profile(bag, 'events')
@@ -375,8 +486,12 @@ def main() -> None:
     print('live: measured = events executor, baseline = single executor (no coalescing at '
           'a real-time rate)')
     row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
-    row('live whole monitoring suite CPU (with player and recorder)', '<= 20 % of one core',
-        cpu_new, cpu_base, '%', higher=False)
+    row('live whole monitoring suite CPU (its own process)', '<= 20 % of one core',
+        deployed_new['suite'], deployed_base['suite'], '%', higher=False)
+    print(f'  (with the recorder and the player, each in its own process: '
+          f'{sum(deployed_new.values()):.0f} % against {sum(deployed_base.values()):.0f} %; '
+          f'all in one process with the player and recorder: {cpu_new:.0f} % against '
+          f'{cpu_base:.0f} %)')
     print(f"  (rclpy alone at the suite's {rate} callbacks/s: {rate * floor_new / 10:.0f} % "
           f'with the EventsExecutor, {rate * floor_base / 10:.0f} % with the '
           f"SingleThreadedExecutor; the rest is the nodes' own work)")
