@@ -115,8 +115,8 @@
     # [s] of data time between two poses on /tf (the last sample of the motion batch that
     # passes each point of this grid)
     pose_period: 0.01
-    # [s] of data time between two marker arrays (the margins window that passes each point
-    # of this grid)
+    # [s] of data time between two marker arrays (drawn with the margins window that passes
+    # each point of this grid, holding the worst of the windows since the last array)
     marker_period: 0.05
     # [1] a stable contact with less than this fraction of its static reserve left (lift-
     # off or slip) is amber; 0: never

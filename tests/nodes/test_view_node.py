@@ -42,7 +42,8 @@ def test_view_frames_pose_and_markers(ros_context):
             probe.wrench.publish(msg)
         assert wait(lambda: len(probe.margins) == 12 and len(probe.motion) == 12)
         # Every /tf received too: the counter leaves out the pose at rest sent with /tf_static.
-        assert wait(lambda: not view.waiting and len(markers) == view.published['markers']
+        assert wait(lambda: not view.waiting and not view.held
+                    and len(markers) == view.published['markers']
                     and len(markers) >= 3 and len(tf) > view.published['tf'])
         # /tf_static: the sensors and one frame per contact, stamped with data time.
         (static,) = tf_static
@@ -62,35 +63,36 @@ def test_view_frames_pose_and_markers(ros_context):
             expect = workpiece_pose(q[-1], cg, 1000.0)
             assert_allclose([pose.translation.x, pose.translation.y, pose.translation.z],
                             expect.translation, atol=1e-12)
-        # Markers at the stamps of margins windows; red exactly where a window is unstable.
+        # Markers at the stamps of margins windows, peak-hold: an array is drawn with the
+        # first window of each marker_period (and the last window once the inputs stop),
+        # and a contact is red exactly where it was unstable in some window since the last
+        # array; every window is in one array.
         windows = {stamp_ns(m.header.stamp): m for m in probe.margins}
         assert any(not m.stable for m in windows.values())
         assert any(m.stable for m in windows.values())
-        for array in markers:
-            spheres = [m for m in array.markers if m.ns == 'contacts']
-            window = windows[stamp_ns(spheres[0].header.stamp)]
-            for sphere, status in zip(spheres, window.status, strict=True):
+        arrays = {stamp_ns(a.markers[0].header.stamp): a for a in markers}
+        assert len(arrays) == len(markers)              # no window drawn twice
+        grid, cells, held, onsets = view.marker_period * 1e9, set(), [], 0
+        ordered = sorted(windows.items())
+        for k, (t, w) in enumerate(ordered):
+            held.append(w)
+            first_of_cell = t // grid not in cells
+            cells.add(t // grid)
+            if not first_of_cell and k < len(ordered) - 1:
+                assert t not in arrays, f'window {t} drawn inside its cell'
+                continue
+            assert t in arrays, f'window {t} (first of its cell or the last) not drawn'
+            spheres = [m for m in arrays[t].markers if m.ns == 'contacts']
+            worst = np.max([list(h.status) for h in held], axis=0)
+            onsets += int(any(s != 0 for h in held[:-1] for s in h.status))
+            for sphere, status in zip(spheres, worst, strict=True):
                 rgba = (sphere.color.r, sphere.color.g, sphere.color.b, sphere.color.a)
                 if status != 0:
                     assert_allclose(rgba, UNSTABLE_COLOUR)
                 else:
                     assert not np.allclose(rgba, UNSTABLE_COLOUR)
-        # Drawn: at once every window in which a contact turns unstable that was not red in
-        # the last array drawn (the alarm's onset), and otherwise the first window of each
-        # marker_period.
-        shown = {stamp_ns(a.markers[0].header.stamp) for a in markers}
-        grid, red, cells, onsets = view.marker_period * 1e9, set(), set(), 0
-        for t, w in sorted(windows.items()):
-            unstable = {i for i, s in enumerate(w.status) if s != 0}
-            if not unstable <= red:
-                assert t in shown, f'the onset at {t} ns was not drawn'
-                onsets += 1
-            if t in shown:
-                cells.add(t // grid)
-                red = unstable
-            else:       # left out only when nothing turned red and its cell was drawn
-                assert t // grid in cells, t
-        assert onsets >= 1 and len(shown) < len(windows)
+            held = []
+        assert onsets >= 1 and len(arrays) < len(windows)   # windows were held, unstable
     finally:
         cell.stop()
         probe.node.destroy_node()

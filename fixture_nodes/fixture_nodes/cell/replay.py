@@ -344,7 +344,7 @@ def _settle(cell: Cell, recorder: Recorder, timeout: float = 60.0) -> None:
     while time.monotonic() < deadline:
         pending = False
         if view is not None and getattr(view, 'config', None) is not None:
-            pending |= bool(view.waiting) or \
+            pending |= bool(view.waiting) or view.held or \
                 recorder.counts.get('/cell/markers', 0) < view.published['markers']
         if planner is not None and getattr(planner, 'config', None) is not None:
             pending |= planner.planning or not planner._tasks.empty() or recorder.counts.get(

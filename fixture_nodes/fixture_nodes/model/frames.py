@@ -41,10 +41,14 @@ class Transform:
     child: str
     translation: np.ndarray     # (3,) [m]
     rotation: np.ndarray        # (3, 3)
+    # (x, y, z, w) of ``rotation`` when it is known already (the pose's Rotation).
+    known_quaternion: np.ndarray | None = dataclasses.field(default=None, repr=False)
 
     @property
     def quaternion(self) -> np.ndarray:
         """(x, y, z, w), as geometry_msgs/Quaternion."""
+        if self.known_quaternion is not None:
+            return self.known_quaternion
         return Rotation.from_matrix(self.rotation).as_quat()
 
 
@@ -68,5 +72,6 @@ def workpiece_pose(motion: np.ndarray, center_of_mass: np.ndarray,
     rotation R(m r) about the CG and translation m d, with m the ``magnification``."""
     q = np.asarray(motion, dtype=float) * magnification
     cg = np.asarray(center_of_mass, dtype=float)
-    rotation = Rotation.from_rotvec(q[3:6]).as_matrix()
-    return Transform(FIXTURE, WORKPIECE, cg + q[:3] - rotation @ cg, rotation)
+    r = Rotation.from_rotvec(q[3:6])
+    rotation = r.as_matrix()
+    return Transform(FIXTURE, WORKPIECE, cg + q[:3] - rotation @ cg, rotation, r.as_quat())

@@ -5,8 +5,10 @@ Publishes ``/tf_static`` (fixture -> dynamometer, accelerometer and one ``contac
 frame per locator and clamp, z along the inward normal; :mod:`fixture_nodes.model.frames`)
 with the first fixture state, ``/tf`` fixture -> workpiece (the predicted pose, magnified
 by ``magnification``) every ``pose_period`` of data time, and ``/cell/markers``
-(visualization_msgs/MarkerArray) every ``marker_period`` of data time and for every margins
-window in which a contact turns unstable (not red in the last array): every contact as a
+(visualization_msgs/MarkerArray) every ``marker_period`` of data time, peak-hold: each
+array shows the worst margins of every window since the last array (a contact that lifted
+off or slipped in any of them is red; no onset is missed, and a flickering alarm costs no
+more arrays than a steady cut): every contact as a
 sphere coloured by its margin (green; amber within ``amber_reserve`` of the limit; red
 lift-off or macro-slip) with its name, the contact force as an arrow, the tool and the rest
 of its path, and the clamp setpoints beside the clamps (what they show:
@@ -14,15 +16,17 @@ of its path, and the clamp setpoints beside the clamps (what they show:
 ``/cell/workpiece/mesh``, in the ``workpiece`` frame.
 
 Every output is stamped with the data time it shows: a marker array with the end of the
-margins window it draws, with the fixture state, motion sample and tool position in force
-then; a margins window waits for its motion sample (at most ``input_patience`` of wall time
+last margins window it holds, with the fixture state, motion sample and tool position in
+force then; a margins window waits for its motion sample (at most ``input_patience`` of wall time
 after the inputs stop).
 """
 
 from __future__ import annotations
 
+import array
 import bisect
 import collections
+import copy
 import math
 import time
 
@@ -39,6 +43,7 @@ from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
 from fixture_nodes.ros import (
     CellNode,
+    float_array,
     LATCHED,
     LOSSLESS,
     ns_to_stamp,
@@ -84,7 +89,9 @@ class ViewNode(CellNode):
         self.setpoints: ClampSetpoints | None = None
         self._pose_index = -math.inf
         self._marker_index = -math.inf
-        self._shown_unstable: frozenset = frozenset()   # red in the last array drawn
+        # The worst of the margins windows since the last array: (last window, liftoff,
+        # slip, status), elementwise maxima [m], [N], state.
+        self._held: tuple[ContactMargins, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
@@ -166,17 +173,37 @@ class ViewNode(CellNode):
             self.diagnostics.set(WARN, 'margins for other contacts than the config: ignored')
             return
         end = inputs.stamp_ns(msg.header.stamp)
+        lift, slip = np.asarray(msg.liftoff), np.asarray(msg.slip)
+        status = np.asarray(msg.status)
+        if self._held is not None:
+            _, held_lift, held_slip, held_status = self._held
+            lift, slip = np.maximum(lift, held_lift), np.maximum(slip, held_slip)
+            status = np.maximum(status, held_status)
+        self._held = (msg, lift, slip, status)
+        # Drawn with the first window of each marker_period of data time, holding the worst
+        # of every window since the last array.
         index = math.floor(end / (self.marker_period * 1e9))
-        unstable = frozenset(i for i, s in enumerate(msg.status) if s != 0)
-        # Drawn on the marker_period grid, and at once when a contact is unstable that was
-        # not red in the last array drawn (every onset is seen at its window; an alarm
-        # that lasts or flickers is redrawn on the grid, not for each 10 ms window).
-        if index <= self._marker_index and unstable <= self._shown_unstable:
+        if index > self._marker_index:
+            self._marker_index = index
+            self._release()
+            self._drain()
+
+    @property
+    def held(self) -> bool:
+        """Margins windows are held for the next array."""
+        return self._held is not None
+
+    def _release(self) -> None:
+        """The held windows as one to draw: the last window's stamps with the maxima."""
+        if self._held is None:
             return
-        self._marker_index = max(index, self._marker_index)
-        self._shown_unstable = unstable
-        self.waiting.append((end, msg))
-        self._drain()
+        msg, lift, slip, status = self._held
+        self._held = None
+        shown = copy.copy(msg)
+        shown.liftoff, shown.slip = float_array(lift), float_array(slip)
+        shown.status = array.array('B', status.astype(np.uint8).tobytes())
+        shown.stable = not bool(np.any(status != 0))
+        self.waiting.append((inputs.stamp_ns(msg.header.stamp), shown))
 
     def on_position(self, msg: PointStamped) -> None:
         try:
@@ -219,10 +246,11 @@ class ViewNode(CellNode):
         self._tick.reset()
 
     def on_tick(self) -> None:
-        if not self.waiting:
+        if not self.waiting and self._held is None:
             self._tick.cancel()         # until the next input
             return
         if time.monotonic() - self._last_input > self.input_patience:
+            self._release()             # the inputs stopped: the windows held last too
             self._drain(flush=True)
 
     # --- outputs -----------------------------------------------------------------------

@@ -16,7 +16,7 @@ view_node:
   marker_period:
     type: double
     default_value: 0.05
-    description: "[s] of data time between two marker arrays (the margins window that passes each point of this grid)"
+    description: "[s] of data time between two marker arrays (drawn with the margins window that passes each point of this grid, holding the worst of the windows since the last array)"
     read_only: true
     validation:
       bounds<>: [1.0e-3, 60.0]
