@@ -252,7 +252,7 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
             player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0,
                                clock=False, progress=marks, context=context)
             try:
-                player.play()
+                stats = player.play()
             finally:
                 player.close()
             time.sleep(0.5)                 # the last windows reach the recorder
@@ -274,14 +274,18 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
     if windows < batches:
         raise RuntimeError(f'live run: {windows} margins windows recorded for {batches} '
                            'batches')
-    wall = marks.end - marks.start
+    # Per second of data played at real time: the marks span the playback and the player's
+    # wait for the last acknowledgements after it (up to seconds when a reader does not
+    # acknowledge), in which the suite finishes the last batches and then idles.
+    wall = stats.bag_time
     share = {name: 100 * (marks.last[name] - marks.first[name]) / wall
              for name in marks.pids}
     share['player'] = 100 * (marks.end_cpu - marks.cpu) / wall
-    print(f'  live (rate 1.0), the deployed layout, {executor} executor: over {wall:.2f} s of '
-          f'playback the suite process {share["suite"]:.0f} % of one core, the recorder '
-          f'{share["recorder"]:.0f} %, the player {share["player"]:.0f} % ({windows} margins '
-          'windows recorded)')
+    print(f'  live (rate 1.0), the deployed layout, {executor} executor: per second of data '
+          f'({wall:.2f} s played, {marks.end - marks.start:.2f} s to the last '
+          f'acknowledgement) the suite process {share["suite"]:.0f} % of one core, the '
+          f'recorder {share["recorder"]:.0f} %, the player {share["player"]:.0f} % ({windows} '
+          'margins windows recorded)')
     return share
 
 
