@@ -126,3 +126,49 @@ def test_a_provisional_plan_never_replaces_the_final_one(ros_context):
         assert view.setpoints is later
     finally:
         view.destroy_node()
+
+
+def test_windows_that_come_seconds_after_their_motion_are_drawn_with_it(ros_context):
+    """A fast replay: the motion of seconds of data is in before the stability node's first
+    margins; each array still shows the motion at its window's end, never the part at rest
+    (the motion was once kept for 4 s after the newest batch and the rest drawn at rest)."""
+    from rclpy.parameter import Parameter
+
+    from fixture_msgs.msg import ContactMargins, WorkpieceMotionBatch
+    from fixture_nodes.model.mechanics import FixtureModel
+    from fixture_nodes.nodes.view_node import ViewNode
+    from fixture_nodes.ros import fixture_state_msg, float_array, ns_to_stamp
+
+    config = load_config(CH3)
+    view = ViewNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3))])
+    drawn = []
+    view.markers_pub = type('Pub', (), {'publish': staticmethod(drawn.append)})()
+    try:
+        t0, period, n, batches = 10**11, 1e-4, 100, 800     # 8 s of data, 10 ms batches
+        view.on_state(fixture_state_msg(FixtureModel(config), ns_to_stamp(t0)))
+        for k in range(batches):
+            msg = WorkpieceMotionBatch(sample_period=period)
+            msg.header.stamp = ns_to_stamp(t0 + k * n * 100_000)
+            ramp = (k * n + np.arange(n)) * 1e-9        # dx grows by 1 nm per sample
+            msg.dx = float_array(ramp)
+            msg.dy = msg.dz = msg.rx = msg.ry = msg.rz = float_array(np.zeros(n))
+            view.on_motion(msg)
+        names = [e.name for e in config.elements]
+        for k in range(batches):                        # then the margins, in order
+            m = ContactMargins(contact_name=names, liftoff=[-1e-6] * len(names),
+                               slip=[-1.0] * len(names), status=[0] * len(names),
+                               stable=True)
+            m.header.stamp = ns_to_stamp(t0 + (k * n + n - 1) * 100_000)
+            view.on_margins(m)
+        assert not view.waiting and len(drawn) == int(batches * n * period / 0.05)
+        # Kept: only the motion of the windows held for the next array.
+        assert len(view.motion) <= round(view.marker_period / (n * period)) + 1
+        # Each array's tool/contacts are drawn at the stamp's motion: the contact force
+        # arrows differ from the part at rest (dx grows along the stream).
+        arrows = [[np.array([p.x, p.y, p.z]) for p in m.points]
+                  for a in drawn for m in a.markers if m.ns == 'contact_forces' and m.id == 0]
+        lengths = [np.linalg.norm(a[1] - a[0]) for a in arrows]
+        assert len(set(np.round(lengths, 12))) == len(lengths)
+    finally:
+        view.destroy_node()

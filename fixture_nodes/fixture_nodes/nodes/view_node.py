@@ -58,7 +58,11 @@ from fixture_nodes.ros import (
 from fixture_nodes.ros.markers import scene_markers, tf_message
 from fixture_nodes.ros.qos import TF, TF_STATIC
 
-MOTION_KEPT = 4.0       # [s] of data time of motion batches kept for the marker arrays
+MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with setpoints)
+# [s] of data time of motion kept ahead of the margins: the margins come later than the
+# motion (the stability node works on it), by seconds of data in a fast replay; beyond this
+# (no stability node) the oldest motion goes and its windows are drawn at rest.
+MOTION_AHEAD = 30.0
 POSITIONS_KEPT = 4.0    # [s] of tool positions kept
 
 
@@ -92,6 +96,7 @@ class ViewNode(CellNode):
         # The worst of the margins windows since the last array: (last window, liftoff,
         # slip, status), elementwise maxima [m], [N], state.
         self._held: tuple[ContactMargins, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._margins_end = -math.inf     # [ns] end of the newest margins window
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
@@ -154,8 +159,7 @@ class ViewNode(CellNode):
         period_ns = msg.sample_period * 1e9
         t_end = t0 + int(round((n - 1) * period_ns))
         self.motion.append((t0, t_end, period_ns, q))
-        while self.motion and self.motion[0][1] < t_end - MOTION_KEPT * 1e9:
-            self.motion.popleft()
+        self._prune_motion()
         index = math.floor(t_end / (self.pose_period * 1e9))
         if index > self._pose_index:
             self._pose_index = index
@@ -173,6 +177,7 @@ class ViewNode(CellNode):
             self.diagnostics.set(WARN, 'margins for other contacts than the config: ignored')
             return
         end = inputs.stamp_ns(msg.header.stamp)
+        self._margins_end = max(self._margins_end, end)
         lift, slip = np.asarray(msg.liftoff), np.asarray(msg.slip)
         status = np.asarray(msg.status)
         if self._held is not None:
@@ -260,6 +265,21 @@ class ViewNode(CellNode):
         at = bisect.bisect_right(keys, stamp)
         return self.states[at - 1] if at else (self.states[0] if self.states else None)
 
+    def _prune_motion(self) -> None:
+        """Drop the motion batches that no margins window still to come can need: those
+        that end before the oldest window waiting or held (windows come in stamp order),
+        and any more than MOTION_AHEAD of data time before the newest."""
+        if self.waiting:
+            needed = self.waiting[0][0]
+        elif self._held is not None:
+            needed = inputs.stamp_ns(self._held[0].header.stamp)
+        else:
+            needed = self._margins_end
+        newest = self.motion[-1][1] if self.motion else -math.inf
+        needed = max(needed, newest - MOTION_AHEAD * 1e9)
+        while self.motion and self.motion[0][1] < needed:
+            self.motion.popleft()
+
     def _motion_at(self, stamp: int) -> np.ndarray | None:
         for t0, t_end, period_ns, q in reversed(self.motion):
             if t0 <= stamp <= t_end:
@@ -281,6 +301,7 @@ class ViewNode(CellNode):
             self.waiting.popleft()
             if state is not None:
                 self._draw(end, msg, state, np.zeros(6) if q is None else q)
+        self._prune_motion()
 
     def _draw(self, end: int, msg: ContactMargins, state, q: np.ndarray,
               record: bool = True) -> None:
