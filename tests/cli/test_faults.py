@@ -107,13 +107,14 @@ def test_a_bag_without_the_wrench_topic_is_one_line(tmp_path):
 
 
 @pytest.mark.ros
-def test_a_rejected_batch_is_reported_and_the_verdict_comes(tmp_path):
+@pytest.mark.parametrize('offline', [False, True], ids=['ros', 'offline'])
+def test_a_rejected_batch_is_reported_and_the_verdict_comes(tmp_path, offline):
     def nan(msg):
         msg.force_x = msg.force_x.copy()
         msg.force_x[3] = float('nan')
         return msg
     bag = _rewritten(tmp_path, 'nan51', nan)
-    run = _cli('validate', bag)
+    run = _cli('validate', *(['--offline'] if offline else []), bag)
     assert run.returncode == 0, run.stdout + run.stderr
     with Reader(bag) as reader:           # wrench batch 51, named by its stamp
         conn = next(c for c in reader.connections if c.topic == WRENCH)

@@ -115,12 +115,14 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
             dyn.add_mass(r.stamp, mass_input(geo.schedule, r.row, r.engagement))
         dyn.add_position(stamp, tip)
 
+    count: dict[str, int] = {}
     try:
         for conn, _, raw in reader.messages():
             topic = conn.topic
             if topic not in TOPICS.values() or topic == TOPICS['accel']:
                 continue
             msg = store.deserialize_cdr(raw, conn.msgtype)
+            count[topic] = count.get(topic, 0) + 1
             try:
                 if topic == TOPICS['wrench_batch']:
                     dyn.add_wrench(inputs.wrench_batch(msg, config))
@@ -153,7 +155,11 @@ def run_offline(bag: str | pathlib.Path, config: FixtureConfig, *,
                         position(stamp, tip)
                     pending_positions.clear()
             except inputs.InputError as exc:
-                out.notices.append(f'{topic}: {exc}')
+                # The line of the ROS replay (dynamics_node), the count being the bag's.
+                header = getattr(msg, 'header', None)
+                stamped = '' if header is None else \
+                    f' (stamped {header.stamp.sec}.{header.stamp.nanosec:09d} s)'
+                out.notices.append(f'{topic} message {count[topic]}{stamped} rejected: {exc}')
                 if topic == TOPICS['wrench_batch']:
                     out.rejected_samples += len(msg.force_x)
                 continue
