@@ -53,6 +53,7 @@ from fixture_nodes.model.mechanics.statics import (
     solve_static_kkt,
     STATIC_VARIANTS,
     StaticModelError,
+    StaticProblem,
     StaticSolution,
 )
 from fixture_nodes.model.mechanics.system import (
@@ -73,7 +74,8 @@ __all__ = [
     'Modes', 'newmark', 'OperationResult', 'periodic_response', 'Prediction',
     'relative_radius',
     'RESIDUAL_TOLERANCE', 'simulate_operation', 'SLIP', 'solve_static', 'solve_static_kkt',
-    'StabilityCriteria', 'STATIC_VARIANTS', 'StaticModelError', 'StaticSolution', 'STICK',
+    'StabilityCriteria', 'STATIC_VARIANTS', 'StaticModelError', 'StaticProblem',
+    'StaticSolution', 'STICK',
     'StreamingIntegrator',
     'system_stiffness', 'tangential_compliance_factor', 'yield_force',
 ]

@@ -358,3 +358,523 @@ def warm_up() -> None:
                             np.empty(1, dtype=np.uint8))
     worst_margins(np.zeros((1, 3)), np.zeros((8, 1)), THESIS, 1, worst, index, status)
     _WARM = True                # predict() has its signature: compiled at import
+
+
+
+# --- Newton on the KKT conditions of the static model (eq. 3.19): statics._kkt_solve -------
+#
+# The active-set Newton of :mod:`statics` in one compiled call per solve: at 8-12 contacts
+# a step in numpy was about 25 calls (25-45 us of call overhead) for a system of 30-40
+# unknowns. Force vectors are (3n,) [kN] (contact i: Q_x, Q_y, P at 3i..3i+2), energies
+# [mJ]; the tolerances are statics' (the ``tolerances`` vector, indexed by the T_ names).
+
+# How :func:`kkt_solve` ended (statics words each): before the verification (not converged)
+UNSOLVABLE, NOT_CONVERGED, NOT_ROUNDED, FINISH_LIFTS_OFF = 1, 2, 3, 4
+# and the verification's verdicts (0: the KKT conditions hold).
+NOT_FINITE, STATIONARITY, EQUILIBRIUM, CONE_LEFT, CONE_REACHED, LIFTS_OFF, YIELD, PRESSED, \
+    UNLOADS, ENERGY = range(5, 15)
+# ``tolerances``: Newton's step [of the load], the finish's grid [of the load and of the
+# largest nu], its stationarity target, the verification's stationarity (also the set
+# correction's nu < 0), equilibrium, feasibility [of the load] and conic energy gap.
+T_STEP, T_GRID, T_ROUNDING, T_STATIONARITY, T_EQUILIBRIUM, T_FEASIBILITY, T_GAP = range(7)
+
+_B1, _B2, _I1 = types.boolean[::1], types.boolean[:, ::1], types.int64[::1]
+_ENERGY_DERIVATIVES = types.void(_C2, _C1, _C1, _C2, _B1, types.boolean, _C2, _C2)
+
+
+@numba.njit(cache=True, nogil=True)
+def energy_derivatives(f, normal, tangential, spring2, dead, hessian, grad, hess):
+    """Gradient (n, 3) and Hessian blocks (n, 9: row-major 3 x 3) of the energy [mJ, kN]
+    N P^(5/3) + T |Q|^2 P^(-1/3) + sum_j (1/2) spring2_j f_j^2 at forces f (n, 3) (eq.
+    3.11-3.13 per contact), into ``grad`` and (with ``hessian``) ``hess``. ``dead`` (n,)
+    marks contacts with P = 0 = Q (lifted; their ``normal`` and ``tangential`` must be 0):
+    their rows are the springs' (zero)."""
+    for i in range(f.shape[0]):
+        qx, qy, p0 = f[i, 0], f[i, 1], f[i, 2]
+        p = 1.0 if dead[i] else p0
+        q2 = qx * qx + qy * qy
+        p13 = np.cbrt(p)
+        a2 = 2.0 * tangential[i] / p13             # 2 T P^(-1/3)
+        b = a2 / p                                  # 2 T P^(-4/3)
+        hxx = a2 + spring2[i, 0]
+        hyy = a2 + spring2[i, 1]
+        bq2 = b * q2
+        grad[i, 0] = hxx * qx
+        grad[i, 1] = hyy * qy
+        grad[i, 2] = 5.0 / 3.0 * normal[i] * p13 * p13 - bq2 / 6.0 + spring2[i, 2] * p0
+        if hessian:
+            hess[i, 0] = hxx
+            hess[i, 1] = hess[i, 3] = 0.0
+            hess[i, 2] = hess[i, 6] = b * qx / -3.0
+            hess[i, 4] = hyy
+            hess[i, 5] = hess[i, 7] = b * qy / -3.0
+            hess[i, 8] = 10.0 / 9.0 * normal[i] / p13 + 2.0 / 9.0 * bq2 / p + spring2[i, 2]
+
+
+@numba.njit(cache=True, nogil=True)
+def _system(configuration, free, mu, cone, lifted, at_yield):
+    """The Newton system's structure on one active set: the variables v (the free
+    components less the lifted contacts and the P at their yield limit), the active cones,
+    the rows of v that are a P, the cones' Q_x and Q_y rows, and the constant part of the
+    matrix (equilibrium rows and columns [S]_v, the cones' -mu at their P)."""
+    n = mu.size
+    var = np.zeros(3 * n, dtype=np.bool_)
+    for k in free:
+        var[k] = True
+    for i in range(n):
+        if lifted[i]:
+            var[3 * i] = var[3 * i + 1] = var[3 * i + 2] = False
+        if at_yield[i]:
+            var[3 * i + 2] = False
+    v = np.flatnonzero(var)
+    cones = np.flatnonzero(cone)
+    nv, m = v.size, cones.size
+    pos = np.full(3 * n, -1, dtype=np.int64)
+    for r in range(nv):
+        pos[v[r]] = r
+    p_rows = np.flatnonzero(v % 3 == 2)
+    template = np.zeros((nv + 6 + m, nv + 6 + m))
+    for r in range(nv):
+        for j in range(6):
+            template[r, nv + j] = template[nv + j, r] = configuration[j, v[r]]
+    c_qx, c_qy = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+    for j in range(m):
+        i = cones[j]
+        c_qx[j], c_qy[j] = pos[3 * i], pos[3 * i + 1]
+        p = pos[3 * i + 2]
+        if p >= 0:
+            template[nv + 6 + j, p] = template[p, nv + 6 + j] = -mu[i]
+    return v, cones, p_rows, c_qx, c_qy, template
+
+
+@numba.njit(cache=True, nogil=True)
+def _equilibrium(configuration, x, wrench):
+    """[S] x + w (6,)."""
+    out = np.empty(6)
+    for j in range(6):
+        acc = 0.0
+        for k in range(x.size):
+            acc += configuration[j, k] * x[k]
+        out[j] = acc + wrench[j]
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _separation(configuration, lam, i):
+    """([S]^T lambda) of contact i: (x, y, z)."""
+    gx, gy, gz = 0.0, 0.0, 0.0
+    for r in range(6):
+        gx += configuration[r, 3 * i] * lam[r]
+        gy += configuration[r, 3 * i + 1] * lam[r]
+        gz += configuration[r, 3 * i + 2] * lam[r]
+    return gx, gy, gz
+
+
+@numba.njit(cache=True, nogil=True)
+def _gradient_scale(grad, lifted):
+    """The largest energy gradient component of the live contacts [mJ/kN] (>= 1e-300)."""
+    scale = 0.0
+    for i in range(lifted.size):
+        if not lifted[i]:
+            for j in range(3):
+                scale = max(scale, abs(grad[i, j]))
+    return max(scale, 1e-300)
+
+
+@numba.njit(cache=True, nogil=True)
+def _stationarity(configuration, f, grad, lam, nu, cones, mu, v, lifted, g):
+    """The Lagrangian's gradient into g (n, 3) at forces f with multipliers lambda and nu
+    (m,), and its largest component on the variables v relative to the energy gradient's
+    scale."""
+    for i in range(f.shape[0]):
+        gx, gy, gz = _separation(configuration, lam, i)
+        g[i, 0] = grad[i, 0] + gx
+        g[i, 1] = grad[i, 1] + gy
+        g[i, 2] = grad[i, 2] + gz
+    for j in range(cones.size):
+        i = cones[j]
+        qn = math.hypot(f[i, 0], f[i, 1])
+        g[i, 0] += nu[j] * f[i, 0] / qn
+        g[i, 1] += nu[j] * f[i, 1] / qn
+        g[i, 2] -= nu[j] * mu[i]
+    residual = 0.0
+    for r in range(v.size):
+        residual = max(residual, abs(g[v[r] // 3, v[r] % 3]))
+    return residual / _gradient_scale(grad, lifted)
+
+
+@numba.njit(cache=True, nogil=True)
+def _solve(k, rhs):
+    """k x = rhs by LAPACK's dgesv (numba calls scipy's, as statics did); empty when k is
+    singular or a number is not finite."""
+    for value in rhs:
+        if not np.isfinite(value):
+            return np.empty(0)
+    try:
+        sol = np.linalg.solve(k, rhs)
+    except Exception:       # singular, or k not finite
+        return np.empty(0)
+    for value in sol:
+        if not np.isfinite(value):
+            return np.empty(0)
+    return sol
+
+
+@numba.njit(cache=True, nogil=True)
+def _multipliers(x, normal, tangential, spring2, lifted, cones, v, c_qx, c_qy, template,
+                 grad, hess):
+    """nu (m,) of the active cones that best satisfy stationarity at x (least squares with
+    lambda, by the normal equations): the start of Newton, not a result (its Hessian holds
+    the cones' curvature)."""
+    m, nv = cones.size, v.size
+    if m == 0:
+        return np.zeros(0)
+    f = x.reshape((x.size // 3, 3))
+    energy_derivatives(f, normal, tangential, spring2, lifted, False, grad, hess)
+    jac = template[:nv, nv:].copy()
+    for j in range(m):
+        i = cones[j]
+        qn = math.hypot(f[i, 0], f[i, 1])
+        if qn <= 0.0:
+            return np.zeros(m)
+        jac[c_qx[j], 6 + j] = f[i, 0] / qn
+        jac[c_qy[j], 6 + j] = f[i, 1] / qn
+    g_v = np.empty(nv)
+    for r in range(nv):
+        g_v[r] = -grad[v[r] // 3, v[r] % 3]
+    sol = _solve(np.dot(jac.T, jac), np.dot(jac.T, g_v))
+    if sol.size == 0:
+        return np.zeros(m)
+    return np.maximum(sol[6:], 0.0)
+
+
+@numba.njit(cache=True, nogil=True)
+def _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu, cones, v,
+          c_qx, c_qy, template, grad, hess):
+    """One Newton step at (x, nu): the solution [dx on the variables, lambda, nu (m,) of
+    the active cones] of stationarity, equilibrium and the active cones linearised; empty
+    when the system is singular or not finite."""
+    m, nv = cones.size, v.size
+    f = x.reshape((x.size // 3, 3))
+    energy_derivatives(f, normal, tangential, spring2, lifted, True, grad, hess)
+    k = template.copy()
+    rhs = np.empty(nv + 6 + m)
+    for j in range(m):
+        i = cones[j]
+        qx, qy = f[i, 0], f[i, 1]
+        qn = math.hypot(qx, qy)
+        if qn <= 0.0:
+            return np.empty(0)
+        ux, uy = qx / qn, qy / qn
+        # Curvature of the active cone |Q_i| - mu P_i: nu_i (I - u u^T) / |Q_i|.
+        w = nu[j] / qn
+        hess[i, 0] += w * uy * uy
+        hess[i, 4] += w * ux * ux
+        hess[i, 1] = hess[i, 3] = -w * ux * uy
+        row = nv + 6 + j
+        k[row, c_qx[j]] = k[c_qx[j], row] = ux
+        k[row, c_qy[j]] = k[c_qy[j], row] = uy
+        rhs[row] = mu[i] * f[i, 2] - qn
+    for r in range(nv):                 # the Hessian block of each contact's variables
+        i, a = v[r] // 3, v[r] % 3
+        for c in range(max(r - 2, 0), min(r + 3, nv)):
+            if v[c] // 3 == i:
+                k[r, c] = hess[i, 3 * a + v[c] % 3]
+        rhs[r] = -grad[i, a]
+    residual = _equilibrium(configuration, x, wrench)
+    for j in range(6):
+        rhs[nv + j] = -residual[j]
+    return _solve(k, rhs)
+
+
+@numba.njit(cache=True, nogil=True)
+def _newton(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu, cones,
+            v, p_rows, c_qx, c_qy, template, grad, hess, tolerance, max_iterations):
+    """Newton from (x, nu) until the largest step is below ``tolerance`` [kN], each step
+    cut so that every live P stays > 0: (x, lambda, nu, iterations, converged)."""
+    nv = v.size
+    lam = np.zeros(6)
+    for it in range(1, max_iterations + 1):
+        sol = _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu,
+                    cones, v, c_qx, c_qy, template, grad, hess)
+        if sol.size == 0:
+            return x, lam, nu, it, False
+        lam, nu = sol[nv:nv + 6], sol[nv + 6:]
+        step = 1.0
+        largest = 0.0
+        for r in range(nv):
+            largest = max(largest, abs(sol[r]))
+        for r in p_rows:
+            if sol[r] < 0:
+                step = min(step, 0.9 * (x[v[r]] / -sol[r]))
+        x = x.copy()
+        for r in range(nv):
+            x[v[r]] += step * sol[r]
+        if step == 1.0 and largest <= tolerance:
+            return x, lam, nu, it, True
+    return x, lam, nu, max_iterations, False
+
+
+@numba.njit(cache=True, nogil=True)
+def _start(x, free, x_fixed, clamp_mask, lifted, at_yield, yield_force, load):
+    """x (3n,) [kN] with the fixed components, the active bounds and P > 0 imposed."""
+    out = x_fixed.copy()
+    for k in free:
+        out[k] = x[k]
+    floor = 1e-6 * load
+    for i in range(clamp_mask.size):
+        if lifted[i]:
+            out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = 0.0
+        if at_yield[i]:
+            out[3 * i + 2] = yield_force[i]
+        if not lifted[i] and not clamp_mask[i] and out[3 * i + 2] < floor:
+            out[3 * i + 2] = floor
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _snap(values, scale, grid):
+    """``values`` rounded to 2^floor(log2(grid x scale)) (half to even, as np.round)."""
+    if not scale > 0 or not np.isfinite(scale):
+        return values.copy()
+    h = 2.0 ** np.floor(np.log2(grid * scale))
+    return np.rint(values / h) * h
+
+
+@numba.njit(cache=True, nogil=True)
+def _live(coefficient, lifted):
+    out = coefficient.copy()
+    for i in range(lifted.size):
+        if lifted[i]:
+            out[i] = 0.0
+    return out
+
+
+_CORRECT = types.boolean(_C2, _C1, _B1, _B1, _C1, _C1, _C1, _B2, types.float64, _C1, _B2)
+
+
+@numba.njit(cache=True, nogil=True)
+def kkt_correct(configuration, mu, no_friction, clamp_mask, x, lam, nu, active, load,
+                tolerances, new):
+    """The active set (rows cone, lifted, at yield of ``active`` (3, n)) after Newton
+    converged at x (3n,) [kN] with multipliers lambda (6,) and nu (n,): cones with nu_i < 0
+    released, cones exceeded added, lifted locators that [S]^T lambda presses (outside the
+    dual cone) put back in contact; into ``new`` (3, n). False when nothing changes."""
+    n = mu.size
+    g_tol = 0.0
+    for i in range(n):
+        g_tol = max(g_tol, abs(nu[i]))
+    g_tol = tolerances[T_STATIONARITY] * max(g_tol, 1e-300)
+    tol = tolerances[T_FEASIBILITY] * load
+    changed = False
+    for i in range(n):
+        cone, lifted = active[0, i], active[1, i]
+        c = cone and not nu[i] < -g_tol
+        q = math.hypot(x[3 * i], x[3 * i + 1])
+        if not no_friction[i] and not lifted and q - mu[i] * x[3 * i + 2] > tol:
+            c = True
+        lift = lifted
+        if lifted and not clamp_mask[i]:
+            gx, gy, gz = _separation(configuration, lam, i)
+            gq = 0.0 if no_friction[i] else math.hypot(gx, gy)
+            lift = mu[i] * gq <= gz
+        new[0, i], new[1, i], new[2, i] = c, lift, active[2, i]
+        changed |= c != cone or lift != lifted
+    return changed
+
+
+@numba.njit(cache=True, nogil=True)
+def _verify(configuration, wrench, x, lam, nu, grad, g_lagr, stationarity, active, mu,
+            no_friction, clamp_mask, yield_force, normal, tangential, spring2, load,
+            reference_energy, tolerances, info, values):
+    """0 when x satisfies the KKT conditions of (3.19) (so it is the optimum: the problem
+    is convex), else the verdict (``info[0]`` the contact, ``values`` the numbers the
+    message gives): stationarity on the variables (``g_lagr`` (n, 3) the Lagrangian's
+    gradient, ``stationarity`` its largest relative to the energy gradient ``grad``),
+    equilibrium, nu_i >= 0 on the active cones, the inactive cones and bounds strictly
+    satisfied, the dual cone at a lifted locator ([S]^T lambda separates it), the sign at
+    the yield limit, and the energy not above ``reference_energy`` [mJ] (the conic
+    solution's; NaN: none) beyond the certified gap."""
+    n = mu.size
+    cone, lifted, at_yield = active[0], active[1], active[2]
+    for value in x:
+        if not np.isfinite(value):
+            return NOT_FINITE
+    for value in lam:
+        if not np.isfinite(value):
+            return NOT_FINITE
+    if not np.isfinite(stationarity):
+        return NOT_FINITE
+    values[0] = stationarity
+    if stationarity > tolerances[T_STATIONARITY]:
+        return STATIONARITY
+    residual = _equilibrium(configuration, x, wrench)
+    values[0] = math.sqrt(np.sum(residual * residual)) / load
+    if values[0] > tolerances[T_EQUILIBRIUM]:
+        return EQUILIBRIUM
+    g_tol = tolerances[T_STATIONARITY] * _gradient_scale(grad, lifted)
+    tol = tolerances[T_FEASIBILITY] * load
+    worst, info[0] = math.inf, -1          # the first smallest nu of the active cones
+    for i in range(n):
+        if cone[i] and nu[i] < worst:
+            worst, info[0] = nu[i], i
+    if info[0] >= 0 and worst < -g_tol:
+        return CONE_LEFT
+    worst, info[0] = -math.inf, -1         # the inactive cones: the first largest excess
+    for i in range(n):
+        if not cone[i] and not lifted[i] and not no_friction[i]:
+            over = math.hypot(x[3 * i], x[3 * i + 1]) - mu[i] * x[3 * i + 2]
+            if over > worst:
+                worst, info[0] = over, i
+    if info[0] >= 0 and worst > tol:
+        return CONE_REACHED
+    worst, info[0] = math.inf, -1          # the live free normal forces: P > 0, P <= P_y
+    above = -math.inf
+    for i in range(n):
+        if not clamp_mask[i] and not lifted[i] and not at_yield[i]:
+            if x[3 * i + 2] < worst:
+                worst, info[0] = x[3 * i + 2], i
+            above = max(above, x[3 * i + 2] - yield_force[i])
+    if info[0] >= 0 and worst <= 0.0:
+        return LIFTS_OFF
+    if above > tol:
+        return YIELD
+    for i in range(n):                     # a lifted locator: [S]^T lambda in the dual cone
+        if lifted[i] and not clamp_mask[i]:
+            gx, gy, gz = _separation(configuration, lam, i)
+            gq = 0.0 if no_friction[i] else math.hypot(gx, gy)
+            if mu[i] * gq > gz + g_tol:
+                info[0] = i
+                return PRESSED
+    for i in range(n):
+        if at_yield[i] and g_lagr[i, 2] > g_tol:
+            return UNLOADS
+    if not np.isnan(reference_energy):     # the energy as statics._energy_and_gradient's
+        energy = 0.0
+        for i in range(n):
+            qx, qy, p = x[3 * i], x[3 * i + 1], max(x[3 * i + 2], 1e-12)
+            p13 = np.cbrt(p)
+            energy += (normal[i] * p * (p13 * p13) + tangential[i] * (qx * qx + qy * qy) / p13
+                       + 0.5 * spring2[i, 0] * qx * qx + 0.5 * spring2[i, 1] * qy * qy
+                       + 0.5 * spring2[i, 2] * x[3 * i + 2] * x[3 * i + 2])
+        values[1] = energy
+        if energy > reference_energy + tolerances[T_GAP] * max(abs(reference_energy), 1e-12):
+            return ENERGY
+    return 0
+
+
+_KKT_SOLVE = types.int64(
+    _C2, _C1, _I1, _C1,                            # [S], wrench, free components, x_fixed
+    _C1, _C1, _C2, _C1, _B1, _B1, _C1,             # energy, friction, clamps, yield limits
+    types.float64, _C1, _B2, types.int64,          # load, start, active set, set changes
+    types.int64, types.int64, types.float64, _C1,  # iterations, finish, energy, tolerances
+    _C1, _C1, _C1, _B2, _I1, _C1)                  # outputs
+
+
+@numba.njit(cache=True, nogil=True)
+def kkt_solve(configuration, wrench, free, x_fixed, normal, tangential, spring2, mu,
+              no_friction, clamp_mask, yield_force, load, x, active, max_changes,
+              max_iterations, finish_steps, reference_energy, tolerances, x_out, lam_out,
+              nu_out, active_out, info, values):
+    """Newton on the KKT conditions of (3.19) from x (3n,) [kN] on ``active`` (3, n: rows
+    cone, lifted, at yield), as statics._kkt_solve describes: Newton (at most
+    ``max_iterations`` steps, from least-squares cone multipliers); where the converged
+    point has a cone multiplier < 0, a cone exceeded or a lifted locator pressed, up to
+    ``max_changes`` corrected active sets (:func:`kkt_correct`), Newton going on from that
+    point; then the canonical finish (the point and multipliers rounded to the grid, at
+    most ``finish_steps`` steps until stationarity is at rounding) and the verification
+    (:func:`_verify`). The problem: [S] (6, 3n), the weight wrench [kN, kN m], the free
+    components, the fixed ones in ``x_fixed``, the energy coefficients, friction, the
+    clamps, yield limits [kN] (inf: none), the applied load [kN]. Writes the point, lambda
+    (6,), nu (n,) and the final active set, ``info`` (3,) = (contact of the verdict,
+    iterations, set changes), ``values`` (2,) the verdict's numbers; returns the outcome
+    (0: verified; the codes above)."""
+    n = mu.size
+    x_out[:] = x
+    lam_out[:] = 0.0
+    nu_out[:] = 0.0
+    info[:] = 0
+    values[:] = 0.0
+    cone, lifted, at_yield = active[0].copy(), active[1].copy(), active[2].copy()
+    grad, hess, g = np.empty((n, 3)), np.empty((n, 9)), np.zeros((n, 3))
+    v, cones, p_rows, c_qx, c_qy, template = _system(configuration, free, mu, cone, lifted,
+                                                     at_yield)
+    if v.size < 6 + cones.size:        # a square system needs as many variables as equations
+        return UNSOLVABLE
+    x1 = _start(x, free, x_fixed, clamp_mask, lifted, at_yield, yield_force, load)
+    normal_l, tangential_l = _live(normal, lifted), _live(tangential, lifted)
+    correct = np.empty((3, n), dtype=np.bool_)
+    while True:
+        nu1 = _multipliers(x1, normal_l, tangential_l, spring2, lifted, cones, v, c_qx, c_qy,
+                           template, grad, hess)
+        x1, lam1, nu1, it, ok = _newton(configuration, wrench, x1, nu1, normal_l,
+                                        tangential_l, spring2, lifted, mu, cones, v, p_rows,
+                                        c_qx, c_qy, template, grad, hess,
+                                        tolerances[T_STEP] * load, max_iterations)
+        info[1] += it
+        if not ok:
+            x_out[:] = x1
+            nu_out[:] = 0.0
+            return NOT_CONVERGED
+        nu_out[:] = 0.0
+        nu_out[cones] = nu1
+        if info[2] >= max_changes:
+            break
+        active_out[0], active_out[1], active_out[2] = cone, lifted, at_yield
+        if not kkt_correct(configuration, mu, no_friction, clamp_mask, x1, lam1, nu_out,
+                           active_out, load, tolerances, correct):
+            break
+        info[2] += 1
+        cone, lifted = correct[0].copy(), correct[1].copy()
+        v, cones, p_rows, c_qx, c_qy, template = _system(configuration, free, mu, cone,
+                                                         lifted, at_yield)
+        if v.size < 6 + cones.size:
+            x_out[:] = x1
+            lam_out[:] = lam1
+            return UNSOLVABLE
+        x1 = _start(x1, free, x_fixed, clamp_mask, lifted, at_yield, yield_force, load)
+        normal_l, tangential_l = _live(normal, lifted), _live(tangential, lifted)
+    # The canonical finish: from the converged point rounded to the grid.
+    x2 = _start(_snap(x1, load, tolerances[T_GRID]), free, x_fixed, clamp_mask, lifted,
+                at_yield, yield_force, load)
+    largest = 0.0
+    for value in nu1:
+        largest = max(largest, abs(value))
+    nu2 = _snap(nu1, largest, tolerances[T_GRID])
+    nv = v.size
+    lam = np.zeros(6)
+    stationarity = math.inf
+    it2 = 0
+    for it2 in range(1, finish_steps + 1):
+        sol = _step(configuration, wrench, x2, nu2, normal_l, tangential_l, spring2, lifted,
+                    mu, cones, v, c_qx, c_qy, template, grad, hess)
+        if sol.size == 0:
+            info[1] += it2
+            nu_out[:] = 0.0
+            x_out[:] = x2
+            return NOT_ROUNDED
+        lam, nu2 = sol[nv:nv + 6], sol[nv + 6:]
+        x2 = x2.copy()
+        for r in range(nv):
+            x2[v[r]] += sol[r]
+        for i in range(n):
+            if not clamp_mask[i] and not lifted[i] and not at_yield[i] and x2[3 * i + 2] <= 0:
+                info[1] += it2
+                nu_out[:] = 0.0
+                x_out[:] = x2
+                lam_out[:] = lam
+                return FINISH_LIFTS_OFF
+        f = x2.reshape((n, 3))
+        energy_derivatives(f, normal_l, tangential_l, spring2, lifted, False, grad, hess)
+        stationarity = _stationarity(configuration, f, grad, lam, nu2, cones, mu, v, lifted, g)
+        if stationarity <= tolerances[T_ROUNDING]:
+            break
+    info[1] += it2
+    x_out[:] = x2
+    lam_out[:] = lam
+    nu_out[:] = 0.0
+    nu_out[cones] = nu2
+    active_out[0], active_out[1], active_out[2] = cone, lifted, at_yield
+    return _verify(configuration, wrench, x_out, lam_out, nu_out, grad, g, stationarity,
+                   active_out, mu, no_friction, clamp_mask, yield_force, normal, tangential,
+                   spring2, load, reference_energy, tolerances, info, values)

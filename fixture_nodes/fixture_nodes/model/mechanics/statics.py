@@ -61,12 +61,12 @@ from __future__ import annotations
 
 import collections
 import dataclasses
+import math
 import threading
 
 import clarabel
 import numpy as np
 from scipy import optimize, sparse
-from scipy.linalg import lapack
 
 from fixture_nodes.model.config import STATIC_VARIANTS as _VARIANTS
 from fixture_nodes.model.mechanics.contact import ContactLaw
@@ -142,9 +142,11 @@ def _coefficients(law: ContactLaw):
     return normal, tangential, spring
 
 
-def _energy_and_gradient(x: np.ndarray, law: ContactLaw | None, coef=None):
-    """Energy [mJ] and its gradient for the scaled force vector x [kN] (``coef`` the
-    :func:`_coefficients` of ``law``, computed when not given)."""
+def _energy_and_gradient(x: np.ndarray, law: ContactLaw | None, coef=None,
+                         gradient: bool = True):
+    """Energy [mJ] and its gradient (None unless ``gradient``) for the scaled force
+    vector x [kN] (``coef`` the :func:`_coefficients` of ``law``, computed when not
+    given)."""
     if coef is None:
         assert law is not None
         coef = _coefficients(law)
@@ -156,6 +158,8 @@ def _energy_and_gradient(x: np.ndarray, law: ContactLaw | None, coef=None):
     p23 = p13 * p13
     energy = (np.sum(normal * p * p23)                       # (3/5) c P^(5/3)
               + np.sum(tangential * q2 / p13) + np.sum(spring * f * f))
+    if not gradient:
+        return float(energy), None
     grad = np.empty_like(f)
     grad[:, 0] = 2.0 * tangential * qx / p13 + 2.0 * spring[:, 0] * qx
     grad[:, 1] = 2.0 * tangential * qy / p13 + 2.0 * spring[:, 1] * qy
@@ -182,190 +186,235 @@ def solve_static(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndar
     default: Newton on the KKT conditions warm-started from ``x0``, else Clarabel polished
     by Newton; Clarabel + polish when the warm start is not verified, SLSQP when Clarabel
     fails), ``'conic'`` (Clarabel, no Newton; SLSQP when it fails) or ``'slsqp'`` (SLSQP
-    only, warm-started from ``x0``).
+    only, warm-started from ``x0``). The same as :meth:`StaticProblem.solve` of
+    ``StaticProblem(configuration, law, clamp_mask, weight, friction, names, yield_limit,
+    variant)``.
     """
-    if variant not in STATIC_VARIANTS:
-        raise ValueError(f'static variant must be one of {", ".join(STATIC_VARIANTS)}, '
-                         f'got {variant!r}')
-    if method not in METHODS:
-        raise ValueError(f'static method must be one of {", ".join(METHODS)}, got {method!r}')
-    n = configuration.shape[1] // 3
-    names = names or [f'contact {i + 1}' for i in range(n)]
-    mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,))
-    clamp_mask = np.asarray(clamp_mask, dtype=bool)
-    clamp_forces = np.asarray(clamp_forces, dtype=float)
-    if clamp_forces.shape != (int(clamp_mask.sum()),):
-        raise StaticModelError(f'expected {int(clamp_mask.sum())} clamp forces, got '
-                               f'{clamp_forces.shape[0]}')
-    if not np.all(np.isfinite(clamp_forces)) or np.any(clamp_forces < 0):
-        raise StaticModelError(f'clamp forces must be finite and >= 0 N, got {clamp_forces}')
-    weight = np.asarray(weight, dtype=float)
-    if not np.all(np.isfinite(weight)) or not np.all(np.isfinite(configuration)):
-        raise StaticModelError(f'the weight {weight} N and [S] must be finite')
-    clamp_idx = np.flatnonzero(clamp_mask)
-    yield_force = law.yield_force
-    if not yield_limit:
-        law = dataclasses.replace(law, yield_force=np.full(n, np.inf))
-    for i, force in zip(clamp_idx.tolist(), clamp_forces, strict=True):
-        if force > law.yield_force[i]:
+    return StaticProblem(configuration, law, clamp_mask, weight, friction, names, yield_limit,
+                         variant).solve(clamp_forces, x0, method)
+
+
+class StaticProblem:
+    """The static model (eq. 3.19) of one fixture state but its clamp forces: what
+    :func:`solve_static` derives from [S], the contact law, the clamps, the weight,
+    friction, the yield limit and the variant, checked and derived once, so that solving
+    for other clamp forces (:meth:`solve`: the clamp planner's evaluations) does only what
+    they change. The arguments as :func:`solve_static`'s."""
+
+    def __init__(self, configuration: np.ndarray, law: ContactLaw, clamp_mask: np.ndarray,
+                 weight: np.ndarray, friction: float | np.ndarray,
+                 names: list[str] | None = None, yield_limit: bool = True,
+                 variant: str = 'optimum'):
+        if variant not in STATIC_VARIANTS:
+            raise ValueError(f'static variant must be one of {", ".join(STATIC_VARIANTS)}, '
+                             f'got {variant!r}')
+        self.configuration = configuration
+        self.variant = variant
+        self.n = n = configuration.shape[1] // 3
+        self.names = names or [f'contact {i + 1}' for i in range(n)]
+        self.mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,))
+        self.clamp_mask = clamp_mask = np.ascontiguousarray(clamp_mask, dtype=bool)
+        self.weight = weight = np.asarray(weight, dtype=float)
+        # Checked when solving, after the clamp forces (the order of the errors).
+        self._finite = bool(np.all(np.isfinite(weight)) and np.all(np.isfinite(configuration)))
+        self.clamp_idx = clamp_idx = np.flatnonzero(clamp_mask)
+        self.yield_force = law.yield_force          # the utilisation's limit, even without it
+        if not yield_limit:
+            law = dataclasses.replace(law, yield_force=np.full(n, np.inf))
+        self.law = law
+        self.no_friction = no_friction = _no_friction_mask(variant, clamp_mask)  # Q fixed to 0
+        self.fixed = 3 * clamp_idx + 2             # clamp normal components
+        is_free = np.ones((n, 3), dtype=bool)
+        is_free[clamp_idx, 2] = False
+        is_free[no_friction, :2] = False
+        self.free = np.flatnonzero(is_free)        # ascending, as [S]'s columns
+        self.wrench = np.concatenate((weight, np.zeros(3)))
+        self._wrench_kn = self.wrench / FORCE_SCALE
+        self._yield_kn = law.yield_force / FORCE_SCALE
+        self.coef = _coefficients(law)
+        with np.errstate(over='ignore'):  # an absurd weight overflows: solve() says so
+            self._weight_norm = np.linalg.norm(weight)
+        self._newton: _NewtonProblem | None = None     # NEWTON_SYSTEMS', on the first solve
+
+    def solve(self, clamp_forces: np.ndarray, x0: np.ndarray | None = None,
+              method: str = 'newton') -> StaticSolution:
+        """The static solution for ``clamp_forces`` [N] (one per clamp, config order),
+        ``x0`` an optional warm start (3n force vector [N]), ``method`` as
+        :func:`solve_static`'s. Raises StaticModelError with the reason when no valid
+        solution exists."""
+        if method not in METHODS:
+            raise ValueError(f'static method must be one of {", ".join(METHODS)}, '
+                             f'got {method!r}')
+        configuration, law, mu, names = self.configuration, self.law, self.mu, self.names
+        n, clamp_mask, clamp_idx, free = self.n, self.clamp_mask, self.clamp_idx, self.free
+        no_friction, wrench, coef, variant = self.no_friction, self.wrench, self.coef, \
+            self.variant
+        yield_force, fixed = self.yield_force, self.fixed
+        clamp_forces = np.asarray(clamp_forces, dtype=float)
+        if clamp_forces.shape != (clamp_idx.size,):
+            raise StaticModelError(f'expected {clamp_idx.size} clamp forces, got '
+                                   f'{clamp_forces.shape[0]}')
+        if not np.isfinite(clamp_forces).all() or (clamp_forces < 0).any():
+            raise StaticModelError(f'clamp forces must be finite and >= 0 N, got '
+                                   f'{clamp_forces}')
+        if not self._finite:
+            raise StaticModelError(f'the weight {self.weight} N and [S] must be finite')
+        for i, force in zip(clamp_idx.tolist(), clamp_forces, strict=True):
+            if force > law.yield_force[i]:
+                raise StaticModelError(
+                    f'yield exceeded at {names[i]}: clamp force {force:.1f} N is above the '
+                    f'contact yield limit {law.yield_force[i]:.1f} N (eq. 3.18)')
+        s = FORCE_SCALE
+        b = (configuration[:, fixed] @ clamp_forces + wrench) / s   # S f + w = 0
+        x_full = np.zeros(3 * n)
+        x_full[fixed] = clamp_forces / s
+
+        def unpack(z):
+            x_full[free] = z
+            return x_full
+
+        applied = float(self._weight_norm) + float(clamp_forces.sum())   # inf: said below
+        tol = 1e-6 * max(applied, 1.0)
+        if not math.isfinite(applied) or not np.isfinite(b).all():
+            raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range '
+                                   f'the static model can represent')
+        kkt = None
+        if method == 'newton':
+            kkt = _Kkt(configuration, self._wrench_kn, free, x_full.copy(), coef, mu,
+                       no_friction, clamp_mask, self._yield_kn, max(applied, 1.0) / s,
+                       self._newton_problem())
+            start = None if x0 is None else np.asarray(x0, dtype=float)
+            if start is not None and start.shape == (3 * n,) and np.isfinite(start).all():
+                start = start / s
+                warm, changes = _newton_solve(kkt, start, kkt.guess(start, *ACTIVE_TOLERANCE),
+                                              ACTIVE_SET_CHANGES)
+                NEWTON_STATS.add('set-changes', changes)
+                solution = None if warm.failure else _checked(
+                    configuration, wrench, warm.x * s, applied, tol, law, coef, mu, yield_force,
+                    variant, 'newton', warm.iterations)
+                if solution is not None:
+                    NEWTON_STATS.add('warm')
+                    return solution
+                NEWTON_STATS.add('warm-fallback')
+        if method in ('newton', 'conic'):
+            conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
+            if conic is not None:
+                forces = unpack(conic[0]).copy() * s
+                residual = float(np.linalg.norm(configuration @ forces + wrench))
+                f = forces.reshape(-1, 3)
+                q_norm = np.hypot(f[:, 0], f[:, 1])
+                if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
+                    energy = _energy_and_gradient(unpack(conic[0]), law, coef, False)[0]
+                    if kkt is not None:
+                        x_conic = forces / s
+                        polish, changes = _newton_solve(
+                            kkt, x_conic, kkt.guess(x_conic, *CONIC_ACTIVE_TOLERANCE),
+                            ACTIVE_SET_CHANGES, reference_energy=energy)
+                        NEWTON_STATS.add('set-changes', changes)
+                        solution = None if polish.failure else _checked(
+                            configuration, wrench, polish.x * s, applied, tol, law, coef, mu,
+                            yield_force, variant, 'conic+newton', conic[1] + polish.iterations)
+                        if solution is not None:
+                            NEWTON_STATS.add('polish')
+                            return solution
+                        NEWTON_STATS.add('polish-rejected')
+                    return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
+                                     yield_force, variant, 'conic')
+
+        # SLSQP: the fallback when the conic programme is not certified, and the reference.
+        a_free = configuration[:, free]
+
+        def objective(z):
+            value, grad = _energy_and_gradient(unpack(z), law, coef)
+            return value, grad[free]
+
+        # Cone mu P - |Q| >= 0 for every contact that may carry friction, and its Jacobian
+        # with respect to z (a contact with Q fixed to 0 is inside its cone for any P >= 0).
+        col = np.full(3 * n, -1)
+        col[free] = np.arange(free.size)
+        cone_idx = np.flatnonzero(~no_friction)
+        rows = np.arange(cone_idx.size)
+        mu_c = mu[cone_idx]
+        qx_col, qy_col, p_col = col[3 * cone_idx], col[3 * cone_idx + 1], col[3 * cone_idx + 2]
+        has_p = p_col >= 0
+        jac = np.zeros((cone_idx.size, free.size))
+        jac[rows[has_p], p_col[has_p]] = mu_c[has_p]
+
+        def cone(z):
+            f = unpack(z).reshape(-1, 3)[cone_idx]
+            return mu_c * f[:, 2] - np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
+
+        def cone_jac(z):
+            f = unpack(z).reshape(-1, 3)[cone_idx]
+            norm = np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
+            jac[rows, qx_col] = -f[:, 0] / norm
+            jac[rows, qy_col] = -f[:, 1] / norm
+            return jac
+
+        constraints = [{'type': 'eq', 'fun': lambda z: a_free @ z + b, 'jac': lambda z: a_free}]
+        if cone_idx.size:
+            constraints.append({'type': 'ineq', 'fun': cone, 'jac': cone_jac})
+
+        bounds = []
+        for k in free:
+            i, j = divmod(int(k), 3)
+            bounds.append((0.0, law.yield_force[i] / s) if j == 2 else (None, None))
+
+        if x0 is not None:
+            z0 = np.asarray(x0, dtype=float)[free] / s
+        else:
+            z0 = np.linalg.lstsq(a_free, -b, rcond=None)[0]
+        for j, k in enumerate(free):
+            if k % 3 == 2:
+                z0[j] = min(max(z0[j], 1e-3), bounds[j][1])
+
+        def attempt(start):
+            for restart in range(2):
+                result = optimize.minimize(
+                    objective, start, jac=True, method='SLSQP', bounds=bounds,
+                    constraints=constraints, options={'ftol': 1e-12, 'maxiter': 500})
+                forces = unpack(result.x).copy() * s
+                residual = float(np.linalg.norm(configuration @ forces + wrench))
+                f = forces.reshape(-1, 3)
+                q_norm = np.hypot(f[:, 0], f[:, 1])
+                cone_violation = q_norm - mu * f[:, 2]
+                ok = _acceptable(residual, f, cone_violation, applied, tol)
+                # SLSQP sometimes stops in equilibrium with a contact a hair outside its
+                # friction cone (contacts sit on the cone here); one restart from that point
+                # finishes it.
+                if ok or restart or residual > RESIDUAL_TOLERANCE * max(applied, 1.0) \
+                        or cone_violation.max() > 1e-3 * max(applied, 1.0):
+                    break
+                start = result.x
+            return ok, result, residual, f, q_norm
+
+        ok, result, residual, f, q_norm = attempt(z0)
+        if not ok:
+            # From a least-squares start SLSQP can stall on an infeasible linearisation
+            # ("Inequality constraints incompatible"); a strictly feasible start (a linear
+            # programme with the cones shrunk to inscribed polygons) avoids that.
+            feasible = _feasible_start(configuration, wrench, x_full, free, mu, no_friction,
+                                       law.yield_force)
+            if feasible is not None:
+                ok, result, residual, f, q_norm = attempt(feasible)
+        if not ok and not (np.isfinite(residual) and np.all(np.isfinite(f))):
             raise StaticModelError(
-                f'yield exceeded at {names[i]}: clamp force {force:.1f} N is above the '
-                f'contact yield limit {law.yield_force[i]:.1f} N (eq. 3.18)')
+                f'the static solution is not finite (residual {residual:.3g} N for an applied '
+                f'load of {applied:.3g} N): the loads are outside the range the solver can '
+                f'represent; check the workpiece mass (density) and the clamp forces')
+        if not ok:
+            raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
+                                             law, names, result, residual, applied,
+                                             no_friction, variant))
+        return _solution(f, q_norm, residual, applied, float(result.fun), int(result.nit), law,
+                         mu, yield_force, variant, 'slsqp')
 
-    no_friction = _no_friction_mask(variant, clamp_mask)      # (n,) Q fixed to 0
-    fixed = 3 * clamp_idx + 2                  # clamp normal components
-    is_free = np.ones((n, 3), dtype=bool)
-    is_free[clamp_idx, 2] = False
-    is_free[no_friction, :2] = False
-    free = np.flatnonzero(is_free)             # ascending, as [S]'s columns
-    s = FORCE_SCALE
-    a_free = configuration[:, free]
-    wrench = np.concatenate((weight, np.zeros(3)))
-    b = (configuration[:, fixed] @ clamp_forces + wrench) / s   # S f + w = 0
-    coef = _coefficients(law)
-
-    x_full = np.zeros(3 * n)
-    x_full[fixed] = clamp_forces / s
-
-    def unpack(z):
-        x_full[free] = z
-        return x_full
-
-    with np.errstate(over='ignore'):     # an absurd weight overflows: the check below says so
-        applied = float(np.linalg.norm(weight) + clamp_forces.sum())
-    tol = 1e-6 * max(applied, 1.0)
-
-    if not np.isfinite(applied) or not np.all(np.isfinite(b)):
-        raise StaticModelError(f'the applied load ({applied:.3g} N) is out of the range the '
-                               f'static model can represent')
-    kkt = None
-    if method == 'newton':
-        kkt = _Kkt(configuration, wrench / s, free, x_full.copy(), coef, mu, no_friction,
-                   clamp_mask, law.yield_force / s, max(applied, 1.0) / s,
-                   NEWTON_SYSTEMS.get(configuration, law, coef, free, mu, no_friction))
-        start = None if x0 is None else np.asarray(x0, dtype=float)
-        if start is not None and start.shape == (3 * n,) and np.all(np.isfinite(start)):
-            start = start / s
-            warm, changes = _newton_solve(kkt, start, kkt.guess(start, *ACTIVE_TOLERANCE),
-                                          ACTIVE_SET_CHANGES)
-            NEWTON_STATS.add('set-changes', changes)
-            solution = None if warm.failure else _checked(
-                configuration, wrench, warm.x * s, applied, tol, law, coef, mu, yield_force,
-                variant, 'newton', warm.iterations)
-            if solution is not None:
-                NEWTON_STATS.add('warm')
-                return solution
-            NEWTON_STATS.add('warm-fallback')
-    if method in ('newton', 'conic'):
-        conic = _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction)
-        if conic is not None:
-            forces = unpack(conic[0]).copy() * s
-            residual = float(np.linalg.norm(configuration @ forces + wrench))
-            f = forces.reshape(-1, 3)
-            q_norm = np.hypot(f[:, 0], f[:, 1])
-            if _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
-                energy = _energy_and_gradient(unpack(conic[0]), law, coef)[0]
-                if kkt is not None:
-                    x_conic = forces / s
-                    polish, changes = _newton_solve(
-                        kkt, x_conic, kkt.guess(x_conic, *CONIC_ACTIVE_TOLERANCE),
-                        ACTIVE_SET_CHANGES, reference_energy=energy)
-                    NEWTON_STATS.add('set-changes', changes)
-                    solution = None if polish.failure else _checked(
-                        configuration, wrench, polish.x * s, applied, tol, law, coef, mu,
-                        yield_force, variant, 'conic+newton', conic[1] + polish.iterations)
-                    if solution is not None:
-                        NEWTON_STATS.add('polish')
-                        return solution
-                    NEWTON_STATS.add('polish-rejected')
-                return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
-                                 yield_force, variant, 'conic')
-
-    # SLSQP: the fallback when the conic programme is not certified, and the reference.
-    def objective(z):
-        value, grad = _energy_and_gradient(unpack(z), law, coef)
-        return value, grad[free]
-
-    # Cone mu P - |Q| >= 0 for every contact that may carry friction, and its Jacobian
-    # with respect to z (a contact with Q fixed to 0 is inside its cone for any P >= 0).
-    col = np.full(3 * n, -1)
-    col[free] = np.arange(free.size)
-    cone_idx = np.flatnonzero(~no_friction)
-    rows = np.arange(cone_idx.size)
-    mu_c = mu[cone_idx]
-    qx_col, qy_col, p_col = col[3 * cone_idx], col[3 * cone_idx + 1], col[3 * cone_idx + 2]
-    has_p = p_col >= 0
-    jac = np.zeros((cone_idx.size, free.size))
-    jac[rows[has_p], p_col[has_p]] = mu_c[has_p]
-
-    def cone(z):
-        f = unpack(z).reshape(-1, 3)[cone_idx]
-        return mu_c * f[:, 2] - np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
-
-    def cone_jac(z):
-        f = unpack(z).reshape(-1, 3)[cone_idx]
-        norm = np.sqrt(f[:, 0] ** 2 + f[:, 1] ** 2 + _CONE_EPS ** 2)
-        jac[rows, qx_col] = -f[:, 0] / norm
-        jac[rows, qy_col] = -f[:, 1] / norm
-        return jac
-
-    constraints = [{'type': 'eq', 'fun': lambda z: a_free @ z + b, 'jac': lambda z: a_free}]
-    if cone_idx.size:
-        constraints.append({'type': 'ineq', 'fun': cone, 'jac': cone_jac})
-
-    bounds = []
-    for k in free:
-        i, j = divmod(int(k), 3)
-        bounds.append((0.0, law.yield_force[i] / s) if j == 2 else (None, None))
-
-    if x0 is not None:
-        z0 = np.asarray(x0, dtype=float)[free] / s
-    else:
-        z0 = np.linalg.lstsq(a_free, -b, rcond=None)[0]
-    for j, k in enumerate(free):
-        if k % 3 == 2:
-            z0[j] = min(max(z0[j], 1e-3), bounds[j][1])
-
-    def attempt(start):
-        for restart in range(2):
-            result = optimize.minimize(
-                objective, start, jac=True, method='SLSQP', bounds=bounds,
-                constraints=constraints, options={'ftol': 1e-12, 'maxiter': 500})
-            forces = unpack(result.x).copy() * s
-            residual = float(np.linalg.norm(configuration @ forces + wrench))
-            f = forces.reshape(-1, 3)
-            q_norm = np.hypot(f[:, 0], f[:, 1])
-            cone_violation = q_norm - mu * f[:, 2]
-            ok = _acceptable(residual, f, cone_violation, applied, tol)
-            # SLSQP sometimes stops in equilibrium with a contact a hair outside its
-            # friction cone (contacts sit on the cone here); one restart from that point
-            # finishes it.
-            if ok or restart or residual > RESIDUAL_TOLERANCE * max(applied, 1.0) \
-                    or cone_violation.max() > 1e-3 * max(applied, 1.0):
-                break
-            start = result.x
-        return ok, result, residual, f, q_norm
-
-    ok, result, residual, f, q_norm = attempt(z0)
-    if not ok:
-        # From a least-squares start SLSQP can stall on an infeasible linearisation
-        # ("Inequality constraints incompatible"); a strictly feasible start (a linear
-        # programme with the cones shrunk to inscribed polygons) avoids that.
-        feasible = _feasible_start(configuration, wrench, x_full, free, mu, no_friction,
-                                   law.yield_force)
-        if feasible is not None:
-            ok, result, residual, f, q_norm = attempt(feasible)
-    if not ok and not (np.isfinite(residual) and np.all(np.isfinite(f))):
-        raise StaticModelError(
-            f'the static solution is not finite (residual {residual:.3g} N for an applied '
-            f'load of {applied:.3g} N): the loads are outside the range the solver can '
-            f'represent; check the workpiece mass (density) and the clamp forces')
-    if not ok:
-        raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
-                                         law, names, result, residual, applied,
-                                         no_friction, variant))
-    return _solution(f, q_norm, residual, applied, float(result.fun), int(result.nit), law,
-                     mu, yield_force, variant, 'slsqp')
+    def _newton_problem(self) -> _NewtonProblem:
+        """The compiled Newton's constant arguments (:data:`NEWTON_SYSTEMS`)."""
+        if self._newton is None:
+            self._newton = NEWTON_SYSTEMS.get(self.configuration, self.law, self.coef,
+                                              self.free, self.mu, self.no_friction)
+        return self._newton
 
 
 def _checked(configuration, wrench, forces, applied, tol, law, coef, mu, yield_force,
@@ -378,7 +427,7 @@ def _checked(configuration, wrench, forces, applied, tol, law, coef, mu, yield_f
     q_norm = np.hypot(f[:, 0], f[:, 1])
     if not _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
         return None
-    energy = _energy_and_gradient(forces / FORCE_SCALE, law, coef)[0]
+    energy = _energy_and_gradient(forces / FORCE_SCALE, law, coef, gradient=False)[0]
     return _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force,
                      variant, method)
 
@@ -386,9 +435,9 @@ def _checked(configuration, wrench, forces, applied, tol, law, coef, mu, yield_f
 def _acceptable(residual: float, f: np.ndarray, cone_violation: np.ndarray, applied: float,
                 tol: float) -> bool:
     """Equilibrium, compression and the friction cone hold, and every number is finite."""
-    return bool(np.isfinite(residual) and np.all(np.isfinite(f))
+    return bool(math.isfinite(residual) and np.isfinite(f).all()
                 and residual <= RESIDUAL_TOLERANCE * max(applied, 1.0)
-                and np.all(f[:, 2] >= -tol) and np.all(cone_violation <= tol))
+                and (f[:, 2] >= -tol).all() and (cone_violation <= tol).all())
 
 
 def _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force, variant,
@@ -396,11 +445,17 @@ def _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_f
     """The StaticSolution of checked forces ``f`` (n, 3) [N]; ``energy`` in mJ."""
     p = np.maximum(f[:, 2], 0.0)
     a = np.cbrt(0.75 * p * law.radius / law.modulus)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        tangential_def = np.where(a[:, None] > 0, f[:, :2] * law.compliance_factor[:, None]
-                                  / (8.0 * a[:, None]), 0.0)
-        utilisation = np.where(p > 0, q_norm / (mu * p), 0.0)
-    contact_def = np.column_stack((tangential_def, law.normal_deformation(p)))
+    contact_def = np.empty((p.size, 3))
+    if (a > 0).all():          # every contact pressed (as a rule): no 0 / 0 to mask
+        contact_def[:, :2] = f[:, :2] * law.compliance_factor[:, None] / (8.0 * a[:, None])
+        utilisation = q_norm / (mu * p)
+    else:
+        with np.errstate(divide='ignore', invalid='ignore'):
+            contact_def[:, :2] = np.where(a[:, None] > 0, f[:, :2]
+                                          * law.compliance_factor[:, None]
+                                          / (8.0 * a[:, None]), 0.0)
+            utilisation = np.where(p > 0, q_norm / (mu * p), 0.0)
+    contact_def[:, 2] = law.normal_deformation(p)
     return StaticSolution(
         normal_force=p, tangential_force=f[:, :2].copy(), contact_deformation=contact_def,
         element_deformation=f / law.element, residual=residual,
@@ -594,8 +649,6 @@ class _ProgramCache:
 
 
 CONIC_PROGRAMS = _ProgramCache()   # the conic programmes kept between solves
-# The Newton systems' structures (:class:`_Linearisation` by active set) kept between solves.
-NEWTON_SYSTEMS = _ProgramCache(factory=lambda *args: {})
 
 
 def _feasible_start(configuration, wrench, x_fixed, free, mu, no_friction, yield_force,
@@ -732,8 +785,10 @@ def solve_static_kkt(configuration: np.ndarray, law: ContactLaw, clamp_mask: np.
 
 
 # --- Newton on the KKT conditions of (3.19) (active set) ---------------------------------
-
-_GESV = lapack.dgesv     # LU solve of the Newton system (no condition checks: the result is)
+#
+# The Newton solve itself is compiled (:func:`kernels.kkt_solve`, one call per solve: in
+# numpy a step was about 25 calls, 25-45 us of call overhead at these sizes); what is here
+# prepares its arguments, counts, and words its outcome.
 
 
 class _Stats:
@@ -760,6 +815,40 @@ class _Stats:
 
 NEWTON_STATS = _Stats()
 
+# Newton: at most NEWTON_ITERATIONS steps per active set, until the largest step is below
+# NEWTON_TOLERANCE x the applied load; the canonical finish: the converged point rounded to
+# a grid of _SNAP = 2^-26 (about 1.5e-8) of the load (the multipliers to 2^-26 of their
+# largest), then at most FINISH_STEPS steps from there (one as a rule).
+NEWTON_ITERATIONS = 30
+NEWTON_TOLERANCE = 1e-9
+FINISH_STEPS = 3
+_SNAP = 2.0 ** -26
+# Verification tolerances of a Newton solution (rounding is about 1e-15 of each scale).
+KKT_ROUNDING = 1e-12       # the finish's target: |grad L| / the energy gradient's scale
+KKT_STATIONARITY = 1e-10   # |grad of the Lagrangian| / the energy gradient's scale
+KKT_EQUILIBRIUM = 1e-11    # |S f + w| / the applied load
+KKT_FEASIBILITY = 1e-11    # cone and bound violation / the applied load
+
+
+def _tolerances() -> np.ndarray:
+    """The kernels' ``tolerances`` vector (indexed by kernels.T_*), from the constants
+    above (read at each solve, so that they stay this module's settings)."""
+    return np.array([NEWTON_TOLERANCE, _SNAP, KKT_ROUNDING, KKT_STATIONARITY,
+                     KKT_EQUILIBRIUM, KKT_FEASIBILITY, GAP_TOLERANCE])
+
+
+_KERNELS = None
+
+
+def _kernels():
+    """The compiled Newton (:mod:`kernels`: numba loads on the first Newton solve, not
+    with the package)."""
+    global _KERNELS
+    if _KERNELS is None:
+        from fixture_nodes.model.mechanics import kernels
+        _KERNELS = kernels
+    return _KERNELS
+
 
 @dataclasses.dataclass
 class _ActiveSet:
@@ -773,6 +862,31 @@ class _ActiveSet:
 
     def key(self) -> bytes:
         return self.cone.tobytes() + self.lifted.tobytes() + self.at_yield.tobytes()
+
+    def rows(self) -> np.ndarray:
+        """(3, n) bool: the kernels' form."""
+        return np.array((self.cone, self.lifted, self.at_yield), dtype=bool)
+
+
+class _NewtonProblem:
+    """What the compiled Newton takes that does not depend on the clamp forces, as
+    contiguous arrays: [S], the free components, the energy coefficients (the springs'
+    doubled: the Hessian's), friction, the variant's frictionless contacts. Kept between
+    solves in :data:`NEWTON_SYSTEMS`."""
+
+    def __init__(self, configuration, law, coef, free, mu, no_friction):
+        normal, tangential, spring = coef
+        self.configuration = np.ascontiguousarray(configuration, dtype=float)
+        self.free = np.ascontiguousarray(free, dtype=np.int64)
+        self.normal = np.ascontiguousarray(normal, dtype=float)
+        self.tangential = np.ascontiguousarray(tangential, dtype=float)
+        self.spring2 = np.ascontiguousarray(2.0 * spring, dtype=float)
+        self.mu = np.array(mu, dtype=float)
+        self.no_friction = np.array(no_friction, dtype=bool)
+
+
+# The compiled Newton's constant arguments (:class:`_NewtonProblem`) kept between solves.
+NEWTON_SYSTEMS = _ProgramCache(factory=_NewtonProblem)
 
 
 @dataclasses.dataclass
@@ -792,18 +906,11 @@ class _Kkt:
     yield_force: np.ndarray       # (n,) [kN], inf where not enforced
     load: float                   # applied load [kN] (>= 1 N)
 
-    linearisations: dict          # _Linearisation by active set (NEWTON_SYSTEMS)
+    problem: _NewtonProblem       # the compiled Newton's constant arguments (NEWTON_SYSTEMS)
 
     @property
     def n(self) -> int:
         return self.mu.size
-
-    def linearisation(self, active: _ActiveSet) -> _Linearisation:
-        key = active.key()
-        lin = self.linearisations.get(key)
-        if lin is None:
-            lin = self.linearisations[key] = _Linearisation(self, active)
-        return lin
 
     def guess(self, x: np.ndarray, tolerance: float, lift: float) -> _ActiveSet:
         """The active set of a point x (3n,) [kN]: cones with |Q| >= (1 - tolerance) mu P,
@@ -820,49 +927,23 @@ class _Kkt:
                 & (q >= (1.0 - tolerance) * self.mu * p) & (q > 0))
         return _ActiveSet(cone, lifted | zero_clamp, at_yield)
 
-    def start(self, x: np.ndarray, active: _ActiveSet) -> np.ndarray:
-        """x (3n,) [kN] with the fixed components, the active bounds and P > 0 imposed."""
-        x = x.copy()
-        fixed = np.ones(x.size, dtype=bool)
-        fixed[self.free] = False
-        x[fixed] = self.x_fixed[fixed]
-        f = x.reshape(-1, 3)
-        f[active.lifted] = 0.0
-        f[active.at_yield, 2] = self.yield_force[active.at_yield]
-        floor = 1e-6 * self.load
-        low = ~active.lifted & ~self.clamp_mask & (f[:, 2] < floor)
-        f[low, 2] = floor
-        return x
-
 
 def _energy_derivatives(f: np.ndarray, normal: np.ndarray, tangential: np.ndarray,
                         spring2: np.ndarray, dead: np.ndarray | None, hessian: bool = True):
     """Gradient (n, 3) and Hessian blocks (n, 9: row-major 3 x 3) of the energy [mJ, kN]
     N P^(5/3) + T |Q|^2 P^(-1/3) + sum_j (1/2) spring2_j f_j^2 at forces f (n, 3) (eq.
-    3.11-3.13 per contact). ``dead`` (n,) marks contacts with P = 0 = Q (lifted; their
-    ``normal`` and ``tangential`` must be 0): their rows are the springs' (zero)."""
-    qx, qy, p0 = f[:, 0], f[:, 1], f[:, 2]
-    p = p0 if dead is None else np.where(dead, 1.0, p0)
-    q2 = qx * qx + qy * qy
-    p13 = np.cbrt(p)
-    a2 = 2.0 * tangential / p13             # 2 T P^(-1/3)
-    b = a2 / p                              # 2 T P^(-4/3)
-    hxx = a2 + spring2[:, 0]
-    hyy = a2 + spring2[:, 1]
-    bq2 = b * q2
-    grad = np.empty((f.shape[0], 3))
-    grad[:, 0] = hxx * qx
-    grad[:, 1] = hyy * qy
-    grad[:, 2] = 5.0 / 3.0 * normal * p13 * p13 - bq2 / 6.0 + spring2[:, 2] * p0
-    if not hessian:
-        return grad, None
-    hess = np.zeros((f.shape[0], 9))
-    hess[:, 0] = hxx
-    hess[:, 4] = hyy
-    hess[:, 2] = hess[:, 6] = b * qx / -3.0
-    hess[:, 5] = hess[:, 7] = b * qy / -3.0
-    hess[:, 8] = 10.0 / 9.0 * normal / p13 + 2.0 / 9.0 * bq2 / p + spring2[:, 2]
-    return grad, hess
+    3.11-3.13 per contact), by the compiled Newton's own :func:`kernels.energy_derivatives`.
+    ``dead`` (n,) marks contacts with P = 0 = Q (lifted; their ``normal`` and
+    ``tangential`` must be 0): their rows are the springs' (zero)."""
+    n = f.shape[0]
+    grad, hess = np.empty((n, 3)), np.empty((n, 9))
+    _kernels().energy_derivatives(
+        np.ascontiguousarray(f, dtype=float), np.ascontiguousarray(normal, dtype=float),
+        np.ascontiguousarray(tangential, dtype=float),
+        np.ascontiguousarray(spring2, dtype=float),
+        np.zeros(n, dtype=bool) if dead is None else np.ascontiguousarray(dead, dtype=bool),
+        hessian, grad, hess)
+    return grad, (hess if hessian else None)
 
 
 @dataclasses.dataclass
@@ -877,316 +958,97 @@ class _NewtonResult:
     active: _ActiveSet | None = None   # the active set it ended on
 
 
-class _Linearisation:
-    """The Newton system of (3.19) on one active set, its structure built once: the
-    variables (the free components less the lifted contacts and the P at their yield
-    limit), the active cones' rows, and where the Hessian blocks go."""
-
-    def __init__(self, kkt: _Kkt, active: _ActiveSet):
-        n = kkt.n
-        var = np.zeros(3 * n, dtype=bool)
-        var[kkt.free] = True
-        var &= ~np.repeat(active.lifted, 3)
-        var[3 * np.flatnonzero(active.at_yield) + 2] = False
-        self.var = var
-        self.v = v = np.flatnonzero(var)
-        self.cones = cones = np.flatnonzero(active.cone)
-        self.live = ~active.lifted
-        nv, m = v.size, cones.size
-        self.nv, self.m = nv, m
-        self.size = nv + 6 + m
-        self.p_rows = np.flatnonzero(v % 3 == 2)
-        self.a_v = kkt.configuration[:, v]
-        contact = v // 3
-        rows, cols = np.nonzero(contact[:, None] == contact[None, :])
-        self.h_rows, self.h_cols = rows, cols
-        self.h_src = contact[rows] * 9 + (v[rows] % 3) * 3 + v[cols] % 3
-        pos = np.full(3 * n, -1)
-        pos[v] = np.arange(nv)
-        self.c_rows = nv + 6 + np.arange(m)
-        self.c_qx, self.c_qy, c_p = pos[3 * cones], pos[3 * cones + 1], pos[3 * cones + 2]
-        has_p = c_p >= 0
-        self.template = np.zeros((self.size, self.size))
-        self.template[:nv, nv:nv + 6] = self.a_v.T
-        self.template[nv:nv + 6, :nv] = self.a_v
-        self.template[self.c_rows[has_p], c_p[has_p]] = -kkt.mu[cones[has_p]]
-        self.template[c_p[has_p], self.c_rows[has_p]] = -kkt.mu[cones[has_p]]
-        self.mu_c = kkt.mu[cones]
-        normal, tangential, spring = kkt.coef
-        self.dead = active.lifted if active.lifted.any() else None
-        self.normal = np.where(active.lifted, 0.0, normal)
-        self.tangential = np.where(active.lifted, 0.0, tangential)
-        self.spring2 = 2.0 * spring
-        self.inactive_cones = np.flatnonzero(~active.cone & ~active.lifted & ~kkt.no_friction)
-        # The live normal forces that are free: P > 0, and P < P_y unless at the limit.
-        self.p_live = np.flatnonzero(~kkt.clamp_mask & ~active.lifted & ~active.at_yield)
-        self.lifted_locators = np.flatnonzero(active.lifted & ~kkt.clamp_mask)
-        self.at_yield = np.flatnonzero(active.at_yield)
-        self.live_idx = np.flatnonzero(~active.lifted)
-        self.s_t = np.ascontiguousarray(kkt.configuration.T)
-        # A square system needs at least as many variables as equations.
-        self.solvable = nv >= 6 + m
-
-    def derivatives(self, f: np.ndarray, hessian: bool = True):
-        """The energy's gradient (n, 3) and Hessian blocks (n, 9) at forces f (n, 3)."""
-        return _energy_derivatives(f, self.normal, self.tangential, self.spring2, self.dead,
-                                   hessian)
-
-    def gradient_scale(self, grad: np.ndarray) -> float:
-        """The largest energy gradient component of the live contacts [mJ/kN]."""
-        return max(float(np.abs(grad[self.live_idx]).max(initial=0.0)), 1e-300)
-
-    def stationarity(self, kkt: _Kkt, f: np.ndarray, grad: np.ndarray, lam: np.ndarray,
-                     nu: np.ndarray) -> tuple[np.ndarray, float]:
-        """The Lagrangian's gradient (n, 3) at forces f with multipliers lambda and nu
-        (m,), and its largest component on the variables relative to the energy gradient's
-        scale."""
-        g = grad + (self.s_t @ lam).reshape(-1, 3)
-        c = self.cones
-        if self.m:
-            qn = np.hypot(f[c, 0], f[c, 1])
-            g[c, 0] += nu * f[c, 0] / qn
-            g[c, 1] += nu * f[c, 1] / qn
-            g[c, 2] -= nu * self.mu_c
-        residual = float(np.abs(g.ravel()[self.v]).max(initial=0.0))
-        return g, residual / self.gradient_scale(grad)
-
-    def multipliers(self, kkt: _Kkt, x: np.ndarray) -> np.ndarray:
-        """nu (m,) of the active cones that best satisfy stationarity at x (least squares
-        with lambda): the start of Newton (its Hessian holds the cones' curvature)."""
-        if not self.m:
-            return np.zeros(0)
-        f = x.reshape(-1, 3)
-        grad, _ = self.derivatives(f, hessian=False)
-        c = self.cones
-        qn = np.hypot(f[c, 0], f[c, 1])
-        if qn.min() <= 0.0:
-            return np.zeros(self.m)
-        jac = self.template[:self.nv, self.nv:].copy()
-        jac[self.c_qx, np.arange(self.m) + 6] = f[c, 0] / qn
-        jac[self.c_qy, np.arange(self.m) + 6] = f[c, 1] / qn
-        # Normal equations: a start, not a result (Newton corrects it).
-        _, _, sol, info = _GESV(jac.T @ jac, -(jac.T @ grad.ravel()[self.v]))
-        if info != 0 or not np.isfinite(sol).all():
-            return np.zeros(self.m)
-        return np.maximum(sol[6:], 0.0)
-
-    def step(self, kkt: _Kkt, x: np.ndarray, nu: np.ndarray):
-        """One Newton step at (x, nu): (dx on the variables, lambda, nu (m,) of the
-        active cones), or None when the system is singular or not finite."""
-        f = x.reshape(-1, 3)
-        grad, hess = self.derivatives(f)
-        c = self.cones
-        qx, qy = f[c, 0], f[c, 1]
-        qn = np.hypot(qx, qy)
-        if self.m and qn.min() <= 0.0:
-            return None
-        ux, uy = qx / qn, qy / qn
-        # Curvature of the active cones |Q_i| - mu P_i: nu_i (I - u u^T) / |Q_i|.
-        w = nu / qn
-        hc = hess[c]
-        hc[:, 0] += w * uy * uy
-        hc[:, 4] += w * ux * ux
-        hc[:, 1] = hc[:, 3] = -w * ux * uy
-        hess[c] = hc
-        k = self.template.copy()
-        k[self.h_rows, self.h_cols] = hess.ravel()[self.h_src]
-        k[self.c_rows, self.c_qx] = k[self.c_qx, self.c_rows] = ux
-        k[self.c_rows, self.c_qy] = k[self.c_qy, self.c_rows] = uy
-        rhs = np.concatenate((-grad.ravel()[self.v], -(kkt.configuration @ x + kkt.wrench),
-                              self.mu_c * f[c, 2] - qn))
-        _, _, sol, info = _GESV(k, rhs, overwrite_a=True, overwrite_b=True)
-        if info != 0 or not np.isfinite(sol).all():
-            return None
-        return sol[:self.nv], sol[self.nv:self.nv + 6], sol[self.nv + 6:]
-
-    def newton(self, kkt: _Kkt, x: np.ndarray, nu: np.ndarray, tolerance: float,
-               max_iterations: int):
-        """Newton on the KKT conditions from (x, nu) until the largest step is below
-        ``tolerance`` [kN]: stationarity grad Pi + [S]^T lambda + sum nu_i grad(|Q_i| -
-        mu P_i) = 0 on the variables, equilibrium [S] f + w = 0, |Q_i| = mu P_i on the
-        active cones. The step is cut so that every live P stays > 0. Returns (x, lambda,
-        nu, iterations, converged)."""
-        lam = np.zeros(6)
-        for it in range(1, max_iterations + 1):
-            out = self.step(kkt, x, nu)
-            if out is None:
-                return x, lam, nu, it, False
-            dx, lam, nu = out
-            step = 1.0
-            dp = dx[self.p_rows]
-            shrink = dp < 0
-            if shrink.any():
-                pv = x[self.v[self.p_rows[shrink]]]
-                step = min(1.0, 0.9 * float(np.min(pv / -dp[shrink])))
-            x = x.copy()
-            x[self.v] += step * dx
-            if step == 1.0 and float(np.max(np.abs(dx), initial=0.0)) <= tolerance:
-                return x, lam, nu, it, True
-        return x, lam, nu, max_iterations, False
-
-
-# The canonical finish: the converged point rounded to a grid of 2^-26 (about 1.5e-8) of
-# the load (the multipliers to 2^-26 of their largest), then Newton from there.
-_SNAP = 2.0 ** -26
-
-
-def _snap(values: np.ndarray, scale: float) -> np.ndarray:
-    if not scale > 0 or not np.isfinite(scale):
-        return values
-    h = 2.0 ** np.floor(np.log2(_SNAP * scale))
-    return np.round(values / h) * h
+# What ended a Newton solve before the verification (kernels' outcome codes 1-4).
+_NOT_CONVERGED = {1: 'more active constraints than variables',
+                  2: 'Newton did not converge on the active set',
+                  3: 'Newton did not converge from the rounded point',
+                  4: 'a contact lifts off'}
 
 
 def _kkt_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet,
                reference_energy: float | None = None,
                max_changes: int = 0) -> tuple[_NewtonResult, int]:
-    """Newton from x on ``active`` (:meth:`_Linearisation.newton`); where the converged
-    point has a cone multiplier < 0, a cone exceeded or a lifted contact pressed, up to
-    ``max_changes`` corrected active sets (:func:`_correct`), Newton going on from that
-    point. Then the canonical
-    finish: the converged point and multipliers rounded to a grid (:data:`_SNAP`) and
-    Newton steps from there until the stationarity residual is at rounding
+    """Newton on the KKT conditions from x (3n,) [kN] on ``active``: stationarity grad Pi +
+    [S]^T lambda + sum nu_i grad(|Q_i| - mu P_i) = 0 on the variables (the free components
+    less the lifted contacts and the P at their yield limit), equilibrium [S] f + w = 0,
+    |Q_i| = mu P_i on the active cones, each step cut so that every live P stays > 0,
+    started with least-squares cone multipliers. Where the converged point has a cone
+    multiplier < 0, a cone exceeded or a lifted contact pressed, up to ``max_changes``
+    corrected active sets (:func:`_correct`), Newton going on from that point. Then the
+    canonical finish: the converged point and multipliers rounded to a grid (:data:`_SNAP`)
+    and Newton steps from there until the stationarity residual is at rounding
     (:data:`KKT_ROUNDING`; one step as a rule), so that the answer does not depend on the
     start (bit for bit, unless a component lies within rounding of a grid midpoint, about
-    1e-7 per component). Then the KKT conditions are verified (:func:`_verify`). Returns
-    (the result, the number of set changes)."""
-    lin = kkt.linearisation(active)
-    n = kkt.n
-    if not lin.solvable:
-        return _NewtonResult(x, np.zeros(6), np.zeros(n), 0,
-                             'more active constraints than variables'), 0
-    x1 = kkt.start(x, active)
-    it1 = changes = 0
-    while True:
-        x1, lam1, nu1, it, ok = lin.newton(kkt, x1, lin.multipliers(kkt, x1),
-                                           1e-9 * kkt.load, 30)
-        it1 += it
-        if not ok:
-            return _NewtonResult(x1, np.zeros(6), np.zeros(n), it1,
-                                 'Newton did not converge on the active set'), changes
-        # A contact leaving or reaching its cone: Newton goes on from here on the corrected
-        # set (the verification below sees every set it ends on). Looking at the set
-        # before convergence (steps below 1e-4 of the load) was tried: more changes, slower.
-        nu_full = np.zeros(n)
-        nu_full[lin.cones] = nu1
-        new = _correct(kkt, x1, lam1, nu_full, active) if changes < max_changes else None
-        if new is None:
-            break
-        active, changes = new, changes + 1
-        lin = kkt.linearisation(active)
-        if not lin.solvable:
-            return _NewtonResult(x1, lam1, nu_full, it1,
-                                 'more active constraints than variables'), changes
-        x1 = kkt.start(x1, active)
-    x2 = kkt.start(_snap(x1, kkt.load), active)
-    nu2 = _snap(nu1, float(np.max(np.abs(nu1), initial=0.0)))
-    for it2 in range(1, 4):
-        out = lin.step(kkt, x2, nu2)
-        if out is None:
-            return _NewtonResult(x2, np.zeros(6), np.zeros(n), it1 + it2,
-                                 'Newton did not converge from the rounded point'), changes
-        dx, lam, nu2 = out
-        x2 = x2.copy()
-        x2[lin.v] += dx
-        f = x2.reshape(-1, 3)
-        if lin.p_live.size and f[lin.p_live, 2].min() <= 0.0:
-            return _NewtonResult(x2, lam, np.zeros(n), it1 + it2,
-                                 'a contact lifts off'), changes
-        grad, _ = lin.derivatives(f, hessian=False)
-        g_lagr, stationarity = lin.stationarity(kkt, f, grad, lam, nu2)
-        if stationarity <= KKT_ROUNDING:
-            break
-    nu = np.zeros(n)
-    nu[lin.cones] = nu2
-    result = _NewtonResult(x2, lam, nu, it1 + it2, '', converged=True, active=active)
-    result.failure = _verify(kkt, lin, result, grad, g_lagr, stationarity, reference_energy)
-    if not result.failure and lin.lifted_locators.size and not ACCEPT_LIFT_OFF:
-        result.failure = (f'contact {int(lin.lifted_locators[0]) + 1} lifted off (P = 0): '
-                          f'not accepted (ACCEPT_LIFT_OFF)')
+    1e-7 per component). Then the KKT conditions are verified (:func:`_verify`). All of it
+    is one compiled call (:func:`kernels.kkt_solve`). Returns (the result, the number of
+    set changes)."""
+    k = _kernels()
+    problem, n = kkt.problem, kkt.n
+    x_out, lam, nu = np.empty(3 * n), np.empty(6), np.empty(n)
+    sets, info, values = np.empty((3, n), dtype=bool), np.empty(3, dtype=np.int64), np.empty(2)
+    code = int(k.kkt_solve(
+        problem.configuration, kkt.wrench, problem.free, kkt.x_fixed, problem.normal,
+        problem.tangential, problem.spring2, problem.mu, problem.no_friction, kkt.clamp_mask,
+        kkt.yield_force, kkt.load, np.ascontiguousarray(x, dtype=float), active.rows(),
+        max_changes, NEWTON_ITERATIONS, FINISH_STEPS,
+        math.nan if reference_energy is None else float(reference_energy), _tolerances(),
+        x_out, lam, nu, sets, info, values))
+    changes = int(info[2])
+    if code in _NOT_CONVERGED:
+        return _NewtonResult(x_out, lam, nu, int(info[1]), _NOT_CONVERGED[code]), changes
+    end = _ActiveSet(sets[0], sets[1], sets[2])
+    result = _NewtonResult(x_out, lam, nu, int(info[1]), '', converged=True, active=end)
+    result.failure = _verify(kkt, result, code, int(info[0]), values, reference_energy)
+    lifted = np.flatnonzero(end.lifted & ~kkt.clamp_mask)
+    if not result.failure and lifted.size and not ACCEPT_LIFT_OFF:
+        result.failure = (f'contact {int(lifted[0]) + 1} lifted off (P = 0): not accepted '
+                          f'(ACCEPT_LIFT_OFF)')
     return result, changes
 
 
-# Verification tolerances of a Newton solution (rounding is about 1e-15 of each scale).
-KKT_ROUNDING = 1e-12       # the finish's target: |grad L| / the energy gradient's scale
-KKT_STATIONARITY = 1e-10   # |grad of the Lagrangian| / the energy gradient's scale
-KKT_EQUILIBRIUM = 1e-11    # |S f + w| / the applied load
-KKT_FEASIBILITY = 1e-11    # cone and bound violation / the applied load
-
-
-def _verify(kkt: _Kkt, lin: _Linearisation, result: _NewtonResult, grad: np.ndarray,
-            g_lagr: np.ndarray, stationarity: float, reference_energy: float | None) -> str:
-    """'' when x satisfies the KKT conditions of (3.19) (so it is the optimum: the problem
-    is convex), else what failed: stationarity on the variables (``g_lagr`` (n, 3) the
-    gradient of the Lagrangian at x, ``stationarity`` its largest on the variables
-    relative to the energy gradient's ``grad``), equilibrium, nu_i >= 0 on the active
-    cones, the inactive cones and bounds strictly satisfied, the dual cone at a lifted
-    contact ([S]^T lambda separates it), the sign at the yield limit, and the energy not
-    above ``reference_energy`` [mJ] (the conic solution's) when given."""
-    x, lam, nu = result.x, result.displacement, result.cone_multiplier
-    f = x.reshape(-1, 3)
-    if not (np.isfinite(x).all() and np.isfinite(lam).all() and np.isfinite(stationarity)):
-        return 'not finite'
-    if stationarity > KKT_STATIONARITY:
-        return f'stationarity residual {stationarity:.2g}'
-    equilibrium = float(np.linalg.norm(kkt.configuration @ x + kkt.wrench)) / kkt.load
-    if equilibrium > KKT_EQUILIBRIUM:
-        return f'equilibrium residual {equilibrium:.2g} of the load'
-    g_tol = KKT_STATIONARITY * lin.gradient_scale(grad)
-    tol = KKT_FEASIBILITY * kkt.load
-    cones = lin.cones
-    if lin.m and nu[cones].min() < -g_tol:
-        return (f'contact {int(cones[np.argmin(nu[cones])]) + 1} leaves its friction cone '
-                f'(nu < 0)')
-    inactive = lin.inactive_cones
-    if inactive.size:
-        over = np.hypot(f[inactive, 0], f[inactive, 1]) - kkt.mu[inactive] * f[inactive, 2]
-        if over.max() > tol:
-            return f'contact {int(inactive[np.argmax(over)]) + 1} reaches its friction cone'
-    if lin.p_live.size:
-        p = f[lin.p_live, 2]
-        if p.min() <= 0.0:
-            return f'contact {int(lin.p_live[np.argmin(p)]) + 1} lifts off'
-        if (p - kkt.yield_force[lin.p_live]).max() > tol:
-            return 'a contact exceeds its yield limit'
-    # A lifted locator: the separating displacement, [S]^T lambda in the dual cone
-    # (mu |g_Q| <= g_P; g_P >= 0 without friction).
-    if lin.lifted_locators.size:
-        g_sep = (kkt.configuration.T @ lam).reshape(-1, 3)
-        for i in lin.lifted_locators:
-            gq = 0.0 if kkt.no_friction[i] else float(np.hypot(*g_sep[i, :2]))
-            if kkt.mu[i] * gq > g_sep[i, 2] + g_tol:
-                return f'contact {i + 1} is pressed at lift-off (multiplier < 0)'
-    if lin.at_yield.size and g_lagr[lin.at_yield, 2].max() > g_tol:
-        return 'a contact at its yield limit would unload (multiplier < 0)'
-    if reference_energy is not None:
-        energy = _energy_and_gradient(x, None, kkt.coef)[0]
-        # Clarabel certifies its energy to its duality gap, and its point may be a hair
-        # infeasible (below the optimum).
-        if energy > reference_energy + GAP_TOLERANCE * max(abs(reference_energy), 1e-12):
-            return f'energy {energy:.12g} above the conic energy {reference_energy:.12g}'
-    return ''
+def _verify(kkt: _Kkt, result: _NewtonResult, code: int, contact: int, values: np.ndarray,
+            reference_energy: float | None) -> str:
+    """'' when the Newton solution ``result`` satisfies the KKT conditions of (3.19) (so it
+    is the optimum: the problem is convex), else what failed, from the verdict of the
+    compiled verification (:func:`kernels.kkt_solve`: ``code``, the ``contact`` and the
+    ``values`` it names): stationarity on the variables (the Lagrangian's gradient to
+    :data:`KKT_STATIONARITY` of the energy gradient), equilibrium (:data:`KKT_EQUILIBRIUM`
+    of the load), nu_i >= 0 on the active cones, the inactive cones and bounds strictly
+    satisfied (:data:`KKT_FEASIBILITY` of the load), the dual cone at a lifted contact
+    ([S]^T lambda separates it), the sign at the yield limit, and the energy not above
+    ``reference_energy`` [mJ] (the conic solution's) beyond its certified gap."""
+    k = _kernels()
+    i = contact + 1
+    return {0: '',
+            k.NOT_FINITE: 'not finite',
+            k.STATIONARITY: f'stationarity residual {values[0]:.2g}',
+            k.EQUILIBRIUM: f'equilibrium residual {values[0]:.2g} of the load',
+            k.CONE_LEFT: f'contact {i} leaves its friction cone (nu < 0)',
+            k.CONE_REACHED: f'contact {i} reaches its friction cone',
+            k.LIFTS_OFF: f'contact {i} lifts off',
+            k.YIELD: 'a contact exceeds its yield limit',
+            k.PRESSED: f'contact {i} is pressed at lift-off (multiplier < 0)',
+            k.UNLOADS: 'a contact at its yield limit would unload (multiplier < 0)',
+            k.ENERGY: f'energy {values[1]:.12g} above the conic energy '
+                      f'{reference_energy or 0.0:.12g}'}[code]
 
 
 def _correct(kkt: _Kkt, x: np.ndarray, lam: np.ndarray, nu: np.ndarray,
              active: _ActiveSet) -> _ActiveSet | None:
     """The active set after Newton converged at x (3n,) [kN] with multipliers lambda and
     nu (n,): cones with nu_i < 0 released, cones exceeded added, lifted locators that
-    [S]^T lambda presses (outside the dual cone) put back in contact; None when nothing
-    is to change."""
-    f = x.reshape(-1, 3)
-    q = np.hypot(f[:, 0], f[:, 1])
-    g_tol = KKT_STATIONARITY * max(float(np.abs(nu).max(initial=0.0)), 1e-300)
-    cone = active.cone & ~(nu < -g_tol)
-    tol = KKT_FEASIBILITY * kkt.load
-    cone |= ~kkt.no_friction & ~active.lifted & (q - kkt.mu * f[:, 2] > tol)
-    lifted = active.lifted.copy()
-    if lifted.any():
-        g = (kkt.configuration.T @ lam).reshape(-1, 3)
-        gq = np.where(kkt.no_friction, 0.0, np.hypot(g[:, 0], g[:, 1]))
-        lifted &= kkt.clamp_mask | (kkt.mu * gq <= g[:, 2])
-    new = _ActiveSet(cone, lifted, active.at_yield.copy())
-    return None if new.key() == active.key() else new
+    [S]^T lambda presses (outside the dual cone) put back in contact
+    (:func:`kernels.kkt_correct`, as in the compiled Newton); None when nothing is to
+    change."""
+    problem = kkt.problem
+    new = np.empty((3, kkt.n), dtype=bool)
+    if not _kernels().kkt_correct(problem.configuration, problem.mu, problem.no_friction,
+                                  kkt.clamp_mask, np.ascontiguousarray(x, dtype=float),
+                                  np.ascontiguousarray(lam, dtype=float),
+                                  np.ascontiguousarray(nu, dtype=float), active.rows(),
+                                  kkt.load, _tolerances(), new):
+        return None
+    return _ActiveSet(new[0], new[1], new[2])
 
 
 def _newton_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet, changes: int,

@@ -22,7 +22,7 @@ from fixture_nodes.model.machining.milling import milling_forces, MillingConditi
 from fixture_nodes.model.mechanics import dynamics
 from fixture_nodes.model.mechanics.contact import ContactLaw
 from fixture_nodes.model.mechanics.stability import Margins, StabilityCriteria
-from fixture_nodes.model.mechanics.statics import solve_static, StaticSolution
+from fixture_nodes.model.mechanics.statics import StaticProblem, StaticSolution
 
 
 @dataclasses.dataclass(frozen=True)
@@ -111,6 +111,10 @@ class FixtureModel:
         ms = self.mass_state
         self.mass_matrix = dynamics.mass_matrix(ms.mass, ms.inertia)
         self.mass_rate_matrix = dynamics.mass_rate_matrix(ms.mass_rate, ms.inertia_rate)
+        # The static model (3.19) but its clamp forces: shared by with_clamp_forces().
+        self.static_problem = StaticProblem(
+            self._static_configuration, self.law, self.clamp_mask, self._weight, self.friction,
+            self.names, yield_limit=self.yield_limit, variant=self.static_variant)
         self._clamped(warm_start)
 
     def with_clamp_forces(self, clamp_forces, warm_start: StaticSolution | None = None,
@@ -128,11 +132,8 @@ class FixtureModel:
     def _clamped(self, warm_start: StaticSolution | None) -> None:
         """The parts that depend on the clamp forces: static solution (3.19), local and
         system stiffness (3.27, 3.26), modes and modal damping."""
-        self.static = solve_static(
-            self._static_configuration, self.law, self.clamp_mask, self.clamp_forces,
-            self._weight, self.friction, self.names,
-            x0=None if warm_start is None else warm_start.forces,
-            yield_limit=self.yield_limit, variant=self.static_variant)
+        self.static = self.static_problem.solve(
+            self.clamp_forces, x0=None if warm_start is None else warm_start.forces)
         self.local_stiffness = self.law.stiffness(self.static.normal_force,
                                                   self.workpiece_stiffness)
         self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
