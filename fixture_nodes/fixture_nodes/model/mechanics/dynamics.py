@@ -79,10 +79,11 @@ def modal_analysis(stiffness: np.ndarray, mass: np.ndarray) -> Modes:
     return Modes(np.sqrt(eigenvalues) / (2.0 * np.pi), shapes)
 
 
-def modal_damping(stiffness: np.ndarray, mass: np.ndarray, ratio) -> np.ndarray:
+def modal_damping(stiffness: np.ndarray, mass: np.ndarray, ratio,
+                  modes: Modes | None = None) -> np.ndarray:
     """[C] with modal damping ratio(s) ``ratio`` (scalar or per mode): M Phi diag(2 zeta w)
-    Phi^T M."""
-    modes = modal_analysis(stiffness, mass)
+    Phi^T M; ``modes`` the :func:`modal_analysis` of (K, M) when already solved."""
+    modes = modes or modal_analysis(stiffness, mass)
     zeta = np.broadcast_to(np.asarray(ratio, dtype=float), (6,))
     mp = mass @ modes.shapes
     return (mp * (2.0 * zeta * modes.angular)) @ mp.T
@@ -174,11 +175,14 @@ def newmark(mass: np.ndarray, damping: np.ndarray, stiffness: np.ndarray, load: 
 def _phi(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """phi1 = (e^x - 1)/x and phi2 = (e^x - 1 - x)/x^2, with series where |x| is small."""
     small = np.abs(x) < 1e-2
+    if not small.any():             # as a rule (|lambda h| is about 0.1-1 here)
+        e = np.expm1(x)
+        return e / x, (e - x) / (x * x)
     xs = np.where(small, 1.0, x)
-    phi1 = np.where(small, 1 + x / 2 + x ** 2 / 6 + x ** 3 / 24 + x ** 4 / 120,
-                    np.expm1(xs) / xs)
+    e = np.expm1(xs)
+    phi1 = np.where(small, 1 + x / 2 + x ** 2 / 6 + x ** 3 / 24 + x ** 4 / 120, e / xs)
     phi2 = np.where(small, 0.5 + x / 6 + x ** 2 / 24 + x ** 3 / 120 + x ** 4 / 720,
-                    (np.expm1(xs) - xs) / (xs * xs))
+                    (e - xs) / (xs * xs))
     return phi1, phi2
 
 
@@ -301,7 +305,8 @@ class StreamingIntegrator:
         a[6:, :6] = -m_inv @ stiffness
         a[6:, 6:] = -m_inv @ damping
         lam, w = np.linalg.eig(a)
-        if np.linalg.cond(w) > 1e8:
+        sv = np.linalg.svd(w, compute_uv=False)     # cond(w) = sv[0] / sv[-1]
+        if sv[0] > 1e8 * sv[-1]:
             raise ValueError('the state matrix is (nearly) defective; modal integration would '
                              'lose accuracy')
         w_inv = np.linalg.inv(w)
@@ -334,19 +339,15 @@ class StreamingIntegrator:
         combined[:-6, :12] = output_ri
         combined[:-6, 12:] = output_ri @ acc_state
         combined[-6:, 12:] = acc_load
-        coefficients = np.vstack((decay, h * (phi1 - phi2), h * phi2))
+        gamma0, gamma1 = h * (phi1 - phi2), h * phi2
+        # What step() uses; predict()'s own arrays are made on its first call (_fuse).
         self._system = dict(
             mass=mass, damping=damping, stiffness=stiffness, eigenvalues=lam, w_inv=w_inv,
-            decay=decay, gamma0=h * (phi1 - phi2), gamma1=h * phi2, modal_input=modal_input,
+            decay=decay, gamma0=gamma0, gamma1=gamma1, modal_input=modal_input,
             input_ri=input_ri, output_ri=output_ri, acc_load=acc_load, acc_state=acc_state,
             combined=combined, no_gamma=np.zeros(keep.size, dtype=complex),
-            coefficients=coefficients, coefficients_ri=_real_rows(coefficients),
-            decay_ri=_real_rows(decay[None, :]),
-            forcing=np.hstack((_interleave(modal_input.T * (h * (phi1 - phi2))),
-                               _interleave(modal_input.T * (h * phi2)))),
-            combined_q=np.ascontiguousarray(combined[:, :6]),
-            w_inv_c=np.ascontiguousarray(w_inv, dtype=complex))
-        self._fused_system = None       # predict()'s arguments, made on its first call
+            coefficients=np.vstack((decay, gamma0, gamma1)))
+        self._fused_system = None
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -469,12 +470,16 @@ class StreamingIntegrator:
         if sys_ is None:
             raise RuntimeError('set_system() first')
         self._kernels = k = _kernels()
-        size = sys_['combined'].shape[0]        # 2m + 6
+        combined, modal_input = sys_['combined'], sys_['modal_input']
+        size = combined.shape[0]        # 2m + 6
         work = (np.empty((k.CHUNK, size)), np.empty((k.CHUNK, 6)),
                 np.empty((k.CHUNK, 2 * (size - 6))), np.empty((k.CHUNK, 6)))
-        self._fused_system = (sys_['input_ri'], sys_['forcing'], sys_['coefficients_ri'],
-                              sys_['decay_ri'], sys_['w_inv_c'], sys_['combined'],
-                              sys_['combined_q'], work)
+        forcing = np.hstack((_interleave(modal_input.T * sys_['gamma0']),
+                             _interleave(modal_input.T * sys_['gamma1'])))
+        self._fused_system = (sys_['input_ri'], forcing, _real_rows(sys_['coefficients']),
+                              _real_rows(sys_['decay'][None, :]),
+                              np.ascontiguousarray(sys_['w_inv'], dtype=complex), combined,
+                              np.ascontiguousarray(combined[:, :6]), work)
         return self._fused_system
 
     def _first_coefficients(self, interval: float) -> np.ndarray:

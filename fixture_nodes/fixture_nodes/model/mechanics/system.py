@@ -140,7 +140,7 @@ class FixtureModel:
                                                           self.local_stiffness)
         self.modes = dynamics.modal_analysis(self.stiffness_matrix, self.mass_matrix)
         self.damping_matrix = (dynamics.modal_damping(self.stiffness_matrix, self.mass_matrix,
-                                                      self.damping_ratio)
+                                                      self.damping_ratio, self.modes)
                                if self.damping_ratio > 0 else np.zeros((6, 6)))
 
     @property
