@@ -119,7 +119,7 @@ class StaticSolution:
     @property
     def forces(self) -> np.ndarray:
         """(3n,) force vector (Q_x, Q_y, P per contact), the layout of [S]'s columns."""
-        return np.column_stack((self.tangential_force, self.normal_force)).ravel()
+        return np.concatenate((self.tangential_force, self.normal_force[:, None]), axis=1).ravel()
 
 
 def complementary_energy(forces: np.ndarray, law: ContactLaw) -> float:
@@ -1019,18 +1019,22 @@ def _verify(kkt: _Kkt, result: _NewtonResult, code: int, contact: int, values: n
     ``reference_energy`` [mJ] (the conic solution's) beyond its certified gap."""
     k = _kernels()
     i = contact + 1
-    return {0: '',
-            k.NOT_FINITE: 'not finite',
-            k.STATIONARITY: f'stationarity residual {values[0]:.2g}',
-            k.EQUILIBRIUM: f'equilibrium residual {values[0]:.2g} of the load',
+    if code == 0:
+        return ''
+    if code == k.STATIONARITY:
+        return f'stationarity residual {values[0]:.2g}'
+    if code == k.EQUILIBRIUM:
+        return f'equilibrium residual {values[0]:.2g} of the load'
+    if code == k.ENERGY:
+        return (f'energy {values[1]:.12g} above the conic energy '
+                f'{reference_energy or 0.0:.12g}')
+    return {k.NOT_FINITE: 'not finite',
             k.CONE_LEFT: f'contact {i} leaves its friction cone (nu < 0)',
             k.CONE_REACHED: f'contact {i} reaches its friction cone',
             k.LIFTS_OFF: f'contact {i} lifts off',
             k.YIELD: 'a contact exceeds its yield limit',
             k.PRESSED: f'contact {i} is pressed at lift-off (multiplier < 0)',
-            k.UNLOADS: 'a contact at its yield limit would unload (multiplier < 0)',
-            k.ENERGY: f'energy {values[1]:.12g} above the conic energy '
-                      f'{reference_energy or 0.0:.12g}'}[code]
+            k.UNLOADS: 'a contact at its yield limit would unload (multiplier < 0)'}[code]
 
 
 def _correct(kkt: _Kkt, x: np.ndarray, lam: np.ndarray, nu: np.ndarray,
