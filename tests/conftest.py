@@ -67,6 +67,7 @@ def _compile_kernels():
     from fixture_nodes.model.mechanics import kernels
     from fixture_nodes.model.truth import TruthModel
     kernels.warm_up()
+    kernels.warm_up_newton()
     TruthModel(load_config(CONFIG_DIR / 'deng2006_ch3.yaml')).simulate(1e-4, 2)
 
 

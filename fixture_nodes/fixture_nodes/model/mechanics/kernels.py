@@ -367,6 +367,8 @@ def warm_up() -> None:
 # a step in numpy was about 25 calls (25-45 us of call overhead) for a system of 30-40
 # unknowns. Force vectors are (3n,) [kN] (contact i: Q_x, Q_y, P at 3i..3i+2), energies
 # [mJ]; the tolerances are statics' (the ``tolerances`` vector, indexed by the T_ names).
+# numpy's error model: a division by zero is inf or NaN, as in the numpy code, which the
+# checks then see (a non-finite step, a failed verification), not an exception.
 
 # How :func:`kkt_solve` ended (statics words each): before the verification (not converged)
 UNSOLVABLE, NOT_CONVERGED, NOT_ROUNDED, FINISH_LIFTS_OFF = 1, 2, 3, 4
@@ -378,11 +380,9 @@ NOT_FINITE, STATIONARITY, EQUILIBRIUM, CONE_LEFT, CONE_REACHED, LIFTS_OFF, YIELD
 # correction's nu < 0), equilibrium, feasibility [of the load] and conic energy gap.
 T_STEP, T_GRID, T_ROUNDING, T_STATIONARITY, T_EQUILIBRIUM, T_FEASIBILITY, T_GAP = range(7)
 
-_B1, _B2, _I1 = types.boolean[::1], types.boolean[:, ::1], types.int64[::1]
-_ENERGY_DERIVATIVES = types.void(_C2, _C1, _C1, _C2, _B1, types.boolean, _C2, _C2)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def energy_derivatives(f, normal, tangential, spring2, dead, hessian, grad, hess):
     """Gradient (n, 3) and Hessian blocks (n, 9: row-major 3 x 3) of the energy [mJ, kN]
     N P^(5/3) + T |Q|^2 P^(-1/3) + sum_j (1/2) spring2_j f_j^2 at forces f (n, 3) (eq.
@@ -411,7 +411,7 @@ def energy_derivatives(f, normal, tangential, spring2, dead, hessian, grad, hess
             hess[i, 8] = 10.0 / 9.0 * normal[i] / p13 + 2.0 / 9.0 * bq2 / p + spring2[i, 2]
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _system(configuration, free, mu, cone, lifted, at_yield):
     """The Newton system's structure on one active set: the variables v (the free
     components less the lifted contacts and the P at their yield limit), the active cones,
@@ -447,7 +447,7 @@ def _system(configuration, free, mu, cone, lifted, at_yield):
     return v, cones, p_rows, c_qx, c_qy, template
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _equilibrium(configuration, x, wrench):
     """[S] x + w (6,)."""
     out = np.empty(6)
@@ -459,7 +459,7 @@ def _equilibrium(configuration, x, wrench):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _separation(configuration, lam, i):
     """([S]^T lambda) of contact i: (x, y, z)."""
     gx, gy, gz = 0.0, 0.0, 0.0
@@ -470,7 +470,7 @@ def _separation(configuration, lam, i):
     return gx, gy, gz
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _gradient_scale(grad, lifted):
     """The largest energy gradient component of the live contacts [mJ/kN] (>= 1e-300)."""
     scale = 0.0
@@ -481,7 +481,7 @@ def _gradient_scale(grad, lifted):
     return max(scale, 1e-300)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _stationarity(configuration, f, grad, lam, nu, cones, mu, v, lifted, g):
     """The Lagrangian's gradient into g (n, 3) at forces f with multipliers lambda and nu
     (m,), and its largest component on the variables v relative to the energy gradient's
@@ -503,7 +503,7 @@ def _stationarity(configuration, f, grad, lam, nu, cones, mu, v, lifted, g):
     return residual / _gradient_scale(grad, lifted)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _solve(k, rhs):
     """k x = rhs by LAPACK's dgesv (numba calls scipy's, as statics did); empty when k is
     singular or a number is not finite."""
@@ -520,7 +520,7 @@ def _solve(k, rhs):
     return sol
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _multipliers(x, normal, tangential, spring2, lifted, cones, v, c_qx, c_qy, template,
                  grad, hess):
     """nu (m,) of the active cones that best satisfy stationarity at x (least squares with
@@ -548,7 +548,7 @@ def _multipliers(x, normal, tangential, spring2, lifted, cones, v, c_qx, c_qy, t
     return np.maximum(sol[6:], 0.0)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu, cones, v,
           c_qx, c_qy, template, grad, hess):
     """One Newton step at (x, nu): the solution [dx on the variables, lambda, nu (m,) of
@@ -587,7 +587,7 @@ def _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu,
     return _solve(k, rhs)
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _newton(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu, cones,
             v, p_rows, c_qx, c_qy, template, grad, hess, tolerance, max_iterations):
     """Newton from (x, nu) until the largest step is below ``tolerance`` [kN], each step
@@ -615,7 +615,7 @@ def _newton(configuration, wrench, x, nu, normal, tangential, spring2, lifted, m
     return x, lam, nu, max_iterations, False
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _start(x, free, x_fixed, clamp_mask, lifted, at_yield, yield_force, load):
     """x (3n,) [kN] with the fixed components, the active bounds and P > 0 imposed."""
     out = x_fixed.copy()
@@ -632,7 +632,7 @@ def _start(x, free, x_fixed, clamp_mask, lifted, at_yield, yield_force, load):
     return out
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _snap(values, scale, grid):
     """``values`` rounded to 2^floor(log2(grid x scale)) (half to even, as np.round)."""
     if not scale > 0 or not np.isfinite(scale):
@@ -641,7 +641,7 @@ def _snap(values, scale, grid):
     return np.rint(values / h) * h
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _live(coefficient, lifted):
     out = coefficient.copy()
     for i in range(lifted.size):
@@ -650,10 +650,7 @@ def _live(coefficient, lifted):
     return out
 
 
-_CORRECT = types.boolean(_C2, _C1, _B1, _B1, _C1, _C1, _C1, _B2, types.float64, _C1, _B2)
-
-
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def kkt_correct(configuration, mu, no_friction, clamp_mask, x, lam, nu, active, load,
                 tolerances, new):
     """The active set (rows cone, lifted, at yield of ``active`` (3, n)) after Newton
@@ -683,7 +680,7 @@ def kkt_correct(configuration, mu, no_friction, clamp_mask, x, lam, nu, active, 
     return changed
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _verify(configuration, wrench, x, lam, nu, grad, g_lagr, stationarity, active, mu,
             no_friction, clamp_mask, yield_force, normal, tangential, spring2, load,
             reference_energy, tolerances, info, values):
@@ -763,15 +760,7 @@ def _verify(configuration, wrench, x, lam, nu, grad, g_lagr, stationarity, activ
     return 0
 
 
-_KKT_SOLVE = types.int64(
-    _C2, _C1, _I1, _C1,                            # [S], wrench, free components, x_fixed
-    _C1, _C1, _C2, _C1, _B1, _B1, _C1,             # energy, friction, clamps, yield limits
-    types.float64, _C1, _B2, types.int64,          # load, start, active set, set changes
-    types.int64, types.int64, types.float64, _C1,  # iterations, finish, energy, tolerances
-    _C1, _C1, _C1, _B2, _I1, _C1)                  # outputs
-
-
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def kkt_solve(configuration, wrench, free, x_fixed, normal, tangential, spring2, mu,
               no_friction, clamp_mask, yield_force, load, x, active, max_changes,
               max_iterations, finish_steps, reference_energy, tolerances, x_out, lam_out,
@@ -878,3 +867,21 @@ def kkt_solve(configuration, wrench, free, x_fixed, normal, tangential, spring2,
     return _verify(configuration, wrench, x_out, lam_out, nu_out, grad, g, stationarity,
                    active_out, mu, no_friction, clamp_mask, yield_force, normal, tangential,
                    spring2, load, reference_energy, tolerances, info, values)
+
+
+def warm_up_newton() -> None:
+    """Load (or compile: about 20 s once per machine, cached beside this file) the static
+    Newton's kernels now, on a one-contact problem (no system to solve: only the types
+    matter). They are compiled for the arrays statics passes (C-contiguous float64, int64
+    and bool), on their first call otherwise."""
+    n = 1
+    f, b = np.ones((n, 3)), np.zeros(n, dtype=np.bool_)
+    energy_derivatives(f, np.zeros(n), np.zeros(n), f, b, True, f.copy(), np.zeros((n, 9)))
+    active = np.zeros((3, n), dtype=np.bool_)
+    kkt_correct(np.zeros((6, 3 * n)), np.zeros(n), b, b, np.zeros(3 * n), np.zeros(6),
+                np.zeros(n), active, 1.0, np.zeros(7), active.copy())
+    kkt_solve(np.zeros((6, 3 * n)), np.zeros(6), np.arange(3 * n), np.zeros(3 * n),
+              np.zeros(n), np.zeros(n), f, np.zeros(n), b, b, np.zeros(n), 1.0,
+              np.zeros(3 * n), active, 0, 1, 1, math.nan, np.zeros(7), np.zeros(3 * n),
+              np.zeros(6), np.zeros(n), active.copy(), np.zeros(3, dtype=np.int64),
+              np.zeros(2))

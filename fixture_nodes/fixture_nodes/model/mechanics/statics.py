@@ -876,11 +876,12 @@ class _NewtonProblem:
 
     def __init__(self, configuration, law, coef, free, mu, no_friction):
         normal, tangential, spring = coef
-        self.configuration = np.ascontiguousarray(configuration, dtype=float)
-        self.free = np.ascontiguousarray(free, dtype=np.int64)
-        self.normal = np.ascontiguousarray(normal, dtype=float)
-        self.tangential = np.ascontiguousarray(tangential, dtype=float)
-        self.spring2 = np.ascontiguousarray(2.0 * spring, dtype=float)
+        # Copies: writable C arrays, the one layout the kernels are compiled for.
+        self.configuration = np.array(configuration, dtype=float, order='C')
+        self.free = np.array(free, dtype=np.int64)
+        self.normal = np.array(normal, dtype=float)
+        self.tangential = np.array(tangential, dtype=float)
+        self.spring2 = np.array(2.0 * spring, dtype=float, order='C')
         self.mu = np.array(mu, dtype=float)
         self.no_friction = np.array(no_friction, dtype=bool)
 
