@@ -92,27 +92,26 @@ def evaluation_cost() -> None:
     warm starts ended (NEWTON_STATS)."""
     sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / 'tests'))
     from fixture_nodes.model.clamping import optimize_clamps
-    from fixture_nodes.model.mechanics import system
 
     from clampcases import random_cases
     cases = random_cases(4)
     optimize_clamps(cases[0].problem(), 'ray')          # warm-up (numba, Clarabel)
-    original = statics.solve_static
+    original = statics.StaticProblem.solve
     print('clamp planner evaluations (random passes 2-4, default plan), process time per '
           'evaluation | of which the static solve [ms]:')
     rows = {}
     for method in ('conic', 'newton'):
         spent = [0.0, 0]
 
-        def timed(*args, method=method, spent=spent, **kw):
+        def timed(self, clamp_forces, x0=None, method=method, spent=spent):
             t0 = time.process_time()
-            sol = original(*args, **kw, method=method)
+            sol = original(self, clamp_forces, x0, method=method)
             spent[0] += time.process_time() - t0
             spent[1] += 1
             return sol
 
         statics.NEWTON_STATS.clear()
-        with mock.patch.object(system, 'solve_static', timed):
+        with mock.patch.object(statics.StaticProblem, 'solve', timed):
             t0 = time.process_time()
             evaluations = sum(optimize_clamps(c.problem(), 'ray').evaluations
                               for c in cases[1:])
@@ -141,7 +140,7 @@ def clamp_pass_times() -> None:
              (f'Ch. 7 last pass ({last})', ch7, pass_load(ch7, cond7, last, schedule))]
     print('clamp planning, one pass, ray method [s]: Newton statics | conic | SLSQP | ratio '
           'Newton / conic (target 0.2 s)')
-    original = statics.solve_static
+    original = statics.StaticProblem.solve
     # Warm-up: the first pass in a process loads numba's cached kernels and Clarabel.
     warm = ClampProblem(ch3, cases[0][2], np.array([e.force_range[0] for e in ch3.clamps]),
                         np.array([e.force_range[1] for e in ch3.clamps]), damping_ratio=0.04)
@@ -151,8 +150,10 @@ def clamp_pass_times() -> None:
         hi = np.array([e.force_range[1] for e in config.clamps])
         took = {}
         for method in statics.METHODS:
-            solve = functools.partial(original, method=method)
-            with mock.patch('fixture_nodes.model.mechanics.system.solve_static', solve):
+            def solve(self, clamp_forces, x0=None, method=method):
+                return original(self, clamp_forces, x0, method=method)
+
+            with mock.patch.object(statics.StaticProblem, 'solve', solve):
                 problem = ClampProblem(config, load, lo, hi, damping_ratio=0.04)
                 t0 = time.perf_counter()
                 plan = optimize_clamps(problem, 'ray')

@@ -1,6 +1,9 @@
-"""Compiled inner loops of the predictor (numba): the modal recursion of the streaming
+"""Compiled inner loops (numba) of the predictor: the modal recursion of the streaming
 integrator, the running worst values of the stability criteria, and :func:`predict`, the
-whole predictor of one batch (eq. 3.9 -> 3.8 -> 5.1 -> 3.1) in one call.
+whole predictor of one batch (eq. 3.9 -> 3.8 -> 5.1 -> 3.1) in one call; and of the static
+model: :func:`kkt_solve`, the active-set Newton on the KKT conditions of eq. 3.19 that
+:mod:`statics` runs (one call per solve; statics prepares its arguments and words its
+outcome).
 
 The recursion and the worst values are sequential loops over the samples of a batch that
 numpy can only express as many whole-array operations (the prefix scan of :mod:`dynamics`,
@@ -9,9 +12,10 @@ the data. The dense products (modal input, outputs, criteria projection) stay BL
 made from inside the compiled code in :func:`predict` (numba calls scipy's BLAS), which
 runs a batch in chunks of :data:`CHUNK` samples so that its work arrays stay in cache;
 it exists because at a few hundred samples per batch the cost was the Python and numpy
-calls around the kernels, not arithmetic (docs/performance.md). Compiled once per machine
-(``cache=True`` keeps the machine code beside this file, or in numba's user cache when
-that is not writable); docs/performance.md weighs the dependency.
+calls around the kernels, not arithmetic (docs/performance.md); so did the static Newton's
+steps (about 25 numpy calls each for a system of 30-40 unknowns). Compiled once per
+machine (``cache=True`` keeps the machine code beside this file, or in numba's user cache
+when that is not writable); docs/performance.md weighs the dependency.
 """
 
 from __future__ import annotations

@@ -32,7 +32,10 @@ falls back to Clarabel + polish; :data:`NEWTON_STATS` counts each outcome. The l
 Newton steps start from the converged point rounded to 2^-26 of the load (the canonical
 finish), so the answer does not depend on the start: a warm start gives the cold solution
 bit for bit as a rule. ``StaticSolution.method`` says which path produced it: 'newton',
-'conic+newton', 'conic' or 'slsqp'.
+'conic+newton', 'conic' or 'slsqp'. The Newton solve, its set changes, finish and
+verification are one compiled call (:func:`kernels.kkt_solve`, numba: loaded on the first
+Newton solve); :class:`StaticProblem` derives what does not depend on the clamp forces
+once, for the clamp planner's many solves of one fixture state.
 
 Force vector layout: contact i owns entries 3i, 3i+1, 3i+2 = (Q_xi, Q_yi, P_i) in its
 contact frame (x_i, y_i, z_i = inward normal), the forces the elements apply to the
