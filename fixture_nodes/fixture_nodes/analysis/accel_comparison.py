@@ -42,11 +42,15 @@ class AccelComparator:
         self.window = float(window)
         self._measured: deque = deque()     # (t (n,) [s], dt [s], (n, 3)) not yet paired
         self._predicted: deque = deque()
-        # Paired samples in chunks (one per matched batch pair): (t (k,), m^2 (k, 3),
-        # p^2 (k, 3), (m - p)^2 (k, 3)), and each chunk's sums over its samples (9 floats),
-        # computed once.
+        # Paired samples in chunks (one per matched batch pair): (t (k,), squares (k, 9):
+        # m^2, p^2 and (m - p)^2 per axis), and each chunk's sums over its samples, computed
+        # once, as the rows [head, tail) of one array (the window's totals are one numpy
+        # reduction over them, row after row: the same floats as adding the chunks' sums
+        # one by one).
         self._chunks: deque = deque()
-        self._sums: deque = deque()
+        self._sums = np.empty((64, 9))
+        self._head = self._tail = 0
+        self._count = 0                     # samples in the chunks
 
     def add_measured(self, t0: float, dt: float, accel: np.ndarray) -> ComparisonWindow | None:
         """A measured batch from ``t0`` [s] every ``dt`` [s]: the comparison if new pairs
@@ -62,7 +66,7 @@ class AccelComparator:
         a = np.asarray(accel, dtype=float)
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] == 0:
             raise ValueError(f'need (n, 3) accelerations, got {a.shape}')
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a).all():
             raise ValueError('NaN/inf samples')
         if not dt > 0:
             raise ValueError(f'sample period {dt:g} s is not > 0')
@@ -78,11 +82,11 @@ class AccelComparator:
             # The nearest measured sample of the batch (so within half its period).
             im = np.round((tp - tm[0]) / dtm).astype(int)
             ok = (im >= 0) & (im < len(tm))
-            if np.any(ok):
-                m, p = am[im[ok]], ap[ok]
-                chunk = (tp[ok], m * m, p * p, (m - p) ** 2)
-                self._chunks.append(chunk)
-                self._sums.append(self._chunk_sums(chunk))
+            if ok.all():
+                self._append(tp, am[im], ap)
+                paired = True
+            elif ok.any():
+                self._append(tp[ok], am[im[ok]], ap[ok])
                 paired = True
             # Whichever batch ends first is done.
             if tm[-1] <= tp[-1]:
@@ -91,30 +95,37 @@ class AccelComparator:
                 self._predicted.popleft()
         return self._result() if paired else None
 
-    @staticmethod
-    def _chunk_sums(chunk: tuple) -> list[float]:
-        """Sums over a chunk's samples of m^2, p^2 and (m - p)^2, 3 axes each (9)."""
-        return np.concatenate([chunk[k].sum(axis=0) for k in (1, 2, 3)]).tolist()
+    def _append(self, t: np.ndarray, m: np.ndarray, p: np.ndarray) -> None:
+        """A chunk of k pairs: stamps (k,) [s], measured and predicted (k, 3)."""
+        x = np.concatenate((m, p, m - p), axis=1)
+        squares = x * x
+        self._chunks.append((t, squares))
+        if self._tail == len(self._sums):          # full: move the rows down, or grow
+            rows = self._tail - self._head
+            buffer = (self._sums if 2 * rows <= len(self._sums)
+                      else np.empty((2 * len(self._sums), 9)))
+            buffer[:rows] = self._sums[self._head:self._tail]
+            self._sums, self._head, self._tail = buffer, 0, rows
+        self._sums[self._tail] = squares.sum(axis=0)
+        self._tail += 1
+        self._count += len(t)
 
     def _result(self) -> ComparisonWindow:
         t_end = float(self._chunks[-1][0][-1])
         start = t_end - self.window
-        while self._chunks and self._chunks[0][0][-1] < start:
-            self._chunks.popleft()
-            self._sums.popleft()
-        first = self._chunks[0]
-        if first[0][0] < start:                 # trim the oldest chunk to the window
-            keep = first[0] >= start
-            self._chunks[0] = tuple(a[keep] for a in first)
-            self._sums[0] = self._chunk_sums(self._chunks[0])
-        count = sum(len(c[0]) for c in self._chunks)
-        # Added up chunk after chunk, as numpy adds the chunks' (3,) sums: the same floats.
-        totals = [0.0] * 9
-        for chunk_sums in self._sums:
-            for j, v in enumerate(chunk_sums):
-                totals[j] += v
-        sums = np.array(totals).reshape(3, 3)
-        rms_m, rms_p, rms_e = (np.sqrt(v / count) for v in sums)
+        chunks = self._chunks
+        while chunks and chunks[0][0][-1] < start:
+            self._count -= len(chunks.popleft()[0])
+            self._head += 1
+        t, squares = chunks[0]
+        if t[0] < start:                        # trim the oldest chunk to the window
+            keep = t >= start
+            t, squares = chunks[0] = (t[keep], squares[keep])
+            self._sums[self._head] = squares.sum(axis=0)
+            self._count -= len(keep) - len(t)
+        count = self._count
+        sums = self._sums[self._head:self._tail].sum(axis=0).reshape(3, 3)
+        rms_m, rms_p, rms_e = np.sqrt(sums / count)
         with np.errstate(divide='ignore', invalid='ignore'):
             rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
         return ComparisonWindow(t_end, self.window, count, rms_m, rms_p, rms_e, rel)

@@ -11,8 +11,6 @@ The comparison is :class:`fixture_nodes.analysis.accel_comparison.AccelComparato
 
 from __future__ import annotations
 
-import numpy as np
-
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
 from fixture_nodes.model.stream import inputs
@@ -55,6 +53,8 @@ class AccelMonitorNode(CellNode):
                                  lambda m: self.on_batch(m, self.comparator.add_predicted,
                                                          'cell/accelerometer/predicted_batch'),
                                  LOSSLESS)
+        self._relative = None           # relative error of the latest comparison (3,)
+        self.diagnostics.refresh = self._values
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
     def on_parameters_changed(self, names: set[str]) -> None:
@@ -78,24 +78,27 @@ class AccelMonitorNode(CellNode):
 
     def _publish(self, c: ComparisonWindow) -> None:
         out = AccelComparison(window=float(c.window), samples=c.samples,
-                              rms_measured=c.rms_measured.tolist(),
-                              rms_predicted=c.rms_predicted.tolist(),
-                              rms_error=c.rms_error.tolist(),
-                              relative_error=c.relative_error.tolist())
+                              rms_measured=c.rms_measured, rms_predicted=c.rms_predicted,
+                              rms_error=c.rms_error, relative_error=c.relative_error)
         out.header.stamp = seconds_to_stamp(c.end)
         out.header.frame_id = self.frame
         self.pub.publish(out)
-        rel = c.relative_error
-        worst = int(np.argmax(rel))
-        values = {f'relative_error_{a}': f'{r:.3f}' for a, r in zip(AXES, rel, strict=True)}
+        rel = self._relative = c.relative_error
+        worst = int(rel.argmax())
         if rel[worst] > self.warn_relative_error:
             # A fixed text per axis (values in the key-values): logged once, not per batch.
             self.diagnostics.set(WARN, f'predicted acceleration differs from the measured one '
                                  f'on {AXES[worst]} (relative RMS error above '
-                                 f'{self.warn_relative_error:g})', **values)
+                                 f'{self.warn_relative_error:g})')
         else:
-            self.diagnostics.set(OK, 'prediction matches the accelerometer', log=False,
-                                 **values)
+            self.diagnostics.set(OK, 'prediction matches the accelerometer', log=False)
+
+    def _values(self) -> dict[str, str]:
+        """The key-values of the latest comparison, formatted when they are published."""
+        if self._relative is None:
+            return {}
+        return {f'relative_error_{a}': f'{r:.3f}'
+                for a, r in zip(AXES, self._relative, strict=True)}
 
 
 main = AccelMonitorNode.main

@@ -8,6 +8,7 @@ naming the field and the reason. Nothing here imports rclpy.
 
 from __future__ import annotations
 
+import array
 import dataclasses
 import math
 
@@ -90,7 +91,29 @@ def _period(value, field: str, limits: tuple[float, float]) -> float:
     return dt
 
 
+def _float64_buffer(values) -> bool:
+    """A float64[] field as rclpy (array('d')) or rosbags (1-D float64 ndarray) gives it."""
+    if type(values) is array.array:
+        return values.typecode == 'd'
+    return (type(values) is np.ndarray and values.dtype == np.float64 and values.ndim == 1
+            and values.flags.c_contiguous)
+
+
 def _columns(msg, names: tuple[str, ...], field: str) -> np.ndarray:
+    """(N, k) of the message's k float64[] fields ``names``, all N samples finite, or an
+    InputError naming the first field and sample that is not."""
+    fields = [getattr(msg, n) for n in names]
+    # One copy of the k buffers (each field's bytes end to end) and one check of the block;
+    # anything else, or a bad block, goes the field-by-field way, which names the problem.
+    n = len(fields[0]) if _float64_buffer(fields[0]) else 0
+    if n and all(len(f) == n and _float64_buffer(f) for f in fields):
+        block = np.frombuffer(b''.join(fields), dtype=np.float64).reshape(len(fields), n)
+        if np.isfinite(block).all():
+            return block.T.copy()
+    return _checked_columns(msg, names, field)
+
+
+def _checked_columns(msg, names: tuple[str, ...], field: str) -> np.ndarray:
     arrays = [_array(msg, n, field) for n in names]
     n = len(arrays[0])
     if n == 0:
