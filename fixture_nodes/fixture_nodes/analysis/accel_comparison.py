@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections import deque
 import dataclasses
+import math
 
 import numpy as np
 
@@ -118,14 +119,15 @@ class AccelComparator:
             self._count -= len(chunks.popleft()[0])
             self._head += 1
         t, squares = chunks[0]
-        if t[0] < start:                        # trim the oldest chunk to the window
-            keep = t >= start
-            t, squares = chunks[0] = (t[keep], squares[keep])
-            self._sums[self._head] = squares.sum(axis=0)
-            self._count -= len(keep) - len(t)
+        if t[0] < start:        # trim the oldest chunk to the window (its stamps increase)
+            i = int(np.searchsorted(t, start, side='left'))
+            chunks[0] = (t[i:], squares[i:])
+            self._sums[self._head] = squares[i:].sum(axis=0)
+            self._count -= i
         count = self._count
-        sums = self._sums[self._head:self._tail].sum(axis=0).reshape(3, 3)
-        rms_m, rms_p, rms_e = np.sqrt(sums / count)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            rel = np.where(rms_m > 0, rms_e / rms_m, np.inf)
-        return ComparisonWindow(t_end, self.window, count, rms_m, rms_p, rms_e, rel)
+        # Nine numbers: Python floats (IEEE, as numpy's) cost less than numpy calls.
+        sums = self._sums[self._head:self._tail].sum(axis=0).tolist()
+        rms = [math.sqrt(v / count) for v in sums]
+        rel = [e / m if m > 0 else math.inf for m, e in zip(rms[:3], rms[6:], strict=True)]
+        return ComparisonWindow(t_end, self.window, count, np.array(rms[:3]),
+                                np.array(rms[3:6]), np.array(rms[6:]), np.array(rel))

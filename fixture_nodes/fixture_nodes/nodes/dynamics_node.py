@@ -48,13 +48,14 @@ from fixture_nodes.ros import (
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
-    float_array,
+    float_arrays,
     input_qos,
     LATCHED,
     LOSSLESS,
     ns_to_stamp,
     OK,
     ParameterSchema,
+    set_stamp,
     STATE,
     STREAM,
     toolpath_from_msg,
@@ -121,6 +122,10 @@ class DynamicsNode(CellNode):
         self.accel_pub = self.create_publisher(AccelBatch, 'cell/accelerometer/predicted_batch',
                                                STREAM)
         self.state_pub = self.create_publisher(FixtureState, 'cell/fixture/state', STATE)
+        self._motion_msg = WorkpieceMotionBatch()
+        self._motion_msg.header.frame_id = FIXTURE_FRAME
+        self._accel_msg = AccelBatch()
+        self._accel_msg.header.frame_id = self.acc_frame or ''
         self.create_subscription(MassProperties, 'cell/workpiece/mass_properties',
                                  self.on_mass_properties, STATE)
         self.create_subscription(ClampState, 'cell/clamps/state', self.on_clamps, LOSSLESS)
@@ -262,22 +267,20 @@ class DynamicsNode(CellNode):
         self._core_rejected = self.core.rejected_samples
 
     def _publish_motion(self, out: MotionOutput) -> None:
-        stamp = ns_to_stamp(out.stamp)
-        msg = WorkpieceMotionBatch(sample_period=out.period)
-        msg.header.stamp = stamp
-        msg.header.frame_id = FIXTURE_FRAME
-        q = out.motion
-        msg.dx, msg.dy, msg.dz, msg.rx, msg.ry, msg.rz = (float_array(q[:, j])
-                                                          for j in range(6))
-        msg.fixture_state_stamp = ns_to_stamp(out.state_stamp)
+        # The two messages are kept and filled again for every batch: publish() serialises
+        # a message before it returns, and building them afresh cost more than their data.
+        msg = self._motion_msg
+        set_stamp(msg.header.stamp, out.stamp)
+        msg.sample_period = out.period
+        msg.dx, msg.dy, msg.dz, msg.rx, msg.ry, msg.rz = float_arrays(out.motion)
+        set_stamp(msg.fixture_state_stamp, out.state_stamp)
         self.motion_pub.publish(msg)
         self.published_motion += 1
         if out.accelerometer is not None:
-            pred = AccelBatch(sample_period=out.period)
-            pred.header.stamp = stamp
-            pred.header.frame_id = self.acc_frame
-            a = out.accelerometer
-            pred.accel_x, pred.accel_y, pred.accel_z = (float_array(a[:, j]) for j in range(3))
+            pred = self._accel_msg
+            pred.header.stamp = msg.header.stamp
+            pred.sample_period = out.period
+            pred.accel_x, pred.accel_y, pred.accel_z = float_arrays(out.accelerometer)
             self.accel_pub.publish(pred)
 
     # --- workpiece compliance (MRE5) -----------------------------------------------------

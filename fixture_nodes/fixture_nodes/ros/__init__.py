@@ -6,9 +6,11 @@ from fixture_nodes.ros.convert import (
     FIXTURE_FRAME,
     fixture_state_msg,
     float_array,
+    float_arrays,
     mass_properties_msg,
     ns_to_stamp,
     seconds_to_stamp,
+    set_stamp,
     stamp_to_seconds,
     static_from_fixture_state,
     toolpath_from_msg,
@@ -41,8 +43,8 @@ from fixture_nodes.ros.qos import (
 
 __all__ = [
     'CellNode', 'declare', 'Diagnostics', 'ERROR', 'FIXTURE_FRAME', 'fixture_state_msg',
-    'float_array', 'input_qos', 'LATCHED', 'LeanNode', 'LOSSLESS', 'mass_properties_msg',
-    'ns_to_stamp', 'OK', 'on_set', 'ParameterSchema', 'run_node', 'seconds_to_stamp', 'SENSOR',
-    'stamp_to_seconds', 'STATE', 'static_from_fixture_state', 'STREAM', 'toolpath_from_msg',
-    'toolpath_to_msg', 'WARN',
+    'float_array', 'float_arrays', 'input_qos', 'LATCHED', 'LeanNode', 'LOSSLESS',
+    'mass_properties_msg', 'ns_to_stamp', 'OK', 'on_set', 'ParameterSchema', 'run_node',
+    'seconds_to_stamp', 'SENSOR', 'set_stamp', 'stamp_to_seconds', 'STATE',
+    'static_from_fixture_state', 'STREAM', 'toolpath_from_msg', 'toolpath_to_msg', 'WARN',
 ]

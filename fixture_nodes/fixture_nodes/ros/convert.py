@@ -26,6 +26,22 @@ def float_array(values) -> array.array:
     return out
 
 
+def float_arrays(block) -> list[array.array]:
+    """The k columns of an (N, k) array as k float64[] message fields (one copy of the
+    block, then one slice per column)."""
+    block = np.asarray(block, dtype=np.float64)
+    n = block.shape[0]
+    out = array.array('d')
+    out.frombytes(block.T.tobytes())
+    return [out[j * n:(j + 1) * n] for j in range(block.shape[1])]
+
+
+def set_stamp(stamp: Time, t: int) -> None:
+    """Write integer nanoseconds of data time into an existing builtin_interfaces/Time (a
+    message kept to be filled and published again)."""
+    stamp.sec, stamp.nanosec = divmod(int(t), 1_000_000_000)
+
+
 def ns_to_stamp(t: int) -> Time:
     """Integer nanoseconds of data time as a builtin_interfaces/Time."""
     sec, nanosec = divmod(int(t), 1_000_000_000)

@@ -32,6 +32,7 @@ import bisect
 from collections.abc import Callable
 import dataclasses
 import heapq
+import itertools
 import math
 from typing import Any
 
@@ -127,6 +128,9 @@ class DynamicsStream:
         self.clamp_names = [e.name for e in config.clamps]
         self.initial_mass = MassState.initial(config)
         self.accelerometer = config.sensors.get('accelerometer')
+        mount = self.accelerometer
+        self._sensor = (None if mount is None or mount.position is None else
+                        (mount.position, mount.rotation))
         self.tool_axis = np.array([0.0, 0.0, 1.0])     # the direction of travel is measured
         forces0 = np.array([e.force for e in config.clamps], dtype=float)
         self.positions: Timeline[np.ndarray] = Timeline()
@@ -265,13 +269,14 @@ class DynamicsStream:
         """Integrate a run of contiguous batches (one or more) and output each batch."""
         batch = run[0]
         dt = batch.period
-        if len(run) == 1:
-            stamps, values = batch.sample_stamps(), batch.values
-        else:
-            stamps = np.concatenate([b.sample_stamps() for b in run])
-            values = np.vstack([b.values for b in run])
-        n = len(stamps)
+        single = len(run) == 1
+        values = batch.values if single else np.vstack([b.values for b in run])
+        n = len(values)
         end = run[-1].end
+        # The stamps [ns] of every sample, formed only where a state change or the tool
+        # position needs them (most batches need neither).
+        stamps_of = (batch.sample_stamps if single else
+                     lambda: np.concatenate([b.sample_stamps() for b in run]))
         first_interval = None
         if self._next is not None:
             gap = batch.stamp - self._next
@@ -294,28 +299,59 @@ class DynamicsStream:
                 else:
                     first_interval = gap * 1e-9 + dt
         # Change points of the state inside the batch (after the last processed sample).
-        cuts = self._changes(self._processed, end, stamps)
+        cuts = self._changes(self._processed, end, stamps_of)
         if self._state_stamp is None:   # a segment starts: its state is all known before it
             while cuts and cuts[0][0] == 0:
                 _, stamp, reason, applied = cuts.pop(0)
                 self._change(applied, stamp, reason, None)
             self._emit_state(batch.stamp, 'initial', out)
-        points = self._machining_points(stamps)
+        points = self._machining_points(stamps_of, n, end)   # (3,) or (N, 3)
         # force [N] (and torque [N m]) as the one compiled predictor call per piece takes it
         wrench = values if batch.has_torque or values.shape[1] == 3 else values[:, :3]
-        mount = self.accelerometer
-        sensor = (None if mount is None or mount.position is None else
-                  (mount.position, mount.rotation))
+        sensor = self._sensor
+        q: Any
+        v: Any
+        a: Any
+        acc: Any
+        if not cuts:                    # one state for the whole run: one piece
+            q, v, a, acc, _ = self._integrator(dt, self.model).predict(
+                wrench, points, self.model.mass_state.center_of_mass, first_interval,
+                sensor=sensor)
+            states = [self._current_state] * len(run)
+        else:
+            q, v, a, acc, states = self._pieces(run, cuts, wrench, points, first_interval,
+                                                out)
+        self._processed = end
+        self._next = run[-1].next
+        if single:
+            out.append(MotionOutput(batch.stamp, dt, q, v, a, acc, states[0]))
+        else:
+            j0 = 0
+            for b, state in zip(run, states, strict=True):
+                j1 = j0 + len(b)
+                out.append(MotionOutput(b.stamp, dt, q[j0:j1], v[j0:j1], a[j0:j1],
+                                        None if acc is None else acc[j0:j1], state))
+                j0 = j1
+        self._forget(end - 2 * 10 ** 9)
+
+    def _pieces(self, run: list[Samples], cuts: list, wrench: np.ndarray, points: np.ndarray,
+                first_interval: float | None, out: list) -> tuple:
+        """A run with state changes inside it: integrated piece by piece, each with the
+        state in force (the changes are applied and output on the way); (q, q', q'',
+        accelerometer, the state stamp at each batch's last sample)."""
+        dt = run[0].period
+        n = len(wrench)
         pieces: list[dynamics.Prediction] = []
 
         def integrate(i0: int, i1: int) -> None:
             model = self.model
             pieces.append(self._integrator(dt, model).predict(
-                wrench[i0:i1], points[i0:i1], model.mass_state.center_of_mass,
-                first_interval if i0 == 0 else None, sensor=sensor))
+                wrench[i0:i1], points if points.ndim == 1 else points[i0:i1],
+                model.mass_state.center_of_mass, first_interval if i0 == 0 else None,
+                sensor=self._sensor))
 
         # Each batch's output follows the state changes before its last sample.
-        bounds = np.cumsum([0] + [len(b) for b in run])
+        bounds = list(itertools.accumulate((len(b) for b in run), initial=0))
         state_at_end: list[int] = []
         i, k = 0, 0
         for index, stamp, reason, applied in cuts:
@@ -330,13 +366,7 @@ class DynamicsStream:
             integrate(i, n)
         state_at_end += [self._current_state] * (len(run) - k)
         q, v, a, acc = (_joined([p[j] for p in pieces]) for j in range(4))
-        self._processed = int(stamps[-1])
-        self._next = run[-1].next
-        states = iter(state_at_end)
-        for b, j0, j1 in zip(run, bounds[:-1], bounds[1:], strict=True):
-            out.append(MotionOutput(b.stamp, dt, q[j0:j1], v[j0:j1], a[j0:j1],
-                                    None if acc is None else acc[j0:j1], next(states)))
-        self._forget(self._processed - 2 * 10 ** 9)
+        return q, v, a, acc, state_at_end
 
     @property
     def _current_state(self) -> int:
@@ -355,15 +385,17 @@ class DynamicsStream:
 
     # --- state changes -----------------------------------------------------------------
 
-    def _changes(self, after: int, until: int, stamps: np.ndarray) -> list:
+    def _changes(self, after: int, until: int, stamps_of: Callable[[], np.ndarray]) -> list:
         """(sample index, stamp, reason, new state) of every change of the applied state in
-        (after, until], in order; the applied state is not changed here."""
+        (after, until], in order (``stamps_of()`` the samples' stamps [ns]); the applied
+        state is not changed here."""
         events: list[tuple[int, int, Any]] = [
             (s, 0, f) for s, f in self.clamps.between(after, until)]
         events += [(s, 1, m) for s, m in self.mass.between(after, until)]
         if not events:
             return []
         events.sort(key=lambda e: (e[0], e[1]))
+        stamps = stamps_of()
         forces, mass = self._applied.forces, self._applied.mass
         cuts = []
         for stamp, kind, value in events:
@@ -430,9 +462,12 @@ class DynamicsStream:
 
     # --- the machining point -------------------------------------------------------------
 
-    def _machining_points(self, stamps: np.ndarray) -> np.ndarray:
-        """M [m] at every sample (eq. 3.9's torque arm), (N, 3)."""
+    def _machining_points(self, stamps_of: Callable[[], np.ndarray], n: int,
+                          end: int) -> np.ndarray:
+        """M [m] at every sample (eq. 3.9's torque arm): (N, 3), or (3,) when it is the
+        same for all N (the last at ``end`` [ns]); ``stamps_of()`` the samples' stamps."""
         if self.positions.seen:
+            stamps = stamps_of()
             tip, direction = self._tip(stamps)
             offset = self._engagement(stamps)
             known = np.all(np.isfinite(offset), axis=1) & np.all(np.isfinite(direction),
@@ -448,21 +483,21 @@ class DynamicsStream:
                          'tool tip until the geometry model reports the engagement (no '
                          'material removed yet, or no MassProperties.engagement_offset)')
             return point
-        m = self.mass.at(int(stamps[-1]))
+        m = self.mass.at(end)
         if m is not None and np.all(np.isfinite(m.machining_point)):
             self._source('increment', 'no /cell/tool/position: the machining point is the '
                          'centroid of the last geometry increment (steps of one increment)')
-            return np.broadcast_to(m.machining_point, (len(stamps), 3))
+            return m.machining_point
         op = self.config.operation
         if op is not None and op.machining_point is not None:
             self._source('config', 'no /cell/tool/position and no engagement from the '
                          "geometry model: the machining point is the config's "
                          'operation.machining_point')
-            return np.broadcast_to(op.machining_point, (len(stamps), 3))
+            return op.machining_point
         self._source('cg', 'no /cell/tool/position and no mass properties with a '
                      'machining point: the torque arm of the wrench is taken about the CG '
                      '(publish the tool position for the correct moment, eq. 3.9)')
-        return np.broadcast_to(self.model.mass_state.center_of_mass, (len(stamps), 3))
+        return self.model.mass_state.center_of_mass
 
     def _source(self, name: str, warning: str) -> None:
         if name != self._m_source:
