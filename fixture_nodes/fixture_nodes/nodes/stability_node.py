@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 
+from builtin_interfaces.msg import Time
 import numpy as np
 
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
@@ -24,10 +25,11 @@ from fixture_nodes.ros import (
     CellNode,
     ERROR,
     FIXTURE_FRAME,
+    float_array,
     LOSSLESS,
-    ns_to_stamp,
     OK,
     ParameterSchema,
+    set_stamp,
     STATE,
     static_from_fixture_state,
     STREAM,
@@ -60,6 +62,10 @@ class StabilityNode(CellNode):
         self.core = StabilityStream(len(self.names), self._builder(), window=self.window,
                                     exact=self.exact, reorder_window=self.reorder_window)
         self.pub = self.create_publisher(ContactMargins, 'cell/contacts/margins', STREAM)
+        self._margins_msg = ContactMargins(contact_name=self.names)
+        self._margins_msg.header.frame_id = FIXTURE_FRAME
+        self._margins_msg.liftoff_time = [Time() for _ in self.names]
+        self._margins_msg.slip_time = [Time() for _ in self.names]
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
                                  self.on_motion, LOSSLESS)
@@ -130,21 +136,25 @@ class StabilityNode(CellNode):
     def _publish(self, windows: list[MarginWindow]) -> None:
         for notice in self.core.take_notices():
             self.diagnostics.set(WARN, notice.text)
+        # One message kept and filled again per window (publish() serialises it before it
+        # returns), its Time entries too.
+        out = self._margins_msg
         for w in windows:
-            out = ContactMargins(contact_name=self.names, liftoff=w.liftoff.tolist(),
-                                 slip=w.slip.tolist(), status=w.status.tolist(),
-                                 stable=w.stable)
-            out.header.stamp = ns_to_stamp(w.end)
-            out.header.frame_id = FIXTURE_FRAME
-            out.window_start = ns_to_stamp(w.start)
-            out.liftoff_time = [ns_to_stamp(t) for t in w.liftoff_time]
-            out.slip_time = [ns_to_stamp(t) for t in w.slip_time]
+            out.liftoff, out.slip = float_array(w.liftoff), float_array(w.slip)
+            out.status = w.status.tobytes()
+            stable = out.stable = w.stable
+            set_stamp(out.header.stamp, w.end)
+            set_stamp(out.window_start, w.start)
+            for stamps, times in ((out.liftoff_time, w.liftoff_time),
+                                  (out.slip_time, w.slip_time)):
+                for stamp, t in zip(stamps, times.tolist(), strict=True):
+                    stamp.sec, stamp.nanosec = divmod(t, 1_000_000_000)
             self.pub.publish(out)
             self.published_windows += 1
-            self._report(w)
+            self._report(w, stable)
 
-    def _report(self, w: MarginWindow) -> None:
-        if w.stable:
+    def _report(self, w: MarginWindow, stable: bool) -> None:
+        if stable:
             if self.diagnostics.level == ERROR and self.unstable_windows:
                 self.diagnostics.set(OK, 'stable again', log=False)
             self._last_unstable = ()
@@ -153,7 +163,7 @@ class StabilityNode(CellNode):
         # The message names the unstable contacts, the kind and when this set of contacts
         # became unstable, so it changes (and is published and logged) only when the set
         # does; the values of that window are in the key-values (published at 1 Hz).
-        unstable = tuple((int(i), int(w.status[i])) for i in np.flatnonzero(w.status))
+        unstable = tuple((i, kind) for i, kind in enumerate(w.status.tolist()) if kind)
         now = time.monotonic()
         if self.diagnostics.level == ERROR and (unstable == self._last_unstable
                                                 or now - self._last_error < ERROR_INTERVAL):

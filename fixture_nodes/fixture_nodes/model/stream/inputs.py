@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import array
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -61,8 +62,7 @@ class Samples:
 
     def sample_stamps(self) -> np.ndarray:
         """(N,) int64 [ns] of every sample."""
-        return self.stamp + np.round(np.arange(len(self.values)) * self.period_ns).astype(
-            np.int64)
+        return self.stamp + _sample_offsets(len(self.values), self.period_ns)
 
     @property
     def end(self) -> int:
@@ -73,6 +73,15 @@ class Samples:
     def next(self) -> int:
         """[ns] where the sample after the last one would be."""
         return self.stamp + int(round(len(self.values) * self.period_ns))
+
+
+@functools.lru_cache(maxsize=32)
+def _sample_offsets(n: int, period_ns: float) -> np.ndarray:
+    """(n,) int64 [ns] of samples k = 0 .. n - 1 after the first (read-only: shared by
+    every batch of that size and period)."""
+    offsets = np.round(np.arange(n) * period_ns).astype(np.int64)
+    offsets.flags.writeable = False
+    return offsets
 
 
 def _array(msg, name: str, field: str) -> np.ndarray:

@@ -77,26 +77,33 @@ class MarginWindow:
 
     @property
     def stable(self) -> bool:
-        return bool(np.all(self.status == STICK))
+        return not self.status.any()        # STICK is 0
 
 
 class _Window:
     def __init__(self, index: int, n: int):
         self.index = index
+        self.n = n
         self.start = NEVER
         self.end = NEVER
         self.samples = 0
-        self.liftoff = np.full(n, -np.inf)
-        self.slip = np.full(n, -np.inf)
-        self.liftoff_time = np.zeros(n, dtype=np.int64)
-        self.slip_time = np.zeros(n, dtype=np.int64)
+        # The worst values so far and the stamps [ns] of their samples, from the first
+        # merge on (before it: -inf at stamp 0 for each of the n contacts).
+        self.liftoff = self.slip = _EMPTY
+        self.liftoff_time = self.slip_time = _NO_STAMPS
 
     def merge(self, start: int, end: int, count: int, liftoff: np.ndarray,
               liftoff_time: np.ndarray, slip: np.ndarray, slip_time: np.ndarray) -> None:
         """Add the worst values of ``count`` more samples (``start`` .. ``end`` [ns])."""
+        self.end = end
         if self.samples == 0:
             self.start = start
-        self.end = end
+            self.samples = count
+            # What merging into -inf at stamp 0 gives: the values, a -inf one at stamp 0.
+            self.liftoff, self.slip = liftoff, slip
+            self.liftoff_time = np.where(liftoff == -np.inf, 0, liftoff_time)
+            self.slip_time = np.where(slip == -np.inf, 0, slip_time)
+            return
         self.samples += count
         # as np.argmax: larger, or a NaN (a diverged prediction) where there was none
         better = ~(liftoff <= self.liftoff) & (self.liftoff == self.liftoff)
@@ -107,12 +114,20 @@ class _Window:
         self.slip_time = np.where(better, slip_time, self.slip_time)
 
     def result(self) -> MarginWindow:
+        if self.samples == 0:
+            self.merge(self.start, self.end, 0, np.full(self.n, -np.inf),
+                       np.zeros(self.n, dtype=np.int64), np.full(self.n, -np.inf),
+                       np.zeros(self.n, dtype=np.int64))
         # A NaN value is never a stick: not (value <= 0).
         status = np.where(~(self.liftoff <= 0), LIFTOFF,
                           np.where(~(self.slip <= 0), SLIP, STICK))
         return MarginWindow(self.start, self.end, self.liftoff, self.slip,
                             status.astype(np.uint8), self.liftoff_time, self.slip_time,
                             self.samples)
+
+
+_EMPTY = np.full(0, -np.inf)
+_NO_STAMPS = np.zeros(0, dtype=np.int64)
 
 
 def window_runs(stamps: np.ndarray, half: int, window: int, n: int,
@@ -240,29 +255,33 @@ class StabilityStream:
         q = samples.values
         # The worst values of every run of samples in one window, each sample by the state
         # in force at its stamp (a state change splits a run), in one compiled pass each.
-        cuts = {int(np.searchsorted(stamps, s, side='left'))
-                for s, _ in self.states.between(int(stamps[0]), int(stamps[-1]))}
-        bounds = [0] + sorted(c for c in cuts if 0 < c < n_samples) + [n_samples]
+        bounds = [0, n_samples]
+        changes = list(self.states.between(samples.stamp, samples.end))
+        if changes:
+            cuts = {int(np.searchsorted(stamps, s, side='left')) for s, _ in changes}
+            bounds = [0] + sorted(c for c in cuts if 0 < c < n_samples) + [n_samples]
         for i0, i1 in zip(bounds[:-1], bounds[1:], strict=True):
-            criteria = self._criteria_at(int(stamps[i0]))
+            t = stamps if i1 - i0 == n_samples else stamps[i0:i1]
+            criteria = self._criteria_at(samples.stamp if i0 == 0 else int(t[0]))
             if criteria is None:
                 self._notice(WARN, 'no_state', 'motion samples before any fixture state: '
                              'not evaluated')
-                runs = window_runs(stamps[i0:i1], half, self.window, self.n)
+                runs = window_runs(t, half, self.window, self.n)
             elif hasattr(criteria, 'window_margins'):
-                runs = criteria.window_margins(q[i0:i1], stamps[i0:i1], self.window, half)
+                runs = criteria.window_margins(q if t is stamps else q[i0:i1], t,
+                                               self.window, half)
             else:       # criteria that only give the values of every sample (duck-typed)
-                runs = window_runs(stamps[i0:i1], half, self.window, self.n,
+                runs = window_runs(t, half, self.window, self.n,
                                    *criteria.values(q[i0:i1]))
-            for key, first, last, worst, at in zip(*runs, strict=True):
-                key = int(key)
+            keys, firsts, lasts, worst, at = runs
+            for r, key in enumerate(keys.tolist()):
                 if self._current is not None and self._current.index != key:
                     out.append(self._close())
                 if self._current is None:
                     self._current = _Window(key, self.n)
-                t = stamps[i0:i1]
-                self._current.merge(int(t[first]), int(t[last]), int(last - first + 1),
-                                    worst[0], t[at[0]], worst[1], t[at[1]])
+                first, last = int(firsts[r]), int(lasts[r])
+                self._current.merge(int(t[first]), int(t[last]), last - first + 1,
+                                    worst[r, 0], t[at[r, 0]], worst[r, 1], t[at[r, 1]])
         self._next = samples.next
         # The window is complete when the next sample would belong to the next one.
         if self._current is not None and (samples.next + half) // self.window != \
