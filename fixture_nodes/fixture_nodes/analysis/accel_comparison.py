@@ -80,14 +80,13 @@ class AccelComparator:
         while self._measured and self._predicted:
             tm, dtm, am = self._measured[0]
             tp, _, ap = self._predicted[0]
-            # The nearest measured sample of the batch (so within half its period).
+            # The nearest measured sample of the batch (so within half its period); the
+            # stamps increase, so the indices do and the matched ones are one range.
             im = np.round((tp - tm[0]) / dtm).astype(int)
-            ok = (im >= 0) & (im < len(tm))
-            if ok.all():
-                self._append(tp, am[im], ap)
-                paired = True
-            elif ok.any():
-                self._append(tp[ok], am[im[ok]], ap[ok])
+            lo = 0 if im[0] >= 0 else int(np.searchsorted(im, 0))
+            hi = len(im) if im[-1] < len(tm) else int(np.searchsorted(im, len(tm)))
+            if lo < hi:
+                self._append(tp[lo:hi], am[im[lo:hi]], ap[lo:hi])
                 paired = True
             # Whichever batch ends first is done.
             if tm[-1] <= tp[-1]:

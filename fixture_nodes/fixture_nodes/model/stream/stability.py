@@ -87,47 +87,44 @@ class _Window:
         self.start = NEVER
         self.end = NEVER
         self.samples = 0
-        # The worst values so far and the stamps [ns] of their samples, from the first
-        # merge on (before it: -inf at stamp 0 for each of the n contacts).
-        self.liftoff = self.slip = _EMPTY
-        self.liftoff_time = self.slip_time = _NO_STAMPS
+        # The worst (lift-off, slip) values so far (2, n) and the stamps [ns] of their
+        # samples, from the first merge on (before it: -inf at stamp 0).
+        self.worst = _EMPTY
+        self.when = _NO_STAMPS
 
-    def merge(self, start: int, end: int, count: int, liftoff: np.ndarray,
-              liftoff_time: np.ndarray, slip: np.ndarray, slip_time: np.ndarray) -> None:
-        """Add the worst values of ``count`` more samples (``start`` .. ``end`` [ns])."""
+    def merge(self, start: int, end: int, count: int, worst: np.ndarray,
+              when: np.ndarray) -> None:
+        """Add the worst (lift-off, slip) values (2, n) of ``count`` more samples
+        (``start`` .. ``end`` [ns]) and their samples' stamps (2, n) [ns]."""
         self.end = end
         if self.samples == 0:
             self.start = start
             self.samples = count
             # What merging into -inf at stamp 0 gives: the values, a -inf one at stamp 0.
-            self.liftoff, self.slip = liftoff, slip
-            self.liftoff_time = np.where(liftoff == -np.inf, 0, liftoff_time)
-            self.slip_time = np.where(slip == -np.inf, 0, slip_time)
+            self.worst = worst
+            self.when = np.where(worst == -np.inf, 0, when)
             return
         self.samples += count
         # as np.argmax: larger, or a NaN (a diverged prediction) where there was none
-        better = ~(liftoff <= self.liftoff) & (self.liftoff == self.liftoff)
-        self.liftoff = np.where(better, liftoff, self.liftoff)
-        self.liftoff_time = np.where(better, liftoff_time, self.liftoff_time)
-        better = ~(slip <= self.slip) & (self.slip == self.slip)
-        self.slip = np.where(better, slip, self.slip)
-        self.slip_time = np.where(better, slip_time, self.slip_time)
+        better = ~(worst <= self.worst) & (self.worst == self.worst)
+        self.worst = np.where(better, worst, self.worst)
+        self.when = np.where(better, when, self.when)
 
     def result(self) -> MarginWindow:
         if self.samples == 0:
-            self.merge(self.start, self.end, 0, np.full(self.n, -np.inf),
-                       np.zeros(self.n, dtype=np.int64), np.full(self.n, -np.inf),
-                       np.zeros(self.n, dtype=np.int64))
-        # A NaN value is never a stick: not (value <= 0).
-        status = np.where(~(self.liftoff <= 0), LIFTOFF,
-                          np.where(~(self.slip <= 0), SLIP, STICK))
-        return MarginWindow(self.start, self.end, self.liftoff, self.slip,
-                            status.astype(np.uint8), self.liftoff_time, self.slip_time,
-                            self.samples)
+            self.merge(self.start, self.end, 0, np.full((2, self.n), -np.inf),
+                       np.zeros((2, self.n), dtype=np.int64))
+        # LIFTOFF where the lift-off value is not <= 0, else SLIP where the slip value is
+        # not (a NaN is never a stick), else STICK: the larger code of the two.
+        status = (~(self.worst <= 0) * _CODES).max(axis=0)
+        return MarginWindow(self.start, self.end, self.worst[0], self.worst[1], status,
+                            self.when[0], self.when[1], self.samples)
 
 
-_EMPTY = np.full(0, -np.inf)
-_NO_STAMPS = np.zeros(0, dtype=np.int64)
+_EMPTY = np.full((2, 0), -np.inf)
+_NO_STAMPS = np.zeros((2, 0), dtype=np.int64)
+_CODES = np.array([[LIFTOFF], [SLIP]], dtype=np.uint8)
+assert STICK == 0 and SLIP < LIFTOFF
 
 
 def window_runs(stamps: np.ndarray, half: int, window: int, n: int,
@@ -281,7 +278,7 @@ class StabilityStream:
                     self._current = _Window(key, self.n)
                 first, last = int(firsts[r]), int(lasts[r])
                 self._current.merge(int(t[first]), int(t[last]), last - first + 1,
-                                    worst[r, 0], t[at[r, 0]], worst[r, 1], t[at[r, 1]])
+                                    worst[r], t[at[r]])
         self._next = samples.next
         # The window is complete when the next sample would belong to the next one.
         if self._current is not None and (samples.next + half) // self.window != \
