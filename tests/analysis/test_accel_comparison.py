@@ -172,3 +172,26 @@ def test_bad_batches_are_refused_with_a_reason(dt, accel, reason):
         c.add_measured(T0, dt, accel)
     (t0, a), = batches(0, 100, 100)
     assert c.add_predicted(t0, DT, a) is None       # nothing was queued
+
+
+def test_a_long_run_of_small_chunks_keeps_exact_sums():
+    # Hundreds of 7-sample chunks: the store of the chunks' sums grows and is compacted on
+    # the way; every result is that of the samples in its window.
+    rng = np.random.default_rng(11)
+    c = AccelComparator(window=0.05)         # ~71 chunks in the window
+    t_all, m_all, p_all = [], [], []
+    for k in range(400):
+        t = T0 + k * 7 * DT + DT * np.arange(7)
+        m, p = rng.normal(size=(7, 3)), rng.normal(size=(7, 3))
+        if k == 200:
+            c.window = 0.0123        # shrinks: applies from this batch
+        c.add_predicted(t[0], DT, p)
+        result = c.add_measured(t[0], DT, m)
+        t_all.append(t), m_all.append(m), p_all.append(p)
+        ts, ms, ps = (np.concatenate(v) for v in (t_all, m_all, p_all))
+        inside = ts >= ts[-1] - c.window
+        assert result.samples == inside.sum()
+        assert_allclose(result.rms_measured, np.sqrt((ms[inside] ** 2).mean(axis=0)),
+                        rtol=1e-12)
+        assert_allclose(result.rms_error, np.sqrt(((ms - ps)[inside] ** 2).mean(axis=0)),
+                        rtol=1e-12)

@@ -55,3 +55,25 @@ def test_service_types_serialise():
 def test_contact_margins_constants():
     cls = message_class('fixture_msgs/msg/ContactMargins')
     assert (cls.STICK, cls.SLIP, cls.LIFTOFF) == (0, 1, 2)
+
+
+def test_float_arrays_are_the_columns():
+    import numpy as np
+
+    from fixture_nodes.ros import float_array, float_arrays
+    block = np.random.default_rng(2).normal(size=(7, 18))[:, 3:9]     # a strided view
+    columns = float_arrays(block)
+    assert [c.typecode for c in columns] == ['d'] * 6
+    assert [c.tolist() for c in columns] == [float_array(block[:, j]).tolist()
+                                             for j in range(6)]
+    assert [list(c) for c in float_arrays(np.zeros((0, 3)))] == [[], [], []]
+
+
+def test_set_stamp_writes_integer_nanoseconds():
+    from builtin_interfaces.msg import Time
+
+    from fixture_nodes.ros import ns_to_stamp, set_stamp
+    t = Time(sec=5, nanosec=7)
+    for ns in (0, 999_999_999, 1_000_000_000, 1_797_436_438_775_247_109):
+        set_stamp(t, ns)
+        assert (t.sec, t.nanosec) == (ns_to_stamp(ns).sec, ns_to_stamp(ns).nanosec)

@@ -53,6 +53,8 @@ class AccelMonitorNode(CellNode):
                                  lambda m: self.on_batch(m, self.comparator.add_predicted,
                                                          'cell/accelerometer/predicted_batch'),
                                  LOSSLESS)
+        self._comparison_msg = AccelComparison()
+        self._comparison_msg.header.frame_id = self.frame
         self._relative = None           # relative error of the latest comparison (3,)
         self.diagnostics.refresh = self._values
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
@@ -77,11 +79,12 @@ class AccelMonitorNode(CellNode):
             self._publish(result)
 
     def _publish(self, c: ComparisonWindow) -> None:
-        out = AccelComparison(window=float(c.window), samples=c.samples,
-                              rms_measured=c.rms_measured, rms_predicted=c.rms_predicted,
-                              rms_error=c.rms_error, relative_error=c.relative_error)
+        # One message kept and filled again (publish() serialises it before it returns).
+        out = self._comparison_msg
         out.header.stamp = seconds_to_stamp(c.end)
-        out.header.frame_id = self.frame
+        out.window, out.samples = float(c.window), c.samples
+        out.rms_measured, out.rms_predicted = c.rms_measured, c.rms_predicted
+        out.rms_error, out.relative_error = c.rms_error, c.relative_error
         self.pub.publish(out)
         rel = self._relative = c.relative_error
         worst = int(rel.argmax())

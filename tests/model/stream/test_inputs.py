@@ -73,3 +73,51 @@ def test_clamp_state_and_mass_properties(config):
     mp.inertia = (-np.eye(3)).ravel().tolist()
     with pytest.raises(inputs.InputError, match='positive definite'):
         inputs.mass_properties(mp)
+
+
+def _as_rclpy(msg, names):
+    """``msg`` with its float64[] fields ``names`` as rclpy gives them (array('d'))."""
+    import array
+    return NS(**{**vars(msg), **{n: array.array('d', getattr(msg, n)) for n in names}})
+
+
+@pytest.mark.parametrize('fields', [{}, dict(force_y=[1.0, 2.0]),
+                                    dict(force_z=[1.0, float('nan'), 2.0, float('inf')]),
+                                    dict(force_x=[1.0, 2.0, 3.0, -float('inf')])])
+def test_buffers_and_lists_read_the_same(config, fields):
+    # The one-copy way over array('d') (or float64 ndarray) fields gives the same numbers
+    # and the same reason as the field-by-field way over lists.
+    names = ('force_x', 'force_y', 'force_z')
+    rng = np.random.default_rng(5)
+    msg = wrench(**{n: rng.normal(size=4).tolist() for n in names})
+    msg = NS(**{**vars(msg), **fields})
+    results = []
+    for m in (msg, _as_rclpy(msg, names),
+              NS(**{**vars(msg), **{n: np.asarray(getattr(msg, n)) for n in names}})):
+        try:
+            s = inputs.wrench_batch(m, config)
+            results.append((s.values.tobytes(), s.values.flags.c_contiguous))
+        except inputs.InputError as exc:
+            results.append(str(exc))
+    assert results[0] == results[1] == results[2]
+    assert isinstance(results[0], str) == bool(fields)
+
+
+def test_float32_or_strided_fields_are_not_taken_as_float64_bytes(config):
+    names = ('force_x', 'force_y', 'force_z')
+    base = np.arange(8.0)
+    for fields in ({n: base.astype(np.float32)[:4] for n in names},
+                   {n: base[::2] for n in names}):
+        s = inputs.wrench_batch(NS(**{**vars(wrench()), **fields}), config)
+        np.testing.assert_array_equal(s.values, np.column_stack(
+            [np.asarray(fields[n], dtype=float) for n in names]) @ config.sensors[
+                'dynamometer'].rotation.T)
+
+
+def test_sample_stamps_of_batches_of_one_size_are_their_own():
+    a = inputs.Samples(10, 1e-4, np.zeros((3, 3)))
+    b = inputs.Samples(2_000, 1e-4, np.zeros((3, 3)))
+    sa, sb = a.sample_stamps(), b.sample_stamps()
+    assert sa.tolist() == [10, 100_010, 200_010] and sb.tolist() == [2_000, 102_000, 202_000]
+    sa[0] = -1                          # the caller's own array
+    assert b.sample_stamps()[0] == 2_000 and a.sample_stamps()[0] == 10

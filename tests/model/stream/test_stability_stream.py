@@ -206,3 +206,24 @@ def test_the_compiled_windows_equal_the_per_sample_values(config, states, criter
             assert_array_equal(g.slip_time, r.slip_time)
             assert_array_equal(g.status, r.status)
     assert len({tuple(w.slip_time - w.start) for w in ref}) > 1     # not trivial
+
+
+def test_samples_before_any_state_count_without_values_and_a_nan_is_unstable(config):
+    # Exact: a batch before any fixture state waits; flushed, its window has the samples,
+    # no values (-inf at stamp 0) and is stable; a NaN (a diverged prediction) in a later
+    # window is its worst value, at its sample, and never a stick.
+    s = StabilityStream(len(config.elements), criteria_builder(config, 'thesis'),
+                        window=0.01, exact=True)
+    s.add_motion(Samples(T0, DT, motion(100)))
+    first, = s.poll(flush=True)
+    n = len(config.elements)
+    assert first.samples == 100 and first.stable
+    assert_array_equal(first.liftoff, np.full(n, -np.inf))
+    assert_array_equal(first.liftoff_time, np.zeros(n)) and first.slip_time.dtype == np.int64
+    s.add_state(T0, FixtureStateData.of_model(FixtureModel(config)))
+    q = motion(100, seed=1)
+    q[40] = np.nan
+    s.add_motion(Samples(T0 + 100 * DT_NS, DT, q), T0)
+    (w,) = s.poll()
+    assert np.all(np.isnan(w.liftoff)) and np.all(w.liftoff_time == T0 + 140 * DT_NS)
+    assert np.all(w.status == LIFTOFF) and not w.stable
