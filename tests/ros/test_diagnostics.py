@@ -15,8 +15,17 @@ def _spin_until(executor, done, timeout=10.0):
     return done()
 
 
-def test_changes_are_published_and_logged_once_with_refreshed_values(ros_node, capfd):
+def test_changes_are_published_and_logged_once_with_refreshed_values(ros_node, monkeypatch):
+    from fixture_nodes.ros import diagnostics as module
     node, executor = ros_node
+    logged = []
+    real = module._rcutils_log
+    assert real is not None                 # rclpy's own rcutils call is there
+
+    def log(severity, name, message, *where):
+        logged.append((severity, name, message))
+        real(severity, name, message, *where)   # and it takes these arguments
+    monkeypatch.setattr(module, '_rcutils_log', log)
     got = []
     node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: got.extend(m.status),
                              10)
@@ -36,7 +45,7 @@ def test_changes_are_published_and_logged_once_with_refreshed_values(ros_node, c
     assert {v.key: v.value for v in error.values} == {'latest': '4'}
     assert (error.level, ok.level, ok.message) == (ERROR, OK, 'stable again')
     assert error.name == 'test_node: test task'
-    err = capfd.readouterr().err
-    assert err.count('predicted acceleration differs') == 1
-    assert err.count('UNSTABLE: lift-off at L1') == 1 and '[ERROR]' in err
-    assert 'stable again' not in err
+    # Each change logged once, at its severity, on the node's logger (log=False: not).
+    assert logged == [(module.LoggingSeverity.WARN, 'test_node', 'predicted acceleration '
+                       'differs'), (module.LoggingSeverity.ERROR, 'test_node',
+                                    'UNSTABLE: lift-off at L1')]
