@@ -38,7 +38,8 @@ def _value(slot, count: _Counter):
     if isinstance(slot, idl.BasicType):
         t = slot.typename
         if t == 'boolean':
-            return count() % 2 == 0
+            count()
+            return True                     # never the default (two bools in a row were)
         if t in ('float', 'double'):
             return count() * 0.25 + 0.125   # dyadic: exact in float32 too, compared exactly
         if t == 'octet':
