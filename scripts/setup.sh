@@ -43,17 +43,34 @@ if [ "$(cat "$venv/.setup-stamp" 2>/dev/null)" != "$want" ]; then
       "$python" -m venv "$venv"
     fi
   fi
-  # --no-compile: Python compiles what is imported on first use; pip would compile every
-  # module of every package (about 40 % of the install time here).
-  pip=("$venv/bin/python" -m pip install --quiet --no-compile --disable-pip-version-check)
+  # The packages with uv (from PyPI, into the venv) when it can be had: it fetches and
+  # installs in parallel, 4 x faster than pip here; else pip, with the same requirements.
+  # Bytecode is compiled at install (uv in parallel): Python would compile what it imports
+  # on first use, but not write it under PYTHONDONTWRITEBYTECODE, and then every process
+  # of the suite compiled numpy, scipy, rclpy ... from source (2.3 s of CPU per process;
+  # about 130 of the tests' 500 CPU-seconds). --link-mode copy: no file of the venv is a
+  # hard link into uv's cache (rewrite_cmake_prefix.py edits some in place).
+  pip=("$venv/bin/python" -m pip install --quiet --disable-pip-version-check)
+  install() {
+    if [ -x "$venv/bin/uv" ] || "${pip[@]}" uv 2> /dev/null; then
+      "$venv/bin/uv" pip install --quiet --compile-bytecode --link-mode copy \
+        --python "$venv/bin/python" "$@" && return
+      say 'uv failed: installing with pip'
+    else
+      say 'no uv: installing with pip'
+    fi
+    "${pip[@]}" "$@"
+  }
+  t0=$SECONDS
   if [ $system_ros = 1 ]; then
     say "using the system ROS 2 $ROS_DISTRO; installing the Python libraries"
-    "${pip[@]}" -r requirements/python.txt
+    install -r requirements/python.txt
   else
     say 'installing ROS 2 Jazzy wheels and the Python libraries (once per requirements change)'
-    "${pip[@]}" -r requirements/ros-jazzy.txt -r requirements/python.txt
+    install -r requirements/ros-jazzy.txt -r requirements/python.txt
     "$venv/bin/python" scripts/rewrite_cmake_prefix.py "$venv"
   fi
+  say "installed in $((SECONDS - t0)) s"
   # fixture-cell and the node entry points on the venv's PATH, from the source tree.
   "${pip[@]}" --no-deps --no-build-isolation -e fixture_nodes > /dev/null
   # setup.cfg puts entry points in lib/fixture_nodes (where `ros2 run` looks); link them
@@ -80,8 +97,13 @@ inputs=$(find -L fixture_msgs fixture_nodes ros_ws/compat -type f \
 want_ws="$(echo "$inputs" | sha256sum | cut -d' ' -f1) $(hash_of $inputs) ${base_paths[*]}"
 if [ "$(cat ros_ws/install/.build-stamp 2>/dev/null)" != "$want_ws" ]; then
   say 'building ros_ws (colcon)'
+  t0=$SECONDS
   mkdir -p ros_ws/log
-  (cd ros_ws && colcon --log-base log build --symlink-install --base-paths "${base_paths[@]}" \
+  # colcon runs make with -j<cores> -l<cores>: the load limit held the build to one job
+  # whenever the load average was above the core count (a shared machine, or the minute
+  # after the install). -j alone (MAKEFLAGS set by the caller still wins).
+  (cd ros_ws && MAKEFLAGS="-j$(nproc) ${MAKEFLAGS:-}" \
+     colcon --log-base log build --symlink-install --base-paths "${base_paths[@]}" \
      --event-handlers console_cohesion- status- summary+ \
      --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$venv/bin/python" \
      > log/last_build.txt 2>&1) || {
@@ -90,4 +112,8 @@ if [ "$(cat ros_ws/install/.build-stamp 2>/dev/null)" != "$want_ws" ]; then
     exit 1
   }
   echo "$want_ws" > ros_ws/install/.build-stamp
+  say "built in $((SECONDS - t0)) s"
 fi
+
+# 3. Bytecode of the source tree (see step 1; a no-op when it is up to date).
+"$venv/bin/python" -m compileall -q fixture_nodes/fixture_nodes > /dev/null
