@@ -45,8 +45,15 @@ def refused(config, body, head=HEAD, **kwargs) -> GCodeError:
     return info.value
 
 
-def pass_masses(config, path, **kwargs):
-    schedule = geo.build_schedule(config, path, increment=1.0, **kwargs)
+def pass_masses(config, path, cached=False):
+    """The mass after every pass [kg] and the schedule. ``cached``: from the suite's disk
+    cache (tests/data/cache, seeded in conftest) when it holds it, for the generators'
+    paths: their schedules are tested in test_geometry and are the references here; the
+    programs' schedules are always cut afresh."""
+    if cached:
+        schedule, _ = geo.cached_schedule(config, path, increment=1.0)
+    else:
+        schedule = geo.build_schedule(config, path, increment=1.0)
     rows = schedule.pass_rows()
     return np.array([schedule.mass[rows[p]] for p in sorted(rows)]), schedule
 
@@ -73,7 +80,7 @@ def test_example_program_gives_the_generators_removal_schedule(program, config, 
     assert np.array_equal(path.cutting, reference.cutting)
     assert np.array_equal(path.pass_index, reference.pass_index)
     mass, _ = pass_masses(cfg, path)
-    expected, _ = pass_masses(cfg, reference)
+    expected, _ = pass_masses(cfg, reference, cached=True)
     assert len(mass) == len(expected) == prog.passes + 1
     assert_allclose(mass, expected, rtol=1e-6, atol=0)
     # S and F of the program: the config's operation (Table 3.4 / 6.2-6.3).
@@ -121,7 +128,7 @@ def test_pocket_program_straight_passes_match_and_its_arcs_the_analytic_volume()
     assert prog.toolpath.feed_rate == pytest.approx(20 * 0.0254 / 60)     # 20 in/min
     facet = geo.build_schedule.__defaults__[1]       # the tool polygons' chord error [m]
     mass, _ = pass_masses(cfg, path)
-    expected, _ = pass_masses(cfg, reference)
+    expected, _ = pass_masses(cfg, reference, cached=True)
     r, rho, depth = 0.0127, 0.25 * 0.0254, 0.00254
     area, edge = _pocket_sliver(r, rho, 0.4375 * 0.0254)
     assert area > 5e-7                 # 0.68 mm^2: what the arc leaves is measurable
