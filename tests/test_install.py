@@ -3,6 +3,7 @@ demo and the bag player run from the install, in a directory that is not the che
 with everything they use by default found in the share directory (ament index)."""
 
 import os
+import shutil
 import subprocess
 
 import pytest
@@ -32,10 +33,24 @@ def install(tmp_path_factory):
         assert (share / needed).exists(), needed
     env = dict(os.environ)
     (site,) = (prefix / 'lib').glob('python3*/site-packages')
+    _copy_compiled_kernels(ROOT / 'fixture_nodes' / 'fixture_nodes', site / 'fixture_nodes')
     env['PYTHONPATH'] = f'{site}{os.pathsep}{env.get("PYTHONPATH", "")}'
     env['AMENT_PREFIX_PATH'] = f'{prefix}{os.pathsep}{env.get("AMENT_PREFIX_PATH", "")}'
     env['FIXTURE_CELL_CACHE'] = str(ws / 'cache')
     return prefix, env, tmp_path_factory.mktemp('elsewhere')
+
+
+def _copy_compiled_kernels(src, dst):
+    """numba's cache of the checkout's kernels (compiled once per session by conftest)
+    beside the installed modules, as a first run from the install leaves it: numba keys it
+    on the module's source (its hash), which the install copies unchanged, so the demo
+    loads the kernels instead of compiling them again (6 s of CPU, the same machine code);
+    an entry whose source differs would be ignored and compiled."""
+    for cached in src.rglob('__pycache__/*.nb[ci]'):
+        target = dst / cached.relative_to(src)
+        if target.parent.parent.is_dir():
+            target.parent.mkdir(exist_ok=True)
+            shutil.copy2(cached, target)
 
 
 def test_demo_runs_from_the_install(install):
