@@ -84,12 +84,24 @@ def wait(predicate, timeout: float = 20.0, period: float = 0.01) -> bool:
     return False
 
 
+# Modules with the longest single tests (10-20 s each on a quiet machine: a colcon install
+# and the demo from it, mypy, the documentation examples, ROS replays, FE levels), run
+# first: the workers (pytest-xdist worksteal) then end on short tests, never one waiting
+# for a long test that started last. Their own order, and every other's, is kept.
+LONG_FIRST = ('test_install.py', 'test_style.py', 'docs/test_examples.py',
+              'bag/test_coalesce.py', 'analysis/test_mre_table.py', 'cli/test_validate.py',
+              'model/compliance/test_levels.py', 'cli/test_mre.py', 'bag/test_recorder.py')
+
+
 def pytest_collection_modifyitems(config, items):
-    ros_dirs = [pathlib.Path(__file__).parent / d for d in ROS_DIRS]
+    here = pathlib.Path(__file__).parent
+    ros_dirs = [here / d for d in ROS_DIRS]
     for item in items:
         if ('ros_context' in getattr(item, 'fixturenames', ())
                 or any(item.path.is_relative_to(d) for d in ros_dirs)):
             item.add_marker(pytest.mark.ros)
+    first = {here / name: rank for rank, name in enumerate(LONG_FIRST)}
+    items.sort(key=lambda item: first.get(item.path, len(first)))     # a stable sort
 
 
 @pytest.fixture
