@@ -101,8 +101,10 @@ if [ "$(cat ros_ws/install/.build-stamp 2>/dev/null)" != "$want_ws" ]; then
   mkdir -p ros_ws/log
   # colcon runs make with -j<cores> -l<cores>: the load limit held the build to one job
   # whenever the load average was above the core count (a shared machine, or the minute
-  # after the install). -j alone (MAKEFLAGS set by the caller still wins).
-  (cd ros_ws && MAKEFLAGS="-j$(nproc) ${MAKEFLAGS:-}" \
+  # after the install). -j alone (MAKEFLAGS set by the caller still wins). The cores
+  # without OMP_NUM_THREADS, which env.sh sets to 1 and nproc obeys.
+  jobs=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc)
+  (cd ros_ws && MAKEFLAGS="-j$jobs ${MAKEFLAGS:-}" \
      colcon --log-base log build --symlink-install --base-paths "${base_paths[@]}" \
      --event-handlers console_cohesion- status- summary+ \
      --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$venv/bin/python" \
