@@ -6,7 +6,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 import pytest
@@ -75,7 +74,11 @@ def test_run_separate_processes_supervises_and_stops_its_children(ros_context, s
         pids = [int(p) for p in re.findall(r'\d+', line.split('processes', 1)[1])]
         assert len(pids) == 2, line
         assert _wait(lambda: all(_alive(p) for p in pids))
-        time.sleep(2.0)                 # the nodes up (a kill during import is fine too)
+        # The probe hears the supervisor (its 1 Hz status) before the kill, so that it gets
+        # the one ERROR published at the exit (missed at load 4 after a fixed 2 s sleep); a
+        # kill during the nodes' import is fine.
+        assert _wait(lambda: executor.spin_once(timeout_sec=0.1) or
+                     any(s.name.startswith('cell_supervisor') for s in statuses))
         os.kill(pids[0], signal.SIGKILL)
 
         def restarted():
