@@ -5,8 +5,10 @@ Publishes ``/tf_static`` (fixture -> dynamometer, accelerometer and one ``contac
 frame per locator and clamp, z along the inward normal; :mod:`fixture_nodes.model.frames`)
 with the first fixture state, ``/tf`` fixture -> workpiece (the predicted pose, magnified
 by ``magnification``) every ``pose_period`` of data time, and ``/cell/markers``
-(visualization_msgs/MarkerArray) every ``marker_period`` of data time and for every margins
-window in which a contact turns unstable (not red in the last array): every contact as a
+(visualization_msgs/MarkerArray) every ``marker_period`` of data time, peak-hold: each
+array shows the worst margins of every window since the last array (a contact that lifted
+off or slipped in any of them is red; no onset is missed, and a flickering alarm costs no
+more arrays than a steady cut): every contact as a
 sphere coloured by its margin (green; amber within ``amber_reserve`` of the limit; red
 lift-off or macro-slip) with its name, the contact force as an arrow, the tool and the rest
 of its path, and the clamp setpoints beside the clamps (what they show:
@@ -14,15 +16,17 @@ of its path, and the clamp setpoints beside the clamps (what they show:
 ``/cell/workpiece/mesh``, in the ``workpiece`` frame.
 
 Every output is stamped with the data time it shows: a marker array with the end of the
-margins window it draws, with the fixture state, motion sample and tool position in force
-then; a margins window waits for its motion sample (at most ``input_patience`` of wall time
+last margins window it holds, with the fixture state, motion sample and tool position in
+force then; a margins window waits for its motion sample (at most ``input_patience`` of wall time
 after the inputs stop).
 """
 
 from __future__ import annotations
 
+import array
 import bisect
 import collections
+import copy
 import math
 import time
 
@@ -39,6 +43,7 @@ from fixture_nodes.model.stream import inputs
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
 from fixture_nodes.ros import (
     CellNode,
+    float_array,
     LATCHED,
     LOSSLESS,
     ns_to_stamp,
@@ -53,7 +58,11 @@ from fixture_nodes.ros import (
 from fixture_nodes.ros.markers import scene_markers, tf_message
 from fixture_nodes.ros.qos import TF, TF_STATIC
 
-MOTION_KEPT = 4.0       # [s] of data time of motion batches kept for the marker arrays
+MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with setpoints)
+# [s] of data time of motion kept ahead of the margins: the margins come later than the
+# motion (the stability node works on it), by seconds of data in a fast replay; beyond this
+# (no stability node) the oldest motion goes and its windows are drawn at rest.
+MOTION_AHEAD = 30.0
 POSITIONS_KEPT = 4.0    # [s] of tool positions kept
 
 
@@ -84,7 +93,10 @@ class ViewNode(CellNode):
         self.setpoints: ClampSetpoints | None = None
         self._pose_index = -math.inf
         self._marker_index = -math.inf
-        self._shown_unstable: frozenset = frozenset()   # red in the last array drawn
+        # The worst of the margins windows since the last array: (last window, liftoff,
+        # slip, status), elementwise maxima [m], [N], state.
+        self._held: tuple[ContactMargins, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._margins_end = -math.inf     # [ns] end of the newest margins window
         self._static_sent = False
         self._last_input = time.monotonic()
         self.published = {'tf': 0, 'markers': 0}
@@ -147,8 +159,7 @@ class ViewNode(CellNode):
         period_ns = msg.sample_period * 1e9
         t_end = t0 + int(round((n - 1) * period_ns))
         self.motion.append((t0, t_end, period_ns, q))
-        while self.motion and self.motion[0][1] < t_end - MOTION_KEPT * 1e9:
-            self.motion.popleft()
+        self._prune_motion()
         index = math.floor(t_end / (self.pose_period * 1e9))
         if index > self._pose_index:
             self._pose_index = index
@@ -166,17 +177,38 @@ class ViewNode(CellNode):
             self.diagnostics.set(WARN, 'margins for other contacts than the config: ignored')
             return
         end = inputs.stamp_ns(msg.header.stamp)
+        self._margins_end = max(self._margins_end, end)
+        lift, slip = np.asarray(msg.liftoff), np.asarray(msg.slip)
+        status = np.asarray(msg.status)
+        if self._held is not None:
+            _, held_lift, held_slip, held_status = self._held
+            lift, slip = np.maximum(lift, held_lift), np.maximum(slip, held_slip)
+            status = np.maximum(status, held_status)
+        self._held = (msg, lift, slip, status)
+        # Drawn with the first window of each marker_period of data time, holding the worst
+        # of every window since the last array.
         index = math.floor(end / (self.marker_period * 1e9))
-        unstable = frozenset(i for i, s in enumerate(msg.status) if s != 0)
-        # Drawn on the marker_period grid, and at once when a contact is unstable that was
-        # not red in the last array drawn (every onset is seen at its window; an alarm
-        # that lasts or flickers is redrawn on the grid, not for each 10 ms window).
-        if index <= self._marker_index and unstable <= self._shown_unstable:
+        if index > self._marker_index:
+            self._marker_index = index
+            self._release()
+            self._drain()
+
+    @property
+    def held(self) -> bool:
+        """Margins windows are held for the next array."""
+        return self._held is not None
+
+    def _release(self) -> None:
+        """The held windows as one to draw: the last window's stamps with the maxima."""
+        if self._held is None:
             return
-        self._marker_index = max(index, self._marker_index)
-        self._shown_unstable = unstable
-        self.waiting.append((end, msg))
-        self._drain()
+        msg, lift, slip, status = self._held
+        self._held = None
+        shown = copy.copy(msg)
+        shown.liftoff, shown.slip = float_array(lift), float_array(slip)
+        shown.status = array.array('B', status.astype(np.uint8).tobytes())
+        shown.stable = not bool(np.any(status != 0))
+        self.waiting.append((inputs.stamp_ns(msg.header.stamp), shown))
 
     def on_position(self, msg: PointStamped) -> None:
         try:
@@ -202,7 +234,12 @@ class ViewNode(CellNode):
 
     def on_setpoints(self, msg: ClampSetpoints) -> None:
         """The planner's setpoints apply from their stamp: the marker array of the window
-        at that data time is drawn again with them (the planner answers after the fact)."""
+        at that data time is drawn again with them (the planner answers after the fact). A
+        provisional plan never replaces the final plan of the same pass and stamp."""
+        held = self.setpoints
+        if msg.provisional and held is not None and not held.provisional and \
+                held.pass_index == msg.pass_index and held.header.stamp == msg.header.stamp:
+            return
         self.setpoints = msg
         stamp = inputs.stamp_ns(msg.header.stamp)
         again = next((d for d in self.drawn if d[0] >= stamp), None)
@@ -214,10 +251,11 @@ class ViewNode(CellNode):
         self._tick.reset()
 
     def on_tick(self) -> None:
-        if not self.waiting:
+        if not self.waiting and self._held is None:
             self._tick.cancel()         # until the next input
             return
         if time.monotonic() - self._last_input > self.input_patience:
+            self._release()             # the inputs stopped: the windows held last too
             self._drain(flush=True)
 
     # --- outputs -----------------------------------------------------------------------
@@ -226,6 +264,21 @@ class ViewNode(CellNode):
         keys = [s[0] for s in self.states]
         at = bisect.bisect_right(keys, stamp)
         return self.states[at - 1] if at else (self.states[0] if self.states else None)
+
+    def _prune_motion(self) -> None:
+        """Drop the motion batches that no margins window still to come can need: those
+        that end before the oldest window waiting or held (windows come in stamp order),
+        and any more than MOTION_AHEAD of data time before the newest."""
+        if self.waiting:
+            needed = self.waiting[0][0]
+        elif self._held is not None:
+            needed = inputs.stamp_ns(self._held[0].header.stamp)
+        else:
+            needed = self._margins_end
+        newest = self.motion[-1][1] if self.motion else -math.inf
+        needed = max(needed, newest - MOTION_AHEAD * 1e9)
+        while self.motion and self.motion[0][1] < needed:
+            self.motion.popleft()
 
     def _motion_at(self, stamp: int) -> np.ndarray | None:
         for t0, t_end, period_ns, q in reversed(self.motion):
@@ -248,6 +301,7 @@ class ViewNode(CellNode):
             self.waiting.popleft()
             if state is not None:
                 self._draw(end, msg, state, np.zeros(6) if q is None else q)
+        self._prune_motion()
 
     def _draw(self, end: int, msg: ContactMargins, state, q: np.ndarray,
               record: bool = True) -> None:
@@ -268,14 +322,16 @@ class ViewNode(CellNode):
             self.progress.update(tool)
             remaining = self.progress.remaining(tool)
         setpoints = pass_index = None
+        provisional = False
         if self.setpoints is not None and inputs.stamp_ns(self.setpoints.header.stamp) <= end:
             setpoints = dict(zip(self.setpoints.clamp_name, self.setpoints.force, strict=False))
             pass_index = int(self.setpoints.pass_index)
+            provisional = bool(self.setpoints.provisional)
         self.markers_pub.publish(scene_markers(
             views, ns_to_stamp(end), contact_radius=self.contact_radius,
             force_scale=self.force_scale, tool_position=tool,
             tool_diameter=self.tool_diameter, remaining_path=remaining,
-            setpoints=setpoints, setpoint_pass=pass_index))
+            setpoints=setpoints, setpoint_pass=pass_index, provisional=provisional))
         self.published['markers'] += 1
         unstable = [v.name for v in views if v.state == 'unstable']
         self.diagnostics.values.update(markers=str(self.published['markers']),
