@@ -44,7 +44,8 @@ if [ "$(cat "$venv/.setup-stamp" 2>/dev/null)" != "$want" ]; then
     fi
   fi
   # The packages with uv (from PyPI, into the venv) when it can be had: it fetches and
-  # installs in parallel, 4 x faster than pip here; else pip, with the same requirements.
+  # installs in parallel, 4 x faster than pip here (pinned: the version measured); else pip,
+  # with the same requirements.
   # Bytecode is compiled at install (uv in parallel): Python would compile what it imports
   # on first use, but not write it under PYTHONDONTWRITEBYTECODE, and then every process
   # of the suite compiled numpy, scipy, rclpy ... from source (2.3 s of CPU per process;
@@ -52,7 +53,7 @@ if [ "$(cat "$venv/.setup-stamp" 2>/dev/null)" != "$want" ]; then
   # hard link into uv's cache (rewrite_cmake_prefix.py edits some in place).
   pip=("$venv/bin/python" -m pip install --quiet --disable-pip-version-check)
   install() {
-    if [ -x "$venv/bin/uv" ] || "${pip[@]}" uv 2> /dev/null; then
+    if [ -x "$venv/bin/uv" ] || "${pip[@]}" uv==0.13.15 2> /dev/null; then
       "$venv/bin/uv" pip install --quiet --compile-bytecode --link-mode copy \
         --python "$venv/bin/python" "$@" && return
       say 'uv failed: installing with pip'

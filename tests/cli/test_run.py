@@ -33,7 +33,7 @@ def test_run_in_one_process_with_either_executor(ros_context, executor):
                     {'stability_node', 'accel_monitor_node'} <= {n.split(':')[0] for n in seen},
                     30), seen
         proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=20) == 0
+        assert proc.wait(timeout=60) == 0      # 20 s was too short twice at load 6
         assert 'Traceback' not in proc.stderr.read()
     finally:
         if proc.poll() is None:
