@@ -5,7 +5,7 @@ SHELL := /bin/bash
 ENV := source scripts/env.sh &&
 DEMO_CONFIG ?= fixture_nodes/config/deng2006_ch3.yaml
 # The slow tests (the planner's optimality over 20 random passes with its references
-# recomputed, ~15 min) run with `make test-slow`; `make test` checks the plan against the
+# recomputed, 34 s on two workers since the compiled Newton) run with `make test-slow`; `make test` checks the plan against the
 # stored references (tests/data/clamp_references.json, `python tests/clampcases.py`).
 PYTEST_ARGS ?= -m 'not slow'
 # test workers: one per core (pytest-xdist); PYTEST_WORKERS=0 runs in this process
