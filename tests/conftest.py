@@ -75,6 +75,14 @@ def pytest_unconfigure(config):
     _GRAPH.close()
 
 
+def spin_until(executor, done, timeout: float = 10.0) -> bool:
+    """Spin ``executor`` until ``done()`` is true (True) or ``timeout`` [s] has passed."""
+    deadline = time.monotonic() + timeout
+    while not done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    return done()
+
+
 def wait(predicate, timeout: float = 20.0, period: float = 0.01) -> bool:
     """Poll ``predicate`` until it is true (True) or ``timeout`` [s] has passed (False)."""
     deadline = time.monotonic() + timeout

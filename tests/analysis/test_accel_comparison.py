@@ -87,19 +87,23 @@ def test_the_window_keeps_the_latest_samples():
     assert c.add_predicted(t[0], DT, signal(t)).samples == 301     # what was left, grown
 
 
-def test_every_comparison_is_that_of_the_samples_in_its_window():
-    # Random batches, the window trimmed mid-chunk and shrunk on the way: each result is the
-    # RMS over exactly the pairs stamped within the window of its last one.
-    rng = np.random.default_rng(3)
-    c = AccelComparator(window=0.031)
+def _assert_running_window(c, seed, batches, size, shrink_at, shrink_to, measured_first):
+    """Random batches of ``size`` samples into ``c`` (measured or predicted first), the
+    window shrunk to ``shrink_to`` [s] at batch ``shrink_at``: each result is the RMS over
+    exactly the pairs stamped within the window of its last one."""
+    rng = np.random.default_rng(seed)
     t_all, m_all, p_all = [], [], []
-    for k in range(60):
-        t = (T0 + k * 100 * DT) + DT * np.arange(100)      # the comparator's stamps
-        m, p = rng.normal(size=(100, 3)), rng.normal(size=(100, 3))
-        if k == 30:
-            c.window = 0.013         # shrinks: applies from this batch
-        c.add_measured(t[0], DT, m)
-        result = c.add_predicted(t[0], DT, p)
+    for k in range(batches):
+        t = (T0 + k * size * DT) + DT * np.arange(size)     # the comparator's stamps
+        m, p = rng.normal(size=(size, 3)), rng.normal(size=(size, 3))
+        if k == shrink_at:
+            c.window = shrink_to     # shrinks: applies from this batch
+        if measured_first:
+            c.add_measured(t[0], DT, m)
+            result = c.add_predicted(t[0], DT, p)
+        else:
+            c.add_predicted(t[0], DT, p)
+            result = c.add_measured(t[0], DT, m)
         t_all.append(t), m_all.append(m), p_all.append(p)
         ts, ms, ps = (np.concatenate(v) for v in (t_all, m_all, p_all))
         inside = ts >= ts[-1] - c.window
@@ -110,6 +114,11 @@ def test_every_comparison_is_that_of_the_samples_in_its_window():
                         rtol=1e-12)
         assert_allclose(result.rms_error, np.sqrt(((ms - ps)[inside] ** 2).mean(axis=0)),
                         rtol=1e-12)
+
+
+def test_every_comparison_is_that_of_the_samples_in_its_window():
+    # Random batches, the window trimmed mid-chunk and shrunk on the way.
+    _assert_running_window(AccelComparator(window=0.031), 3, 60, 100, 30, 0.013, True)
 
 
 def test_each_prediction_pairs_with_the_measured_sample_within_half_a_period():
@@ -176,22 +185,5 @@ def test_bad_batches_are_refused_with_a_reason(dt, accel, reason):
 
 def test_a_long_run_of_small_chunks_keeps_exact_sums():
     # Hundreds of 7-sample chunks: the store of the chunks' sums grows and is compacted on
-    # the way; every result is that of the samples in its window.
-    rng = np.random.default_rng(11)
-    c = AccelComparator(window=0.05)         # ~71 chunks in the window
-    t_all, m_all, p_all = [], [], []
-    for k in range(400):
-        t = T0 + k * 7 * DT + DT * np.arange(7)
-        m, p = rng.normal(size=(7, 3)), rng.normal(size=(7, 3))
-        if k == 200:
-            c.window = 0.0123        # shrinks: applies from this batch
-        c.add_predicted(t[0], DT, p)
-        result = c.add_measured(t[0], DT, m)
-        t_all.append(t), m_all.append(m), p_all.append(p)
-        ts, ms, ps = (np.concatenate(v) for v in (t_all, m_all, p_all))
-        inside = ts >= ts[-1] - c.window
-        assert result.samples == inside.sum()
-        assert_allclose(result.rms_measured, np.sqrt((ms[inside] ** 2).mean(axis=0)),
-                        rtol=1e-12)
-        assert_allclose(result.rms_error, np.sqrt(((ms - ps)[inside] ** 2).mean(axis=0)),
-                        rtol=1e-12)
+    # the way (~71 chunks in the window); every result is that of the samples in its window.
+    _assert_running_window(AccelComparator(window=0.05), 11, 400, 7, 200, 0.0123, False)

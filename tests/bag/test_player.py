@@ -25,7 +25,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.player import BagPlayer, player_qos
 
-from conftest import ROOT
+from conftest import ROOT, spin_until
 from msgsamples import message_class, plain, sample
 
 T0 = 1_700_000_000_000_000_000   # [ns] bag start time
@@ -71,12 +71,6 @@ def write_bag(path: pathlib.Path, topics: dict[str, str], n: int, span: float,
 def player_cmd(*args: str) -> list[str]:
     return [sys.executable, '-m', 'fixture_nodes.cli.bag_player', *args]
 
-
-def spin_until(executor, done, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while not done() and time.monotonic() < deadline:
-        executor.spin_once(timeout_sec=0.05)
-    return done()
 
 
 def test_fast_playback_delivers_every_message_in_order_with_clock(ros_node, tmp_path):

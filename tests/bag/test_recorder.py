@@ -20,18 +20,13 @@ from fixture_nodes.bag.io import fixture_typestore
 from fixture_nodes.bag.recorder import Recorder
 from fixture_nodes.cli import main
 
+from conftest import spin_until
 from msgsamples import message_class, plain, sample
 
 RELIABLE = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED_SUB = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-
-def spin_until(executor, done, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while not done() and time.monotonic() < deadline:
-        executor.spin_once(timeout_sec=0.05)
-    return done()
 
 
 def test_recorder_writes_what_was_published(ros_node, tmp_path):

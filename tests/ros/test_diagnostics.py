@@ -1,18 +1,12 @@
 """A node's status on /diagnostics: published on change (and logged once), key-values
 formatted when they are published."""
 
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 
 from fixture_nodes.ros import Diagnostics, ERROR, OK, WARN
 
-
-def _spin_until(executor, done, timeout=10.0):
-    deadline = time.monotonic() + timeout
-    while not done() and time.monotonic() < deadline:
-        executor.spin_once(timeout_sec=0.05)
-    return done()
+from conftest import spin_until
 
 
 def test_changes_are_published_and_logged_once_with_refreshed_values(ros_node, monkeypatch):
@@ -32,13 +26,13 @@ def test_changes_are_published_and_logged_once_with_refreshed_values(ros_node, m
     diagnostics = Diagnostics(node, 'test task')
     latest = {'count': 0}
     diagnostics.refresh = lambda: {'latest': latest['count']}
-    assert _spin_until(executor, lambda: diagnostics.pub.get_subscription_count() >= 1)
+    assert spin_until(executor, lambda: diagnostics.pub.get_subscription_count() >= 1)
     for k in range(5):                  # the same status five times: one publication
         latest['count'] = k
         diagnostics.set(WARN, 'predicted acceleration differs')
     diagnostics.set(ERROR, 'UNSTABLE: lift-off at L1')
     diagnostics.set(OK, 'stable again', log=False)
-    assert _spin_until(executor, lambda: len(got) >= 3)
+    assert spin_until(executor, lambda: len(got) >= 3)
     warn, error, ok = got[:3]
     assert (warn.level, warn.message) == (WARN, 'predicted acceleration differs')
     assert {v.key: v.value for v in warn.values} == {'latest': '0'}    # at its publication

@@ -2,7 +2,6 @@
 against the default (reliable) input the pairing is a WARN naming the topic and both
 profiles."""
 
-import time
 
 from rclpy.parameter import Parameter
 from rclpy.qos import qos_profile_sensor_data
@@ -11,16 +10,10 @@ from fixture_msgs.msg import WrenchBatch
 from fixture_nodes.nodes.dynamics_node import DynamicsNode
 from fixture_nodes.ros import WARN
 
-from conftest import CONFIG_DIR
+from conftest import CONFIG_DIR, spin_until
 
 CONFIG = str(CONFIG_DIR / 'deng2006_ch3.yaml')
 
-
-def _spin_until(executor, done, timeout=10.0):
-    deadline = time.monotonic() + timeout
-    while not done() and time.monotonic() < deadline:
-        executor.spin_once(timeout_sec=0.05)
-    return done()
 
 
 def _batch(node, t0):
@@ -41,7 +34,7 @@ def test_best_effort_driver_against_a_reliable_input_is_a_warn(ros_node):
     try:
         peer.create_publisher(WrenchBatch, '/cell/dynamometer/wrench_batch',
                               qos_profile_sensor_data)
-        assert _spin_until(executor, lambda: 'incompatible QoS' in node.diagnostics.message)
+        assert spin_until(executor, lambda: 'incompatible QoS' in node.diagnostics.message)
         text = node.diagnostics.message
         assert node.diagnostics.level == WARN
         assert '/cell/dynamometer/wrench_batch' in text and '(reliability)' in text
@@ -60,11 +53,11 @@ def test_best_effort_input_receives_a_best_effort_driver(ros_node):
     try:
         pub = peer.create_publisher(WrenchBatch, '/cell/dynamometer/wrench_batch',
                                     qos_profile_sensor_data)
-        assert _spin_until(executor, lambda: pub.get_subscription_count() == 1)
+        assert spin_until(executor, lambda: pub.get_subscription_count() == 1)
         topic = node.topics['dynamometer/wrench_batch']
         for k in range(3):
             pub.publish(_batch(node, 1 + k))
-        assert _spin_until(executor, lambda: node.received.get(topic, 0) == 3)
+        assert spin_until(executor, lambda: node.received.get(topic, 0) == 3)
         assert 'incompatible' not in node.diagnostics.message
     finally:
         executor.remove_node(node)
