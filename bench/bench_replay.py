@@ -72,11 +72,16 @@ def batches(config, seconds: float, t0: float = 100.0):
     return out
 
 
+def stat_cpu(stat: str, children: bool = False) -> float:
+    """CPU time [s] from the text of a /proc stat file: utime + stime (+ cutime + cstime
+    of the waited-for children)."""
+    fields = stat.rsplit(')', 1)[1].split()
+    return sum(int(v) for v in fields[11:15 if children else 13]) / os.sysconf('SC_CLK_TCK')
+
+
 def cpu_seconds() -> float:
-    """CPU time [s] of this process and its waited-for children (/proc/self/stat utime,
-    stime, cutime, cstime)."""
-    fields = pathlib.Path('/proc/self/stat').read_text().rsplit(')', 1)[1].split()
-    return sum(int(v) for v in fields[11:15]) / os.sysconf('SC_CLK_TCK')
+    """CPU time [s] of this process and its waited-for children (/proc/self/stat)."""
+    return stat_cpu(pathlib.Path('/proc/self/stat').read_text(), children=True)
 
 
 def to_cdr(store, msg, msgtype: str) -> bytes:
@@ -182,9 +187,8 @@ def live_cpu(bag: pathlib.Path, executor: str) -> float:
 
 
 def pid_cpu(pid: int) -> float:
-    """CPU time [s] of process ``pid`` (/proc/<pid>/stat utime + stime)."""
-    fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+    """CPU time [s] of process ``pid`` (/proc/<pid>/stat)."""
+    return stat_cpu(pathlib.Path(f'/proc/{pid}/stat').read_text())
 
 
 class PidMarks(PlayStart):
@@ -297,9 +301,7 @@ def thread_cpu() -> dict[int, tuple[str, float]]:
             stat = (task / 'stat').read_text()
         except OSError:
             continue
-        fields = stat.rsplit(')', 1)[1].split()
-        out[int(task.name)] = (stat[stat.index('(') + 1:stat.rindex(')')],
-                               (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK'))
+        out[int(task.name)] = (stat[stat.index('(') + 1:stat.rindex(')')], stat_cpu(stat))
     return out
 
 
