@@ -2,6 +2,8 @@
 predicted pose on /tf at the motion's stamps, and marker arrays at the margins' stamps with
 every contact coloured by its margin (red exactly where the window is unstable)."""
 
+import copy
+
 import numpy as np
 from numpy.testing import assert_allclose
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -143,7 +145,9 @@ def test_windows_that_come_seconds_after_their_motion_are_drawn_with_it(ros_cont
     view = ViewNode(context=ros_context, parameter_overrides=[
         Parameter('fixture_config', value=str(CH3))])
     drawn = []
-    view.markers_pub = type('Pub', (), {'publish': staticmethod(drawn.append)})()
+    # As rclpy's publish, which serialises the message: the view draws into one array.
+    view.markers_pub = type('Pub', (), {
+        'publish': staticmethod(lambda m: drawn.append(copy.deepcopy(m)))})()
     try:
         t0, period, n, batches = 10**11, 1e-4, 100, 800     # 8 s of data, 10 ms batches
         view.on_state(fixture_state_msg(FixtureModel(config), ns_to_stamp(t0)))

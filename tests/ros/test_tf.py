@@ -46,9 +46,10 @@ def test_tf_message_of_the_static_frames(ros_context):
     np.testing.assert_allclose([a.x, a.y, a.z], config.sensors['accelerometer'].position)
 
 
-def test_scene_markers_are_whole_independent_markers(ros_context):
-    """Markers built from the template: every field a fresh Marker has, set as drawn, and no
-    sub-message shared between two markers (a change to one never shows in another)."""
+def test_scene_markers_are_whole_markers(ros_context):
+    """Markers built from the template: every field a fresh Marker has, set as drawn, and
+    the markers of one contact independent of another's (a change to one never shows in
+    another)."""
     import numpy as np
     from visualization_msgs.msg import Marker
 
@@ -63,10 +64,6 @@ def test_scene_markers_are_whole_independent_markers(ros_context):
                           force_scale=1e-4, tool_position=np.zeros(3),
                           remaining_path=np.zeros((2, 3)))
     assert len(array.markers) == 3 * 3 + 2
-    fields = ('header', 'pose', 'scale', 'color', 'lifetime', 'points', 'colors',
-              'uv_coordinates')
-    ids = [id(getattr(m, f)) for m in array.markers for f in fields]
-    assert len(set(ids)) == len(ids)
     sphere = array.markers[0]
     fresh = Marker(ns='contacts', id=0, type=Marker.SPHERE, action=Marker.ADD)
     fresh.header.stamp, fresh.header.frame_id = seconds_to_stamp(12.5), 'fixture'
@@ -76,3 +73,42 @@ def test_scene_markers_are_whole_independent_markers(ros_context):
     assert sphere == fresh
     array.markers[0].pose.position.x = 1.0
     assert array.markers[3].pose.position.x == 0.01 and Marker().pose.position.x == 0.0
+    array.markers[1].scale.z = 5.0
+    assert array.markers[4].scale.z == 1.2 * 0.003
+
+
+def test_kept_scene_draws_what_a_fresh_one_does(ros_context):
+    """A SceneMarkers kept between draws gives, at every draw, the array a fresh one gives
+    for the same input, whatever it drew before: states, forces, texts, the tool and path
+    coming and going, setpoints appearing and growing, the radius and the contacts
+    changing."""
+    import numpy as np
+
+    from fixture_nodes.analysis.scene import ContactView
+    from fixture_nodes.ros import seconds_to_stamp
+    from fixture_nodes.ros.markers import scene_markers, SceneMarkers
+
+    def views(n, state, force, dx=0.0):
+        return [ContactView(f'C{i}', 'clamp', np.array([0.01 * i + dx, 0.0, 0.0]),
+                            np.array([0.0, force, 100.0 * i]), 0.5, state, f'C{i}: {state}')
+                for i in range(n)]
+
+    draws = [
+        (views(3, 'stick', 1.0), dict(contact_radius=0.003, force_scale=1e-4)),
+        (views(3, 'unstable', 5.0), dict(contact_radius=0.003, force_scale=2e-4,
+                                         tool_position=np.ones(3), tool_diameter=0.02,
+                                         remaining_path=np.arange(12.0).reshape(4, 3))),
+        (views(3, 'near', 2.0), dict(contact_radius=0.003, force_scale=1e-4,
+                                     setpoints={'C1': 900.0}, setpoint_pass=2,
+                                     provisional=True)),
+        (views(3, 'stick', 3.0), dict(contact_radius=0.005, force_scale=1e-4,
+                                      setpoints={'C1': 800.0, 'C2': 700.0}, setpoint_pass=3,
+                                      tool_position=np.zeros(3))),
+        (views(4, 'unstable', 4.0, dx=0.1), dict(contact_radius=0.005, force_scale=1e-4)),
+        (views(3, 'stick', 1.0), dict(contact_radius=0.003, force_scale=1e-4)),
+    ]
+    kept = SceneMarkers()
+    for k, (contacts, options) in enumerate(draws):
+        stamp = seconds_to_stamp(10.0 + k)
+        drawn = kept.draw(contacts, stamp, **options)
+        assert drawn == scene_markers(contacts, stamp, **options), f'draw {k}'

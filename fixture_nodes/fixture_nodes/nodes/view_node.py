@@ -55,7 +55,7 @@ from fixture_nodes.ros import (
     toolpath_from_msg,
     WARN,
 )
-from fixture_nodes.ros.markers import scene_markers, tf_message
+from fixture_nodes.ros.markers import SceneMarkers, tf_message
 from fixture_nodes.ros.qos import TF, TF_STATIC
 
 MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with setpoints)
@@ -91,6 +91,7 @@ class ViewNode(CellNode):
         self.tool_diameter = cfg.operation.tool.diameter if cfg.operation and \
             cfg.operation.tool else 0.01
         self.setpoints: ClampSetpoints | None = None
+        self.scene = SceneMarkers()
         self._pose_index = -math.inf
         self._marker_index = -math.inf
         # The worst of the margins windows since the last array: (last window, liftoff,
@@ -327,11 +328,11 @@ class ViewNode(CellNode):
             setpoints = dict(zip(self.setpoints.clamp_name, self.setpoints.force, strict=False))
             pass_index = int(self.setpoints.pass_index)
             provisional = bool(self.setpoints.provisional)
-        self.markers_pub.publish(scene_markers(
+        self.markers_pub.publish(self.scene.draw(
             views, ns_to_stamp(end), contact_radius=self.contact_radius,
-            force_scale=self.force_scale, tool_position=tool,
-            tool_diameter=self.tool_diameter, remaining_path=remaining,
-            setpoints=setpoints, setpoint_pass=pass_index, provisional=provisional))
+            force_scale=self.force_scale, tool_position=tool, tool_diameter=self.tool_diameter,
+            remaining_path=remaining, setpoints=setpoints, setpoint_pass=pass_index,
+            provisional=provisional))
         self.published['markers'] += 1
         unstable = [v.name for v in views if v.state == 'unstable']
         self.diagnostics.values.update(markers=str(self.published['markers']),
