@@ -22,6 +22,10 @@ from fixture_nodes.cell.replay import replay, replay_offline, ReplayError
 
 from conftest import ROOT
 
+CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
+WRENCH, WRENCH_TYPE = '/cell/dynamometer/wrench_batch', 'fixture_msgs/msg/WrenchBatch'
+ACCEL, ACCEL_TYPE = '/cell/accelerometer/accel_batch', 'fixture_msgs/msg/AccelBatch'
+
 BAGS = ROOT / 'bags'
 COMMITTED = sorted(p.name for p in BAGS.iterdir() if (p / 'metadata.yaml').is_file())
 
@@ -174,3 +178,54 @@ def test_a_bag_without_a_wrench_topic_fails_with_one_line(tmp_path):
     assert proc.returncode == 2 and 'Traceback' not in proc.stderr
     assert proc.stderr.count('\n') == 1 and 'wrench' in proc.stderr
     shutil.rmtree(dst)
+
+
+def long_milling_bag(bag: pathlib.Path, seconds: float, rate: float = 12_000.0,
+                     batch: int = 120) -> int:
+    """``seconds`` of the Chapter 3 cut (a fifth of its forces) at ``rate`` [Hz] in batches
+    of ``batch`` samples, wrench and accelerometer (both contract topics only); returns the
+    number of batches."""
+    from rosbags.rosbag2 import StoragePlugin
+
+    from fixture_nodes.model.config import load_config
+    from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+
+    store = fixture_typestore()
+    types = store.types
+    cond = MillingCondition.from_operation(load_config(CH3).operation)
+    n = int(seconds * rate) // batch * batch
+    force = 0.2 * milling_forces(cond, np.arange(n) / rate, slices=4)[0]
+    with Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        cw = w.add_connection(WRENCH, WRENCH_TYPE, typestore=store)
+        ca = w.add_connection(ACCEL, ACCEL_TYPE, typestore=store)
+        for k in range(0, n, batch):
+            ns = 100 * 10**9 + int(round(k / rate * 1e9))
+            time_ = types['builtin_interfaces/msg/Time'](sec=ns // 10**9, nanosec=ns % 10**9)
+            f = np.ascontiguousarray(force[k:k + batch].T)
+            wrench = types[WRENCH_TYPE](
+                header=types['std_msgs/msg/Header'](stamp=time_, frame_id='dynamometer'),
+                sample_period=1 / rate, force_x=f[0], force_y=f[1], force_z=f[2],
+                torque_x=np.zeros(0), torque_y=np.zeros(0), torque_z=np.zeros(0))
+            a = 0.01 * f[0]
+            accel = types[ACCEL_TYPE](
+                header=types['std_msgs/msg/Header'](stamp=time_, frame_id='accelerometer'),
+                sample_period=1 / rate, accel_x=a, accel_y=a, accel_z=a)
+            w.write(cw, ns, store.serialize_cdr(wrench, WRENCH_TYPE).tobytes())
+            w.write(ca, ns + 1, store.serialize_cdr(accel, ACCEL_TYPE).tobytes())
+    return n // batch
+
+
+def test_a_long_fast_replay_records_every_output(tmp_path):
+    """14 s of data through the whole suite as fast as it goes: every motion batch and
+    margins window recorded. The ten windows of each coalesced batch, taken once per
+    executor pass by the view and the recorder, once piled up in the recorder's
+    subscription (keep-last 1000) until the oldest were dropped: 1,120 of the 1,200 windows
+    of a 12 s bag, and the replay ended with 'stopped making progress'."""
+    bag = tmp_path / 'long'
+    batches = long_milling_bag(bag, 14.0)
+    result = replay(bag, CH3, stall=10.0, keep=True)
+    assert result.samples_out == result.samples_in == batches * 120
+    # 10 ms windows, 120 samples at 12 kHz each: one per batch, each once.
+    ends = result.outputs.window_end
+    assert len(ends) == batches and len(set(ends.tolist())) == batches
+    assert result.outputs.differences(replay_offline(bag, CH3, keep=True).outputs) == []

@@ -9,7 +9,7 @@ Usable in-process (:class:`BagPlayer`); the ``bag_player`` and ``fixture-cell pl
 commands are :mod:`fixture_nodes.cli.bags`.
 """
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 import dataclasses
 import importlib
 import pathlib
@@ -366,14 +366,19 @@ class BagPlayer(Node):
                  wait_timeout: float | None = None, start_offset: float = 0.0,
                  duration: float | None = None, loop: bool = False, clock: bool = True,
                  clock_rate: float = 100.0, progress: TextIO | None = None,
-                 context: Context | None = None, coalesce: float = 0.0) -> None:
+                 context: Context | None = None, coalesce: float = 0.0,
+                 hold: Callable[[int], bool] | None = None) -> None:
         """Open ``bag`` (raises :class:`BagError`) and create one publisher per topic.
 
         ``rate`` is the playback speed factor, ``start_offset``/``duration`` [s] select a
         window of bag time, ``clock_rate`` [Hz] the wall rate of /clock ticks between
         messages, ``progress`` a stream for the one-line progress display (None: quiet),
         ``coalesce`` [s] > 0 merges consecutive stream batches up to that much data in fast
-        playback (:class:`Coalescer`; ignored at a real-time rate).
+        playback (:class:`Coalescer`; ignored at a real-time rate), ``hold`` a callable that
+        fast playback asks with the log time [ns] of each message before it is published,
+        and waits while it returns True (what the subscribers make of the messages is too
+        far behind: acknowledgements pace only the subscribers; it may raise to end the
+        playback).
         """
         if rate <= 0.0:
             raise ValueError('rate must be > 0')
@@ -388,6 +393,8 @@ class BagPlayer(Node):
         self.fast = fast
         self.coalesce = float(coalesce) if fast else 0.0
         self.coalesced = 0              # input batches merged into longer ones
+        self.hold = hold if fast else None
+        self.held = 0.0                 # [s] of wall time spent waiting for ``hold``
         self.wait_for_subscribers = wait_for_subscribers
         self.wait_timeout = wait_timeout
         self.loop = loop
@@ -605,6 +612,11 @@ class BagPlayer(Node):
                     if not self.fast:
                         self._sleep_until(t0 + (t_ns - self.start_ns) * 1e-9 / self.rate,
                                           t0, stats)
+                    if self.hold is not None and self.hold(t_ns):
+                        waited = time.monotonic()
+                        while self.hold(t_ns) and not self._stop.is_set():
+                            self._stop.wait(0.0005)
+                        self.held += time.monotonic() - waited
                     if self._stop.is_set():
                         break
                     topic = conn.topic

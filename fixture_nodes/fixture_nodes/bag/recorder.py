@@ -69,17 +69,19 @@ def bag_qos(profile: QoSProfile) -> Qos:
     )
 
 
-def subscription_qos(offers: Sequence[QoSProfile], depth: int = DEFAULT_DEPTH) -> QoSProfile:
+def subscription_qos(offers: Sequence[QoSProfile], depth: int = DEFAULT_DEPTH,
+                     keep_all: bool = False) -> QoSProfile:
     """A subscription QoS compatible with every offered one and as strong as they allow.
 
-    Reliable if every publisher is reliable, transient local if every publisher is.
+    Reliable if every publisher is reliable, transient local if every publisher is; keep
+    the last ``depth`` messages not yet taken, or all of them (``keep_all``).
     """
     reliable = bool(offers) and all(
         p.reliability == ReliabilityPolicy.RELIABLE for p in offers)
     latched = bool(offers) and all(
         p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in offers)
     return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=depth,
+        history=HistoryPolicy.KEEP_ALL if keep_all else HistoryPolicy.KEEP_LAST, depth=depth,
         reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
         durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
 
@@ -91,7 +93,9 @@ class Recorder:
     spins it; otherwise a node 'recorder' is created on ``context`` and spun on a thread of
     its own. ``topics`` are recorded once they have a publisher; ``all_topics`` records
     every topic discovered (except /rosout and /parameter_events), checked every
-    ``discovery_period`` [s].
+    ``discovery_period`` [s]. Each subscription keeps the last ``depth`` messages not yet
+    taken (``keep_all``: every one, for a recording that must lose nothing to a busy
+    executor, e.g. a replay's).
 
     ``log_time``: 'receive' (rosbag2's convention) or 'header': the MCAP log time of a
     message whose first field is a std_msgs/Header (or a Time, like /clock), or a sequence
@@ -104,8 +108,8 @@ class Recorder:
     def __init__(self, output: str | pathlib.Path, topics: Sequence[str] | None = None, *,
                  all_topics: bool = False, node: Node | None = None,
                  context: Context | None = None, discovery_period: float = 0.5,
-                 depth: int = DEFAULT_DEPTH, log: TextIO | None = None,
-                 log_time: str = 'receive') -> None:
+                 depth: int = DEFAULT_DEPTH, keep_all: bool = False,
+                 log: TextIO | None = None, log_time: str = 'receive') -> None:
         if log_time not in ('receive', 'header'):
             raise ValueError(f"log_time must be 'receive' or 'header', got {log_time!r}")
         self.log_time = log_time
@@ -119,9 +123,10 @@ class Recorder:
         self.topics = list(topics or [])
         self.all_topics = all_topics
         self.discovery_period = discovery_period
-        self.depth = depth
+        self.depth, self.keep_all = depth, keep_all
         self.log = log
         self.counts: dict[str, int] = {}
+        self.latest: dict[str, int] = {}     # [ns] newest log time written, per topic
         self.types: dict[str, str] = {}
         self.warnings: list[str] = []
         self._node = node
@@ -250,7 +255,8 @@ class Recorder:
                 self._write(topic, raw, None)
 
         self._subscriptions[topic] = self.node.create_subscription(
-            cls, topic, callback, subscription_qos(offers, self.depth), raw=True)
+            cls, topic, callback, subscription_qos(offers, self.depth, self.keep_all),
+            raw=True)
 
     def _write(self, topic: str, raw: bytes, info: Any) -> None:
         stamp = 0
@@ -290,6 +296,8 @@ class Recorder:
             self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
             return
         self.counts[topic] += 1
+        if stamp > self.latest.get(topic, 0):
+            self.latest[topic] = stamp
 
     def write_raw(self, topic: str, msgtype: str, raw: bytes, log_time: int,
                   offered_qos: Sequence[Qos] = ()) -> None:

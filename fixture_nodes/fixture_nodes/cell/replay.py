@@ -49,6 +49,16 @@ OUTPUTS = ['/cell/workpiece/motion_batch', '/cell/accelerometer/predicted_batch'
            '/cell/clamps/cutting_coefficients']
 WRENCH = '/cell/dynamometer/wrench_batch'
 ACCEL = '/cell/accelerometer/accel_batch'
+MOTION = '/cell/workpiece/motion_batch'
+MARGINS = '/cell/contacts/margins'
+# How far a fast player runs ahead of what is recorded before it waits: at most INPUT_LEAD
+# [s] of data beyond the newest motion batch recorded, and at most OUTPUT_LEAD margins
+# windows published and not yet recorded. Every message in between waits in a subscriber's
+# history until its executor takes it; a stream that fans out (ten margins windows per
+# coalesced batch, each taken once per executor pass by the view and the recorder) would
+# otherwise pile up the whole bag there.
+INPUT_LEAD = 2.0
+OUTPUT_LEAD = 200
 
 
 class ReplayError(RuntimeError):
@@ -245,13 +255,13 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         recorder_node = LeanNode('replay_recorder', context=context,
                                  start_parameter_services=False)
         recorder = Recorder(output_bag, OUTPUTS, node=recorder_node, discovery_period=0.1,
-                            log_time='header')
+                            log_time='header', keep_all=True)
         cell.executor.add_node(recorder_node)
         recorder.start()
         cell.start()
         deadline = time.monotonic() + 30.0
         # Every output topic that a node of the cell publishes, subscribed by the recorder.
-        published = {'/cell/workpiece/motion_batch', '/cell/contacts/margins'} | (
+        published = {MOTION, MARGINS} | (
             {p.topic_name for node in cell.nodes for p in node.publishers} & set(OUTPUTS))
         while not (dyn.motion_pub.get_subscription_count() >= 1
                    and stab.pub.get_subscription_count() >= 1
@@ -281,9 +291,33 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         # Only the topics that a node of the cell takes (the player waits for a subscriber).
         taken = {sub.topic_name for node in cell.nodes for sub in node.subscriptions}
         rest = sorted(t for t in info.topics - {'/cell/tool/path'} if t in taken)
+        held: dict = {'since': 0.0, 'state': None, 'first': None}
+
+        def hold(t_ns: int) -> bool:
+            """Fast playback waits while the data it played is more than INPUT_LEAD ahead
+            of the motion recorded, or the margins windows published and not recorded are
+            more than OUTPUT_LEAD; a wait without progress for ``stall`` s is an error."""
+            if held['first'] is None:
+                held['first'] = t_ns
+            recorded = (recorder.counts.get(MOTION, 0), recorder.counts.get(MARGINS, 0))
+            ahead = t_ns - recorder.latest.get(MOTION, held['first'])
+            if ahead <= INPUT_LEAD * 1e9 and stab.published_windows - recorded[1] <= OUTPUT_LEAD:
+                held['state'] = None
+                return False
+            now = time.monotonic()
+            if recorded != held['state']:
+                held['since'], held['state'] = now, recorded
+            elif now - held['since'] > stall:
+                raise ReplayError(
+                    f'the outputs stopped being recorded ({recorded[0]} motion batches and '
+                    f'{recorded[1]} of {stab.published_windows} margin windows, '
+                    f'{ahead * 1e-9:.1f} s of data behind the player); dynamics_node: '
+                    f'{dyn.diagnostics.message}; stability_node: {stab.diagnostics.message}')
+            return True
+
         player = BagPlayer(bag, topics=rest, fast=rate is None, rate=rate or 1.0,
                            wait_for_subscribers=1, wait_timeout=30.0, clock=rate is not None,
-                           progress=progress, context=context, coalesce=coalesce)
+                           progress=progress, context=context, coalesce=coalesce, hold=hold)
         try:
             player.wait_for_matches()
             t0 = time.monotonic()           # replay time: from the first message published
@@ -299,8 +333,8 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
             # Read before the counters: a callback that ran between would show in them.
             quiet = dyn.in_callback == 0 and stab.in_callback == 0
             state = (dyn.received.get(WRENCH, 0), dyn.published_motion,
-                     recorder.counts.get('/cell/workpiece/motion_batch', 0),
-                     stab.published_windows, recorder.counts.get('/cell/contacts/margins', 0))
+                     recorder.counts.get(MOTION, 0),
+                     stab.published_windows, recorder.counts.get(MARGINS, 0))
             done = (state[0] >= sent and dyn.core.pending == 0 and state[1] == state[2]
                     and stab.received_motion >= state[1] and stab.core.idle
                     and state[3] == state[4] and quiet)
