@@ -45,7 +45,9 @@ import numpy as np
 
 from fixture_nodes.model.config import FixtureConfig
 from fixture_nodes.model.machining.milling import milling_forces, MillingCondition
+from fixture_nodes.model.mechanics import dynamics
 from fixture_nodes.model.mechanics.dynamics import StreamingIntegrator
+from fixture_nodes.model.mechanics.stability import Margins
 from fixture_nodes.model.mechanics.statics import StaticModelError, StaticSolution
 from fixture_nodes.model.mechanics.system import FixtureModel, MassState
 
@@ -211,8 +213,7 @@ class ClampProblem:
             self.cache[key] = result
             return result
         self._warm = model.static
-        q = self._response(model)
-        m = model.criteria().evaluate(q)
+        m = self._margins(model)
         lift = m.liftoff + self.liftoff_margin
         slip = m.slip + self.slip_margin
         constraints = np.concatenate((lift / LIFTOFF_SCALE, slip / SLIP_SCALE))
@@ -238,6 +239,20 @@ class ClampProblem:
             self._base = model
         return model
 
+    def _margins(self, model: FixtureModel) -> Margins:
+        """The criteria's worst values (eq. 3.1) over the response to the pass's load from
+        rest (eq. 3.8): with ``reuse``, where the system decouples in its modes (no
+        [dM/dt], modal damping: :func:`dynamics.decoupled`), by modal superposition in one
+        compiled call (:func:`dynamics.modal_margins`); else through the streaming
+        integrator (:meth:`_response`), the same numbers to rounding."""
+        if self.reuse and dynamics.decoupled(model.mass_rate_matrix, model.damping_ratio):
+            if self._load is None:
+                self._load = model.generalized_force(self.load.force, self.load.torque,
+                                                     self.load.machining_point)
+            return dynamics.modal_margins(self._load, self.load.dt, model.modes,
+                                          model.damping_ratio, model.criteria())
+        return model.criteria().evaluate(self._response(model))
+
     def _response(self, model: FixtureModel) -> np.ndarray:
         """q (N, 6) [m, rad] over the pass's load from rest (eq. 3.8)."""
         if not self.reuse:
@@ -247,8 +262,8 @@ class ClampProblem:
         if self._load is None:
             self._load = model.generalized_force(self.load.force, self.load.torque,
                                                  self.load.machining_point)
+        if self._integrator is None:
             self._integrator = StreamingIntegrator(self.load.dt)
-        assert self._integrator is not None
         self._integrator.reset()                        # from rest
         self._integrator.set_system(model.mass_matrix, model.velocity_matrix,
                                     model.stiffness_matrix)

@@ -491,6 +491,42 @@ class StreamingIntegrator:
         return np.vstack((np.exp(lam_h), interval * (phi1 - phi2), interval * phi2))
 
 
+def decoupled(mass_rate: np.ndarray, damping_ratio) -> bool:
+    """Whether eq. 3.8 decouples in the undamped modes: no [dM/dt] and modal damping
+    below critical (the system :func:`modal_margins` takes)."""
+    zeta = np.asarray(damping_ratio, dtype=float)
+    return not np.any(mass_rate) and bool(np.all((zeta >= 0) & (zeta < 1)))
+
+
+def modal_margins(load: np.ndarray, dt: float, modes: Modes, damping_ratio,
+                  criteria: StabilityCriteria) -> Margins:
+    """The criteria's worst values (eq. 3.1) over the response from rest to the
+    generalised force ``load`` (N, 6) sampled every ``dt`` [s], for a system that
+    decouples in its undamped ``modes`` (:func:`decoupled`: [dM/dt] = 0, modal damping
+    ``damping_ratio`` (scalar or per mode) < 1): modal superposition with the exact
+    first-order-hold recursion per mode, the criteria's maxima in the same compiled call
+    (:func:`kernels.modal_margins`). The numbers of :class:`StreamingIntegrator` (whose
+    state matrix has the same eigenvalues and modes) and :meth:`StabilityCriteria.evaluate`
+    to rounding, without their set-up (eigenvalues of the 12 x 12 state matrix, the
+    output matrices): the clamp planner's evaluation."""
+    k = _kernels()
+    load = np.ascontiguousarray(load, dtype=float)
+    if load.ndim != 2 or load.shape[0] == 0 or load.shape[1] != 6:
+        raise ValueError(f'the load is (N >= 1, 6) generalised forces, got {load.shape}')
+    zeta = np.ascontiguousarray(np.broadcast_to(np.asarray(damping_ratio, dtype=float), (6,)))
+    if not np.all((zeta >= 0) & (zeta < 1)):
+        raise ValueError(f'modal damping ratios must be in [0, 1), got {zeta}')
+    projection, params, code = criteria.compiled_form()
+    nc = params.shape[1]
+    worst, index = np.empty((2, nc)), np.empty((2, nc), dtype=np.int64)
+    status = np.empty(nc, dtype=np.uint8)
+    k.modal_margins(load, float(dt), modes.angular, zeta,
+                    np.ascontiguousarray(modes.shapes), projection, params, code,
+                    NEWTON_STEPS, np.empty((k.CHUNK, 6)), np.empty((k.CHUNK, 6)),
+                    np.empty((k.CHUNK, 3 * nc)), worst, index, status)
+    return Margins(worst[0], worst[1], status, index[0], index[1])
+
+
 def accelerometer_acceleration(position: np.ndarray, center_of_mass: np.ndarray,
                                velocity: np.ndarray, acceleration: np.ndarray) -> np.ndarray:
     """a_A = a_G + alpha x r + omega x (omega x r) (eq. 5.1), (N, 3) [m/s^2] in fixture axes.

@@ -345,6 +345,74 @@ def window_margins(motion, stamps, half, window, projection, params, criterion,
     return runs
 
 
+# modal_margins()'s one signature, compiled when this module loads.
+_MODAL = types.void(
+    _C2, types.float64, _C1, _C1, _C2,                     # load, dt, omega, zeta, shapes
+    _C2, _C2, types.int64, types.int64,                    # criteria
+    _C2, _C2, _C2,                                         # work arrays
+    _C2, types.int64[:, ::1], types.uint8[::1])            # outputs
+
+
+@numba.njit(_MODAL, cache=True, nogil=True)
+def modal_margins(load, dt, omega, zeta, shapes, projection, params, criterion,
+                  newton_steps, b, eta, values, worst, index, status):
+    """Worst margins (eq. 3.1, as :func:`worst_margins`) of the response from rest to the
+    generalised force ``load`` (N, 6) sampled every ``dt`` [s] of a system whose modes
+    decouple it: [dM/dt] = 0 and modal damping (eq. 3.8 in the undamped modes, eta'' +
+    2 zeta w eta' + w^2 eta = phi^T Q). ``omega`` (6,) natural angular frequencies [rad/s],
+    ``zeta`` (6,) damping ratios (< 1), ``shapes`` (6, 6) the M-normalised mode shapes
+    (columns); the criteria as :func:`predict`'s. Each mode is the exact first-order-hold
+    recursion of :func:`modal_recursion` for the state matrix's eigenvalue lambda = -zeta w
+    + i w sqrt(1 - zeta^2) (one of its conjugate pair: eta = 2 Re z), so the numbers are
+    :class:`dynamics.StreamingIntegrator`'s to rounding. Work arrays (CHUNK rows): ``b``
+    (6) the modal forces, ``eta`` (6), ``values`` (3n). Writes ``worst`` (2, n), ``index``
+    (2, n) and ``status`` (n,)."""
+    n = load.shape[0]
+    chunk = b.shape[0]
+    nv = projection.shape[1]
+    decay = np.empty(6, dtype=np.complex128)
+    g0 = np.empty(6, dtype=np.complex128)
+    g1 = np.empty(6, dtype=np.complex128)
+    for i in range(6):
+        wd = omega[i] * math.sqrt(1.0 - zeta[i] * zeta[i])
+        x = complex(-zeta[i] * omega[i], wd) * dt
+        decay[i] = np.exp(x)
+        if abs(x) < 1e-2:                  # the series of dynamics._phi
+            phi1 = 1 + x / 2 + x ** 2 / 6 + x ** 3 / 24 + x ** 4 / 120
+            phi2 = 0.5 + x / 6 + x ** 2 / 24 + x ** 3 / 120 + x ** 4 / 720
+        else:                              # e^x - 1 without cancellation (as np.expm1)
+            half = math.sin(0.5 * x.imag)
+            e = complex(math.expm1(x.real) * math.cos(x.imag) - 2.0 * half * half,
+                        math.exp(x.real) * math.sin(x.imag))
+            phi1 = e / x
+            phi2 = (e - x) / (x * x)
+        c = complex(0.0, -0.5 / wd)        # z' = lambda z + b / (lambda - conj(lambda))
+        g0[i] = dt * (phi1 - phi2) * c
+        g1[i] = dt * phi2 * c
+    modal = np.zeros((6, nv))              # values = eta @ (Phi^T projection)
+    for i in range(6):
+        for j in range(6):
+            for c in range(nv):
+                modal[i, c] += shapes[j, i] * projection[j, c]
+    z = np.zeros(6, dtype=np.complex128)
+    previous = np.zeros(6)                 # b at the previous sample
+    _start_margins(worst, index)
+    for c0 in range(0, n, chunk):
+        rows = min(chunk, n - c0)
+        np.dot(load[c0:c0 + rows], shapes, b[:rows])
+        for k in range(rows):
+            for i in range(6):
+                if c0 + k == 0:            # from rest: z_0 = 0
+                    z[i] = 0.0
+                else:
+                    z[i] = decay[i] * z[i] + g0[i] * previous[i] + g1[i] * b[k, i]
+                previous[i] = b[k, i]
+                eta[k, i] = 2.0 * z[i].real
+        np.dot(eta[:rows], modal, values[:rows])
+        _add_margins(values, rows, c0, params, criterion, newton_steps, worst, index)
+    _finish_margins(worst, status)
+
+
 _WARM = False
 
 
