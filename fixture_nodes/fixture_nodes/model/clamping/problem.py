@@ -158,14 +158,17 @@ class ClampProblem:
     def __init__(self, config: FixtureConfig, load: PassLoad, lower: np.ndarray,
                  upper: np.ndarray, liftoff_margin: float = 0.0, slip_margin: float = 0.0,
                  friction_factor: float = 1.0, criterion: str | None = None,
-                 damping_ratio: float | None = None, reuse: bool = True):
+                 damping_ratio: float | None = None, reuse: bool = True, modal: bool = True):
         """``reuse`` (default) evaluates with what does not depend on the clamp forces
         computed once per problem: the configuration [S], contact law and [M] of the pass's
         part (:meth:`FixtureModel.with_clamp_forces`), the generalised force of the pass's
         load (eq. 3.9: it depends on the force record, the machining point and the centre
         of mass, all fixed for the pass) and the integrator; False builds everything per
         evaluation (the reference path: the same numbers, bench/bench_clamps.py's
-        baseline)."""
+        baseline). ``modal`` (default) evaluates the response and its criteria by modal
+        superposition where the system decouples in its modes (no [dM/dt], modal damping:
+        :func:`dynamics.modal_margins`, one compiled call); False through the streaming
+        integrator (the reference: the same numbers to rounding)."""
         self.config = config
         self.load = load
         self.lower = np.asarray(lower, dtype=float)
@@ -186,8 +189,11 @@ class ClampProblem:
         self.criterion = criterion
         self.damping_ratio = damping_ratio
         self.cache: dict[tuple, Evaluation] = {}
-        self._warm: StaticSolution | None = None
+        # Static solutions so far and their clamp forces: the warm start of a solve.
+        self._solved: list[StaticSolution] = []
+        self._solved_at = np.empty((16, self.lower.size))
         self.reuse = reuse
+        self.modal = modal
         self._base: FixtureModel | None = None          # a model of the pass (reuse)
         self._load: np.ndarray | None = None            # Q(t) (N, 6) of the pass (reuse)
         self._integrator: StreamingIntegrator | None = None
@@ -212,7 +218,7 @@ class ClampProblem:
                                 math.nan)
             self.cache[key] = result
             return result
-        self._warm = model.static
+        self._solved_store(forces, model.static)
         m = self._margins(model)
         lift = m.liftoff + self.liftoff_margin
         slip = m.slip + self.slip_margin
@@ -230,26 +236,48 @@ class ClampProblem:
     def _model(self, forces: np.ndarray) -> FixtureModel:
         """The fixture model of the pass's part with clamp forces ``forces`` [N]."""
         if self.reuse and self._base is not None:
-            return self._base.with_clamp_forces(forces, warm_start=self._warm)
+            return self._base.with_clamp_forces(forces, warm_start=self._warm(forces))
         model = FixtureModel(self.config, clamp_forces=forces,
                              mass_state=self.load.mass_state, friction=self.friction,
                              criterion=self.criterion, damping_ratio=self.damping_ratio,
-                             warm_start=self._warm)
+                             warm_start=self._warm(forces))
         if self.reuse:
             self._base = model
         return model
 
+    def _warm(self, forces: np.ndarray) -> StaticSolution | None:
+        """The static solution at the nearest clamp forces solved so far (L1 distance): the
+        warm start whose active set is most likely the solution's (the Newton's answer
+        does not depend on the start, :mod:`~fixture_nodes.model.mechanics.statics`; a
+        start from the previous evaluation, often across the bounds box, needed the conic
+        fallback about three times as often)."""
+        count = len(self._solved)
+        if not count:
+            return None
+        distance = np.abs(self._solved_at[:count] - forces).sum(axis=1)
+        return self._solved[int(np.argmin(distance))]
+
+    def _solved_store(self, forces: np.ndarray, static: StaticSolution) -> None:
+        count = len(self._solved)
+        if count == self._solved_at.shape[0]:
+            self._solved_at = np.concatenate((self._solved_at, np.empty_like(self._solved_at)))
+        self._solved_at[count] = forces
+        self._solved.append(static)
+
     def _margins(self, model: FixtureModel) -> Margins:
         """The criteria's worst values (eq. 3.1) over the response to the pass's load from
-        rest (eq. 3.8): with ``reuse``, where the system decouples in its modes (no
+        rest (eq. 3.8): with ``modal``, where the system decouples in its modes (no
         [dM/dt], modal damping: :func:`dynamics.decoupled`), by modal superposition in one
         compiled call (:func:`dynamics.modal_margins`); else through the streaming
         integrator (:meth:`_response`), the same numbers to rounding."""
-        if self.reuse and dynamics.decoupled(model.mass_rate_matrix, model.damping_ratio):
-            if self._load is None:
-                self._load = model.generalized_force(self.load.force, self.load.torque,
-                                                     self.load.machining_point)
-            return dynamics.modal_margins(self._load, self.load.dt, model.modes,
+        if self.modal and dynamics.decoupled(model.mass_rate_matrix, model.damping_ratio):
+            load = self._load if self.reuse else None
+            if load is None:
+                load = model.generalized_force(self.load.force, self.load.torque,
+                                               self.load.machining_point)
+                if self.reuse:
+                    self._load = load
+            return dynamics.modal_margins(load, self.load.dt, model.modes,
                                           model.damping_ratio, model.criteria())
         return model.criteria().evaluate(self._response(model))
 
