@@ -3,12 +3,15 @@
 ``python bench/bench_clamps.py``: the fixed passes below; ``--random`` the 20 random passes
 of the optimality test (tests/clampcases.py), with the boundary search alone, the default
 (boundary search + global safeguard) and PSO each on a fresh problem, each on the baseline
-evaluation path (a FixtureModel per evaluation, the conic programme built per static solve:
-``ClampProblem(reuse=False)``, ``statics.CONIC_PROGRAMS.size = 0``) and the current one in
-the same run: evaluations, seconds and |F| per pass, the time to the first plan (the
-boundary search, ``optimize_clamps(first_plan=...)``), the targets beside the measured
-values, and the tool's time on a pass of the Chapter 7 step path (what the node can afford
-to plan the next pass ahead). ``--profile``: cProfile of one default plan on both paths.
+evaluation path (a FixtureModel per evaluation, the conic programme built per static solve,
+the response through the streaming integrator: ``ClampProblem(reuse=False, modal=False)``,
+``statics.CONIC_PROGRAMS.size = 0``) and the current one in the same run: evaluations,
+seconds and |F| per pass (the plans the same to 1e-8: the modal response is the
+integrator's to rounding, and a line search may take another path on the last bits), the
+time to the first plan (the boundary search, ``optimize_clamps(first_plan=...)``), the
+targets beside the measured values, and the tool's time on a pass of the Chapter 7 step
+path (what the node can afford to plan the next pass ahead). ``--profile``: cProfile of one
+default plan on both paths.
 
 Chapter 3 fixture with a 0.1 mm/tooth cut (first pass); the Chapter 7 fixture's last pass
 of a 215.9 x 125 mm step (29.9 % removed), with 4 % damping and undamped; the Chapter 7
@@ -106,7 +109,8 @@ def pass_time() -> float:
 @contextlib.contextmanager
 def evaluation_path(baseline: bool):
     """The reference evaluation path (``baseline``: a FixtureModel per evaluation, the
-    conic programme built per static solve, as before #17 item 3) or the current one."""
+    conic programme built per static solve, as before #17 item 3; the caller sets
+    ``reuse`` and ``modal``) or the current one."""
     size = statics.CONIC_PROGRAMS.size
     statics.CONIC_PROGRAMS.size = 0 if baseline else size
     statics.CONIC_PROGRAMS.clear()
@@ -138,7 +142,7 @@ def random_passes() -> None:
         for name, run in methods.items():
             for path in paths:
                 problem = case.problem()
-                problem.reuse = path == 'now'
+                problem.reuse = problem.modal = path == 'now'
                 with evaluation_path(path == 'baseline'):
                     first_at.clear()
                     c0, t0 = time.process_time(), time.perf_counter()
@@ -150,7 +154,7 @@ def random_passes() -> None:
                 runs[name, path].append((plan.evaluations, seconds))
                 row[name, path] = (plan, seconds)
             a, b = row[name, 'baseline'][0], row[name, 'now'][0]
-            assert np.array_equal(a.forces, b.forces) and a.evaluations == b.evaluations, (
+            assert a.feasible == b.feasible and np.allclose(a.forces, b.forces, rtol=1e-8), (
                 f'{case.label} {name}: the plan changed with the evaluation path')
         best = min((p.objective for (_, path), (p, _) in row.items()
                     if path == 'now' and p.feasible), default=np.inf)
@@ -162,7 +166,7 @@ def random_passes() -> None:
             for (name, path), (p, s) in row.items() if path == 'now')
             + (f' (best {best:.0f} N)' if np.isfinite(best) else ''), flush=True)
     n = len(ratios)
-    print(f'\nover {n} passes (mean, worst), the same plans on both paths:')
+    print(f'\nover {n} passes (mean, worst), the same plans on both paths (1e-8):')
     for name in methods:
         ev = np.array([e for e, _ in runs[name, 'now']])
         now = np.array([s for _, s in runs[name, 'now']])
@@ -200,7 +204,7 @@ def profile(index: int = 1, rows: int = 45) -> None:
     optimize_clamps(case.problem(), 'ray', safeguard_points=0)     # numba, imports
     for path in ('baseline', 'now'):
         problem = case.problem()
-        problem.reuse = path == 'now'
+        problem.reuse = problem.modal = path == 'now'
         with evaluation_path(path == 'baseline'):
             pr = cProfile.Profile(time.process_time)   # CPU time: robust to the load
             pr.enable()

@@ -85,3 +85,26 @@ def test_evaluations_reusing_the_pass_equal_the_reference_path(index):
         kinds.add(a.feasible)
     assert fast._base is not None and reference._base is None
     assert kinds == {True, False}       # both sides of the boundary were compared
+
+
+@pytest.mark.parametrize('index', [0, 1, 2])
+def test_modal_evaluations_equal_the_integrators_to_rounding(index):
+    """The modal evaluation (modal=True, the default: the passes decouple, no [dM/dt])
+    gives the streaming integrator's evaluations (modal=False): stable or not, which
+    contact limits and how, every normalised lift-off and slip value to 1e-10 of
+    max(|value|, 1) (as the stored reference, test_evaluation_reference.py)."""
+    from clampcases import random_cases
+    case = random_cases(index + 1)[index]
+    modal, integrator = case.problem(), case.problem()
+    integrator.modal = False
+    rng = np.random.default_rng(index)
+    points = modal.lower + rng.random((12, modal.lower.size)) * (modal.upper - modal.lower)
+    kinds = set()
+    for x in points:
+        a, b = modal.evaluate(x), integrator.evaluate(x)
+        assert (a.feasible, a.kind, a.limiting) == (b.feasible, b.kind, b.limiting)
+        scale = np.maximum(np.abs(b.constraints), 1.0)
+        assert np.max(np.abs(a.constraints - b.constraints) / scale) <= 1e-10
+        kinds.add(a.feasible)
+    assert modal._decoupled and integrator._integrator is not None
+    assert kinds == {True, False}

@@ -206,3 +206,43 @@ def test_the_warm_up_compiles_the_signatures_a_stream_uses(ch3_model):
     assert min(before) >= 1
     assert (len(kernels.modal_recursion.signatures),
             len(kernels.worst_margins.signatures)) == before
+
+
+@pytest.mark.parametrize('criterion', ['thesis', 'force', 'hertz'])
+@pytest.mark.parametrize('zeta', [0.0, 0.04])
+def test_modal_margins_are_the_streaming_integrators(ch3, criterion, zeta):
+    """Modal superposition of a decoupled system (no [dM/dt], modal damping) gives the
+    worst values of the streaming integrator + StabilityCriteria.evaluate: the same samples
+    and states, every value to 1e-12 of the largest of its kind (a value is a difference of
+    the dynamic and the static part; the parts agree to rounding), from rest."""
+    model = FixtureModel(ch3, clamp_forces=[4000.0, 3000.0], damping_ratio=zeta,
+                         criterion=criterion)
+    dt = 1e-4
+    t = np.arange(700) * dt
+    load = 0.2 * np.column_stack([
+        3e3 * np.sin(2 * np.pi * 390 * t) ** 2, 2e3 * np.cos(2900 * t),
+        -4e3 * np.sin(2 * np.pi * 166.7 * t), 30 * np.sin(1500 * t), 10 * np.cos(333 * t),
+        20 * np.sin(2 * np.pi * 500 * t)])
+    assert dynamics.decoupled(model.mass_rate_matrix, zeta)
+    criteria = model.criteria()
+    reference = criteria.evaluate(model.integrator(dt).step(load)[0])
+    modal = dynamics.modal_margins(load, dt, model.modes, zeta, criteria)
+    assert np.all(reference.status == modal.status)
+    for a, b in ((modal.liftoff, reference.liftoff), (modal.slip, reference.slip)):
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+    assert_allclose(modal.liftoff_index, reference.liftoff_index)
+    assert_allclose(modal.slip_index, reference.slip_index)
+
+
+def test_modal_margins_need_a_decoupled_underdamped_system(ch3, ch3_model):
+    ms = ch3_model.mass_state
+    cutting = MassState(ms.mass, ms.center_of_mass, ms.inertia, -2.0, ms.inertia * -0.02)
+    assert not dynamics.decoupled(dynamics.mass_rate_matrix(-2.0, ms.inertia * -0.02), 0.0)
+    assert not dynamics.decoupled(np.zeros((6, 6)), 1.0)
+    assert cutting.mass_rate == -2.0
+    with pytest.raises(ValueError, match=r'modal damping ratios must be in \[0, 1\)'):
+        dynamics.modal_margins(np.zeros((5, 6)), 1e-4, ch3_model.modes, 1.0,
+                               ch3_model.criteria())
+    with pytest.raises(ValueError, match='generalised forces'):
+        dynamics.modal_margins(np.zeros((5, 3)), 1e-4, ch3_model.modes, 0.0,
+                               ch3_model.criteria())

@@ -197,6 +197,7 @@ class ClampProblem:
         self._base: FixtureModel | None = None          # a model of the pass (reuse)
         self._load: np.ndarray | None = None            # Q(t) (N, 6) of the pass (reuse)
         self._integrator: StreamingIntegrator | None = None
+        self._decoupled: bool | None = None
 
     @property
     def evaluations(self) -> int:
@@ -270,7 +271,9 @@ class ClampProblem:
         [dM/dt], modal damping: :func:`dynamics.decoupled`), by modal superposition in one
         compiled call (:func:`dynamics.modal_margins`); else through the streaming
         integrator (:meth:`_response`), the same numbers to rounding."""
-        if self.modal and dynamics.decoupled(model.mass_rate_matrix, model.damping_ratio):
+        if self._decoupled is None:     # the pass's [dM/dt] and damping: one answer
+            self._decoupled = dynamics.decoupled(model.mass_rate_matrix, model.damping_ratio)
+        if self.modal and self._decoupled:
             load = self._load if self.reuse else None
             if load is None:
                 load = model.generalized_force(self.load.force, self.load.torque,

@@ -139,9 +139,17 @@ class FixtureModel:
         self.stiffness_matrix = dynamics.system_stiffness(self.configuration,
                                                           self.local_stiffness)
         self.modes = dynamics.modal_analysis(self.stiffness_matrix, self.mass_matrix)
-        self.damping_matrix = (dynamics.modal_damping(self.stiffness_matrix, self.mass_matrix,
-                                                      self.damping_ratio, self.modes)
-                               if self.damping_ratio > 0 else np.zeros((6, 6)))
+        self._damping: np.ndarray | None = None         # [C], on first use
+
+    @property
+    def damping_matrix(self) -> np.ndarray:
+        """[C] = M Phi diag(2 zeta w) Phi^T M (modal damping; zeros when undamped), derived
+        on first use (the clamp planner's modal evaluation does not need it)."""
+        if self._damping is None:
+            self._damping = (dynamics.modal_damping(self.stiffness_matrix, self.mass_matrix,
+                                                    self.damping_ratio, self.modes)
+                             if self.damping_ratio > 0 else np.zeros((6, 6)))
+        return self._damping
 
     @property
     def natural_frequencies(self) -> np.ndarray:
