@@ -6,8 +6,9 @@ of the optimality test (tests/clampcases.py), with the boundary search alone, th
 evaluation path (a FixtureModel per evaluation, the conic programme built per static solve,
 the response through the streaming integrator: ``ClampProblem(reuse=False, modal=False)``,
 ``statics.CONIC_PROGRAMS.size = 0``) and the current one in the same run: evaluations,
-seconds and |F| per pass (the plans the same to 1e-8: the modal response is the
-integrator's to rounding, and a line search may take another path on the last bits), the
+seconds and |F| per pass (the plans the same to 1e-8 in norm, 1e-7 per clamp: the modal
+response is the integrator's to rounding, and a line search that ends on the stability
+boundary may take another path on the last bits), the
 time to the first plan (the boundary search, ``optimize_clamps(first_plan=...)``), the
 targets beside the measured values, and the tool's time on a pass of the Chapter 7 step
 path (what the node can afford to plan the next pass ahead). ``--profile``: cProfile of one
@@ -154,7 +155,8 @@ def random_passes() -> None:
                 runs[name, path].append((plan.evaluations, seconds))
                 row[name, path] = (plan, seconds)
             a, b = row[name, 'baseline'][0], row[name, 'now'][0]
-            assert a.feasible == b.feasible and np.allclose(a.forces, b.forces, rtol=1e-8), (
+            assert a.feasible == b.feasible and np.allclose(a.forces, b.forces, rtol=1e-7) \
+                and abs(a.objective - b.objective) <= 1e-8 * b.objective, (
                 f'{case.label} {name}: the plan changed with the evaluation path')
         best = min((p.objective for (_, path), (p, _) in row.items()
                     if path == 'now' and p.feasible), default=np.inf)
@@ -166,7 +168,7 @@ def random_passes() -> None:
             for (name, path), (p, s) in row.items() if path == 'now')
             + (f' (best {best:.0f} N)' if np.isfinite(best) else ''), flush=True)
     n = len(ratios)
-    print(f'\nover {n} passes (mean, worst), the same plans on both paths (1e-8):')
+    print(f'\nover {n} passes (mean, worst), the same plans on both paths (|F| to 1e-8):')
     for name in methods:
         ev = np.array([e for e, _ in runs[name, 'now']])
         now = np.array([s for _, s in runs[name, 'now']])
