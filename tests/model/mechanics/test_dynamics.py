@@ -234,12 +234,13 @@ def test_modal_margins_are_the_streaming_integrators(ch3, criterion, zeta):
     assert_allclose(modal.slip_index, reference.slip_index)
 
 
-def test_modal_margins_need_a_decoupled_underdamped_system(ch3, ch3_model):
+def test_modal_margins_need_a_decoupled_underdamped_system(ch3_model):
+    """A mass rate ([dM/dt], eq. 3.6) or critical damping does not decouple; the modal
+    evaluation refuses zeta >= 1 and a load that is not (N, 6)."""
     ms = ch3_model.mass_state
-    cutting = MassState(ms.mass, ms.center_of_mass, ms.inertia, -2.0, ms.inertia * -0.02)
     assert not dynamics.decoupled(dynamics.mass_rate_matrix(-2.0, ms.inertia * -0.02), 0.0)
     assert not dynamics.decoupled(np.zeros((6, 6)), 1.0)
-    assert cutting.mass_rate == -2.0
+    assert dynamics.decoupled(np.zeros((6, 6)), 0.04)
     with pytest.raises(ValueError, match=r'modal damping ratios must be in \[0, 1\)'):
         dynamics.modal_margins(np.zeros((5, 6)), 1e-4, ch3_model.modes, 1.0,
                                ch3_model.criteria())
