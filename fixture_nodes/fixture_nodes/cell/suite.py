@@ -7,6 +7,7 @@ with the parameters of ``config/cell_params.yaml`` and ``fixture_config`` set to
 
 from __future__ import annotations
 
+import sys
 import threading
 
 import rclpy
@@ -56,9 +57,8 @@ class Cell:
             self.nodes.append(node_cls(context=self.context, parameter_overrides=base + extra,
                                        **kwargs))
         # One thread: rclpy's multi-threaded executor costs tens of ms per callback under
-        # load (GIL, wait-set rebuilds), and the experimental EventsExecutor of this rclpy
-        # build crashes; the slow work (static re-solve, geometry schedule) already runs in
-        # the nodes' own worker threads.
+        # load (GIL, wait-set rebuilds); the slow work (static re-solve, geometry schedule)
+        # already runs in the nodes' own worker threads.
         # The EventsExecutor takes no guard conditions. (``Node.guards`` is a generator,
         # always true: the count is what tells.)
         if executor == 'events' and any(any(True for _ in node.guards) for node in self.nodes):
@@ -119,6 +119,17 @@ def make_executor(kind: str, context: Context):
         return SingleThreadedExecutor(context=context)
     if kind == 'events':
         from rclpy.experimental import EventsExecutor
+        try:
+            sys.stderr.fileno()
+        except (AttributeError, OSError, ValueError):
+            # It enables faulthandler on sys.stderr, which must then be a file descriptor:
+            # not so in a notebook or under pytest's capsys ('fileno' raised). The
+            # process's own stderr takes the crash dump instead.
+            saved, sys.stderr = sys.stderr, sys.__stderr__
+            try:
+                return EventsExecutor(context=context)
+            finally:
+                sys.stderr = saved
         return EventsExecutor(context=context)
     raise ValueError(f'executor must be one of {", ".join(EXECUTORS)}, got {kind!r}')
 
