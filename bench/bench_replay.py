@@ -3,10 +3,12 @@
 Run: ``make bench``. Prints only.
 
 1. Throughput: a 12 kHz wrench + accelerometer stream in 10 ms batches (120 samples),
-   written to an MCAP bag, replayed as fast as lossless allows (one process,
+   20 s of it written to an MCAP bag, replayed as fast as lossless allows (one process,
    fixture_nodes.cell.replay) through the player, dynamics and stability nodes and the
-   recorder (the target's chain), then through the whole monitoring suite (+ geometry and
-   accelerometer monitor), as a multiple of real time.
+   recorder (the target's chain), then through the whole monitoring suite (+ geometry,
+   accelerometer monitor and view), as a multiple of real time: coalesced with the
+   EventsExecutor (the replay's default, measured), uncoalesced with the
+   SingleThreadedExecutor (the replay before #17, baseline) and the two mixed.
 2. Live (rate 1.0) through the whole monitoring suite: CPU time from /proc over the
    playback, with rclpy's EventsExecutor (measured) and the SingleThreadedExecutor
    (baseline, the cell's default executor); first as deployed (the suite in its own
@@ -49,6 +51,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
 RATE = 12_000.0
 BATCH = 120
+FAST_SECONDS = 20.0     # [s] of data in the fast replays (5 s in the live runs)
 WRENCH_TOPIC = '/cell/dynamometer/wrench_batch'
 ACCEL_TOPIC = '/cell/accelerometer/accel_batch'
 
@@ -457,18 +460,21 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         bag = pathlib.Path(tmp) / 'stream'
         write_bag(config, 5.0, bag)
-        print(f'end-to-end replay of {RATE / 1e3:g} kHz in {BATCH}-sample batches (5 s of '
-              f'data), as fast as lossless, one process, player + {" + ".join(chain)} + '
-              f"recorder (the target's chain):")
-        base = [throughput(bag, chain, 0.0, 'single') for _ in range(2)]
-        new = [throughput(bag, chain, DEFAULT_COALESCE, 'single') for _ in range(2)]
-        only_e = throughput(bag, chain, 0.0, 'events')
-        both = throughput(bag, chain, DEFAULT_COALESCE, 'events')
+        long_bag = pathlib.Path(tmp) / 'long'
+        write_bag(config, FAST_SECONDS, long_bag)
+        print(f'end-to-end replay of {RATE / 1e3:g} kHz in {BATCH}-sample batches '
+              f'({FAST_SECONDS:g} s of data), as fast as lossless, one process, player + '
+              f'{" + ".join(chain)} + recorder (the target\'s chain):')
+        base = [throughput(long_bag, chain, 0.0, 'single') for _ in range(2)]
+        single = throughput(long_bag, chain, DEFAULT_COALESCE, 'single')
+        only_e = throughput(long_bag, chain, 0.0, 'events')
+        new = [throughput(long_bag, chain, DEFAULT_COALESCE, 'events') for _ in range(2)]
         print('the same through the whole monitoring suite (+ geometry, accelerometer '
               'monitor, view):')
-        sbase = [throughput(bag, MONITORING, 0.0, 'single') for _ in range(2)]
-        snew = [throughput(bag, MONITORING, DEFAULT_COALESCE, 'single') for _ in range(2)]
-        sboth = throughput(bag, MONITORING, DEFAULT_COALESCE, 'events')
+        sbase = [throughput(long_bag, MONITORING, 0.0, 'single') for _ in range(2)]
+        ssingle = throughput(long_bag, MONITORING, DEFAULT_COALESCE, 'single')
+        snew = [throughput(long_bag, MONITORING, DEFAULT_COALESCE, 'events')
+                for _ in range(2)]
         print('live, at real time:')
         deployed_base = live_processes(bag, 'single', 5.0)
         deployed_new = live_processes(bag, 'events', 5.0)
@@ -479,15 +485,15 @@ def main() -> None:
     p99_base, _ = latency(config, 8.0, 'single')
     p99_new, _ = latency(config, 8.0, 'events')
     print()
-    print('measured = coalesced 0.1 s, single executor (the replay default); baseline = '
-          'uncoalesced, single executor')
+    print('measured = coalesced 0.1 s, events executor (the replay default); baseline = '
+          'uncoalesced, single executor (the replay before #17)')
     row('reduced chain, fast replay', '>= 20 x', best(new).speed, best(base).speed)
-    print(f'  (events executor alone {only_e.speed:.2f} x, coalesced + events '
-          f'{both.speed:.2f} x; CPU per s of data {best(new).cpu:.2f} s against '
+    print(f'  (coalesced, single executor {single.speed:.2f} x; uncoalesced, events '
+          f'executor {only_e.speed:.2f} x; CPU per s of data {best(new).cpu:.2f} s against '
           f'{best(base).cpu:.2f} s)')
     row('whole monitoring suite, fast replay', '>= 10 x on 2 cores', best(snew).speed,
         best(sbase).speed)
-    print(f'  (coalesced + events executor {sboth.speed:.2f} x; CPU per s of data '
+    print(f'  (coalesced, single executor {ssingle.speed:.2f} x; CPU per s of data '
           f'{best(snew).cpu:.2f} s against {best(sbase).cpu:.2f} s)')
     print('live: measured = events executor, baseline = single executor (no coalescing at '
           'a real-time rate)')

@@ -169,7 +169,7 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
            log_level: str = 'fatal', nodes=MONITORING, mre_level: int | None = None,
            rate: float | None = None, record_inputs: bool = True,
            keep: bool = False, mesh_period: float = 0.0, coalesce: float | None = None,
-           executor: str = 'single') -> ReplayResult:
+           executor: str = 'events') -> ReplayResult:
     """Replay ``bag`` through the node suite on a private ROS graph (its own domain id,
     discovery on this host only); see the module docstring.
 
@@ -183,7 +183,9 @@ def replay(bag: str | pathlib.Path, config: str | pathlib.Path | None = None,
     ``mesh_period`` [s]: the workpiece mesh every so often (0: none). ``coalesce`` [s]:
     the player merges consecutive stream batches up to that much data (None: 0.1 s when
     playing as fast as possible, 0: never; the outputs are the same samples, see
-    :class:`~fixture_nodes.bag.player.Coalescer`); ``executor`` 'single' or 'events'
+    :class:`~fixture_nodes.bag.player.Coalescer`); ``executor`` 'events' (rclpy's
+    EventsExecutor: 1.4-1.9 x the SingleThreadedExecutor's speed through the whole suite;
+    a cell with a guard condition, MRE5, takes the SingleThreadedExecutor) or 'single'
     (:func:`~fixture_nodes.cell.suite.make_executor`)."""
     bag, config, mre_level, refine = replay_inputs(bag, config, mre_level)
     cfg = load_config(config)
