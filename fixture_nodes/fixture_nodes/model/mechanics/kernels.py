@@ -941,6 +941,72 @@ def kkt_solve(configuration, wrench, free, x_fixed, normal, tangential, spring2,
                    spring2, load, reference_energy, tolerances, info, values)
 
 
+@numba.njit(cache=True, nogil=True, error_model='numpy')
+def kkt_guess(x, clamp_mask, no_friction, mu, yield_force, load, tolerance, lift, out):
+    """The active set of a point x (3n,) [kN] into ``out`` (3, n: cone, lifted, at yield),
+    as statics._Kkt.guess says: cones with |Q| >= (1 - tolerance) mu P (and |Q| > 0),
+    free normal forces at most ``lift`` x the load [kN] lifted (a clamp with P <= 0 too)
+    or within ``tolerance`` of the yield limit P_y."""
+    for i in range(mu.size):
+        p = x[3 * i + 2]
+        q = math.hypot(x[3 * i], x[3 * i + 1])
+        if clamp_mask[i]:
+            lifted = p <= 0.0
+            out[2, i] = False
+        else:
+            lifted = p <= lift * load
+            out[2, i] = not lifted and p >= (1.0 - tolerance) * yield_force[i]
+        out[1, i] = lifted
+        out[0, i] = (not no_friction[i] and not lifted and q >= (1.0 - tolerance) * mu[i] * p
+                     and q > 0)
+
+
+@numba.njit(cache=True, nogil=True, error_model='numpy')
+def static_solution(forces, residual, radius, modulus, element, mu, yield_force, normal,
+                    tangential, spring, applied, residual_tolerance, p_out, q_out,
+                    element_out, friction_out, roots, values):
+    """The checks every static solution passes (statics._acceptable: finite, equilibrium
+    ``residual`` |S f + w| [N] <= ``residual_tolerance`` x max(``applied``, 1 N),
+    compression P >= -tol and the friction cone |Q| - mu P <= tol, tol = 1e-6 x max(applied,
+    1 N)) and the StaticSolution fields of ``forces`` (3n,) [N] but the cube roots: P (n,)
+    (clipped at 0), Q (n, 2), the element deflection f / k_f (n, 3) [m], |Q| / (mu P) (0
+    where P = 0), and ``roots`` (3, n) the radicands of the contact radius a = (3 P R /
+    4 E*)^(1/3), the Hertz approach (eq. 3.10) and the yield utilisation (P / P_y)^(1/3):
+    the caller takes np.cbrt of them (numba's cube root is not numpy's to the last bit);
+    ``values[0]`` the complementary energy [mJ] (statics._energy_and_gradient's, to
+    rounding). Returns whether the checks hold."""
+    n = mu.size
+    scale = max(applied, 1.0)
+    tol = 1e-6 * scale
+    ok = np.isfinite(residual) and residual <= residual_tolerance * scale
+    energy = 0.0
+    for i in range(n):
+        qx, qy, pz = forces[3 * i], forces[3 * i + 1], forces[3 * i + 2]
+        if not (np.isfinite(qx) and np.isfinite(qy) and np.isfinite(pz)):
+            ok = False
+        q_norm = math.hypot(qx, qy)
+        if not (pz >= -tol and q_norm - mu[i] * pz <= tol):
+            ok = False
+        # The energy in solver units (kN, mJ), as statics._energy_and_gradient's terms.
+        xq, yq, zp = qx / 1.0e3, qy / 1.0e3, pz / 1.0e3
+        pc = max(zp, 1e-12)
+        p13 = np.cbrt(pc)
+        energy += (normal[i] * pc * (p13 * p13) + tangential[i] * (xq * xq + yq * yq) / p13
+                   + spring[i, 0] * xq * xq + spring[i, 1] * yq * yq + spring[i, 2] * zp * zp)
+        p = max(pz, 0.0)
+        p_out[i] = p
+        q_out[i, 0], q_out[i, 1] = qx, qy
+        friction_out[i] = q_norm / (mu[i] * p) if p > 0 else 0.0
+        roots[0, i] = 0.75 * p * radius[i] / modulus[i]
+        roots[1, i] = 9.0 * p * p / (16.0 * radius[i] * modulus[i] ** 2)
+        roots[2, i] = p / yield_force[i]
+        element_out[i, 0] = qx / element[i, 0]
+        element_out[i, 1] = qy / element[i, 1]
+        element_out[i, 2] = pz / element[i, 2]
+    values[0] = energy
+    return ok
+
+
 def warm_up_newton() -> None:
     """Load (or compile: about 20 s once per machine, cached beside this file) the static
     Newton's kernels now, on a one-contact problem (no system to solve: only the types

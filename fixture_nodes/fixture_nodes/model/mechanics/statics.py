@@ -235,6 +235,9 @@ class StaticProblem:
         self._wrench_kn = self.wrench / FORCE_SCALE
         self._yield_kn = law.yield_force / FORCE_SCALE
         self.coef = _coefficients(law)
+        self._constants = _constants(law, self.coef, self.mu, self.yield_force)
+        self._fixed_columns = configuration[:, self.fixed]
+        self._clamp_yield = law.yield_force[clamp_idx]
         with np.errstate(over='ignore'):  # an absurd weight overflows: solve() says so
             self._weight_norm = np.linalg.norm(weight)
         self._newton: _NewtonProblem | None = None     # NEWTON_SYSTEMS', on the first solve
@@ -252,7 +255,7 @@ class StaticProblem:
         n, clamp_mask, clamp_idx, free = self.n, self.clamp_mask, self.clamp_idx, self.free
         no_friction, wrench, coef, variant = self.no_friction, self.wrench, self.coef, \
             self.variant
-        yield_force, fixed = self.yield_force, self.fixed
+        fixed = self.fixed
         clamp_forces = np.asarray(clamp_forces, dtype=float)
         if clamp_forces.shape != (clamp_idx.size,):
             raise StaticModelError(f'expected {clamp_idx.size} clamp forces, got '
@@ -262,13 +265,14 @@ class StaticProblem:
                                    f'{clamp_forces}')
         if not self._finite:
             raise StaticModelError(f'the weight {self.weight} N and [S] must be finite')
-        for i, force in zip(clamp_idx.tolist(), clamp_forces, strict=True):
+        for i, force in zip(clamp_idx.tolist(), clamp_forces, strict=True) \
+                if (clamp_forces > self._clamp_yield).any() else ():
             if force > law.yield_force[i]:
                 raise StaticModelError(
                     f'yield exceeded at {names[i]}: clamp force {force:.1f} N is above the '
                     f'contact yield limit {law.yield_force[i]:.1f} N (eq. 3.18)')
         s = FORCE_SCALE
-        b = (configuration[:, fixed] @ clamp_forces + wrench) / s   # S f + w = 0
+        b = (self._fixed_columns @ clamp_forces + wrench) / s   # S f + w = 0
         x_full = np.zeros(3 * n)
         x_full[fixed] = clamp_forces / s
 
@@ -293,8 +297,8 @@ class StaticProblem:
                                               ACTIVE_SET_CHANGES)
                 NEWTON_STATS.add('set-changes', changes)
                 solution = None if warm.failure else _checked(
-                    configuration, wrench, warm.x * s, applied, tol, law, coef, mu, yield_force,
-                    variant, 'newton', warm.iterations)
+                    configuration, wrench, warm.x * s, applied,
+                    self._constants, variant, 'newton', warm.iterations)
                 if solution is not None:
                     NEWTON_STATS.add('warm')
                     return solution
@@ -315,14 +319,15 @@ class StaticProblem:
                             ACTIVE_SET_CHANGES, reference_energy=energy)
                         NEWTON_STATS.add('set-changes', changes)
                         solution = None if polish.failure else _checked(
-                            configuration, wrench, polish.x * s, applied, tol, law, coef, mu,
-                            yield_force, variant, 'conic+newton', conic[1] + polish.iterations)
+                            configuration, wrench, polish.x * s, applied,
+                            self._constants, variant, 'conic+newton',
+                            conic[1] + polish.iterations)
                         if solution is not None:
                             NEWTON_STATS.add('polish')
                             return solution
                         NEWTON_STATS.add('polish-rejected')
-                    return _solution(f, q_norm, residual, applied, energy, conic[1], law, mu,
-                                     yield_force, variant, 'conic')
+                    return _solution(f, residual, applied, energy, conic[1], self._constants,
+                                     variant, 'conic')
 
         # SLSQP: the fallback when the conic programme is not certified, and the reference.
         a_free = configuration[:, free]
@@ -409,8 +414,8 @@ class StaticProblem:
             raise StaticModelError(_diagnose(configuration, clamp_idx, clamp_forces, wrench, mu,
                                              law, names, result, residual, applied,
                                              no_friction, variant))
-        return _solution(f, q_norm, residual, applied, float(result.fun), int(result.nit), law,
-                         mu, yield_force, variant, 'slsqp')
+        return _solution(f, residual, applied, float(result.fun), int(result.nit),
+                         self._constants, variant, 'slsqp')
 
     def _newton_problem(self) -> _NewtonProblem:
         """The compiled Newton's constant arguments (:data:`NEWTON_SYSTEMS`)."""
@@ -420,19 +425,27 @@ class StaticProblem:
         return self._newton
 
 
-def _checked(configuration, wrench, forces, applied, tol, law, coef, mu, yield_force,
-             variant, method, iterations) -> StaticSolution | None:
+def _constants(law: ContactLaw, coef, mu, yield_force) -> tuple:
+    """What :func:`_fields` takes of the contact law, the energy coefficients (solver
+    units), friction and the yield limits [N], as contiguous float arrays (once per
+    :class:`StaticProblem`)."""
+    c = np.ascontiguousarray
+    return tuple(c(a, dtype=float) for a in (law.compliance_factor, law.radius, law.modulus,
+                                             law.element, mu, yield_force, *coef))
+
+
+def _checked(configuration, wrench, forces, applied, constants, variant, method,
+             iterations) -> StaticSolution | None:
     """The StaticSolution of a Newton solution ``forces`` (3n,) [N], checked as every other
-    (equilibrium, compression, cones, finiteness); None if it fails (never seen: the KKT
-    verification is stricter)."""
+    (:func:`_acceptable`'s checks: equilibrium, compression, cones, finiteness, made in
+    the compiled call that derives its fields, :func:`_fields`); None if it fails (never
+    seen: the KKT verification is stricter). Its energy is the kernel's
+    (:func:`complementary_energy`'s to rounding)."""
     residual = float(np.linalg.norm(configuration @ forces + wrench))
-    f = forces.reshape(-1, 3)
-    q_norm = np.hypot(f[:, 0], f[:, 1])
-    if not _acceptable(residual, f, q_norm - mu * f[:, 2], applied, tol):
+    ok, fields, energy = _fields(forces, residual, applied, constants)
+    if not ok:
         return None
-    energy = _energy_and_gradient(forces / FORCE_SCALE, law, coef, gradient=False)[0]
-    return _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force,
-                     variant, method)
+    return _built(fields, residual, applied, energy, iterations, variant, method)
 
 
 def _acceptable(residual: float, f: np.ndarray, cone_violation: np.ndarray, applied: float,
@@ -443,29 +456,51 @@ def _acceptable(residual: float, f: np.ndarray, cone_violation: np.ndarray, appl
                 and (f[:, 2] >= -tol).all() and (cone_violation <= tol).all())
 
 
-def _solution(f, q_norm, residual, applied, energy, iterations, law, mu, yield_force, variant,
-              method) -> StaticSolution:
-    """The StaticSolution of checked forces ``f`` (n, 3) [N]; ``energy`` in mJ."""
-    p = np.maximum(f[:, 2], 0.0)
-    a = np.cbrt(0.75 * p * law.radius / law.modulus)
-    contact_def = np.empty((p.size, 3))
+def _fields(forces, residual, applied, constants) -> tuple[bool, tuple, float]:
+    """(the checks of :func:`_acceptable` hold, the StaticSolution arrays (P, Q, contact
+    deformation (eq. 3.10), element deflection, friction and yield utilisation), the
+    complementary energy [mJ]) of forces (3n,) [N] with equilibrium residual ``residual``
+    [N]: :func:`kernels.static_solution`, then the cube roots by numpy (the numbers of the
+    numpy code this replaced, bit for bit; the energy to rounding)."""
+    factor = constants[0]
+    n = factor.size
+    p, q, element = np.empty(n), np.empty((n, 2)), np.empty((n, 3))
+    friction, roots, values = np.empty(n), np.empty((3, n)), np.empty(1)
+    ok = _kernels().static_solution(
+        np.ascontiguousarray(forces, dtype=float), residual, *constants[1:], float(applied),
+        RESIDUAL_TOLERANCE, p, q, element, friction, roots, values)
+    np.cbrt(roots, out=roots)
+    a = roots[0]
+    contact = np.empty((n, 3))
     if (a > 0).all():          # every contact pressed (as a rule): no 0 / 0 to mask
-        contact_def[:, :2] = f[:, :2] * law.compliance_factor[:, None] / (8.0 * a[:, None])
-        utilisation = q_norm / (mu * p)
+        contact[:, :2] = q * factor[:, None] / (8.0 * a[:, None])
     else:
         with np.errstate(divide='ignore', invalid='ignore'):
-            contact_def[:, :2] = np.where(a[:, None] > 0, f[:, :2]
-                                          * law.compliance_factor[:, None]
-                                          / (8.0 * a[:, None]), 0.0)
-            utilisation = np.where(p > 0, q_norm / (mu * p), 0.0)
-    contact_def[:, 2] = law.normal_deformation(p)
+            contact[:, :2] = np.where(a[:, None] > 0, q * factor[:, None] / (8.0 * a[:, None]),
+                                      0.0)
+    contact[:, 2] = roots[1]
+    return bool(ok), (p, q, contact, element, friction, roots[2]), float(values[0])
+
+
+def _built(fields, residual, applied, energy, iterations, variant, method) -> StaticSolution:
+    """The StaticSolution of :func:`_fields`' arrays; ``energy`` in mJ."""
+    p, q, contact, element, friction, yielding = fields
     return StaticSolution(
-        normal_force=p, tangential_force=f[:, :2].copy(), contact_deformation=contact_def,
-        element_deformation=f / law.element, residual=residual,
+        normal_force=p, tangential_force=q, contact_deformation=contact,
+        element_deformation=element, residual=residual,
         relative_residual=residual / max(applied, 1.0), applied_load=applied,
         complementary_energy=energy / ENERGY_SCALE, iterations=iterations,
-        friction_utilisation=utilisation,
-        yield_utilisation=np.cbrt(p / yield_force), variant=variant, method=method)
+        friction_utilisation=friction, yield_utilisation=yielding, variant=variant,
+        method=method)
+
+
+def _solution(f, residual, applied, energy, iterations, constants, variant,
+              method) -> StaticSolution:
+    """The StaticSolution of forces ``f`` (n, 3) [N] that passed :func:`_acceptable` (the
+    conic and SLSQP answers: their ``residual`` [N] and ``energy`` [mJ] as computed); the
+    fields as :func:`_checked`'s (:func:`_fields`)."""
+    _, fields, _ = _fields(f.ravel(), residual, applied, constants)
+    return _built(fields, residual, applied, energy, iterations, variant, method)
 
 
 def _solve_conic(configuration, law, coef, x_full, free, b, mu, no_friction):
@@ -835,9 +870,17 @@ KKT_FEASIBILITY = 1e-11    # cone and bound violation / the applied load
 
 def _tolerances() -> np.ndarray:
     """The kernels' ``tolerances`` vector (indexed by kernels.T_*), from the constants
-    above (read at each solve, so that they stay this module's settings)."""
-    return np.array([NEWTON_TOLERANCE, _SNAP, KKT_ROUNDING, KKT_STATIONARITY,
-                     KKT_EQUILIBRIUM, KKT_FEASIBILITY, GAP_TOLERANCE])
+    above (read at each solve, so that they stay this module's settings; the array made
+    again only when one changed)."""
+    global _TOLERANCES
+    values = (NEWTON_TOLERANCE, _SNAP, KKT_ROUNDING, KKT_STATIONARITY, KKT_EQUILIBRIUM,
+              KKT_FEASIBILITY, GAP_TOLERANCE)
+    if _TOLERANCES[0] != values:
+        _TOLERANCES = (values, np.array(values))
+    return _TOLERANCES[1]
+
+
+_TOLERANCES: tuple = ((), np.empty(0))
 
 
 _KERNELS = None
@@ -862,12 +905,15 @@ class _ActiveSet:
     cone: np.ndarray
     lifted: np.ndarray
     at_yield: np.ndarray
+    stacked: np.ndarray | None = None     # (3, n) the three rows, when made so
 
     def key(self) -> bytes:
         return self.cone.tobytes() + self.lifted.tobytes() + self.at_yield.tobytes()
 
     def rows(self) -> np.ndarray:
         """(3, n) bool: the kernels' form."""
+        if self.stacked is not None:
+            return self.stacked
         return np.array((self.cone, self.lifted, self.at_yield), dtype=bool)
 
 
@@ -919,17 +965,13 @@ class _Kkt:
     def guess(self, x: np.ndarray, tolerance: float, lift: float) -> _ActiveSet:
         """The active set of a point x (3n,) [kN]: cones with |Q| >= (1 - tolerance) mu P,
         free normal forces below ``lift`` x the load (lifted) or within ``tolerance`` of
-        P_y."""
-        f = x.reshape(-1, 3)
-        p = f[:, 2]
-        q = np.hypot(f[:, 0], f[:, 1])
-        locator = ~self.clamp_mask
-        lifted = locator & (p <= lift * self.load)
-        zero_clamp = self.clamp_mask & (p <= 0.0)
-        at_yield = locator & ~lifted & (p >= (1.0 - tolerance) * self.yield_force)
-        cone = (~self.no_friction & ~lifted & ~zero_clamp
-                & (q >= (1.0 - tolerance) * self.mu * p) & (q > 0))
-        return _ActiveSet(cone, lifted | zero_clamp, at_yield)
+        P_y (:func:`kernels.kkt_guess`)."""
+        rows = np.empty((3, self.n), dtype=bool)
+        problem = self.problem
+        _kernels().kkt_guess(np.ascontiguousarray(x, dtype=float), self.clamp_mask,
+                             problem.no_friction, problem.mu, self.yield_force, self.load,
+                             float(tolerance), float(lift), rows)
+        return _ActiveSet(rows[0], rows[1], rows[2], rows)
 
 
 def _energy_derivatives(f: np.ndarray, normal: np.ndarray, tangential: np.ndarray,
