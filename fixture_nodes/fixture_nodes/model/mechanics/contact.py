@@ -7,6 +7,7 @@ the fixture element, and the composite series stiffness. SI units: N, m, Pa.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -129,7 +130,28 @@ class ContactLaw:
         """(n, 3) composite local stiffness k_x, k_y, k_z [N/m] (eq. 3.27).
 
         ``workpiece`` is k_w [N/m] (scalar or (n, 3)); infinite for a rigid workpiece
-        until the FE compliance supplies it.
+        until the FE compliance supplies it. For a rigid workpiece the same numbers in a
+        third of the numpy calls (the clamp planner derives it per evaluation): the
+        force-independent factors kept, both cube roots in one call, 1/inf = 0 left out of
+        the series sum.
         """
-        return composite_stiffness(self.element, self.contact_stiffness(normal_force),
-                                   workpiece)
+        if np.ndim(workpiece) or not workpiece == math.inf:
+            return composite_stiffness(self.element, self.contact_stiffness(normal_force),
+                                       workpiece)
+        p = np.maximum(np.asarray(normal_force, dtype=float), 0.0)
+        element_compliance, hertz_factor = self._stiffness_factors
+        roots = np.empty((2, p.size))
+        roots[0] = 0.75 * p * self.radius / self.modulus     # a^3 (contact_radius)
+        roots[1] = p
+        np.cbrt(roots, out=roots)
+        contact = np.empty((p.size, 3))
+        contact[:, 0] = 8.0 * roots[0] / self.compliance_factor   # mindlin_stiffness
+        contact[:, 1] = contact[:, 0]
+        contact[:, 2] = hertz_factor * roots[1]                   # hertz_stiffness
+        return 1.0 / (element_compliance + 1.0 / contact)
+
+    @functools.cached_property
+    def _stiffness_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        """1 / k_f (n, 3) [m/N] and 1.5 (16 R E*^2 / 9)^(1/3) of hertz_stiffness."""
+        return (1.0 / np.asarray(self.element, dtype=float),
+                1.5 * np.cbrt(16.0 * self.radius * self.modulus ** 2 / 9.0))

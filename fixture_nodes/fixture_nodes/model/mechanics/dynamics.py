@@ -27,6 +27,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 from scipy import linalg
+from scipy.linalg import lapack
 
 from fixture_nodes.model.mechanics.stability import Margins, NEWTON_STEPS, StabilityCriteria
 
@@ -71,12 +72,26 @@ class Modes:
 
 
 def modal_analysis(stiffness: np.ndarray, mass: np.ndarray) -> Modes:
-    """Solve K phi = omega^2 M phi (generalised symmetric eigenproblem)."""
-    eigenvalues, shapes = linalg.eigh(stiffness, mass)
+    """Solve K phi = omega^2 M phi (generalised symmetric eigenproblem): LAPACK's dsygvd,
+    what scipy.linalg.eigh(K, M) calls (the same numbers), called directly for finite
+    float matrices (the clamp planner solves one per evaluation: eigh's argument handling
+    was about 2/3 of its cost at 6 x 6); other input through eigh (its errors)."""
+    k = np.asarray(stiffness)
+    m = np.asarray(mass)
+    if (k.dtype == m.dtype == np.float64 and k.ndim == 2 and k.shape == m.shape
+            and k.shape[0] == k.shape[1] and np.isfinite(k).all() and np.isfinite(m).all()):
+        eigenvalues, shapes, info = _SYGVD(k, m)
+        if info != 0:       # not positive definite [M], or no convergence: eigh's words
+            eigenvalues, shapes = linalg.eigh(k, m)
+    else:
+        eigenvalues, shapes = linalg.eigh(stiffness, mass)
     if eigenvalues[0] <= 0:
         raise ValueError(f'[K] is not positive definite (smallest eigenvalue '
                          f'{eigenvalues[0]:.3g}): the fixture does not restrain every DOF')
     return Modes(np.sqrt(eigenvalues) / (2.0 * np.pi), shapes)
+
+
+_SYGVD = lapack.dsygvd    # w, v, info = dsygvd(a, b) (itype 1, jobz 'V', uplo 'L': eigh's)
 
 
 def modal_damping(stiffness: np.ndarray, mass: np.ndarray, ratio,
@@ -513,8 +528,10 @@ def modal_margins(load: np.ndarray, dt: float, modes: Modes, damping_ratio,
     load = np.ascontiguousarray(load, dtype=float)
     if load.ndim != 2 or load.shape[0] == 0 or load.shape[1] != 6:
         raise ValueError(f'the load is (N >= 1, 6) generalised forces, got {load.shape}')
-    zeta = np.ascontiguousarray(np.broadcast_to(np.asarray(damping_ratio, dtype=float), (6,)))
-    if not np.all((zeta >= 0) & (zeta < 1)):
+    zeta = np.asarray(damping_ratio, dtype=float)
+    zeta = np.full(6, float(zeta)) if zeta.ndim == 0 else np.ascontiguousarray(
+        np.broadcast_to(zeta, (6,)))
+    if not ((zeta >= 0) & (zeta < 1)).all():
         raise ValueError(f'modal damping ratios must be in [0, 1), got {zeta}')
     projection, params, code = criteria.compiled_form()
     nc = params.shape[1]

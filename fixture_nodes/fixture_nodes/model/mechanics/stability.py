@@ -34,6 +34,7 @@ composite stiffness.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any
 
 import numpy as np
@@ -72,16 +73,18 @@ class StabilityCriteria:
         self.criterion = criterion
         self.configuration = configuration          # [S] 6 x 3n, about the current CG
         self.stiffness = np.asarray(stiffness, dtype=float)   # (n, 3) composite
-        self.mu = np.broadcast_to(np.asarray(friction, dtype=float), (n,)).copy()
+        mu = np.asarray(friction, dtype=float)
+        self.mu = np.full(n, float(mu)) if mu.ndim == 0 else np.broadcast_to(mu, (n,)).copy()
         self.static = static
         k = self.stiffness
         s = configuration
-        # Per-component columns of [S], pre-scaled by the stiffness where the criterion
-        # multiplies by it, so that evaluating a window is three matrix products.
-        self._sz = np.ascontiguousarray(s[:, 2::3])
-        self._kx_sx = np.ascontiguousarray(s[:, 0::3] * k[:, 0])
-        self._ky_sy = np.ascontiguousarray(s[:, 1::3] * k[:, 1])
-        self._projection = np.hstack((self._kx_sx, self._ky_sy, self._sz))   # (6, 3n)
+        # The columns of [S] per component, pre-scaled by the stiffness where the criterion
+        # multiplies by it (k_x S_x, k_y S_y, S_z), side by side: the compiled kernels'
+        # projection (6, 3n); :meth:`values` takes each as a contiguous matrix.
+        self._projection = np.empty((6, 3 * n))
+        np.multiply(s[:, 0::3], k[:, 0], out=self._projection[:, :n])
+        np.multiply(s[:, 1::3], k[:, 1], out=self._projection[:, n:2 * n])
+        self._projection[:, 2 * n:] = s[:, 2::3]
         self._hertz = (np.zeros(n), np.ones(n), np.zeros(n))
         if criterion == 'thesis':
             delta = static.contact_deformation
@@ -100,10 +103,25 @@ class StabilityCriteria:
             self.approach = delta_z + p * series        # u_0 [m]
             self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             self.approach)
-        self._params = np.vstack((*self._offset, self.mu * k[:, 2], self.mu, *self._hertz))
+        self._params = np.empty((8, n))
+        for row, value in enumerate((*self._offset, self.mu * k[:, 2], self.mu,
+                                     *self._hertz)):
+            self._params[row] = value
         self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
         self._windows: Any = None
         self._code = 0
+
+    @functools.cached_property
+    def _kx_sx(self) -> np.ndarray:
+        return np.ascontiguousarray(self._projection[:, :self.mu.size])
+
+    @functools.cached_property
+    def _ky_sy(self) -> np.ndarray:
+        return np.ascontiguousarray(self._projection[:, self.mu.size:2 * self.mu.size])
+
+    @functools.cached_property
+    def _sz(self) -> np.ndarray:
+        return np.ascontiguousarray(self._projection[:, 2 * self.mu.size:])
 
     def compiled_form(self) -> tuple[np.ndarray, np.ndarray, int]:
         """(projection (6, 3n), params (8, n), criterion code): the criteria as the

@@ -1045,8 +1045,8 @@ def _kkt_solve(kkt: _Kkt, x: np.ndarray, active: _ActiveSet,
     end = _ActiveSet(sets[0], sets[1], sets[2])
     result = _NewtonResult(x_out, lam, nu, int(info[1]), '', converged=True, active=end)
     result.failure = _verify(kkt, result, code, int(info[0]), values, reference_energy)
-    lifted = np.flatnonzero(end.lifted & ~kkt.clamp_mask)
-    if not result.failure and lifted.size and not ACCEPT_LIFT_OFF:
+    if not result.failure and not ACCEPT_LIFT_OFF and (end.lifted > kkt.clamp_mask).any():
+        lifted = np.flatnonzero(end.lifted & ~kkt.clamp_mask)     # a locator lifted
         result.failure = (f'contact {int(lifted[0]) + 1} lifted off (P = 0): not accepted '
                           f'(ACCEPT_LIFT_OFF)')
     return result, changes
