@@ -187,3 +187,21 @@ def test_a_long_run_of_small_chunks_keeps_exact_sums():
     # Hundreds of 7-sample chunks: the store of the chunks' sums grows and is compacted on
     # the way (~71 chunks in the window); every result is that of the samples in its window.
     _assert_running_window(AccelComparator(window=0.05), 11, 400, 7, 200, 0.0123, False)
+
+
+def test_a_stream_without_partner_waits_at_most_max_wait():
+    """Measured batches with no predicted stream (no dynamics node) were kept without
+    limit; now a batch waits ``max_wait`` s of data, then is dropped and counted, and a
+    predicted stream that starts later pairs with what still waits (the same comparison as
+    from the waiting samples alone)."""
+    c = AccelComparator(0.05, max_wait=0.205)
+    for t0, a in batches(0, 10_000, 100):              # 1 s of measured data
+        assert c.add_measured(t0, DT, a) is None
+    assert c.unpaired == {'measured': 10_000 - 2_100, 'predicted': 0}
+    assert len(c._measured) == 21       # the batches ending within 0.205 s of the newest
+    tail = batches(9_500, 10_000, 100)              # the last 50 ms, predicted
+    last = feed(c, [], tail)
+    reference = feed(AccelComparator(0.05), batches(9_500, 10_000, 100), tail)
+    assert last.samples == reference.samples == 500
+    assert_allclose(last.rms_error, reference.rms_error, rtol=0, atol=0)
+    assert c.unpaired['predicted'] == 0

@@ -44,3 +44,30 @@ def test_accel_monitor_pairs_by_stamp(suite):
     assert wait(lambda: any('differs from the measured' in s
                             for s in probe.messages(DiagnosticStatus.WARN))), (
         probe.compare[-1], len(probe.accel))
+
+
+def test_measured_batches_without_a_prediction_are_dropped_with_a_warn(ros_context):
+    """No predicted stream (no dynamics node): the measured batches do not pile up; after
+    ``max_wait`` of data they are dropped, and a WARN says so with the count."""
+    from rclpy.parameter import Parameter
+
+    from fixture_nodes.nodes.accel_monitor_node import AccelMonitorNode
+
+    node = AccelMonitorNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3))])
+    try:
+        node.comparator.max_wait = 0.05
+        topic = 'cell/accelerometer/accel_batch'
+        for k in range(20):                                 # 0.2 s of data, 100 per batch
+            m = AccelBatch(sample_period=DT)
+            m.header.frame_id = 'accelerometer'
+            m.header.stamp = seconds_to_stamp(T0 + 100 * k * DT)
+            m.accel_x = m.accel_y = m.accel_z = [1.0] * 100
+            node.on_batch(m, node.comparator.add_measured, topic)
+        assert len(node.comparator._measured) <= 7
+        assert node.diagnostics.level == DiagnosticStatus.WARN
+        assert 'measured batches dropped after 0.05 s of data without predicted' in \
+            node.diagnostics.message
+        assert int(node.diagnostics.values['unpaired_measured']) >= 1300
+    finally:
+        node.destroy_node()

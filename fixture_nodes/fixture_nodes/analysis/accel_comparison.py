@@ -12,6 +12,12 @@ import math
 
 import numpy as np
 
+# [s] of data a batch waits for the other stream at most: older batches of a stream whose
+# partner does not come (no dynamics node, no accelerometer) are dropped, so that the
+# waiting batches stay bounded (a fast replay's predicted stream lags the measured one by
+# a few seconds of data at most).
+MAX_WAIT = 30.0
+
 
 @dataclasses.dataclass(frozen=True)
 class ComparisonWindow:
@@ -36,11 +42,16 @@ class AccelComparator:
     measured sample period (none in a gap of the measured stream). Each stream must arrive
     in stamp order, the two in any order relative to each other: a batch waits until the
     other stream has reached its end, and samples that found no partner by then are
-    dropped. ``window`` [s] may be changed at any time (it applies from the next pair).
+    dropped; so is a batch that has waited ``max_wait`` [s] of data (the newest batch of
+    its stream that much later) for the other stream (counted in :attr:`unpaired`, samples
+    per stream). ``window`` [s] may be changed at any time (it applies from the next
+    pair).
     """
 
-    def __init__(self, window: float):
+    def __init__(self, window: float, max_wait: float = MAX_WAIT):
         self.window = float(window)
+        self.max_wait = float(max_wait)
+        self.unpaired = {'measured': 0, 'predicted': 0}
         self._measured: deque = deque()     # (t (n,) [s], dt [s], (n, 3)) not yet paired
         self._predicted: deque = deque()
         # Paired samples in chunks (one per matched batch pair): (t (k,), squares (k, 9):
@@ -56,14 +67,15 @@ class AccelComparator:
     def add_measured(self, t0: float, dt: float, accel: np.ndarray) -> ComparisonWindow | None:
         """A measured batch from ``t0`` [s] every ``dt`` [s]: the comparison if new pairs
         were found, else None. ValueError names what is wrong with the batch."""
-        return self._add(self._measured, t0, dt, accel)
+        return self._add(self._measured, t0, dt, accel, 'measured')
 
     def add_predicted(self, t0: float, dt: float,
                       accel: np.ndarray) -> ComparisonWindow | None:
         """A predicted batch, as :meth:`add_measured`."""
-        return self._add(self._predicted, t0, dt, accel)
+        return self._add(self._predicted, t0, dt, accel, 'predicted')
 
-    def _add(self, queue: deque, t0: float, dt: float, accel) -> ComparisonWindow | None:
+    def _add(self, queue: deque, t0: float, dt: float, accel,
+             stream: str) -> ComparisonWindow | None:
         a = np.asarray(accel, dtype=float)
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] == 0:
             raise ValueError(f'need (n, 3) accelerations, got {a.shape}')
@@ -72,7 +84,11 @@ class AccelComparator:
         if not dt > 0:
             raise ValueError(f'sample period {dt:g} s is not > 0')
         queue.append((float(t0) + dt * np.arange(len(a)), float(dt), a))
-        return self._pair()
+        result = self._pair()
+        newest = queue[-1][0][-1] if queue else None
+        while queue and newest - queue[0][0][-1] > self.max_wait:
+            self.unpaired[stream] += len(queue.popleft()[0])
+        return result
 
     def _pair(self) -> ComparisonWindow | None:
         """Match samples of the two streams by time; drop unmatched older ones."""

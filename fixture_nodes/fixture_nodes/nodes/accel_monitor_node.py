@@ -56,6 +56,7 @@ class AccelMonitorNode(CellNode):
         self._comparison_msg = AccelComparison()
         self._comparison_msg.header.frame_id = self.frame
         self._relative = None           # relative error of the latest comparison (3,)
+        self._unpaired = dict(self.comparator.unpaired)     # samples dropped, per stream
         self.diagnostics.refresh = self._values
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
@@ -77,6 +78,15 @@ class AccelMonitorNode(CellNode):
             return
         if result is not None:
             self._publish(result)
+        elif self.comparator.unpaired != self._unpaired:
+            self._unpaired = dict(self.comparator.unpaired)
+            lonely = [k for k, v in self._unpaired.items() if v]
+            other = {'measured': 'predicted', 'predicted': 'measured'}
+            self.diagnostics.set(WARN, f'{" and ".join(lonely)} batches dropped after '
+                                 f'{self.comparator.max_wait:g} s of data without '
+                                 f'{" or ".join(other[k] for k in lonely)} samples to pair '
+                                 f'with', **{f'unpaired_{k}': str(v)
+                                             for k, v in self._unpaired.items()})
 
     def _publish(self, c: ComparisonWindow) -> None:
         # One message kept and filled again (publish() serialises it before it returns).
