@@ -367,7 +367,7 @@ class BagPlayer(Node):
                  duration: float | None = None, loop: bool = False, clock: bool = True,
                  clock_rate: float = 100.0, progress: TextIO | None = None,
                  context: Context | None = None, coalesce: float = 0.0,
-                 hold: Callable[[int], bool] | None = None) -> None:
+                 hold: Callable[[dict[str, int]], bool] | None = None) -> None:
         """Open ``bag`` (raises :class:`BagError`) and create one publisher per topic.
 
         ``rate`` is the playback speed factor, ``start_offset``/``duration`` [s] select a
@@ -375,10 +375,10 @@ class BagPlayer(Node):
         messages, ``progress`` a stream for the one-line progress display (None: quiet),
         ``coalesce`` [s] > 0 merges consecutive stream batches up to that much data in fast
         playback (:class:`Coalescer`; ignored at a real-time rate), ``hold`` a callable that
-        fast playback asks with the log time [ns] of each message before it is published,
-        and waits while it returns True (what the subscribers make of the messages is too
-        far behind: acknowledgements pace only the subscribers; it may raise to end the
-        playback).
+        fast playback asks before each message, with the number of messages published so
+        far per topic, and waits while it returns True (what the subscribers make of the
+        messages is too far behind: acknowledgements pace only the subscribers; it may
+        raise to end the playback).
         """
         if rate <= 0.0:
             raise ValueError('rate must be > 0')
@@ -612,9 +612,9 @@ class BagPlayer(Node):
                     if not self.fast:
                         self._sleep_until(t0 + (t_ns - self.start_ns) * 1e-9 / self.rate,
                                           t0, stats)
-                    if self.hold is not None and self.hold(t_ns):
+                    if self.hold is not None and self.hold(stats.published):
                         waited = time.monotonic()
-                        while self.hold(t_ns) and not self._stop.is_set():
+                        while self.hold(stats.published) and not self._stop.is_set():
                             self._stop.wait(0.0005)
                         self.held += time.monotonic() - waited
                     if self._stop.is_set():

@@ -51,13 +51,14 @@ WRENCH = '/cell/dynamometer/wrench_batch'
 ACCEL = '/cell/accelerometer/accel_batch'
 MOTION = '/cell/workpiece/motion_batch'
 MARGINS = '/cell/contacts/margins'
-# How far a fast player runs ahead of what is recorded before it waits: at most INPUT_LEAD
-# [s] of data beyond the newest motion batch recorded, and at most OUTPUT_LEAD margins
-# windows published and not yet recorded. Every message in between waits in a subscriber's
-# history until its executor takes it; a stream that fans out (ten margins windows per
-# coalesced batch, each taken once per executor pass by the view and the recorder) would
-# otherwise pile up the whole bag there.
-INPUT_LEAD = 2.0
+# How far a fast player runs ahead of the nodes before it waits: at most INPUT_LEAD wrench
+# batches published and not taken by the dynamics node (2 s of data coalesced), at most
+# OUTPUT_LEAD motion batches or margins windows published and not taken or recorded.
+# Every message in between waits in a subscriber's history until its executor takes it; a
+# stream that fans out (ten margins windows per coalesced batch, each taken once per
+# executor pass by the view and the recorder) would otherwise pile up the whole bag there.
+# Counts, not times: a bag's log times need not be its data's stamps.
+INPUT_LEAD = 20
 OUTPUT_LEAD = 200
 
 
@@ -293,28 +294,30 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         # Only the topics that a node of the cell takes (the player waits for a subscriber).
         taken = {sub.topic_name for node in cell.nodes for sub in node.subscriptions}
         rest = sorted(t for t in info.topics - {'/cell/tool/path'} if t in taken)
-        held: dict = {'since': 0.0, 'state': None, 'first': None}
+        held: dict = {'since': 0.0, 'state': None}
 
-        def hold(t_ns: int) -> bool:
-            """Fast playback waits while the data it played is more than INPUT_LEAD ahead
-            of the motion recorded, or the margins windows published and not recorded are
-            more than OUTPUT_LEAD; a wait without progress for ``stall`` s is an error."""
-            if held['first'] is None:
-                held['first'] = t_ns
-            recorded = (recorder.counts.get(MOTION, 0), recorder.counts.get(MARGINS, 0))
-            ahead = t_ns - recorder.latest.get(MOTION, held['first'])
-            if ahead <= INPUT_LEAD * 1e9 and stab.published_windows - recorded[1] <= OUTPUT_LEAD:
+        def hold(published: dict[str, int]) -> bool:
+            """Fast playback waits while more than INPUT_LEAD wrench batches are published
+            and not yet taken by the dynamics node, or more than OUTPUT_LEAD motion batches
+            or margins windows are published and not yet taken or recorded downstream; a
+            wait without progress for ``stall`` s is an error."""
+            state = (dyn.received.get(WRENCH, 0), stab.received_motion,
+                     recorder.counts.get(MOTION, 0), recorder.counts.get(MARGINS, 0))
+            if (published.get(WRENCH, 0) - state[0] <= INPUT_LEAD
+                    and dyn.published_motion - min(state[1], state[2]) <= OUTPUT_LEAD
+                    and stab.published_windows - state[3] <= OUTPUT_LEAD):
                 held['state'] = None
                 return False
             now = time.monotonic()
-            if recorded != held['state']:
-                held['since'], held['state'] = now, recorded
+            if state != held['state']:
+                held['since'], held['state'] = now, state
             elif now - held['since'] > stall:
                 raise ReplayError(
-                    f'the outputs stopped being recorded ({recorded[0]} motion batches and '
-                    f'{recorded[1]} of {stab.published_windows} margin windows, '
-                    f'{ahead * 1e-9:.1f} s of data behind the player); dynamics_node: '
-                    f'{dyn.diagnostics.message}; stability_node: {stab.diagnostics.message}')
+                    f'the replay stopped making progress ({state[0]} of '
+                    f'{published.get(WRENCH, 0)} wrench batches taken, {state[2]} motion '
+                    f'batches and {state[3]} of {stab.published_windows} margin windows '
+                    f'recorded); dynamics_node: {dyn.diagnostics.message}; stability_node: '
+                    f'{stab.diagnostics.message}')
             return True
 
         player = BagPlayer(bag, topics=rest, fast=rate is None, rate=rate or 1.0,
