@@ -96,6 +96,35 @@ def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros
         probe.node.destroy_node()
 
 
+def test_exact_batches_wait_while_a_replay_holds_their_inputs_back(ros_context):
+    """A fast replay's player that holds the inputs back (the nodes behind it are busy)
+    calls ``inputs_held``: batches waiting for a state stream do not go out however long
+    the hold lasts (they went after ``input_patience``, so a replay's outputs depended on
+    the machine's load), and go out a patience after the hold ends."""
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('dynamics',),
+                        {'dynamics': {'exact': True, 'expected_inputs': ['clamp_state']}},
+                        'events')
+    dyn = cell.node('dynamics_node')
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and dyn.motion_pub.get_subscription_count() >= 1)
+        topic = dyn.topics['dynamometer/wrench_batch']
+        burst(probe, shifted(config, 5, 0))
+        assert wait(lambda: dyn.received.get(topic, 0) == 5)
+        held = time.monotonic()
+        while time.monotonic() - held < 3 * PATIENCE:      # the player holds
+            dyn.inputs_held()
+            time.sleep(0.005)
+        assert probe.motion == [], 'batches went out while their inputs were held'
+        released = time.monotonic()
+        assert wait(lambda: len(probe.motion) == 5, timeout=5.0)
+        assert time.monotonic() - released >= PATIENCE
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
 @EXECUTORS
 def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context, executor):
     config = load_config(CH3)

@@ -299,8 +299,9 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         def hold(published: dict[str, int]) -> bool:
             """Fast playback waits while more than INPUT_LEAD wrench batches are published
             and not yet taken by the dynamics node, or more than OUTPUT_LEAD motion batches
-            or margins windows are published and not yet taken or recorded downstream; a
-            wait without progress for ``stall`` s is an error."""
+            or margins windows are published and not yet taken or recorded downstream (and
+            meanwhile the two nodes' input patience does not run out); a wait without
+            progress for ``stall`` s is an error."""
             state = (dyn.received.get(WRENCH, 0), stab.received_motion,
                      recorder.counts.get(MOTION, 0), recorder.counts.get(MARGINS, 0))
             if (published.get(WRENCH, 0) - state[0] <= INPUT_LEAD
@@ -308,6 +309,8 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                     and stab.published_windows - state[3] <= OUTPUT_LEAD):
                 held['state'] = None
                 return False
+            dyn.inputs_held()
+            stab.inputs_held()
             now = time.monotonic()
             if state != held['state']:
                 held['since'], held['state'] = now, state

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import time
 from typing import TYPE_CHECKING
 
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
@@ -118,10 +119,21 @@ class CellNode(LeanNode):
     """
 
     executor_threads = 1
+    # [s] monotonic time of the latest input, and a patience tick seen since: what the
+    # nodes that let waiting data go after ``input_patience`` without input measure from.
+    _last_input = 0.0
+    _armed = False
 
     def __init__(self, node_name: str, task: str, **kwargs):
         super().__init__(node_name, **kwargs)
         self.diagnostics = Diagnostics(self, task)
+
+    def inputs_held(self) -> None:
+        """More inputs are on their way, held back by a fast replay's player (called from
+        its thread): the wait of ``input_patience`` for inputs that have stopped starts
+        again, so that data waiting for a stream that is only held is never let go early
+        (its outputs would then depend on the machine's load)."""
+        self._last_input, self._armed = time.monotonic(), False
 
     def load_fixture_config(self) -> FixtureConfig | None:
         """Declare the read-only ``fixture_config`` parameter and load the file it names:
