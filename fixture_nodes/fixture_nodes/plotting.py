@@ -248,7 +248,8 @@ def view_3d(path, bag, at: float | None = None) -> str:
                            if not alarm else alarm[0])
     fig = plt.figure(figsize=(8, 6.5))
     ax = fig.add_subplot(projection='3d')
-    mesh = [m for t, m in meshes if t <= t_at][-1:] or meshes[:1]
+    # The mesh in force then, else the first one (its worker may finish after the alarm).
+    mesh = [m for t, m in meshes if t <= t_at][-1:] or [m for _, m in meshes[:1]]
     if mesh:
         pts = np.array([[p.x, p.y, p.z] for p in mesh[0].points])
         pose = [tf for t, tf in poses if t <= t_at][-1:]

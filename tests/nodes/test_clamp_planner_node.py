@@ -126,13 +126,14 @@ def test_a_long_search_does_not_block_a_single_threaded_executor(ros_context, li
     try:
         assert client.wait_for_service(timeout_sec=20)
         t0 = time.monotonic()
-        # Pass 1 six times (six searches), so that the request takes seconds however
-        # fast the machine is (three took 1.9 s once an evaluation cost 0.8 ms).
-        response = call(client, pass_index=[1] * 6, lower_bound=[1000.0, 1000.0],
+        # Pass 1 sixteen times (sixteen searches), so that the request takes seconds
+        # however fast the machine is (three took 1.9 s once an evaluation cost 0.8 ms, six
+        # 1.3 s at 0.3 ms).
+        response = call(client, pass_index=[1] * 16, lower_bound=[1000.0, 1000.0],
                         upper_bound=[10000.0, 10000.0])
         t1 = time.monotonic()
         assert response.success, response.message
-        assert len(response.setpoints) == 6
+        assert len(response.setpoints) == 16
         # The PSO searches take seconds; the planner's 1 Hz diagnostics went on meanwhile.
         during = [t for t, names in seen if t0 < t < t1 and any('clamp planning' in n
                                                                  for n in names)]
