@@ -593,6 +593,128 @@ def _solve(k, rhs):
 
 
 @numba.njit(cache=True, nogil=True, error_model='numpy')
+def _gauss(a, b, size, columns):
+    """a[:size, :size] x = b[:size, :columns] in place by Gaussian elimination with
+    partial pivoting (the solution in b); False at a zero pivot or a number not finite."""
+    for c in range(size):
+        p = c
+        for r in range(c + 1, size):
+            if abs(a[r, c]) > abs(a[p, c]):
+                p = r
+        pivot = a[p, c]
+        if pivot == 0.0 or not np.isfinite(pivot):
+            return False
+        if p != c:
+            for j in range(size):
+                a[c, j], a[p, j] = a[p, j], a[c, j]
+            for j in range(columns):
+                b[c, j], b[p, j] = b[p, j], b[c, j]
+        for r in range(c + 1, size):
+            f = a[r, c] / pivot
+            if f != 0.0:
+                for j in range(c + 1, size):
+                    a[r, j] -= f * a[c, j]
+                for j in range(columns):
+                    b[r, j] -= f * b[c, j]
+    for c in range(size - 1, -1, -1):
+        for j in range(columns):
+            acc = b[c, j]
+            for k in range(c + 1, size):
+                acc -= a[c, k] * b[k, j]
+            b[c, j] = acc / a[c, c]
+            if not np.isfinite(b[c, j]):
+                return False
+    return True
+
+
+@numba.njit(cache=True, nogil=True, error_model='numpy')
+def _schur_solve(k, rhs, v, cones, n):
+    """The Newton system k sol = rhs of :func:`_step` by its structure: the Hessian and
+    the active cone rows couple only the variables of one contact, so each contact's block
+    [H_i C_i^T; C_i 0] (at most 4 x 4) is eliminated and the 6 x 6 Schur complement on the
+    equilibrium rows gives lambda (the same solution as the dense LU to rounding, in a
+    fraction of its O((nv + 6 + m)^3) work). Empty where a pivot is 0 or a number not
+    finite (the caller then solves densely)."""
+    nv, m = v.size, cones.size
+    n_total = rhs.size
+    cone_of = np.full(n, -1, dtype=np.int64)     # contact (of n) -> its cone's row
+    for j in range(m):
+        cone_of[cones[j]] = j
+    schur = np.zeros((6, 7))                # [sum B L^-1 B^T | sum B L^-1 r - r_eq]
+    local = np.empty((4, 4))
+    right = np.empty((4, 7))
+    starts = np.empty(nv + 1, dtype=np.int64)
+    groups = 0
+    seen = 0
+    r = 0
+    while r < nv:                           # v ascending: a contact's variables adjacent
+        starts[groups] = r
+        i = v[r] // 3
+        while r < nv and v[r] // 3 == i:
+            r += 1
+        groups += 1
+    starts[groups] = nv
+    solved = np.empty((n_total, 7))         # per group: L^-1 [r | B^T]
+    for g in range(groups):
+        r0, r1 = starts[g], starts[g + 1]
+        s = r1 - r0
+        j = cone_of[v[r0] // 3]
+        size = s + (1 if j >= 0 else 0)
+        for a in range(s):
+            for b in range(s):
+                local[a, b] = k[r0 + a, r0 + b]
+            right[a, 0] = rhs[r0 + a]
+            for c in range(6):
+                right[a, 1 + c] = k[r0 + a, nv + c]
+        if j >= 0:
+            row = nv + 6 + j
+            seen += 1
+            for a in range(s):
+                local[s, a] = k[row, r0 + a]
+                local[a, s] = k[r0 + a, row]
+            local[s, s] = 0.0
+            right[s, 0] = rhs[row]
+            for c in range(6):
+                right[s, 1 + c] = 0.0
+        if not _gauss(local, right, size, 7):
+            return np.empty(0)
+        for a in range(size):
+            for c in range(7):
+                solved[r0 + a if a < s else nv + 6 + j, c] = right[a, c]
+        for c in range(6):                  # the equilibrium rows' columns of the group
+            for a in range(s):
+                e = k[nv + c, r0 + a]
+                for d in range(7):
+                    schur[c, d] += e * right[a, d]
+    if seen != m:                           # a cone without variables: not this structure
+        return np.empty(0)
+    lam = np.empty((6, 1))
+    for c in range(6):
+        lam[c, 0] = schur[c, 0] - rhs[nv + c]
+    a6 = np.ascontiguousarray(schur[:, 1:])
+    if not _gauss(a6, lam, 6, 1):
+        return np.empty(0)
+    sol = np.empty(n_total)
+    for c in range(6):
+        sol[nv + c] = lam[c, 0]
+    for r in range(nv):
+        acc = solved[r, 0]
+        for c in range(6):
+            acc -= solved[r, 1 + c] * lam[c, 0]
+        sol[r] = acc
+    for j in range(m):
+        row = nv + 6 + j
+        acc = solved[row, 0]
+        for c in range(6):
+            acc -= solved[row, 1 + c] * lam[c, 0]
+        sol[row] = acc
+    for value in sol:
+        if not np.isfinite(value):
+            return np.empty(0)
+    return sol
+
+
+@numba.njit(cache=True, nogil=True, error_model='numpy')
 def _multipliers(x, normal, tangential, spring2, lifted, cones, v, c_qx, c_qy, template,
                  grad, hess):
     """nu (m,) of the active cones that best satisfy stationarity at x (least squares with
@@ -622,7 +744,7 @@ def _multipliers(x, normal, tangential, spring2, lifted, cones, v, c_qx, c_qy, t
 
 @numba.njit(cache=True, nogil=True, error_model='numpy')
 def _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu, cones, v,
-          c_qx, c_qy, template, grad, hess):
+          c_qx, c_qy, template, grad, hess, structured):
     """One Newton step at (x, nu): the solution [dx on the variables, lambda, nu (m,) of
     the active cones] of stationarity, equilibrium and the active cones linearised; empty
     when the system is singular or not finite."""
@@ -656,6 +778,10 @@ def _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu,
     residual = _equilibrium(configuration, x, wrench)
     for j in range(6):
         rhs[nv + j] = -residual[j]
+    if structured:
+        sol = _schur_solve(k, rhs, v, cones, lifted.size)
+        if sol.size:
+            return sol
     return _solve(k, rhs)
 
 
@@ -668,7 +794,7 @@ def _newton(configuration, wrench, x, nu, normal, tangential, spring2, lifted, m
     lam = np.zeros(6)
     for it in range(1, max_iterations + 1):
         sol = _step(configuration, wrench, x, nu, normal, tangential, spring2, lifted, mu,
-                    cones, v, c_qx, c_qy, template, grad, hess)
+                    cones, v, c_qx, c_qy, template, grad, hess, True)
         if sol.size == 0:
             return x, lam, nu, it, False
         lam, nu = sol[nv:nv + 6], sol[nv + 6:]
@@ -908,7 +1034,7 @@ def kkt_solve(configuration, wrench, free, x_fixed, normal, tangential, spring2,
     it2 = 0
     for it2 in range(1, finish_steps + 1):
         sol = _step(configuration, wrench, x2, nu2, normal_l, tangential_l, spring2, lifted,
-                    mu, cones, v, c_qx, c_qy, template, grad, hess)
+                    mu, cones, v, c_qx, c_qy, template, grad, hess, False)
         if sol.size == 0:
             info[1] += it2
             nu_out[:] = 0.0
