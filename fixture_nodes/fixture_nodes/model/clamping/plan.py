@@ -18,7 +18,7 @@ SAFEGUARD_POINTS = 64  # level-0 grid points of the safeguard (8 per clamp for t
 
 
 def _norm(e: Evaluation) -> float:
-    return float(np.linalg.norm(e.forces))
+    return e.norm
 
 
 def _safeguarded(problem: ClampProblem, points: int,

@@ -39,6 +39,7 @@ Every evaluation is cached by the forces (rounded to 0.01 N) and counted."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -121,6 +122,13 @@ class RecordedForce:
     torque: np.ndarray | None = None
 
 
+def force_norm(forces: np.ndarray) -> float:
+    """||F||_2 [N] of a 1-D force vector: np.linalg.norm's number (the square root of the
+    dot product, bit for bit) without its argument handling (the planner takes a few
+    thousand norms per pass)."""
+    return math.sqrt(forces.dot(forces))
+
+
 @dataclasses.dataclass
 class Evaluation:
     forces: np.ndarray
@@ -132,6 +140,11 @@ class Evaluation:
     lowest_frequency: float      # [Hz] (nan when the static model failed)
     constraints: np.ndarray | None = None   # lift-off / LIFTOFF_SCALE and slip / SLIP_SCALE
     #                                          of every contact (2 L values; None: failed)
+
+    @functools.cached_property
+    def norm(self) -> float:
+        """||F||_2 [N] (:func:`force_norm`), the objective of (7.1)."""
+        return force_norm(self.forces)
 
     @property
     def margin(self) -> float:
@@ -191,7 +204,7 @@ class ClampProblem:
         self.cache: dict[tuple, Evaluation] = {}
         # Static solutions so far and their clamp forces: the warm start of a solve.
         self._solved: list[StaticSolution] = []
-        self._solved_at = np.empty((16, self.lower.size))
+        self._solved_at = np.empty((self.lower.size, 16))     # one row per clamp
         self.reuse = reuse
         self.modal = modal
         self._base: FixtureModel | None = None          # a model of the pass (reuse)
@@ -255,14 +268,22 @@ class ClampProblem:
         count = len(self._solved)
         if not count:
             return None
-        distance = np.abs(self._solved_at[:count] - forces).sum(axis=1)
+        # Clamp by clamp over contiguous rows: the sum of |differences| in the order of
+        # .sum(axis=1) (the same distances bit for bit) in a third of the time.
+        at = self._solved_at[:, :count]
+        distance = np.abs(at[0] - forces[0])
+        step = np.empty(count)
+        for j in range(1, forces.size):
+            np.subtract(at[j], forces[j], out=step)
+            distance += np.abs(step, out=step)
         return self._solved[int(np.argmin(distance))]
 
     def _solved_store(self, forces: np.ndarray, static: StaticSolution) -> None:
         count = len(self._solved)
-        if count == self._solved_at.shape[0]:
-            self._solved_at = np.concatenate((self._solved_at, np.empty_like(self._solved_at)))
-        self._solved_at[count] = forces
+        if count == self._solved_at.shape[1]:
+            self._solved_at = np.concatenate((self._solved_at, np.empty_like(self._solved_at)),
+                                             axis=1)
+        self._solved_at[:, count] = forces
         self._solved.append(static)
 
     def _margins(self, model: FixtureModel) -> Margins:
@@ -304,7 +325,7 @@ class ClampProblem:
         """PSO objective: ||F|| when stable, else ||F|| + a penalty that grows with the
         violation (so that the swarm is pulled towards the feasible side)."""
         e = self.evaluate(forces)
-        value = float(np.linalg.norm(e.forces))
+        value = e.norm
         if e.feasible:
             return value
         violation = e.margin if math.isfinite(e.margin) else 1e6

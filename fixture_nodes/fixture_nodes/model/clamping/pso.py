@@ -37,5 +37,5 @@ def particle_swarm(problem: ClampProblem, seed: int = 0, particles: int = 30,
         if stale >= patience:
             break
     best = problem.evaluate(pbest[g])
-    return ClampPlan(problem.load.pass_index, 'pso', best.forces, float(np.linalg.norm(
-        best.forces)), best.feasible, best, problem.evaluations, history)
+    return ClampPlan(problem.load.pass_index, 'pso', best.forces, best.norm,
+                     best.feasible, best, problem.evaluations, history)

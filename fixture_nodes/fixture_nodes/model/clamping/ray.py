@@ -14,7 +14,12 @@ import math
 import numpy as np
 from scipy import optimize
 
-from fixture_nodes.model.clamping.problem import ClampPlan, ClampProblem, Evaluation
+from fixture_nodes.model.clamping.problem import (
+    ClampPlan,
+    ClampProblem,
+    Evaluation,
+    force_norm,
+)
 
 
 def _margin(e: Evaluation) -> float:
@@ -143,7 +148,7 @@ def _qp_step(x: np.ndarray, c: np.ndarray, jac: np.ndarray, lower: np.ndarray,
     """The step d minimising ||x + d||^2 subject to the linearised constraints
     c + J d <= 0, the bounds and |d_j| <= radius (a small QP, SLSQP in units of ||x||);
     None if it fails."""
-    scale = float(np.linalg.norm(x))
+    scale = force_norm(x)
     xs, js = x / scale, jac * scale
     lo = np.maximum(lower - x, -radius) / scale
     hi = np.minimum(upper - x, radius) / scale
@@ -204,18 +209,18 @@ def descend(problem: ClampProblem, start: Evaluation, tolerance: float = 2e-3,
         rel = x - lower
         if not np.any(rel > 1e-9):
             return None
-        _, e = _local_boundary(problem, rel / np.linalg.norm(rel), float(np.linalg.norm(rel)),
+        _, e = _local_boundary(problem, rel / force_norm(rel), force_norm(rel),
                                tol, s_max)
         return e
 
     ex = start
     e = on_ray(ex.forces, loose)
-    if e is not None and np.linalg.norm(e.forces) <= np.linalg.norm(ex.forces):
+    if e is not None and e.norm <= ex.norm:
         ex = e
     x = ex.forces
-    radius = 0.25 * float(np.linalg.norm(x))
+    radius = 0.25 * force_norm(x)
     for _ in range(max_iterations):
-        if ex.constraints is None or radius < tolerance * np.linalg.norm(x):
+        if ex.constraints is None or radius < tolerance * force_norm(x):
             break
         c = ex.constraints
         jac = _jacobian(problem, ex)
@@ -226,22 +231,22 @@ def descend(problem: ClampProblem, start: Evaluation, tolerance: float = 2e-3,
         if dstep is None:
             break
         y = x + dstep
-        if np.linalg.norm(y) >= np.linalg.norm(x) * (1.0 - 0.5 * tolerance):
+        if force_norm(y) >= force_norm(x) * (1.0 - 0.5 * tolerance):
             break                             # no descent predicted: a KKT point
         # Upwards at most to the norm of x: beyond, the step could not be kept.
-        ey = on_ray(y, loose, s_max=float(np.linalg.norm(x - lower)) * 1.5)
-        if ey is not None and np.linalg.norm(ey.forces) < np.linalg.norm(x):
+        ey = on_ray(y, loose, s_max=force_norm(x - lower) * 1.5)
+        if ey is not None and ey.norm < force_norm(x):
             x, ex = ey.forces, ey
-            radius = min(2.0 * radius, float(np.linalg.norm(span)))
+            radius = min(2.0 * radius, force_norm(span))
         else:
             radius *= 0.3
         if history is not None:
-            history.append(float(np.linalg.norm(x)))
+            history.append(force_norm(x))
     ep = on_ray(x, tolerance)                 # polish: the boundary on the last ray, to tol.
-    if ep is not None and np.linalg.norm(ep.forces) <= np.linalg.norm(x):
+    if ep is not None and ep.norm <= force_norm(x):
         ex = ep
         if history is not None:
-            history.append(float(np.linalg.norm(ex.forces)))
+            history.append(ex.norm)
     return ex
 
 
@@ -272,30 +277,30 @@ def ray_search(problem: ClampProblem, start: np.ndarray | None = None,
         [np.eye(n)[j] for j in range(n)] + [np.ones(n)]
     directions = [m * span for m in subsets]
     own = np.maximum(nominal - lower, 0.0)
-    if np.any(own > 0) and max(float(np.dot(own, d) / np.linalg.norm(own) / np.linalg.norm(d))
+    if np.any(own > 0) and max(float(np.dot(own, d) / force_norm(own) / force_norm(d))
                                for d in directions) < 0.95:
         directions.insert(0, own)           # the nominal forces, unless close to another
     for candidate in directions:
         if not np.any(candidate > 0):
             continue
-        d = candidate / np.linalg.norm(candidate)
+        d = candidate / force_norm(candidate)
         s, e = _boundary(problem, d, guess=guess, tolerance=coarse)
         if e is not None:
             guess = s
-            if best_e is None or np.linalg.norm(e.forces) < np.linalg.norm(best_e.forces):
+            if best_e is None or e.norm < best_e.norm:
                 best_e = e
-        history.append(float(np.linalg.norm(best_e.forces)) if best_e is not None
+        history.append(best_e.norm if best_e is not None
                        else math.nan)       # nothing stable yet (a gap in the plot)
     if best_e is None:
         upper = problem.evaluate(problem.upper)
         note = (f'infeasible: even the upper bounds are unstable ({upper.kind} at '
                 f'{upper.limiting})')
         return ClampPlan(problem.load.pass_index, 'ray', upper.forces,
-                         float(np.linalg.norm(upper.forces)), False, upper,
+                         upper.norm, False, upper,
                          problem.evaluations, history, note)
-    history.append(float(np.linalg.norm(best_e.forces)))
+    history.append(best_e.norm)
     best = descend(problem, best_e, tolerance, max_iterations, history)
     assert best.feasible                      # every iterate of descend is stable
     return ClampPlan(problem.load.pass_index, 'ray', best.forces,
-                     float(np.linalg.norm(best.forces)), True, best, problem.evaluations,
+                     best.norm, True, best, problem.evaluations,
                      history)

@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from fixture_nodes.model.clamping.problem import ClampProblem, Evaluation
+from fixture_nodes.model.clamping.problem import ClampProblem, Evaluation, force_norm
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +47,7 @@ class GridSearch:
 def best_stable(problem: ClampProblem) -> Evaluation | None:
     """The least-norm stable evaluation of ``problem`` so far (its cache), or None."""
     stable = [e for e in problem.cache.values() if e.feasible]
-    return min(stable, key=lambda e: float(np.linalg.norm(e.forces))) if stable else None
+    return min(stable, key=lambda e: e.norm) if stable else None
 
 
 def _margin(e: Evaluation) -> float:
@@ -76,7 +76,7 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     before = problem.evaluations
     lower = problem.lower
     known = best_stable(problem)
-    bound = math.inf if known is None else float(np.linalg.norm(known.forces))
+    bound = math.inf if known is None else known.norm
     top = problem.upper
     if math.isfinite(bound):
         # The box that holds every point below the bound: along clamp j at most
@@ -89,7 +89,7 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     def evaluate(level: int, index: np.ndarray) -> Evaluation | None:
         """The evaluation at a grid point, None where its norm is not below ``bound``."""
         x = lower + index * spacing / 2 ** level
-        return None if float(np.linalg.norm(x)) >= bound else problem.evaluate(x)
+        return None if force_norm(x) >= bound else problem.evaluate(x)
 
     for index in itertools.product(range(k), repeat=n):
         evaluate(0, np.array(index))
@@ -97,10 +97,10 @@ def refine_grid(problem: ClampProblem, points: int = 64, levels: int = 3,
     level = 0
     for level in range(levels):
         best = best_stable(problem)
-        limit = math.inf if best is None else float(np.linalg.norm(best.forces))
+        limit = math.inf if best is None else best.norm
         scored = []
         for cell in cells:
-            if float(np.linalg.norm(lower + cell * spacing / 2 ** level)) >= limit:
+            if force_norm(lower + cell * spacing / 2 ** level) >= limit:
                 continue                      # every point of the cell is above the best
             found = [e for e in (evaluate(level, cell + c) for c in corners) if e is not None]
             if found and not any(e.feasible for e in found):

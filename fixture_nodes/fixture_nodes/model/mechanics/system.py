@@ -9,7 +9,6 @@ imports rclpy.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
 from typing import Any
@@ -124,7 +123,8 @@ class FixtureModel:
         configuration [S], contact law and [M], [dM/dt] shared with this model (they do not
         depend on the clamp forces). Equal to a new FixtureModel with the same arguments
         and these clamp forces; the clamp planner's evaluations use it."""
-        other = copy.copy(self)
+        other = object.__new__(type(self))        # copy.copy's shallow copy, without its
+        other.__dict__.update(self.__dict__)      # protocol lookups (once per evaluation)
         other.clamp_forces = np.asarray(clamp_forces, dtype=float)
         other._clamped(warm_start)
         return other
