@@ -513,6 +513,11 @@ def decoupled(mass_rate: np.ndarray, damping_ratio) -> bool:
     return not np.any(mass_rate) and bool(np.all((zeta >= 0) & (zeta < 1)))
 
 
+# modal_margins' checked (6,) damping ratios of a scalar ratio (never written: the kernel
+# reads them; the planner passes the same ratio for every evaluation of a pass).
+_MODAL_ZETA: dict[float, np.ndarray] = {}
+
+
 def modal_margins(load: np.ndarray, dt: float, modes: Modes, damping_ratio,
                   criteria: StabilityCriteria) -> Margins:
     """The criteria's worst values (eq. 3.1) over the response from rest to the
@@ -528,11 +533,15 @@ def modal_margins(load: np.ndarray, dt: float, modes: Modes, damping_ratio,
     load = np.ascontiguousarray(load, dtype=float)
     if load.ndim != 2 or load.shape[0] == 0 or load.shape[1] != 6:
         raise ValueError(f'the load is (N >= 1, 6) generalised forces, got {load.shape}')
-    zeta = np.asarray(damping_ratio, dtype=float)
-    zeta = np.full(6, float(zeta)) if zeta.ndim == 0 else np.ascontiguousarray(
-        np.broadcast_to(zeta, (6,)))
-    if not ((zeta >= 0) & (zeta < 1)).all():
-        raise ValueError(f'modal damping ratios must be in [0, 1), got {zeta}')
+    zeta = _MODAL_ZETA.get(damping_ratio) if isinstance(damping_ratio, float) else None
+    if zeta is None:
+        zeta = np.asarray(damping_ratio, dtype=float)
+        zeta = np.full(6, float(zeta)) if zeta.ndim == 0 else np.ascontiguousarray(
+            np.broadcast_to(zeta, (6,)))
+        if not ((zeta >= 0) & (zeta < 1)).all():
+            raise ValueError(f'modal damping ratios must be in [0, 1), got {zeta}')
+        if isinstance(damping_ratio, float) and len(_MODAL_ZETA) < 64:
+            _MODAL_ZETA[damping_ratio] = zeta
     projection, params, code = criteria.compiled_form()
     nc = params.shape[1]
     worst, index = np.empty((2, nc)), np.empty((2, nc), dtype=np.int64)

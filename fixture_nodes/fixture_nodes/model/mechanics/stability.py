@@ -85,11 +85,25 @@ class StabilityCriteria:
         np.multiply(s[:, 0::3], k[:, 0], out=self._projection[:, :n])
         np.multiply(s[:, 1::3], k[:, 1], out=self._projection[:, n:2 * n])
         self._projection[:, 2 * n:] = s[:, 2::3]
-        self._hertz = (np.zeros(n), np.ones(n), np.zeros(n))
+        self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
+        self._windows: Any = None
+        self._code = 0
+        # The kernels' params rows (o_x, o_y, o_z, mu k_z, mu, P, delta_z, P e), filled in
+        # place; the offsets and the Hertz terms are views of them for the thesis's form.
+        self._params = params = np.empty((8, n))
+        np.multiply(self.mu, k[:, 2], out=params[3])
+        params[4] = self.mu
         if criterion == 'thesis':
             delta = static.contact_deformation
-            self._offset = (k[:, 0] * delta[:, 0], k[:, 1] * delta[:, 1], delta[:, 2])
-        elif criterion == 'force':     # T = Q - k d, so k d - Q = -T; d_z - P/k_z = -N/k_z
+            np.multiply(k[:, 0], delta[:, 0], out=params[0])
+            np.multiply(k[:, 1], delta[:, 1], out=params[1])
+            params[2] = delta[:, 2]
+            params[5:] = ((0.0,), (1.0,), (0.0,))
+            self._offset = (params[0], params[1], params[2])
+            self._hertz = (params[5], params[6], params[7])
+            return
+        self._hertz = (np.zeros(n), np.ones(n), np.zeros(n))
+        if criterion == 'force':     # T = Q - k d, so k d - Q = -T; d_z - P/k_z = -N/k_z
             self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             static.normal_force / k[:, 2])
         else:
@@ -103,13 +117,8 @@ class StabilityCriteria:
             self.approach = delta_z + p * series        # u_0 [m]
             self._offset = (static.tangential_force[:, 0], static.tangential_force[:, 1],
                             self.approach)
-        self._params = np.empty((8, n))
-        for row, value in enumerate((*self._offset, self.mu * k[:, 2], self.mu,
-                                     *self._hertz)):
-            self._params[row] = value
-        self._worst: Any = None   # the compiled evaluation (numba), loaded on first use
-        self._windows: Any = None
-        self._code = 0
+        for row, value in zip((0, 1, 2, 5, 6, 7), (*self._offset, *self._hertz), strict=True):
+            params[row] = value
 
     @functools.cached_property
     def _kx_sx(self) -> np.ndarray:
