@@ -133,6 +133,7 @@ def random_passes() -> None:
                'pso': lambda p: optimize_clamps(p, 'pso')}
     paths = ('baseline', 'now')
     runs = {(m, path): [] for m in methods for path in paths}   # (evaluations, seconds)
+    process_s: dict = {(m, path): [] for m in methods for path in paths}   # [s] CPU per run
     first: dict[str, list[float]] = {path: [] for path in paths}
     ratios = []
     cases = random_cases()
@@ -149,10 +150,12 @@ def random_passes() -> None:
                     c0, t0 = time.process_time(), time.perf_counter()
                     plan = run(problem)
                     seconds = time.perf_counter() - t0
-                    cpu[path] += time.process_time() - c0
+                    process = time.process_time() - c0
+                    cpu[path] += process
                 if first_at:
                     first[path].append(first_at[0] - t0)
                 runs[name, path].append((plan.evaluations, seconds))
+                process_s[name, path].append(process)
                 row[name, path] = (plan, seconds)
             a, b = row[name, 'baseline'][0], row[name, 'now'][0]
             assert a.feasible == b.feasible and np.allclose(a.forces, b.forces, rtol=1e-7) \
@@ -179,11 +182,15 @@ def random_passes() -> None:
               f'evaluation (baseline {1e3 * base.sum() / ev.sum():.2f} ms)')
     ev = np.array([e for e, _ in runs['ray + safeguard', 'now']])
     now = np.array([s for _, s in runs['ray + safeguard', 'now']])
+    cpu_now = np.array(process_s['ray + safeguard', 'now'])
     f_now, f_base = np.array(first['now']), np.array(first['baseline'])
-    print(f'target: default plan <= 0.2 s per pass: {now.mean():.3f} s mean, {now.max():.3f} s '
-          f'worst ({"met" if now.max() <= 0.2 else "not met"}); it would need '
-          f'{1e3 * 0.2 / ev.mean():.2f} ms per evaluation at the mean count, '
-          f'{1e3 * 0.2 / ev.max():.2f} ms at the worst')
+    worst = int(np.argmax(cpu_now))
+    print(f'target: default plan <= 0.2 s per pass (process time, load-proof): '
+          f'{cpu_now.mean():.3f} s mean, {cpu_now.max():.3f} s worst ({ev[worst]} evaluations, '
+          f'{1e3 * cpu_now[worst] / ev[worst]:.2f} ms each; '
+          f'{"met" if cpu_now.max() <= 0.2 else "not met"}); wall clock {now.mean():.3f} s '
+          f'mean, {now.max():.3f} s worst; it would need {1e3 * 0.2 / ev.mean():.2f} ms per '
+          f'evaluation at the mean count, {1e3 * 0.2 / ev.max():.2f} ms at the worst')
     print(f'target: first plan (boundary search, first_plan) <= 0.2 s: {f_now.mean():.3f} s '
           f'mean, {f_now.max():.3f} s worst, {np.mean(f_now <= 0.2) * 100:.0f} % of passes '
           f'within 0.2 s (baseline {f_base.mean():.3f}, {f_base.max():.3f} s)')

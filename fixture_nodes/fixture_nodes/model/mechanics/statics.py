@@ -441,7 +441,8 @@ def _checked(configuration, wrench, forces, applied, constants, variant, method,
     the compiled call that derives its fields, :func:`_fields`); None if it fails (never
     seen: the KKT verification is stricter). Its energy is the kernel's
     (:func:`complementary_energy`'s to rounding)."""
-    residual = float(np.linalg.norm(configuration @ forces + wrench))
+    r = configuration @ forces + wrench
+    residual = math.sqrt(r.dot(r))          # np.linalg.norm's number, without its handling
     ok, fields, energy = _fields(forces, residual, applied, constants)
     if not ok:
         return None
