@@ -602,7 +602,7 @@ def _gauss(a, b, size, columns):
             if abs(a[r, c]) > abs(a[p, c]):
                 p = r
         pivot = a[p, c]
-        if pivot == 0.0 or not np.isfinite(pivot):
+        if pivot == 0.0 or not math.isfinite(pivot):
             return False
         if p != c:
             for j in range(size):
@@ -622,7 +622,7 @@ def _gauss(a, b, size, columns):
             for k in range(c + 1, size):
                 acc -= a[c, k] * b[k, j]
             b[c, j] = acc / a[c, c]
-            if not np.isfinite(b[c, j]):
+            if not math.isfinite(b[c, j]):
                 return False
     return True
 
@@ -637,10 +637,11 @@ def _schur_solve(k, rhs, v, cones, n):
     finite (the caller then solves densely)."""
     nv, m = v.size, cones.size
     n_total = rhs.size
-    cone_of = np.full(n, -1, dtype=np.int64)     # contact (of n) -> its cone's row
+    cone_of = np.empty(n, dtype=np.int64)         # contact (of n) -> its cone's row
+    cone_of[:] = -1
     for j in range(m):
         cone_of[cones[j]] = j
-    schur = np.zeros((6, 7))                # [sum B L^-1 B^T | sum B L^-1 r - r_eq]
+    schur = np.zeros((6, 7))                # [sum B L^-1 r | sum B L^-1 B^T]
     local = np.empty((4, 4))
     right = np.empty((4, 7))
     starts = np.empty(nv + 1, dtype=np.int64)
@@ -689,9 +690,11 @@ def _schur_solve(k, rhs, v, cones, n):
     if seen != m:                           # a cone without variables: not this structure
         return np.empty(0)
     lam = np.empty((6, 1))
+    a6 = np.empty((6, 6))
     for c in range(6):
         lam[c, 0] = schur[c, 0] - rhs[nv + c]
-    a6 = np.ascontiguousarray(schur[:, 1:])
+        for d in range(6):
+            a6[c, d] = schur[c, 1 + d]
     if not _gauss(a6, lam, 6, 1):
         return np.empty(0)
     sol = np.empty(n_total)
@@ -709,7 +712,7 @@ def _schur_solve(k, rhs, v, cones, n):
             acc -= solved[row, 1 + c] * lam[c, 0]
         sol[row] = acc
     for value in sol:
-        if not np.isfinite(value):
+        if not math.isfinite(value):
             return np.empty(0)
     return sol
 
