@@ -283,3 +283,35 @@ def test_kept_newton_systems_give_the_solution_of_new_ones(ch3, variant):
     finally:
         kept.size = size
         kept.clear()
+
+
+@pytest.mark.parametrize('cones', ['none', 'some', 'all'])
+def test_the_structured_newton_step_is_the_dense_solve(ch7, cones):
+    """A Newton step solved by its structure (each contact's block eliminated, the 6 x 6
+    Schur complement on equilibrium: kernels._schur_solve) is the dense LU's solution to
+    rounding, with no, some and every contact on its friction cone, away from the optimum
+    (a perturbed point, multipliers of both signs)."""
+    from fixture_nodes.model.mechanics import kernels
+    model = FixtureModel(ch7[0], yield_limit=False)
+    problem = model.static_problem._newton_problem()
+    n = problem.mu.size
+    rng = np.random.default_rng(7)
+    x = model.static.forces / FORCE_SCALE * (1.0 + 0.05 * rng.uniform(-1, 1, 3 * n))
+    cone = {'none': np.zeros(n, bool), 'some': np.arange(n) % 2 == 0,
+            'all': np.ones(n, bool)}[cones] & ~problem.no_friction
+    lifted, at_yield = np.zeros(n, bool), np.zeros(n, bool)
+    v, active, p_rows, c_qx, c_qy, template = kernels._system(
+        problem.configuration, problem.free, problem.mu, cone, lifted, at_yield)
+    assert v.size >= 6 + active.size
+    nu = rng.uniform(-0.5, 1.0, active.size)
+    wrench = model.static_problem._wrench_kn
+    steps = []
+    for structured in (True, False):
+        grad, hess = np.empty((n, 3)), np.empty((n, 9))
+        steps.append(kernels._step(problem.configuration, wrench, x, nu, problem.normal,
+                                   problem.tangential, problem.spring2, lifted, problem.mu,
+                                   active, v, c_qx, c_qy, template, grad, hess, structured))
+    fast, dense = steps
+    assert dense.size == v.size + 6 + active.size and np.all(np.isfinite(dense))
+    assert not np.array_equal(fast, dense) or cones == 'none'   # another computation
+    assert_allclose(fast, dense, rtol=0, atol=1e-9 * np.abs(dense).max())
