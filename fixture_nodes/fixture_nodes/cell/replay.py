@@ -278,8 +278,13 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         # The latched tool path first, so that the schedule exists before the positions.
         geo_node = next((n for n in cell.nodes if n.get_name() == 'geometry_node'), None)
         if '/cell/tool/path' in info.topics and geo_node is not None:
+            # Every node that takes the path matched first: the latched path goes with its
+            # publisher, and a subscription that matched after it would wait for nothing.
+            takers = sum(sub.topic_name == '/cell/tool/path' for node in cell.nodes
+                         for sub in node.subscriptions)
             player = BagPlayer(bag, topics=['/cell/tool/path'], fast=True, clock=False,
-                               context=context)
+                               context=context, wait_for_subscribers=takers,
+                               wait_timeout=30.0)
             try:
                 player.play()
             finally:
