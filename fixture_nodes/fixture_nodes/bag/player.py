@@ -615,7 +615,7 @@ class BagPlayer(Node):
                     if self.hold is not None and self.hold(stats.published):
                         waited = time.monotonic()
                         while self.hold(stats.published) and not self._stop.is_set():
-                            self._stop.wait(0.0005)
+                            self._stop.wait(0.002)
                         self.held += time.monotonic() - waited
                     if self._stop.is_set():
                         break
