@@ -65,26 +65,34 @@ def test_recorded_load_refuses_short_or_gapped_records(ch7):
                              config.operation.machining_point, cond.spindle_speed)
 
 
+def _compared(index: int, change):
+    """Random pass ``index`` of tests/clampcases.py as two problems, the default one and
+    one changed by ``change``, and their evaluations of 12 random clamp forces, both
+    stable and unstable ones, with the same verdict (stable or not, which contact limits
+    and how): (default, changed, [(evaluation, evaluation)])."""
+    from clampcases import random_cases
+    case = random_cases(index + 1)[index]
+    new, other = case.problem(), case.problem()
+    change(other)
+    rng = np.random.default_rng(index)
+    points = new.lower + rng.random((12, new.lower.size)) * (new.upper - new.lower)
+    pairs = [(new.evaluate(x), other.evaluate(x)) for x in points]
+    assert {a.feasible for a, _ in pairs} == {True, False}   # both sides of the boundary
+    for a, b in pairs:
+        assert (a.feasible, a.kind, a.limiting) == (b.feasible, b.kind, b.limiting)
+    return new, other, pairs
+
+
 @pytest.mark.parametrize('index', [0, 1, 4])
 def test_evaluations_reusing_the_pass_equal_the_reference_path(index):
     """ClampProblem reuses [S], [M], the pass's generalised force and the integrator
     between evaluations (reuse=True, the default); every value equals the reference path
     that builds a FixtureModel per evaluation, bit for bit, stable or not."""
-    from clampcases import random_cases
-    case = random_cases(index + 1)[index]
-    fast, reference = case.problem(), case.problem()
-    reference.reuse = False
-    rng = np.random.default_rng(index)
-    points = fast.lower + rng.random((12, fast.lower.size)) * (fast.upper - fast.lower)
-    kinds = set()
-    for x in points:
-        a, b = fast.evaluate(x), reference.evaluate(x)
-        assert (a.feasible, a.kind, a.limiting) == (b.feasible, b.kind, b.limiting)
+    fast, reference, pairs = _compared(index, lambda p: setattr(p, 'reuse', False))
+    for a, b in pairs:
         assert a.liftoff == b.liftoff and a.slip == b.slip
         assert np.array_equal(a.constraints, b.constraints)
-        kinds.add(a.feasible)
     assert fast._base is not None and reference._base is None
-    assert kinds == {True, False}       # both sides of the boundary were compared
 
 
 @pytest.mark.parametrize('index', [0, 1, 2])
@@ -93,18 +101,8 @@ def test_modal_evaluations_equal_the_integrators_to_rounding(index):
     gives the streaming integrator's evaluations (modal=False): stable or not, which
     contact limits and how, every normalised lift-off and slip value to 1e-10 of
     max(|value|, 1) (as the stored reference, test_evaluation_reference.py)."""
-    from clampcases import random_cases
-    case = random_cases(index + 1)[index]
-    modal, integrator = case.problem(), case.problem()
-    integrator.modal = False
-    rng = np.random.default_rng(index)
-    points = modal.lower + rng.random((12, modal.lower.size)) * (modal.upper - modal.lower)
-    kinds = set()
-    for x in points:
-        a, b = modal.evaluate(x), integrator.evaluate(x)
-        assert (a.feasible, a.kind, a.limiting) == (b.feasible, b.kind, b.limiting)
+    modal, integrator, pairs = _compared(index, lambda p: setattr(p, 'modal', False))
+    for a, b in pairs:
         scale = np.maximum(np.abs(b.constraints), 1.0)
         assert np.max(np.abs(a.constraints - b.constraints) / scale) <= 1e-10
-        kinds.add(a.feasible)
     assert modal._decoupled and integrator._integrator is not None
-    assert kinds == {True, False}
