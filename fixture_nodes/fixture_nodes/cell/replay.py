@@ -338,6 +338,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         finally:
             player.close()
         sent = stats.published.get(WRENCH, 0)
+        _end_inputs(cell, dyn, stab, geo_node, stats.published, stall)
         # Until every batch has been taken and every output recorded; a pause of more than
         # `stall` seconds without progress is an error, not a wait for the timeout.
         deadline = time.monotonic() + timeout
@@ -380,6 +381,45 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         if recorder_node is not None:
             recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def _wait(condition, seconds: float) -> bool:
+    """Until ``condition()`` holds (True) or ``seconds`` pass (False)."""
+    deadline = time.monotonic() + seconds
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.002)
+    return True
+
+
+def _end_inputs(cell: Cell, dyn, stab, geo, published: dict[str, int], stall: float) -> None:
+    """The bag has been played: once the dynamics node has taken every message the player
+    published to it (and every mass property the geometry node made of the positions),
+    tell it that the inputs have ended, then, once the stability node has taken all the
+    motion, tell that one: their last batches and window go out at once, not after
+    ``input_patience`` of wall time (the same outputs: what the patience would let go).
+    Both run in the executor's thread. Nodes that do not get there within ``stall`` s are
+    left to their patience (and the replay's own stall check)."""
+    mass = dyn.topics['workpiece/mass_properties']
+    own = set(dyn.topics.values())
+
+    def dynamics_has_all() -> bool:
+        if geo is not None and geo.positions_taken < published.get(
+                dyn.topics['tool/position'], 0):
+            return False
+        made = geo.rows_published if geo is not None else 0
+        return not dyn.busy and all(
+            dyn.received.get(topic, 0) >= n + (made if topic == mass else 0)
+            for topic, n in {**published, mass: published.get(mass, 0)}.items()
+            if topic in own)
+
+    if not _wait(dynamics_has_all, stall):
+        return
+    cell.executor.create_task(dyn.inputs_ended)
+    if _wait(lambda: dyn.core.pending == 0 and dyn.in_callback == 0
+             and stab.received_motion >= dyn.published_motion, stall):
+        cell.executor.create_task(stab.inputs_ended)
 
 
 def _settle(cell: Cell, recorder: Recorder, timeout: float = 60.0) -> None:

@@ -242,6 +242,14 @@ class DynamicsNode(CellNode):
         self._armed = False
         self._publish(self.core.poll(flush=True))
 
+    def inputs_ended(self) -> None:
+        """No more input will come (a replay's player has played the bag and this node has
+        taken all of it): the batches still waiting for the state streams go now, as after
+        ``input_patience`` without input (run it in the node's executor thread)."""
+        if self.core is not None and self.core.pending:
+            self._armed = False
+            self._publish(self.core.poll(flush=True))
+
     # --- outputs -----------------------------------------------------------------------
 
     def _publish(self, outputs: list) -> None:

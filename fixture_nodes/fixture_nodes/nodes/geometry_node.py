@@ -59,6 +59,8 @@ class GeometryNode(CellNode):
         self.schedule = None
         self.tracker = None             # the GeometryStream of the current path
         self.pending_positions: list = []   # positions received before the schedule
+        self.positions_taken = 0        # tool positions taken (a replay waits for all)
+        self.rows_published = 0         # mass properties published
         self.last_row = None
         self.last_row_stamp = 0         # [ns] data time at which the tool reached last_row
         self._workpiece = None          # the part as cut, for the mesh
@@ -157,6 +159,7 @@ class GeometryNode(CellNode):
     # --- tool position -> row ----------------------------------------------------------
 
     def on_position(self, msg: PointStamped) -> None:
+        self.positions_taken += 1
         try:
             stamp, p = inputs.tool_position(msg)
         except inputs.InputError as exc:
@@ -186,6 +189,7 @@ class GeometryNode(CellNode):
     def _publish_row(self, row: int, stamp, engagement) -> None:
         s = self.schedule
         self.mass_pub.publish(mass_properties_msg(s, row, stamp, engagement))
+        self.rows_published += 1
         self.diagnostics.values.update(row=str(row), pass_index=str(int(s.pass_index[row])),
                                        removed_fraction=f'{s.removed_fraction[row]:.5f}',
                                        mass_kg=f'{s.mass[row]:.4f}')

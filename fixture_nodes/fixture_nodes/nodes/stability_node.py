@@ -131,6 +131,13 @@ class StabilityNode(CellNode):
         if time.monotonic() - self._last_input > self.input_patience:
             self._publish(self.core.poll(flush=True))
 
+    def inputs_ended(self) -> None:
+        """No more motion will come (a replay's dynamics node has published all of it and
+        this node has taken it): the window still open goes now, as after
+        ``input_patience`` without input (run it in the node's executor thread)."""
+        if self.core is not None and not self.core.idle:
+            self._publish(self.core.poll(flush=True))
+
     # --- outputs -----------------------------------------------------------------------
 
     def _publish(self, windows: list[MarginWindow]) -> None:
