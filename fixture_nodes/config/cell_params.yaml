@@ -41,7 +41,7 @@
     # state, mass properties) to pass a batch
     reorder_window: 0.05
     # [s] exact: wall time without any input after which the waiting batches go out (the
-    # end of a replay)
+    # end of a bag played by another player; a replay says when it has ended)
     input_patience: 0.25
     # [s] sample period of /cell/dynamometer/wrench; 0: from the stamps
     single_sample_period: 0.0

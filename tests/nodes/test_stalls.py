@@ -126,6 +126,38 @@ def test_exact_batches_wait_while_a_replay_holds_their_inputs_back(ros_context):
 
 
 @EXECUTORS
+def test_exact_batches_go_at_once_when_a_replay_says_the_inputs_ended(ros_context,
+                                                                      executor):
+    """A replay that has played its bag and seen every message taken calls
+    ``inputs_ended`` in the executor's thread: the batches waiting for a state stream go
+    then, not after ``input_patience`` (a minute here), and the stability node's open
+    window after them."""
+    config = load_config(CH3)
+    cell, probe = start(ros_context, ('dynamics', 'stability'),
+                        {'dynamics': {'exact': True, 'expected_inputs': ['clamp_state'],
+                                      'input_patience': 60.0},
+                         'stability': {'window': 0.03, 'input_patience': 60.0}},
+                        executor)
+    dyn, stab = cell.node('dynamics_node'), cell.node('stability_node')
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and stab.pub.get_subscription_count() >= 1)
+        topic = dyn.topics['dynamometer/wrench_batch']
+        burst(probe, shifted(config, 7, 0))
+        assert wait(lambda: dyn.received.get(topic, 0) == 7)
+        time.sleep(0.1)
+        assert probe.motion == []
+        cell.executor.create_task(dyn.inputs_ended)
+        assert wait(lambda: len(probe.motion) == 7 and stab.received_motion == 7)
+        cell.executor.create_task(stab.inputs_ended)
+        # The 30 ms grid leaves [50, 70) ms open after 7 batches of 10 ms: three windows.
+        assert wait(lambda: len(probe.margins) == 3)
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+
+
+@EXECUTORS
 def test_margins_without_their_motion_are_let_go_after_the_patience(ros_context, executor):
     config = load_config(CH3)
     cell, probe = start(ros_context, ('view',), {}, executor)

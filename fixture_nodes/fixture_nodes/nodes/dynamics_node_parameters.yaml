@@ -27,7 +27,7 @@ dynamics_node:
   input_patience:
     type: double
     default_value: 0.25
-    description: "[s] exact: wall time without any input after which the waiting batches go out (the end of a replay)"
+    description: "[s] exact: wall time without any input after which the waiting batches go out (the end of a bag played by another player; a replay says when it has ended)"
     read_only: true
     validation:
       bounds<>: [0.01, 60.0]
