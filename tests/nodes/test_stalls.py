@@ -39,6 +39,15 @@ def shifted(config, n, k0):
     return batches[k0:]
 
 
+def taken(probe, dyn, config, n, k0=0):
+    """Publish wrench batches ``k0`` .. ``k0 + n`` and wait until dynamics_node has taken
+    them all; the monotonic time [s] after the last was published."""
+    topic = dyn.topics['dynamometer/wrench_batch']
+    sent = burst(probe, shifted(config, n, k0))
+    assert wait(lambda: dyn.received.get(topic, 0) == k0 + n)
+    return sent
+
+
 @EXECUTORS
 def test_the_last_open_window_goes_out_after_the_patience_after_every_pause(ros_context, executor):
     config = load_config(CH3)
@@ -82,10 +91,8 @@ def test_exact_batches_waiting_for_a_silent_stream_go_out_after_the_patience(ros
     try:
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
                     and dyn.motion_pub.get_subscription_count() >= 1)
-        topic = dyn.topics['dynamometer/wrench_batch']
         for k0 in (0, 5):
-            sent = burst(probe, shifted(config, 5, k0))
-            assert wait(lambda k=k0: dyn.received.get(topic, 0) == k + 5)
+            sent = taken(probe, dyn, config, 5, k0)
             time.sleep(max(0.0, sent + 0.6 * PATIENCE - time.monotonic()))
             assert len(probe.motion) == k0, 'batches went out before the patience'
             assert wait(lambda k=k0: len(probe.motion) == k + 5, timeout=5.0)
@@ -109,9 +116,7 @@ def test_exact_batches_wait_while_a_replay_holds_their_inputs_back(ros_context):
     try:
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
                     and dyn.motion_pub.get_subscription_count() >= 1)
-        topic = dyn.topics['dynamometer/wrench_batch']
-        burst(probe, shifted(config, 5, 0))
-        assert wait(lambda: dyn.received.get(topic, 0) == 5)
+        taken(probe, dyn, config, 5)
         held = time.monotonic()
         while time.monotonic() - held < 3 * PATIENCE:      # the player holds
             dyn.inputs_held()
@@ -142,9 +147,7 @@ def test_exact_batches_go_at_once_when_a_replay_says_the_inputs_ended(ros_contex
     try:
         assert wait(lambda: probe.wrench.get_subscription_count() >= 1
                     and stab.pub.get_subscription_count() >= 1)
-        topic = dyn.topics['dynamometer/wrench_batch']
-        burst(probe, shifted(config, 7, 0))
-        assert wait(lambda: dyn.received.get(topic, 0) == 7)
+        taken(probe, dyn, config, 7)
         time.sleep(0.1)
         assert probe.motion == []
         cell.executor.create_task(dyn.inputs_ended)

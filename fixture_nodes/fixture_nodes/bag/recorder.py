@@ -126,7 +126,6 @@ class Recorder:
         self.depth, self.keep_all = depth, keep_all
         self.log = log
         self.counts: dict[str, int] = {}
-        self.latest: dict[str, int] = {}     # [ns] newest log time written, per topic
         self.types: dict[str, str] = {}
         self.warnings: list[str] = []
         self._node = node
@@ -296,8 +295,6 @@ class Recorder:
             self._fail(f'{self.output}: writing {topic} failed: {exc.strerror or exc}')
             return
         self.counts[topic] += 1
-        if stamp > self.latest.get(topic, 0):
-            self.latest[topic] = stamp
 
     def write_raw(self, topic: str, msgtype: str, raw: bytes, log_time: int,
                   offered_qos: Sequence[Qos] = ()) -> None:

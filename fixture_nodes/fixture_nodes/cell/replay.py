@@ -320,12 +320,8 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
             if state != held['state']:
                 held['since'], held['state'] = now, state
             elif now - held['since'] > stall:
-                raise ReplayError(
-                    f'the replay stopped making progress ({state[0]} of '
-                    f'{published.get(WRENCH, 0)} wrench batches taken, {state[2]} motion '
-                    f'batches and {state[3]} of {stab.published_windows} margin windows '
-                    f'recorded); dynamics_node: {dyn.diagnostics.message}; stability_node: '
-                    f'{stab.diagnostics.message}')
+                raise _no_progress(dyn, stab, state[0], published.get(WRENCH, 0), state[2],
+                                   state[3])
             return True
 
         player = BagPlayer(bag, topics=rest, fast=rate is None, rate=rate or 1.0,
@@ -360,11 +356,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
             if recorder.error:
                 raise ReplayError(recorder.error)
             if now - last_change > stall or now > deadline:
-                raise ReplayError(
-                    f'the replay stopped making progress ({state[0]} of {sent} wrench batches '
-                    f'taken, {state[2]} motion batches and {state[4]} margin windows '
-                    f'recorded); dynamics_node: {dyn.diagnostics.message}; stability_node: '
-                    f'{stab.diagnostics.message}')
+                raise _no_progress(dyn, stab, state[0], sent, state[2], state[4])
             time.sleep(0.002)
         wall = time.monotonic() - t0
         _settle(cell, recorder)
@@ -381,6 +373,17 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         if recorder_node is not None:
             recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def _no_progress(dyn, stab, taken: int, sent: int, motion: int,
+                 windows: int) -> ReplayError:
+    """The replay stopped making progress: the counters (wrench batches taken of those
+    sent, motion batches and margin windows recorded) and both nodes' last diagnostics."""
+    return ReplayError(
+        f'the replay stopped making progress ({taken} of {sent} wrench batches taken, '
+        f'{motion} motion batches and {windows} of {stab.published_windows} margin windows '
+        f'recorded); dynamics_node: {dyn.diagnostics.message}; stability_node: '
+        f'{stab.diagnostics.message}')
 
 
 def _wait(condition, seconds: float) -> bool:
@@ -402,7 +405,6 @@ def _end_inputs(cell: Cell, dyn, stab, geo, published: dict[str, int], stall: fl
     Both run in the executor's thread. Nodes that do not get there within ``stall`` s are
     left to their patience (and the replay's own stall check)."""
     mass = dyn.topics['workpiece/mass_properties']
-    own = set(dyn.topics.values())
 
     def dynamics_has_all() -> bool:
         if geo is not None and geo.positions_taken < published.get(
@@ -410,9 +412,9 @@ def _end_inputs(cell: Cell, dyn, stab, geo, published: dict[str, int], stall: fl
             return False
         made = geo.rows_published if geo is not None else 0
         return not dyn.busy and all(
-            dyn.received.get(topic, 0) >= n + (made if topic == mass else 0)
-            for topic, n in {**published, mass: published.get(mass, 0)}.items()
-            if topic in own)
+            dyn.received.get(topic, 0) >= published.get(topic, 0) + (made if topic == mass
+                                                                     else 0)
+            for topic in dyn.topics.values())
 
     if not _wait(dynamics_has_all, stall):
         return

@@ -119,18 +119,18 @@ def make_executor(kind: str, context: Context):
         return SingleThreadedExecutor(context=context)
     if kind == 'events':
         from rclpy.experimental import EventsExecutor
+        # It enables faulthandler on sys.stderr, which must then be a file descriptor: not
+        # so in a notebook or under pytest's capsys ('fileno' raised). The process's own
+        # stderr takes the crash dump instead.
+        saved = sys.stderr
         try:
-            sys.stderr.fileno()
+            saved.fileno()
         except (AttributeError, OSError, ValueError):
-            # It enables faulthandler on sys.stderr, which must then be a file descriptor:
-            # not so in a notebook or under pytest's capsys ('fileno' raised). The
-            # process's own stderr takes the crash dump instead.
-            saved, sys.stderr = sys.stderr, sys.__stderr__
-            try:
-                return EventsExecutor(context=context)
-            finally:
-                sys.stderr = saved
-        return EventsExecutor(context=context)
+            sys.stderr = sys.__stderr__
+        try:
+            return EventsExecutor(context=context)
+        finally:
+            sys.stderr = saved
     raise ValueError(f'executor must be one of {", ".join(EXECUTORS)}, got {kind!r}')
 
 
