@@ -66,6 +66,9 @@ if case == 'info':
 def loop():
     if case == 'shutdown':
         ex.spin()
+    elif case == 'spin_timeout':
+        while not stop.is_set():
+            ex.spin(timeout_sec=0.05)
     else:
         while not stop.is_set():
             ex.spin_once(timeout_sec=0.05)
@@ -100,7 +103,7 @@ rclpy.try_shutdown(context=ctx)
 def main() -> None:
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     domain = 150 + os.getpid() % 50
-    for case in ('guard', 'info', 'shutdown', 'spin_once', 'single'):
+    for case in ('guard', 'info', 'shutdown', 'spin_once', 'spin_timeout', 'single'):
         try:
             proc = subprocess.run([sys.executable, '-c', CHILD, case, str(domain)], env=env,
                                   capture_output=True, text=True, timeout=10)

@@ -47,3 +47,70 @@ def test_events_executor_is_made_where_stderr_is_no_file(ros_context, monkeypatc
         assert type(executor).__name__ == 'EventsExecutor' and sys.stderr is text
     finally:
         executor.shutdown()
+
+
+def test_spin_events_survives_an_entity_destroyed_under_it():
+    """spin_once raising InvalidHandle (an entity destroyed by another thread while its
+    event waited) drops that event; the loop goes on until it is stopped, as rclpy's own
+    executors do, instead of the spinning thread dying with the cell's every node."""
+    import threading
+
+    from rclpy.exceptions import InvalidHandle
+
+    from fixture_nodes.cell.suite import spin_events
+
+    stopping = threading.Event()
+
+    class Executor:
+        calls = 0
+
+        class context:          # noqa: N801 - stands in for rclpy's Context
+            @staticmethod
+            def ok() -> bool:
+                return True
+
+        def spin_once(self, timeout_sec: float) -> None:
+            self.calls += 1
+            if self.calls in (2, 3):
+                raise InvalidHandle('cannot use Destroyable because destruction was '
+                                    'requested')
+            if self.calls == 6:
+                stopping.set()
+
+    executor = Executor()
+    assert spin_events(executor, stopping) == 2
+    assert executor.calls == 6
+
+
+def test_stop_discovery_from_another_thread_leaves_the_timer_to_stop(ros_context, tmp_path):
+    """The recorder's discovery timer, stopped from a thread that is not the executor's,
+    is cancelled there and destroyed by stop(): a timer destroyed under a spinning
+    EventsExecutor can make its spin_once raise."""
+    import threading
+
+    from fixture_nodes.bag.recorder import Recorder
+    from fixture_nodes.cell.suite import make_executor, spin_events
+    from fixture_nodes.ros import LeanNode
+
+    node = LeanNode('recorder_probe', context=ros_context, start_parameter_services=False)
+    executor = make_executor('events', ros_context)
+    executor.add_node(node)
+    stopping = threading.Event()
+    dropped = []
+    thread = threading.Thread(target=lambda: dropped.append(spin_events(executor, stopping)))
+    thread.start()
+    recorder = Recorder(tmp_path / 'out', ['/cell/contacts/margins'], node=node,
+                        discovery_period=0.001)
+    try:
+        recorder.start()
+        timer = recorder._timer
+        recorder.stop_discovery()
+        assert timer.is_canceled() and timer in node.timers
+    finally:
+        stopping.set()
+        thread.join(timeout=5)
+        executor.shutdown()
+        recorder.stop()
+        assert timer not in node.timers
+        node.destroy_node()
+    assert dropped == [0]

@@ -181,9 +181,11 @@ class Recorder:
         and wake-ups every ``discovery_period``)."""
         self.discover()
         with self._lock:
-            if self._timer is not None and self._node is not None:
-                self._node.destroy_timer(self._timer)
-                self._timer = None
+            # Cancelled, not destroyed: the caller's thread is not the executor's, and a
+            # timer destroyed under a spinning EventsExecutor can make its spin_once raise.
+            # stop() destroys it.
+            if self._timer is not None:
+                self._timer.cancel()
 
     def _spin(self) -> None:
         executor = self._executor

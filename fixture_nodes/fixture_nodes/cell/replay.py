@@ -366,10 +366,12 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         rejections = list(dyn.rejections)
         return wall, rejections, dyn.rejected_samples
     finally:
-        if recorder is not None:
-            recorder.stop()
+        # The executor first: the recorder's subscriptions are destroyed in this thread,
+        # never under a spinning executor.
         if cell is not None:
             cell.stop()
+        if recorder is not None:
+            recorder.stop()
         if recorder_node is not None:
             recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)

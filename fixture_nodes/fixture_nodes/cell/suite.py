@@ -12,6 +12,7 @@ import threading
 
 import rclpy
 from rclpy.context import Context
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 
@@ -134,10 +135,20 @@ def make_executor(kind: str, context: Context):
     raise ValueError(f'executor must be one of {", ".join(EXECUTORS)}, got {kind!r}')
 
 
-def spin_events(executor, stopping: threading.Event, period: float = 0.05) -> None:
+def spin_events(executor, stopping: threading.Event, period: float = 0.05) -> int:
     """Spin an EventsExecutor in this thread until ``stopping`` is set or the context
     shuts down: ``spin_once`` in a loop, so that the owner can end it without calling
     ``shutdown()`` on a spinning EventsExecutor from another thread; its ``spin()`` in a
-    thread also hangs a publishing thread (rclpy 7.1.5, bench/events_executor_hang.py)."""
+    thread also hangs a publishing thread (rclpy 7.1.5, bench/events_executor_hang.py).
+
+    An entity destroyed by another thread while its event waits in the queue makes
+    ``spin_once`` raise InvalidHandle; the event is dropped and the loop goes on, as
+    rclpy's own executors do (seen once in a replay: the spinning thread died of it and
+    the replay stopped making progress). Returns the number of such events."""
+    dropped = 0
     while not stopping.is_set() and executor.context.ok():
-        executor.spin_once(timeout_sec=period)
+        try:
+            executor.spin_once(timeout_sec=period)
+        except InvalidHandle:
+            dropped += 1
+    return dropped
