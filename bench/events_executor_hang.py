@@ -10,6 +10,8 @@ line per case; each case runs in a child process with a 10 s limit.
 2. ``shutdown``: ``spin()`` in a thread while the main thread publishes (what a replay
    does: the player publishes, the cell spins): the publishing loop hangs before its
    end, and ``shutdown()`` from another thread does not end ``spin()`` either.
+   ``spin_timeout``: ``spin(timeout_sec=0.05)`` in a loop that checks a stop flag takes no
+   message at all (0 of 3000).
 3. ``info``: a subscription whose callback takes the message info (``callback(msg, info)``):
    ``spin_once`` raises ``SystemError: null argument to internal routine`` when the message
    comes (the recorder therefore takes none with log time 'header').

@@ -33,8 +33,16 @@ from fixture_nodes.ros import LOSSLESS, seconds_to_stamp, stamp_to_seconds
 from fixture_nodes.ros.graph import private_domain
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from bench_replay import ACCEL_TOPIC, BATCH, batches, CH3, pid_cpu, RATE, WRENCH_TOPIC  # noqa: E402,E501
-from bench_replay import MONITORING  # noqa: E402
+from bench_replay import (  # noqa: E402,E501
+    ACCEL_TOPIC,
+    BATCH,
+    batches,
+    CH3,
+    MONITORING,  # noqa: E402
+    pid_cpu,
+    RATE,
+    WRENCH_TOPIC,
+)
 
 PATTERN = 10.0      # [s] of force pattern, repeated with stamps that go on
 
