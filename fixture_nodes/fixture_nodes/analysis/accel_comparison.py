@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections import deque
 import dataclasses
 import math
+from types import ModuleType
 
 import numpy as np
 
@@ -44,25 +45,43 @@ class AccelComparator:
     other stream has reached its end, and samples that found no partner by then are
     dropped; so is a batch that has waited ``max_wait`` [s] of data (the newest batch of
     its stream that much later) for the other stream (counted in :attr:`unpaired`, samples
-    per stream). ``window`` [s] may be changed at any time (it applies from the next
+    per stream). ``window`` [s] (> 0) may be changed at any time (it applies from the next
     pair).
+
+    The pairing and the window's sums are one compiled call per batch pair
+    (:mod:`accel_kernels`); the paired samples live in arrays of this object, grown or
+    compacted as the window needs.
     """
 
     def __init__(self, window: float, max_wait: float = MAX_WAIT):
-        self.window = float(window)
+        self.window = window
         self.max_wait = float(max_wait)
         self.unpaired = {'measured': 0, 'predicted': 0}
-        self._measured: deque = deque()     # (t (n,) [s], dt [s], (n, 3)) not yet paired
+        # Batches not yet paired: (t0 [s], dt [s], (n, 3), stamp of the last sample [s]).
+        self._measured: deque = deque()
         self._predicted: deque = deque()
-        # Paired samples in chunks (one per matched batch pair): (t (k,), squares (k, 9):
-        # m^2, p^2 and (m - p)^2 per axis), and each chunk's sums over its samples, computed
-        # once, as the rows [head, tail) of one array (the window's totals are one numpy
-        # reduction over them, row after row: the same floats as adding the chunks' sums
-        # one by one).
-        self._chunks: deque = deque()
+        self._kernels = _kernels()
+        k = self._kernels
+        # The paired samples (stamps, squares) and their chunks, one per batch pair that
+        # paired (rows [first, end) of the samples, and their sums): see accel_kernels.
+        self._t = np.empty(1024)
+        self._sq = np.empty((1024, 9))
+        self._chunks = np.empty((64, 2), dtype=np.int64)
         self._sums = np.empty((64, 9))
-        self._head = self._tail = 0
-        self._count = 0                     # samples in the chunks
+        self._state = np.zeros(4, dtype=np.int64)
+        self._result = np.empty(k.RESULT)
+
+    @property
+    def window(self) -> float:
+        """[s] the length of the running window."""
+        return self._window
+
+    @window.setter
+    def window(self, value: float) -> None:
+        value = float(value)
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f'window {value!r} s is not > 0')
+        self._window = value
 
     def add_measured(self, t0: float, dt: float, accel: np.ndarray) -> ComparisonWindow | None:
         """A measured batch from ``t0`` [s] every ``dt`` [s]: the comparison if new pairs
@@ -79,70 +98,90 @@ class AccelComparator:
         a = np.asarray(accel, dtype=float)
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] == 0:
             raise ValueError(f'need (n, 3) accelerations, got {a.shape}')
-        if not np.isfinite(a).all():
+        if not (a.flags.c_contiguous and a.flags.writeable):
+            a = np.array(a)         # the one layout the kernels are compiled for
+        if not self._kernels.all_finite(a):
             raise ValueError('NaN/inf samples')
         if not dt > 0:
             raise ValueError(f'sample period {dt:g} s is not > 0')
-        queue.append((float(t0) + dt * np.arange(len(a)), float(dt), a))
+        t0, dt = float(t0), float(dt)
+        newest = t0 + dt * (len(a) - 1)
+        queue.append((t0, dt, a, newest))
         result = self._pair()
-        newest = queue[-1][0][-1] if queue else None
-        while queue and newest - queue[0][0][-1] > self.max_wait:
-            self.unpaired[stream] += len(queue.popleft()[0])
+        while queue and newest - queue[0][3] > self.max_wait:
+            self.unpaired[stream] += len(queue.popleft()[2])
         return result
 
     def _pair(self) -> ComparisonWindow | None:
         """Match samples of the two streams by time; drop unmatched older ones."""
         paired = False
-        while self._measured and self._predicted:
-            tm, dtm, am = self._measured[0]
-            tp, _, ap = self._predicted[0]
-            # The nearest measured sample of the batch (so within half its period); the
-            # stamps increase, so the indices do and the matched ones are one range.
-            im = np.round((tp - tm[0]) / dtm).astype(int)
-            lo = 0 if im[0] >= 0 else int(np.searchsorted(im, 0))
-            hi = len(im) if im[-1] < len(tm) else int(np.searchsorted(im, len(tm)))
-            if lo < hi:
-                self._append(tp[lo:hi], am[im[lo:hi]], ap[lo:hi])
+        measured, predicted = self._measured, self._predicted
+        while measured and predicted:
+            tm0, dtm, am, tm_end = measured[0]
+            tp0, dtp, ap, tp_end = predicted[0]
+            # Any predicted sample whose nearest measured index (rounded) is in the batch?
+            # Never a pair outside these bounds; the kernel decides within them.
+            if ((tp_end - tm0) / dtm >= -0.5 and (tp0 - tm0) / dtm <= len(am) - 0.5
+                    and self._pair_heads(tm0, dtm, am, tp0, dtp, ap)):
                 paired = True
             # Whichever batch ends first is done.
-            if tm[-1] <= tp[-1]:
-                self._measured.popleft()
+            if tm_end <= tp_end:
+                measured.popleft()
             else:
-                self._predicted.popleft()
-        return self._result() if paired else None
+                predicted.popleft()
+        return self._comparison() if paired else None
 
-    def _append(self, t: np.ndarray, m: np.ndarray, p: np.ndarray) -> None:
-        """A chunk of k pairs: stamps (k,) [s], measured and predicted (k, 3)."""
-        x = np.concatenate((m, p, m - p), axis=1)
-        squares = x * x
-        self._chunks.append((t, squares))
-        if self._tail == len(self._sums):          # full: move the rows down, or grow
-            rows = self._tail - self._head
-            buffer = (self._sums if 2 * rows <= len(self._sums)
-                      else np.empty((2 * len(self._sums), 9)))
-            buffer[:rows] = self._sums[self._head:self._tail]
-            self._sums, self._head, self._tail = buffer, 0, rows
-        self._sums[self._tail] = squares.sum(axis=0)
-        self._tail += 1
-        self._count += len(t)
+    def _pair_heads(self, tm0: float, dtm: float, am: np.ndarray, tp0: float, dtp: float,
+                    ap: np.ndarray) -> int:
+        """The pairs of two batches into the store (one compiled call): how many."""
+        while True:
+            n = self._kernels.pair_batches(tm0, dtm, am, tp0, dtp, ap, self._window, self._t,
+                                           self._sq, self._chunks, self._sums, self._state,
+                                           self._result)
+            if n >= 0:
+                return n
+            self._reserve(len(ap))
 
-    def _result(self) -> ComparisonWindow:
-        t_end = float(self._chunks[-1][0][-1])
-        start = t_end - self.window
-        chunks = self._chunks
-        while chunks and chunks[0][0][-1] < start:
-            self._count -= len(chunks.popleft()[0])
-            self._head += 1
-        t, squares = chunks[0]
-        if t[0] < start:        # trim the oldest chunk to the window (its stamps increase)
-            i = int(np.searchsorted(t, start, side='left'))
-            chunks[0] = (t[i:], squares[i:])
-            self._sums[self._head] = squares[i:].sum(axis=0)
-            self._count -= i
-        count = self._count
-        # Nine numbers: Python floats (IEEE, as numpy's) cost less than numpy calls.
-        sums = self._sums[self._head:self._tail].sum(axis=0).tolist()
-        rms = [math.sqrt(v / count) for v in sums]
-        rel = [e / m if m > 0 else math.inf for m, e in zip(rms[:3], rms[6:], strict=True)]
-        return ComparisonWindow(t_end, self.window, count, np.array(rms[:3]),
-                                np.array(rms[3:6]), np.array(rms[6:]), np.array(rel))
+    def _reserve(self, n: int) -> None:
+        """Room for n more samples and one more chunk: what is still in the window moved to
+        the front of the store, which doubles when that is more than half full."""
+        k = self._kernels
+        state = self._state
+        head, tail, end = int(state[k.HEAD]), int(state[k.TAIL]), int(state[k.END])
+        first = int(self._chunks[head, 0]) if head < tail else end
+        rows, chunks = end - first, tail - head
+        if 2 * (rows + n) > len(self._t):
+            size = 2 * max(len(self._t), rows + n)
+            t, sq = np.empty(size), np.empty((size, 9))
+        else:
+            t, sq = self._t, self._sq
+        t[:rows], sq[:rows] = self._t[first:end], self._sq[first:end]
+        self._t, self._sq = t, sq
+        if 2 * (chunks + 1) > len(self._chunks):
+            size = 2 * max(len(self._chunks), chunks + 1)
+            spans, sums = np.empty((size, 2), dtype=np.int64), np.empty((size, 9))
+        else:
+            spans, sums = self._chunks, self._sums
+        spans[:chunks] = self._chunks[head:tail] - first
+        sums[:chunks] = self._sums[head:tail]
+        self._chunks, self._sums = spans, sums
+        state[k.HEAD], state[k.TAIL], state[k.END] = 0, chunks, rows
+
+    def _comparison(self) -> ComparisonWindow:
+        """The window's statistics the last pairing wrote."""
+        r = self._result.copy()
+        return ComparisonWindow(float(r[0]), self._window, int(self._state[self._kernels.COUNT]),
+                                r[2:5], r[5:8], r[8:11], r[11:14])
+
+
+_KERNELS: ModuleType | None = None
+
+
+def _kernels() -> ModuleType:
+    """The compiled kernels, loaded (numba) and warmed up on first use."""
+    global _KERNELS
+    if _KERNELS is None:
+        from fixture_nodes.analysis import accel_kernels
+        accel_kernels.warm_up()
+        _KERNELS = accel_kernels
+    return _KERNELS

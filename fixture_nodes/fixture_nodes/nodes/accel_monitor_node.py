@@ -11,6 +11,8 @@ The comparison is :class:`fixture_nodes.analysis.accel_comparison.AccelComparato
 
 from __future__ import annotations
 
+import math
+
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
 from fixture_nodes.model.stream import inputs
@@ -21,7 +23,6 @@ from fixture_nodes.ros import (
     LOSSLESS,
     OK,
     ParameterSchema,
-    seconds_to_stamp,
     STREAM,
     WARN,
 )
@@ -89,12 +90,17 @@ class AccelMonitorNode(CellNode):
                                              for k, v in self._unpaired.items()})
 
     def _publish(self, c: ComparisonWindow) -> None:
-        # One message kept and filled again (publish() serialises it before it returns).
+        # One message kept and filled again in place, its stamp and its four float64[3]
+        # arrays included (publish() serialises it before it returns).
         out = self._comparison_msg
-        out.header.stamp = seconds_to_stamp(c.end)
-        out.window, out.samples = float(c.window), c.samples
-        out.rms_measured, out.rms_predicted = c.rms_measured, c.rms_predicted
-        out.rms_error, out.relative_error = c.rms_error, c.relative_error
+        stamp = out.header.stamp
+        sec = math.floor(c.end)             # as seconds_to_stamp
+        stamp.sec, stamp.nanosec = int(sec), int(round((c.end - sec) * 1e9)) % 1_000_000_000
+        out.window, out.samples = c.window, c.samples
+        out.rms_measured[:] = c.rms_measured
+        out.rms_predicted[:] = c.rms_predicted
+        out.rms_error[:] = c.rms_error
+        out.relative_error[:] = c.relative_error
         self.pub.publish(out)
         rel = self._relative = c.relative_error
         worst = int(rel.argmax())
