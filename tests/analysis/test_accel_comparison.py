@@ -205,3 +205,93 @@ def test_a_stream_without_partner_waits_at_most_max_wait():
     assert last.samples == reference.samples == 500
     assert_allclose(last.rms_error, reference.rms_error, rtol=0, atol=0)
     assert c.unpaired['predicted'] == 0
+
+
+def test_streams_of_different_periods_pair_each_prediction_with_its_nearest_sample():
+    """Measured at 1 / DT, predicted every 1.3 DT from 0.37 DT before it, in batches of
+    random sizes with gaps in the measured stream and random arrival: each comparison is
+    that of every predicted sample in its window with the measured sample nearest to it
+    (none when that is more than half a period away), computed sample by sample."""
+    rng = np.random.default_rng(5)
+    dtp, window = 1.3 * DT, 0.012
+    measured, k = [], 0
+    while k < 4000:
+        n = int(rng.integers(20, 300))
+        measured.append((T0 + k * DT, rng.normal(size=(n, 3))))
+        k += n + (int(rng.integers(5, 60)) if rng.random() < 0.2 else 0)    # a gap
+    predicted, k = [], 0
+    while k < 3000:
+        n = int(rng.integers(20, 300))
+        predicted.append((T0 - 0.37 * DT + k * dtp, rng.normal(size=(n, 3))))
+        k += n
+    # Reference: every predicted sample, its nearest measured one (brute force).
+    tm = np.concatenate([t0 + DT * np.arange(len(a)) for t0, a in measured])
+    am = np.vstack([a for _, a in measured])
+    tp = np.concatenate([t0 + dtp * np.arange(len(a)) for t0, a in predicted])
+    ap = np.vstack([a for _, a in predicted])
+    nearest = np.abs(tp[:, None] - tm[None, :]).argmin(axis=1)
+    paired = np.abs(tp - tm[nearest]) < 0.5 * DT
+    t_ref, m_ref, p_ref = tp[paired], am[nearest[paired]], ap[paired]
+    c = AccelComparator(window)
+    queue = [('m', b) for b in measured] + [('p', b) for b in predicted]
+    order = rng.permutation(len(queue))
+    streams = {'m': iter(b for s, b in queue if s == 'm'),
+               'p': iter(b for s, b in queue if s == 'p')}
+    checked = 0
+    for i in order:                 # the two streams' batches in a random interleaving
+        kind = queue[i][0]
+        t0, a = next(streams[kind])
+        result = (c.add_measured if kind == 'm' else c.add_predicted)(
+            t0, DT if kind == 'm' else dtp, a)
+        if result is None:
+            continue
+        inside = (t_ref <= result.end) & (t_ref >= result.end - window)
+        assert result.samples == inside.sum() > 0
+        for got, expect in ((result.rms_measured, m_ref[inside]),
+                            (result.rms_predicted, p_ref[inside]),
+                            (result.rms_error, m_ref[inside] - p_ref[inside])):
+            assert_allclose(got, np.sqrt((expect ** 2).mean(axis=0)), rtol=1e-12)
+        checked += 1
+    assert checked > 20 and result.end == t_ref[-1]
+
+
+def test_a_window_of_many_large_batches_grows_the_store():
+    # 1200-sample batches (a coalesced replay's) in a window of ~3,500 samples, then fewer.
+    _assert_running_window(AccelComparator(window=0.35), 13, 30, 1200, 20, 0.05, True)
+
+
+def test_batches_of_any_memory_layout_give_the_same_comparison():
+    # Fortran-ordered, strided and read-only arrays (copied for the compiled kernels).
+    rng = np.random.default_rng(2)
+    data = [(T0 + k * 100 * DT, rng.normal(size=(100, 3)), rng.normal(size=(100, 3)))
+            for k in range(10)]
+
+    def run(layout):
+        c, last = AccelComparator(1.0), None
+        for t0, m, p in data:
+            c.add_measured(t0, DT, layout(m))
+            last = c.add_predicted(t0, DT, layout(p))
+        return last
+
+    def read_only(a):
+        a = a.copy()
+        a.flags.writeable = False
+        return a
+
+    plain = run(lambda a: a)
+    for layout in (np.asfortranarray, lambda a: np.repeat(a, 2, axis=1)[:, ::2], read_only,
+                   lambda a: a.tolist()):
+        other = run(layout)
+        assert other.samples == plain.samples == 1000
+        for name in ('rms_measured', 'rms_predicted', 'rms_error', 'relative_error'):
+            assert np.array_equal(getattr(other, name), getattr(plain, name))
+
+
+@pytest.mark.parametrize('window', [0.0, -1.0, math.nan, math.inf])
+def test_a_window_that_is_not_positive_is_refused(window):
+    with pytest.raises(ValueError, match='window'):
+        AccelComparator(window)
+    c = AccelComparator(1.0)
+    with pytest.raises(ValueError, match='window'):
+        c.window = window
+    assert c.window == 1.0

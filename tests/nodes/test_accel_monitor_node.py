@@ -71,3 +71,54 @@ def test_measured_batches_without_a_prediction_are_dropped_with_a_warn(ros_conte
         assert int(node.diagnostics.values['unpaired_measured']) >= 1300
     finally:
         node.destroy_node()
+
+
+def test_each_published_comparison_is_that_of_its_batch(ros_context):
+    """The one AccelComparison the node fills again in place: every publication (as
+    serialised) carries the comparator's window of that batch, stamped with the last
+    pair's time as seconds_to_stamp gives it, not a later batch's values."""
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from fixture_msgs.msg import AccelComparison
+    from fixture_nodes.analysis.accel_comparison import AccelComparator
+    from fixture_nodes.model.stream import inputs
+    from fixture_nodes.nodes.accel_monitor_node import AccelMonitorNode
+
+    node = AccelMonitorNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3)), Parameter('window', value=0.013)])
+    try:
+        sent = []
+        node.pub.publish = lambda msg: sent.append(serialize_message(msg))
+        reference = AccelComparator(0.013)
+        rng = np.random.default_rng(4)
+        expected = []
+        for k in range(12):
+            t0 = T0 + 0.123456789 + 100 * k * DT
+            for topic, add, ref in (
+                    ('cell/accelerometer/accel_batch', node.comparator.add_measured,
+                     reference.add_measured),
+                    ('cell/accelerometer/predicted_batch', node.comparator.add_predicted,
+                     reference.add_predicted)):
+                a = rng.normal(size=(100, 3)) * [1.0, 2.0, 3.0]
+                m = AccelBatch(sample_period=DT)
+                m.header.frame_id = 'accelerometer'
+                m.header.stamp = seconds_to_stamp(t0)
+                m.accel_x, m.accel_y, m.accel_z = (a[:, j].tolist() for j in range(3))
+                node.on_batch(m, add, topic)
+                window = ref(inputs.ns_to_seconds(inputs.stamp_ns(m.header.stamp)), DT, a)
+                if window is not None:
+                    expected.append(window)
+        assert len(sent) == len(expected) == 12
+        for data, window in zip(sent, expected, strict=True):
+            msg = deserialize_message(data, AccelComparison)
+            assert msg.header.frame_id == 'accelerometer'
+            stamp = seconds_to_stamp(window.end)
+            assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (stamp.sec,
+                                                                       stamp.nanosec)
+            assert msg.window == 0.013 and msg.samples == window.samples
+            for name in ('rms_measured', 'rms_predicted', 'rms_error', 'relative_error'):
+                assert np.array_equal(getattr(msg, name), getattr(window, name)), name
+        assert len({bytes(d) for d in sent}) == 12
+    finally:
+        node.destroy_node()
