@@ -90,17 +90,16 @@ class AccelMonitorNode(CellNode):
                                              for k, v in self._unpaired.items()})
 
     def _publish(self, c: ComparisonWindow) -> None:
-        # One message kept and filled again in place, its stamp and its four float64[3]
-        # arrays included (publish() serialises it before it returns).
+        # One message kept and filled again, its stamp in place (publish() serialises it
+        # before it returns; the window's arrays are its own, so they are taken as they
+        # are: cheaper than copying them into the message's).
         out = self._comparison_msg
         stamp = out.header.stamp
         sec = math.floor(c.end)             # as seconds_to_stamp
         stamp.sec, stamp.nanosec = int(sec), int(round((c.end - sec) * 1e9)) % 1_000_000_000
         out.window, out.samples = c.window, c.samples
-        out.rms_measured[:] = c.rms_measured
-        out.rms_predicted[:] = c.rms_predicted
-        out.rms_error[:] = c.rms_error
-        out.relative_error[:] = c.relative_error
+        out.rms_measured, out.rms_predicted = c.rms_measured, c.rms_predicted
+        out.rms_error, out.relative_error = c.rms_error, c.relative_error
         self.pub.publish(out)
         rel = self._relative = c.relative_error
         worst = int(rel.argmax())
