@@ -98,7 +98,8 @@ class AccelComparator:
         a = np.asarray(accel, dtype=float)
         if a.ndim != 2 or a.shape[1] != 3 or a.shape[0] == 0:
             raise ValueError(f'need (n, 3) accelerations, got {a.shape}')
-        if not (a.flags.c_contiguous and a.flags.writeable):
+        flags = a.flags
+        if not (flags.c_contiguous and flags.writeable):
             a = np.array(a, order='C')      # the one layout the kernels are compiled for
         if not self._kernels.all_finite(a):
             raise ValueError('NaN/inf samples')
