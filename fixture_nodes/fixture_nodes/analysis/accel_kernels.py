@@ -29,8 +29,6 @@ HEAD, TAIL, COUNT, END = 0, 1, 2, 3       # the rows of ``state``
 # ``result`` (14,): the stamp of the last pair [s], the samples in the window, the RMS
 # of m, p and m - p per axis [m/s^2] and the relative error per axis.
 RESULT = 14
-
-
 EXPONENT = np.uint64(0x7FF0000000000000)      # all ones in a float64: inf or NaN
 
 
@@ -106,7 +104,7 @@ def _window(window, t, sq, chunks, sums, state, result):
     h, c = state[HEAD], state[TAIL]
     t_end = t[chunks[c - 1, 1] - 1]
     start = t_end - window
-    while h < c - 1 and t[chunks[h, 1] - 1] < start:
+    while h < c - 1 and t[chunks[h, 1] - 1] < start:     # (the last chunk ends at t_end)
         h += 1
     first, end = chunks[h, 0], chunks[h, 1]
     if t[first] < start:
