@@ -63,9 +63,11 @@ def _compile_kernels():
     """Compile the numba kernels once, in the process that starts the test workers: on a
     fresh clone every worker (and every subprocess started before the machine code is
     cached) would compile them itself, about 10 s of CPU each. A no-op once cached."""
+    from fixture_nodes.analysis import accel_kernels
     from fixture_nodes.model.config import load_config
     from fixture_nodes.model.mechanics import kernels
     from fixture_nodes.model.truth import TruthModel
+    accel_kernels.warm_up()
     kernels.warm_up()
     kernels.warm_up_newton()
     TruthModel(load_config(CONFIG_DIR / 'deng2006_ch3.yaml')).simulate(1e-4, 2)
