@@ -114,3 +114,26 @@ def test_stop_discovery_from_another_thread_leaves_the_timer_to_stop(ros_context
         assert timer not in node.timers
         node.destroy_node()
     assert dropped == [0]
+
+
+def test_a_replay_whose_executor_dies_fails_at_once_naming_it(monkeypatch):
+    """The executor's thread ending with an error stops every node of the cell: the replay
+    says so at once instead of waiting out its stall (60 s here) or its timeout."""
+    import time
+
+    import pytest
+
+    from fixture_nodes.cell import suite
+    from fixture_nodes.cell.replay import replay, ReplayError
+
+    from conftest import ROOT
+
+    def dead(executor, stopping, period=0.05):
+        raise RuntimeError('the executor broke')
+
+    monkeypatch.setattr(suite, 'spin_events', dead)
+    t0 = time.monotonic()
+    with pytest.raises(ReplayError, match='executor of the nodes stopped: RuntimeError: the '
+                       'executor broke'):
+        replay(ROOT / 'bags' / 'stable', stall=60.0, executor='events')
+    assert time.monotonic() - t0 < 30.0

@@ -291,6 +291,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                 player.close()
             deadline = time.monotonic() + timeout
             while geo_node.tracker is None:
+                _check_executor(cell)
                 if geo_node.diagnostics.level == ERROR:
                     raise ReplayError(f'geometry_node: {geo_node.diagnostics.message}')
                 if time.monotonic() > deadline:
@@ -314,6 +315,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                     and stab.published_windows - state[3] <= OUTPUT_LEAD):
                 held['state'] = None
                 return False
+            _check_executor(cell)
             dyn.inputs_held()
             stab.inputs_held()
             now = time.monotonic()
@@ -355,6 +357,7 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
                 last, last_change = state, now
             if recorder.error:
                 raise ReplayError(recorder.error)
+            _check_executor(cell)
             if now - last_change > stall or now > deadline:
                 raise _no_progress(dyn, stab, state[0], sent, state[2], state[4])
             time.sleep(0.002)
@@ -375,6 +378,14 @@ def _run(bag, config, info, nodes, overrides, output_bag, domain, log_level, rat
         if recorder_node is not None:
             recorder_node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def _check_executor(cell: Cell) -> None:
+    """A ReplayError when the cell's executor thread has ended with an error: its nodes
+    take nothing more, and a wait on them would last until its timeout."""
+    if cell.error is not None:
+        raise ReplayError(f'the executor of the nodes stopped: {type(cell.error).__name__}: '
+                          f'{cell.error}')
 
 
 def _no_progress(dyn, stab, taken: int, sent: int, motion: int,

@@ -70,6 +70,9 @@ class Cell:
         for node in self.nodes:
             self.executor.add_node(node)
         self.thread = None
+        # What ended the spinning thread of start() other than stop() or shutdown: every
+        # node of the cell stops with it, so a caller that waits on the nodes checks this.
+        self.error: BaseException | None = None
 
     def node(self, name: str):
         return next(n for n in self.nodes if n.get_name() == name)
@@ -91,6 +94,9 @@ class Cell:
             self.spin()
         except ExternalShutdownException:
             pass
+        except BaseException as exc:       # noqa: BLE001 - kept for the waiting caller
+            self.error = exc
+            raise
 
     def stop(self) -> None:
         if self.executor_kind == 'events':
