@@ -39,3 +39,33 @@ def test_magnified_pose_and_rest():
     # The CG moves by the magnified translation only.
     np.testing.assert_allclose(pose.rotation @ cg + pose.translation - cg, [1e-3, 0, 0],
                                atol=1e-15)
+
+
+def test_pose_closed_form_is_scipys_rotation():
+    """The closed form of the pose (quaternion and matrix of the rotation vector) is
+    scipy's Rotation.from_rotvec to rounding: zero, the Taylor range (micro-radians as
+    measured, magnified ones), both sides of its 1e-3 rad switch, large angles and beyond
+    pi."""
+    from fixture_nodes.model.frames import quaternion_matrix, rotation_vector_quaternion
+    rng = np.random.default_rng(7)
+    axes = rng.normal(size=(40, 3))
+    axes /= np.linalg.norm(axes, axis=1)[:, None]
+    angles = [0.0, 1e-12, 1e-6, 3e-5, 1e-3 * (1 - 1e-9), 1e-3, 1e-3 * (1 + 1e-9), 2e-3,
+              0.1, 1.0, 3.0, np.pi, 4.0, 6.0]
+    vectors = [np.zeros(3)] + [a * axis for a in angles for axis in axes]
+    cg = np.array([0.01, -0.02, 0.03])
+    for r in vectors:
+        expect = Rotation.from_rotvec(r)
+        quaternion = rotation_vector_quaternion(r)
+        np.testing.assert_allclose(quaternion, expect.as_quat(), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(quaternion_matrix(quaternion), expect.as_matrix(),
+                                   rtol=0, atol=1e-15)
+        q = np.concatenate(([1e-6, -2e-6, 3e-6], r / 1000.0))
+        pose = workpiece_pose(q, cg, magnification=1000.0)
+        np.testing.assert_allclose(pose.quaternion, expect.as_quat(), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(pose.translation,
+                                   cg + [1e-3, -2e-3, 3e-3] - expect.as_matrix() @ cg,
+                                   rtol=0, atol=1e-15)
+    rest = workpiece_pose(np.zeros(6), cg)
+    assert np.array_equal(rest.rotation, np.eye(3)) and np.array_equal(rest.quaternion,
+                                                                         [0, 0, 0, 1])
