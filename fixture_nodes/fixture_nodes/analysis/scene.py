@@ -43,7 +43,8 @@ def reserves(liftoff: np.ndarray, slip: np.ndarray, deformation_z: np.ndarray,
 def classify(status: np.ndarray, reserve: np.ndarray, amber_reserve: float) -> list[str]:
     """'unstable' (status not STICK), 'near' (reserve below ``amber_reserve``) or 'stick'."""
     return ['unstable' if s != 0 else 'near' if r < amber_reserve else 'stick'
-            for s, r in zip(np.asarray(status), np.asarray(reserve), strict=True)]
+            for s, r in zip(np.asarray(status).tolist(), np.asarray(reserve).tolist(),
+                            strict=True)]
 
 
 def colour(state: str) -> tuple[float, float, float, float]:
@@ -77,19 +78,23 @@ def contact_views(names, roles, positions, normals, forces_local, liftoff, slip,
     r_lift, r_slip = reserves(liftoff, slip, deformation_z, normal_force, friction)
     reserve = np.minimum(r_lift, r_slip)
     states = classify(status, reserve, amber_reserve)
+    positions = np.asarray(positions, dtype=float)
+    # Per contact on Python numbers (the view draws 20 arrays per s of data).
+    codes = np.asarray(status).tolist()
+    lifts, slips, reserve_list = r_lift.tolist(), r_slip.tolist(), reserve.tolist()
     views = []
     for i, name in enumerate(names):
         frame = contact_frame(normals[i]) if frames is None else frames[i]
         force = frame @ np.asarray(forces_local[i], dtype=float)
-        if status[i] == 2:
+        if codes[i] == 2:
             what = 'LIFT-OFF'
-        elif status[i] == 1:
+        elif codes[i] == 1:
             what = 'MACRO-SLIP'
         else:
-            what = f'{"lift-off" if r_lift[i] <= r_slip[i] else "slip"} reserve ' \
-                   f'{100 * max(reserve[i], 0.0):.0f} %'
-        views.append(ContactView(name, roles[i], np.asarray(positions[i], dtype=float),
-                                 force, float(reserve[i]), states[i], f'{name}: {what}'))
+            what = f'{"lift-off" if lifts[i] <= slips[i] else "slip"} reserve ' \
+                   f'{100 * max(reserve_list[i], 0.0):.0f} %'
+        views.append(ContactView(name, roles[i], positions[i], force, reserve_list[i],
+                                 states[i], f'{name}: {what}'))
     return views
 
 

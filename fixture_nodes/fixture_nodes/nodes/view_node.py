@@ -55,7 +55,7 @@ from fixture_nodes.ros import (
     toolpath_from_msg,
     WARN,
 )
-from fixture_nodes.ros.markers import SceneMarkers, tf_message
+from fixture_nodes.ros.markers import SceneMarkers, tf_message, TransformMessage
 from fixture_nodes.ros.qos import TF, TF_STATIC
 
 MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with setpoints)
@@ -64,6 +64,7 @@ MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with s
 # (no stability node) the oldest motion goes and its windows are drawn at rest.
 MOTION_AHEAD = 30.0
 POSITIONS_KEPT = 4.0    # [s] of tool positions kept
+MOTION_FIELDS = ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')
 
 
 class ViewNode(CellNode):
@@ -82,6 +83,7 @@ class ViewNode(CellNode):
         self.frames = contact_frames(self.normals)
         self.force_criteria = criteria_builder(cfg, 'force')
         self.states: list[tuple[int, FixtureStateData, object]] = []  # by stamp
+        self.state_stamps: list[int] = []     # [ns] of self.states
         self.motion: collections.deque = collections.deque()  # (t0, t_end, period, q)
         self.tool_stamps: list[int] = []
         self.tool_points: list[np.ndarray] = []
@@ -92,6 +94,7 @@ class ViewNode(CellNode):
             cfg.operation.tool else 0.01
         self.setpoints: ClampSetpoints | None = None
         self.scene = SceneMarkers()
+        self.pose_msg = TransformMessage()
         self._pose_index = -math.inf
         self._marker_index = -math.inf
         # The worst of the margins windows since the last array: (last window, liftoff,
@@ -117,6 +120,7 @@ class ViewNode(CellNode):
         # Draws what waits for its motion once the inputs stop: runs from the last input on
         # (each resets it) until nothing waits, then it is cancelled.
         self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
+        self._tick_cancelled = False
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state', log=False)
 
     # --- inputs ------------------------------------------------------------------------
@@ -134,9 +138,9 @@ class ViewNode(CellNode):
             return
         stamp = inputs.stamp_ns(msg.header.stamp)
         data = FixtureStateData(static, stiffness, cg, mu)
-        keys = [s[0] for s in self.states]
-        at = bisect.bisect_right(keys, stamp)
+        at = bisect.bisect_right(self.state_stamps, stamp)
         self.states.insert(at, (stamp, data, self.force_criteria(data)))
+        self.state_stamps.insert(at, stamp)
         if not self._static_sent:
             self.tf_static_pub.publish(tf_message(frames.static_frames(self.config),
                                                   msg.header.stamp))
@@ -150,10 +154,15 @@ class ViewNode(CellNode):
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
         self._input_seen()
-        n = len(msg.dx)
-        q = np.column_stack([np.asarray(getattr(msg, f), dtype=float)
-                             for f in ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')])
-        if n == 0 or not np.all(np.isfinite(q)) or not msg.sample_period > 0:
+        columns = [getattr(msg, f) for f in MOTION_FIELDS]
+        n = len(columns[0])
+        if any(len(c) != n for c in columns):
+            self.diagnostics.set(WARN, 'motion batch with columns of different lengths '
+                                 'ignored')
+            return
+        # (n, 6) from the float64 columns (rclpy's array.array('d')) in one copy.
+        q = np.frombuffer(b''.join(columns), dtype=float).reshape(6, n).T
+        if n == 0 or not np.isfinite(q).all() or not msg.sample_period > 0:
             self.diagnostics.set(WARN, 'motion batch without finite samples ignored')
             return
         t0 = inputs.stamp_ns(msg.header.stamp)
@@ -168,7 +177,7 @@ class ViewNode(CellNode):
             if state is not None:
                 pose = frames.workpiece_pose(q[-1], state[1].center_of_mass,
                                              self.magnification)
-                self.tf_pub.publish(tf_message([pose], ns_to_stamp(t_end)))
+                self.tf_pub.publish(self.pose_msg(pose, ns_to_stamp(t_end)))
                 self.published['tf'] += 1
         self._drain()
 
@@ -248,12 +257,17 @@ class ViewNode(CellNode):
             self._draw(*again, record=False)
 
     def _input_seen(self) -> None:
+        # The tick runs while windows wait or are held and is restarted by the first input
+        # after it stopped (a reset per input cost ~1 % of the executor thread).
         self._last_input = time.monotonic()
-        self._tick.reset()
+        if self._tick_cancelled:
+            self._tick.reset()
+            self._tick_cancelled = False
 
     def on_tick(self) -> None:
         if not self.waiting and self._held is None:
             self._tick.cancel()         # until the next input
+            self._tick_cancelled = True
             return
         if time.monotonic() - self._last_input > self.input_patience:
             self._release()             # the inputs stopped: the windows held last too
@@ -262,8 +276,7 @@ class ViewNode(CellNode):
     # --- outputs -----------------------------------------------------------------------
 
     def _state_at(self, stamp: int):
-        keys = [s[0] for s in self.states]
-        at = bisect.bisect_right(keys, stamp)
+        at = bisect.bisect_right(self.state_stamps, stamp)
         return self.states[at - 1] if at else (self.states[0] if self.states else None)
 
     def _prune_motion(self) -> None:
@@ -328,7 +341,9 @@ class ViewNode(CellNode):
             setpoints = dict(zip(self.setpoints.clamp_name, self.setpoints.force, strict=False))
             pass_index = int(self.setpoints.pass_index)
             provisional = bool(self.setpoints.provisional)
-        self.markers_pub.publish(self.scene.draw(
+        # The array's CDR bytes, which rclpy publishes as they are (ros.markers: its own
+        # serialisation of the array costs 7 x more).
+        self.markers_pub.publish(self.scene.serialised(
             views, ns_to_stamp(end), contact_radius=self.contact_radius,
             force_scale=self.force_scale, tool_position=tool, tool_diameter=self.tool_diameter,
             remaining_path=remaining, setpoints=setpoints, setpoint_pass=pass_index,
