@@ -341,8 +341,8 @@ class ViewNode(CellNode):
             setpoints = dict(zip(self.setpoints.clamp_name, self.setpoints.force, strict=False))
             pass_index = int(self.setpoints.pass_index)
             provisional = bool(self.setpoints.provisional)
-        # The array's CDR bytes, which rclpy publishes as they are (ros.markers: its own
-        # serialisation of the array costs 7 x more).
+        # The array's CDR bytes, which rclpy publishes as they are (ros.markers: rclpy's
+        # publish of the MarkerArray costs ~7 x more).
         self.markers_pub.publish(self.scene.serialised(
             views, ns_to_stamp(end), contact_radius=self.contact_radius,
             force_scale=self.force_scale, tool_position=tool, tool_diameter=self.tool_diameter,
