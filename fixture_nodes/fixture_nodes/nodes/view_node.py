@@ -117,8 +117,8 @@ class ViewNode(CellNode):
         self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(ClampSetpoints, 'cell/clamps/setpoints', self.on_setpoints,
                                  LATCHED)
-        # Draws what waits for its motion once the inputs stop: runs from the last input on
-        # (each resets it) until nothing waits, then it is cancelled.
+        # Draws what waits for its motion once the inputs stop: runs while windows wait or
+        # are held, is cancelled when none do and restarted by the next input.
         self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
         self._tick_cancelled = False
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state', log=False)
@@ -257,8 +257,8 @@ class ViewNode(CellNode):
             self._draw(*again, record=False)
 
     def _input_seen(self) -> None:
-        # The tick runs while windows wait or are held and is restarted by the first input
-        # after it stopped (a reset per input cost ~1 % of the executor thread).
+        # The tick is restarted only when it stopped (a reset per input cost ~1 % of the
+        # executor thread in a fast replay).
         self._last_input = time.monotonic()
         if self._tick_cancelled:
             self._tick.reset()
