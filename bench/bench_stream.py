@@ -108,7 +108,8 @@ def node_callbacks(seconds: float = 10.0) -> dict[str, float]:
             def take(msg):
                 publish(msg)
                 t = time.thread_time_ns()
-                queues[key].append(received(msg))
+                queues[key].append(deserialize_message(msg, pub.msg_type)
+                                   if isinstance(msg, bytes) else received(msg))
                 copying[0] += time.thread_time_ns() - t
             pub.publish = take
         tap(dyn.motion_pub, 'motion'), tap(dyn.accel_pub, 'accel'), tap(dyn.state_pub, 'state')

@@ -48,6 +48,7 @@ from fixture_nodes.ros import (
     ERROR,
     FIXTURE_FRAME,
     fixture_state_msg,
+    float_array,
     float_arrays,
     input_qos,
     LATCHED,
@@ -61,9 +62,18 @@ from fixture_nodes.ros import (
     toolpath_from_msg,
     WARN,
 )
+from fixture_nodes.ros.convert import MessageTemplate
 
 # The core's notice levels (0, 1, 2) as DiagnosticStatus levels.
 LEVELS = {0: OK, 1: WARN, 2: ERROR}
+# The outputs' fields written per batch (the rest is constant), and how many batch sizes
+# keep serialised templates (live: one; a fast replay: the coalesced size and the last).
+MOTION_FIELDS = {'header.stamp': 'time', 'sample_period': 'float64', 'dx': 'float64',
+                 'dy': 'float64', 'dz': 'float64', 'rx': 'float64', 'ry': 'float64',
+                 'rz': 'float64', 'fixture_state_stamp': 'time'}
+ACCEL_FIELDS = {'header.stamp': 'time', 'sample_period': 'float64', 'accel_x': 'float64',
+                'accel_y': 'float64', 'accel_z': 'float64'}
+TEMPLATES = 4
 
 
 class DynamicsNode(CellNode):
@@ -126,6 +136,8 @@ class DynamicsNode(CellNode):
         self._motion_msg.header.frame_id = FIXTURE_FRAME
         self._accel_msg = AccelBatch()
         self._accel_msg.header.frame_id = self.acc_frame or ''
+        self._template: dict[int, tuple[MessageTemplate, MessageTemplate]] = {}
+        self._last_size = 0
         self.create_subscription(MassProperties, 'cell/workpiece/mass_properties',
                                  self.on_mass_properties, STATE)
         self.create_subscription(ClampState, 'cell/clamps/state', self.on_clamps, LOSSLESS)
@@ -274,7 +286,43 @@ class DynamicsNode(CellNode):
         self.rejected_samples += self.core.rejected_samples - self._core_rejected
         self._core_rejected = self.core.rejected_samples
 
+    def _templates(self, n: int) -> tuple | None:
+        """The serialised (motion, accelerometer) messages of batches of ``n`` samples,
+        made for a size that comes twice in a row (at most TEMPLATES sizes are kept); None:
+        the messages are filled and serialised field by field."""
+        pair = self._template.get(n)
+        if pair is None:
+            if n != self._last_size:
+                self._last_size = n
+                return None
+            if len(self._template) >= TEMPLATES:
+                self._template.pop(next(iter(self._template)))
+            motion = WorkpieceMotionBatch()
+            motion.header.frame_id = FIXTURE_FRAME
+            motion.dx = motion.dy = motion.dz = motion.rx = motion.ry = motion.rz = \
+                float_array(np.zeros(n))
+            accel = AccelBatch()
+            accel.header.frame_id = self.acc_frame or ''
+            accel.accel_x = accel.accel_y = accel.accel_z = float_array(np.zeros(n))
+            pair = self._template[n] = (
+                MessageTemplate(motion, MOTION_FIELDS), MessageTemplate(accel, ACCEL_FIELDS))
+        return pair
+
     def _publish_motion(self, out: MotionOutput) -> None:
+        templates = self._templates(len(out.motion))
+        if templates is not None:
+            q, stamp = out.motion, out.stamp
+            self.motion_pub.publish(templates[0].fill(
+                header__stamp=stamp, sample_period=out.period, dx=q[:, 0], dy=q[:, 1],
+                dz=q[:, 2], rx=q[:, 3], ry=q[:, 4], rz=q[:, 5],
+                fixture_state_stamp=out.state_stamp))
+            self.published_motion += 1
+            a = out.accelerometer
+            if a is not None:
+                self.accel_pub.publish(templates[1].fill(
+                    header__stamp=stamp, sample_period=out.period, accel_x=a[:, 0],
+                    accel_y=a[:, 1], accel_z=a[:, 2]))
+            return
         # The two messages are kept and filled again for every batch: publish() serialises
         # a message before it returns, and building them afresh cost more than their data.
         msg = self._motion_msg

@@ -29,15 +29,19 @@ from fixture_nodes.ros import (
     LOSSLESS,
     OK,
     ParameterSchema,
-    set_stamp,
     STATE,
     static_from_fixture_state,
     STREAM,
     WARN,
 )
+from fixture_nodes.ros.convert import MessageTemplate
 
 KIND = {LIFTOFF: 'lift-off', SLIP: 'macro-slip'}
 ERROR_INTERVAL = 0.1    # [s] shortest wall time between two different UNSTABLE messages
+# The fields of a ContactMargins written per window (the names and frame are constant).
+MARGIN_FIELDS = {'header.stamp': 'time', 'window_start': 'time', 'liftoff': 'float64',
+                 'slip': 'float64', 'status': 'uint8', 'stable': 'bool',
+                 'liftoff_time': 'time', 'slip_time': 'time'}
 
 
 class StabilityNode(CellNode):
@@ -62,10 +66,15 @@ class StabilityNode(CellNode):
         self.core = StabilityStream(len(self.names), self._builder(), window=self.window,
                                     exact=self.exact, reorder_window=self.reorder_window)
         self.pub = self.create_publisher(ContactMargins, 'cell/contacts/margins', STREAM)
-        self._margins_msg = ContactMargins(contact_name=self.names)
-        self._margins_msg.header.frame_id = FIXTURE_FRAME
-        self._margins_msg.liftoff_time = [Time() for _ in self.names]
-        self._margins_msg.slip_time = [Time() for _ in self.names]
+        # One message serialised once; each window's values are written into its bytes
+        # (rclpy's serialisation of its 16 nested Times cost more than the window).
+        margins = ContactMargins(contact_name=self.names)
+        margins.header.frame_id = FIXTURE_FRAME
+        margins.liftoff = margins.slip = float_array(np.zeros(len(self.names)))
+        margins.status = bytes(len(self.names))
+        margins.liftoff_time = [Time() for _ in self.names]
+        margins.slip_time = [Time() for _ in self.names]
+        self._margins = MessageTemplate(margins, MARGIN_FIELDS)
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
                                  self.on_motion, LOSSLESS)
@@ -143,20 +152,13 @@ class StabilityNode(CellNode):
     def _publish(self, windows: list[MarginWindow]) -> None:
         for notice in self.core.take_notices():
             self.diagnostics.set(WARN, notice.text)
-        # One message kept and filled again per window (publish() serialises it before it
-        # returns), its Time entries too.
-        out = self._margins_msg
+        fill = self._margins.fill
         for w in windows:
-            out.liftoff, out.slip = float_array(w.liftoff), float_array(w.slip)
-            out.status = w.status.tobytes()
-            stable = out.stable = w.stable
-            set_stamp(out.header.stamp, w.end)
-            set_stamp(out.window_start, w.start)
-            for stamps, times in ((out.liftoff_time, w.liftoff_time),
-                                  (out.slip_time, w.slip_time)):
-                for stamp, t in zip(stamps, times.tolist(), strict=True):
-                    stamp.sec, stamp.nanosec = divmod(t, 1_000_000_000)
-            self.pub.publish(out)
+            stable = w.stable
+            self.pub.publish(fill(header__stamp=w.end, window_start=w.start,
+                                  liftoff=w.liftoff, slip=w.slip, status=w.status,
+                                  stable=stable, liftoff_time=w.liftoff_time,
+                                  slip_time=w.slip_time))
             self.published_windows += 1
             self._report(w, stable)
 

@@ -5,10 +5,13 @@ from __future__ import annotations
 
 import array
 import math
+import struct
+from typing import Any
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Quaternion, Vector3
 import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
 
 from fixture_msgs.msg import MassProperties
 from fixture_msgs.msg import Tool as ToolMsg
@@ -34,6 +37,183 @@ def float_arrays(block) -> list[array.array]:
     out = array.array('d')
     out.frombytes(block.T.tobytes())
     return [out[j * n:(j + 1) * n] for j in range(block.shape[1])]
+
+
+# builtin_interfaces/Time as CDR lays it out: int32 sec, uint32 nanosec.
+_TIME = np.dtype([('sec', '<i4'), ('nanosec', '<u4')])
+_F8 = np.dtype('<f8')
+_TIME_PACK = struct.Struct('<iI').pack_into
+_F8_PACK = struct.Struct('<d').pack_into
+_PACK_TIME, _PACK_F8, _VIEW, _TIME_VIEW = range(4)
+_KINDS = {'float64': _F8, 'uint8': np.dtype('u1'), 'bool': np.dtype('u1'),
+          'time': _TIME}
+
+
+def _mark(kind: str, byte: int):
+    """A value whose bytes all differ from the zero value's (how a field is found)."""
+    if kind == 'float64':
+        return float(np.frombuffer(bytes([byte] * 7) + b'\x3f', '<f8')[0])
+    if kind == 'time':
+        return byte * 0x01010101 * 1_000_000_001    # sec and nanosec 0xbbbbbbbb
+    return True if kind == 'bool' else byte
+
+
+class MessageTemplate:
+    """A message whose layout never changes (the same strings and sequence lengths), kept
+    as its serialised CDR bytes, whose numeric fields are written straight into those
+    bytes: :meth:`fill` returns what ``Publisher.publish`` takes as a serialised message.
+
+    rclpy's serialize_message converts a message field by field through Python (a nested
+    builtin_interfaces/Time costs ~1 us, a ContactMargins with its 16 Times ~17 us, more
+    than the node's own work on the window); neither rclpy nor rosbags (slower still) fill a
+    kept buffer, so this does, for the few per-batch messages. Where each field lies is not
+    computed from CDR rules but found: the message is serialised by rclpy once with the
+    fields zero and once per field with that field set, and the bytes that change are the
+    field's. A filled template is checked against rclpy's own serialisation at
+    construction, so a layout it cannot find is a ValueError, never a wrong message.
+
+    ``msg`` has the constant parts (frame_id, names) and the sequences at their lengths;
+    ``fields`` names the fields written per message (dotted paths, e.g. 'header.stamp')
+    with their kind: 'float64' (a float64 or float64[]), 'uint8' (uint8[]), 'bool', 'time'
+    (a builtin_interfaces/Time or Time[], given as integer nanoseconds).
+    """
+
+    def __init__(self, msg, fields: dict[str, str]):
+        self.type = type(msg)
+        self._fields = dict(fields)
+        for path, kind in self._fields.items():
+            if kind not in _KINDS:
+                raise ValueError(f'{path}: unknown kind {kind!r} (known: {", ".join(_KINDS)})')
+            self._set(msg, path, kind, 0)
+        base = serialize_message(msg)
+        counts = {path: self._count(msg, path, kind) for path, kind in self._fields.items()}
+        offsets = self._find(msg, counts)
+        self._slots: dict[str, tuple[int, int, np.dtype]] = {
+            path.replace('.', '__'): (offsets[path], counts[path], _KINDS[kind])
+            for path, kind in self._fields.items()}
+        self._buffer = bytearray(base)
+        # How each field is written: scalars packed at their offset, arrays through numpy
+        # views of the buffer (which therefore never changes size).
+        self._writers: dict[str, tuple[int, Any]] = {}
+        for key, (start, count, dtype) in self._slots.items():
+            kind = self._fields[key.replace('__', '.')]
+            if count == 1 and kind == 'time' and not isinstance(
+                    _get(msg, key.replace('__', '.')), list):
+                self._writers[key] = (_PACK_TIME, start)
+            elif count == 1 and kind == 'float64' and self._scalar(msg, key):
+                self._writers[key] = (_PACK_F8, start)
+            else:
+                view = np.ndarray((count,), dtype, buffer=self._buffer, offset=start)
+                self._writers[key] = (_TIME_VIEW if kind == 'time' else _VIEW, view)
+        self._check(msg)
+        self._buffer[:] = base
+
+    def fill(self, **values) -> bytes:
+        """The serialised message with ``values`` (by field path, dots as '__') written
+        in: float64 and uint8 arrays (or a scalar for all elements), float64, bool, time
+        as int [ns] (an int, or an array for a Time[]); a field not given keeps its last
+        value. A wrong number of values is a ValueError."""
+        buf = self._buffer
+        for key, value in values.items():
+            code, slot = self._writers[key]
+            if code == _PACK_TIME:
+                _TIME_PACK(buf, slot, *divmod(value, 1_000_000_000))
+            elif code == _PACK_F8:
+                _F8_PACK(buf, slot, value)
+            elif code == _VIEW:
+                slot[:] = value
+            else:
+                slot['sec'], slot['nanosec'] = np.divmod(value, 1_000_000_000)
+        return bytes(buf)
+
+    def _check(self, msg) -> None:
+        """Fill every field with distinct values and compare with rclpy's serialisation
+        of the same message."""
+        rng = np.random.default_rng(1)
+        values = {}
+        for path, kind in self._fields.items():
+            count = self._slots[path.replace('.', '__')][1]
+            value = (rng.normal(size=count) if kind == 'float64' else
+                     rng.integers(0, 3, size=count) if kind == 'uint8' else
+                     rng.integers(0, 2, size=count).astype(bool) if kind == 'bool' else
+                     rng.integers(0, 2 ** 31 * 10 ** 9, size=count))
+            values[path.replace('.', '__')] = value if count > 1 else value[0].item()
+            self._set(msg, path, kind, value)
+        if deserialize_message(self.fill(**values), self.type) != msg:
+            raise ValueError(f'{self.type.__name__}: the filled template differs from '
+                             "rclpy's serialisation")
+        for path, kind in self._fields.items():
+            self._set(msg, path, kind, 0)
+
+    def _find(self, msg, counts: dict[str, int]) -> dict[str, int]:
+        """The offset of each field's bytes in the CDR: where they are 0 with the fields 0
+        and a mark of the field's own with them set to two sets of marks, in three rounds
+        (rclpy leaves the alignment padding uninitialised: it changes between calls)."""
+        marks = {path: (0, _mark(kind, 0x11 + i % 0x30), _mark(kind, 0x51 + i % 0x30))
+                 for i, (path, kind) in enumerate(self._fields.items())}
+        rounds = []
+        for _ in range(3):
+            for k in range(3):
+                for path, kind in self._fields.items():
+                    self._set(msg, path, kind, marks[path][k])
+                rounds.append(serialize_message(msg))
+        offsets = {}
+        for path, kind in self._fields.items():
+            self._set(msg, path, kind, 0)
+            patterns = []
+            for value in marks[path]:
+                block = np.empty(counts[path], _KINDS[kind])
+                block[...] = divmod(value, 1_000_000_000) if kind == 'time' else value
+                patterns.append(block.tobytes())
+            size, found = len(patterns[0]), []
+            at = rounds[1].find(patterns[1])
+            while at >= 0 and size:
+                if all(raw[at:at + size] == patterns[k % 3] for k, raw in enumerate(rounds)):
+                    found.append(at)
+                at = rounds[1].find(patterns[1], at + 1)
+            if len(found) != 1:
+                raise ValueError(f'{self.type.__name__}.{path}: {len(found)} places in its CDR '
+                                 f'hold its {size} bytes (need one)')
+            offsets[path] = found[0]
+        return offsets
+
+    @staticmethod
+    def _scalar(msg, key: str) -> bool:
+        return isinstance(_get(msg, key.replace('__', '.')), (bool, float))
+
+    @staticmethod
+    def _count(msg, path: str, kind: str) -> int:
+        value = _get(msg, path)
+        if kind == 'time':
+            return len(value) if isinstance(value, list) else 1
+        return 1 if isinstance(value, (bool, float)) else len(value)
+
+    @classmethod
+    def _set(cls, msg, path: str, kind: str, value) -> None:
+        """The field at ``path`` to ``value`` (scalar: every element)."""
+        parent, _, name = path.rpartition('.')
+        owner = _get(msg, parent) if parent else msg
+        current = getattr(owner, name)
+        n = cls._count(msg, path, kind)
+        v = np.broadcast_to(np.asarray(value), (n,))
+        if kind == 'time':
+            stamps = current if isinstance(current, list) else [current]
+            for stamp, t in zip(stamps, v.tolist(), strict=True):
+                stamp.sec, stamp.nanosec = divmod(int(t), 1_000_000_000)
+        elif kind == 'bool':
+            setattr(owner, name, bool(v[0]))
+        elif kind == 'uint8':
+            setattr(owner, name, bytes(v.astype(np.uint8)))
+        elif isinstance(current, float):
+            setattr(owner, name, float(v[0]))
+        else:
+            setattr(owner, name, float_array(v))
+
+
+def _get(msg, path: str):
+    for name in path.split('.'):
+        msg = getattr(msg, name)
+    return msg
 
 
 def set_stamp(stamp: Time, t: int) -> None:
