@@ -136,6 +136,8 @@ class DynamicsStream:
         self.positions: Timeline[np.ndarray] = Timeline()
         self.clamps: Timeline[np.ndarray] = Timeline(forces0)
         self.mass: Timeline[MassInput] = Timeline()
+        self._lines = (('tool_position', self.positions), ('clamp_state', self.clamps),
+                       ('mass_properties', self.mass))
         self.notices: list[Notice] = []
         self.late: dict[str, tuple[int, float]] = {}   # stream -> (count, worst [s])
         self.rejected = 0               # batches refused for their stamps
@@ -254,8 +256,7 @@ class DynamicsStream:
 
     def _ready(self, batch: Samples) -> bool:
         end = batch.end
-        for name, line in (('tool_position', self.positions), ('clamp_state', self.clamps),
-                           ('mass_properties', self.mass)):
+        for name, line in self._lines:
             if line.watermark >= end:
                 continue
             if self.exact:
@@ -389,6 +390,9 @@ class DynamicsStream:
         """(sample index, stamp, reason, new state) of every change of the applied state in
         (after, until], in order (``stamps_of()`` the samples' stamps [ns]); the applied
         state is not changed here."""
+        clamped, massed = self.clamps.stamps, self.mass.stamps
+        if not (clamped and clamped[-1] > after) and not (massed and massed[-1] > after):
+            return []                   # nothing after the processed samples (most batches)
         events: list[tuple[int, int, Any]] = [
             (s, 0, f) for s, f in self.clamps.between(after, until)]
         events += [(s, 1, m) for s, m in self.mass.between(after, until)]
