@@ -223,9 +223,11 @@ class DynamicsNode(CellNode):
         self._last_input, self._armed = now, False
         if wrench:
             self._last_wrench = now
-        if wrench or self.exact:        # what on_tick measures its pause from
-            self._tick.reset()
         self._publish(self.core.poll())
+        # What on_tick measures its pause from; only batches still waiting need the tick
+        # (it cancels itself when nothing waits).
+        if (wrench or self.exact) and self.core.pending:
+            self._tick.reset()
 
     def _reject(self, topic: str, text: str, samples: int = 0) -> None:
         self.rejected[topic] = self.rejected.get(topic, 0) + 1

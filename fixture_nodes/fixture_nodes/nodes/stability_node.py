@@ -129,9 +129,10 @@ class StabilityNode(CellNode):
         state = getattr(msg, 'fixture_state_stamp', None)
         stamp = inputs.stamp_ns(state) if state is not None else None
         self._last_input = time.monotonic()
-        self._tick.reset()
         self.core.add_motion(samples, stamp or None)
         self._publish(self.core.poll())
+        if not self.core.idle:          # only an open window or a waiting batch needs it
+            self._tick.reset()
 
     def on_tick(self) -> None:
         if self.core is None or self.core.idle:

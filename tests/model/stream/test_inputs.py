@@ -1,5 +1,6 @@
 """Reading the contract's messages: every field checked, one reason naming it."""
 
+import dataclasses
 from types import SimpleNamespace as NS
 
 import numpy as np
@@ -121,3 +122,17 @@ def test_sample_stamps_of_batches_of_one_size_are_their_own():
     assert sa.tolist() == [10, 100_010, 200_010] and sb.tolist() == [2_000, 102_000, 202_000]
     sa[0] = -1                          # the caller's own array
     assert b.sample_stamps()[0] == 2_000 and a.sample_stamps()[0] == 10
+
+
+def test_a_turned_dynamometer_turns_the_wrench_an_aligned_one_leaves_it(config):
+    mount = dataclasses.replace(config.sensors['dynamometer'],
+                                rotation_rpy=np.array([0.0, 0.0, np.pi / 2]))   # 90 deg, z
+    turned = dataclasses.replace(config, sensors={**config.sensors, 'dynamometer': mount})
+    msg = wrench()
+    force = np.column_stack([np.asarray(getattr(msg, n)) for n in
+                             ('force_x', 'force_y', 'force_z')])
+    assert np.array_equal(config.sensors['dynamometer'].rotation, np.eye(3))
+    np.testing.assert_array_equal(inputs.wrench_batch(msg, config).values, force)
+    np.testing.assert_allclose(inputs.wrench_batch(msg, turned).values,
+                               np.column_stack((-force[:, 1], force[:, 0], force[:, 2])),
+                               rtol=0, atol=1e-12 * np.abs(force).max())

@@ -157,12 +157,27 @@ def wrench_batch(msg, config: FixtureConfig,
         if len(torque) != len(force):
             raise InputError(f'{field}.torque_x', f'{len(torque)} samples, force_x has '
                              f'{len(force)}')
-    if frame != FIXTURE_FRAME and frame == dyn.frame_id:
+    if frame != FIXTURE_FRAME and frame == dyn.frame_id and not _identity(dyn.rotation):
         force = force @ dyn.rotation.T
         if torque is not None:
             torque = torque @ dyn.rotation.T
     values = force if torque is None else np.hstack((force, torque))
     return Samples(stamp_ns(msg.header.stamp), dt, values, torque is not None)
+
+
+_IDENTITY: dict[int, tuple[np.ndarray, bool]] = {}
+
+
+def _identity(rotation: np.ndarray) -> bool:
+    """The sensor's rotation is the identity (a dynamometer mounted with the fixture's
+    axes: nothing to rotate), remembered per rotation matrix of the config."""
+    known = _IDENTITY.get(id(rotation))
+    if known is None or known[0] is not rotation:
+        if len(_IDENTITY) > 64:
+            _IDENTITY.clear()
+        known = _IDENTITY[id(rotation)] = (rotation, bool(np.array_equal(rotation,
+                                                                         np.eye(3))))
+    return known[1]
 
 
 def single_wrench(msg, config: FixtureConfig) -> tuple[int, np.ndarray]:
