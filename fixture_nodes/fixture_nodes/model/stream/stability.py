@@ -231,7 +231,7 @@ class StabilityStream:
 
     def _state_known(self, samples: Samples, state_stamp: int | None) -> bool:
         if state_stamp is not None:
-            if any(s == state_stamp for s in reversed(self.states.stamps)):
+            if state_stamp in self.states.stamps:
                 return True
         elif self.states.seen and self.states.at(samples.stamp) is not None:
             return True
@@ -253,7 +253,9 @@ class StabilityStream:
         # The worst values of every run of samples in one window, each sample by the state
         # in force at its stamp (a state change splits a run), in one compiled pass each.
         bounds = [0, n_samples]
-        changes = list(self.states.between(samples.stamp, samples.end))
+        known = self.states.stamps
+        changes = (list(self.states.between(samples.stamp, samples.end))
+                   if known and known[-1] > samples.stamp else None)
         if changes:
             cuts = {int(np.searchsorted(stamps, s, side='left')) for s, _ in changes}
             bounds = [0] + sorted(c for c in cuts if 0 < c < n_samples) + [n_samples]
