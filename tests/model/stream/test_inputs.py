@@ -1,5 +1,6 @@
 """Reading the contract's messages: every field checked, one reason naming it."""
 
+import array
 import dataclasses
 from types import SimpleNamespace as NS
 
@@ -136,3 +137,17 @@ def test_a_turned_dynamometer_turns_the_wrench_an_aligned_one_leaves_it(config):
     np.testing.assert_allclose(inputs.wrench_batch(msg, turned).values,
                                np.column_stack((-force[:, 1], force[:, 0], force[:, 2])),
                                rtol=0, atol=1e-12 * np.abs(force).max())
+
+
+def test_huge_finite_samples_are_taken_and_a_nan_among_them_named(config):
+    big = np.full(4, 1.5e308)           # finite; their sum is not
+    s = inputs.wrench_batch(wrench(force_x=array.array('d', big),
+                                   force_y=array.array('d', big),
+                                   force_z=array.array('d', -big)), config)
+    np.testing.assert_array_equal(s.values, np.column_stack((big, big, -big)))
+    bad = big.copy()
+    bad[2] = np.nan
+    with pytest.raises(inputs.InputError, match=r'force_y: NaN/inf at sample 2'):
+        inputs.wrench_batch(wrench(force_x=array.array('d', big),
+                                   force_y=array.array('d', bad),
+                                   force_z=array.array('d', big)), config)
