@@ -64,12 +64,12 @@ class Samples:
         """(N,) int64 [ns] of every sample."""
         return self.stamp + _sample_offsets(len(self.values), self.period_ns)
 
-    @functools.cached_property      # read several times per batch by the stream cores
+    @property
     def end(self) -> int:
         """[ns] of the last sample."""
         return self.stamp + int(round((len(self.values) - 1) * self.period_ns))
 
-    @functools.cached_property
+    @property
     def next(self) -> int:
         """[ns] where the sample after the last one would be."""
         return self.stamp + int(round(len(self.values) * self.period_ns))
