@@ -260,9 +260,9 @@ class DynamicsStream:
             if line.watermark >= end:
                 continue
             if self.exact:
-                if name in self.expected or line.seen:
+                if name in self.expected or line.count:     # count: line.seen, inlined
                     return False
-            elif line.seen and self._data_now < end + self.reorder:
+            elif line.count and self._data_now < end + self.reorder:
                 return False
         return True
 
@@ -600,8 +600,8 @@ class DynamicsStream:
         self._direction = None
 
     def _forget(self, before: int) -> None:
-        for line in (self.positions, self.clamps, self.mass):
-            if len(line) > 64:
+        for _, line in self._lines:
+            if len(line.stamps) > 64:
                 line.forget(before)
 
     def _notice(self, level: int, key: str, text: str) -> None:
