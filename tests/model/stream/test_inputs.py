@@ -1,5 +1,7 @@
 """Reading the contract's messages: every field checked, one reason naming it."""
 
+import array
+import dataclasses
 from types import SimpleNamespace as NS
 
 import numpy as np
@@ -121,3 +123,31 @@ def test_sample_stamps_of_batches_of_one_size_are_their_own():
     assert sa.tolist() == [10, 100_010, 200_010] and sb.tolist() == [2_000, 102_000, 202_000]
     sa[0] = -1                          # the caller's own array
     assert b.sample_stamps()[0] == 2_000 and a.sample_stamps()[0] == 10
+
+
+def test_a_turned_dynamometer_turns_the_wrench_an_aligned_one_leaves_it(config):
+    mount = dataclasses.replace(config.sensors['dynamometer'],
+                                rotation_rpy=np.array([0.0, 0.0, np.pi / 2]))   # 90 deg, z
+    turned = dataclasses.replace(config, sensors={**config.sensors, 'dynamometer': mount})
+    msg = wrench()
+    force = np.column_stack([np.asarray(getattr(msg, n)) for n in
+                             ('force_x', 'force_y', 'force_z')])
+    assert np.array_equal(config.sensors['dynamometer'].rotation, np.eye(3))
+    np.testing.assert_array_equal(inputs.wrench_batch(msg, config).values, force)
+    np.testing.assert_allclose(inputs.wrench_batch(msg, turned).values,
+                               np.column_stack((-force[:, 1], force[:, 0], force[:, 2])),
+                               rtol=0, atol=1e-12 * np.abs(force).max())
+
+
+def test_huge_finite_samples_are_taken_and_a_nan_among_them_named(config):
+    big = np.full(4, 1.5e308)           # finite; their sum is not
+    s = inputs.wrench_batch(wrench(force_x=array.array('d', big),
+                                   force_y=array.array('d', big),
+                                   force_z=array.array('d', -big)), config)
+    np.testing.assert_array_equal(s.values, np.column_stack((big, big, -big)))
+    bad = big.copy()
+    bad[2] = np.nan
+    with pytest.raises(inputs.InputError, match=r'force_y: NaN/inf at sample 2'):
+        inputs.wrench_batch(wrench(force_x=array.array('d', big),
+                                   force_y=array.array('d', bad),
+                                   force_z=array.array('d', big)), config)

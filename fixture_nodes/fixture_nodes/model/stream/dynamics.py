@@ -136,6 +136,8 @@ class DynamicsStream:
         self.positions: Timeline[np.ndarray] = Timeline()
         self.clamps: Timeline[np.ndarray] = Timeline(forces0)
         self.mass: Timeline[MassInput] = Timeline()
+        self._lines = (('tool_position', self.positions), ('clamp_state', self.clamps),
+                       ('mass_properties', self.mass))
         self.notices: list[Notice] = []
         self.late: dict[str, tuple[int, float]] = {}   # stream -> (count, worst [s])
         self.rejected = 0               # batches refused for their stamps
@@ -254,14 +256,13 @@ class DynamicsStream:
 
     def _ready(self, batch: Samples) -> bool:
         end = batch.end
-        for name, line in (('tool_position', self.positions), ('clamp_state', self.clamps),
-                           ('mass_properties', self.mass)):
+        for name, line in self._lines:
             if line.watermark >= end:
                 continue
             if self.exact:
-                if name in self.expected or line.seen:
+                if name in self.expected or line.count:     # count: line.seen, inlined
                     return False
-            elif line.seen and self._data_now < end + self.reorder:
+            elif line.count and self._data_now < end + self.reorder:
                 return False
         return True
 
@@ -389,6 +390,9 @@ class DynamicsStream:
         """(sample index, stamp, reason, new state) of every change of the applied state in
         (after, until], in order (``stamps_of()`` the samples' stamps [ns]); the applied
         state is not changed here."""
+        clamped, massed = self.clamps.stamps, self.mass.stamps
+        if not (clamped and clamped[-1] > after) and not (massed and massed[-1] > after):
+            return []                   # nothing after the processed samples (most batches)
         events: list[tuple[int, int, Any]] = [
             (s, 0, f) for s, f in self.clamps.between(after, until)]
         events += [(s, 1, m) for s, m in self.mass.between(after, until)]
@@ -596,8 +600,8 @@ class DynamicsStream:
         self._direction = None
 
     def _forget(self, before: int) -> None:
-        for line in (self.positions, self.clamps, self.mass):
-            if len(line) > 64:
+        for _, line in self._lines:
+            if len(line.stamps) > 64:
                 line.forget(before)
 
     def _notice(self, level: int, key: str, text: str) -> None:
