@@ -15,7 +15,10 @@ line per case; each case runs in a child process with a 10 s limit.
 3. ``info``: a subscription whose callback takes the message info (``callback(msg, info)``):
    ``spin_once`` raises ``SystemError: null argument to internal routine`` when the message
    comes (the recorder therefore takes none with log time 'header').
-4. ``spin_once``: the workaround used by :func:`fixture_nodes.cell.suite.spin_events`:
+4. ``async``: a service whose callback is a coroutine (clamp_planner_node's): the response
+   is the coroutine itself, ``send_response`` raises TypeError in ``spin_once`` and the
+   client never gets an answer.
+5. ``spin_once``: the workaround used by :func:`fixture_nodes.cell.suite.spin_events`:
    ``spin_once(timeout)`` in a loop that checks a stop flag, ``shutdown()`` after the
    spinning thread has ended. Works; also prints the time to take N messages against
    the SingleThreadedExecutor (the reason to use it).
@@ -44,6 +47,14 @@ if case == 'guard':
     node.create_guard_condition(lambda: None)
 if case == 'info':
     node.create_subscription(String, 't', lambda m, info: got.append(1), N)
+if case == 'async':
+    from fixture_msgs.srv import RecommendClamps as Service
+
+    async def answer(request, response):
+        response.success = True
+        return response
+    node.create_service(Service, 'recommend', answer)
+    client = node.create_client(Service, 'recommend')
 ex = SingleThreadedExecutor(context=ctx) if case == 'single' else EventsExecutor(context=ctx)
 ex.add_node(node)
 stop = threading.Event()
@@ -64,6 +75,18 @@ if case == 'info':
         print(f'info: no error ({len(got)} messages)')
     except SystemError as exc:
         print(f'info: spin_once raised SystemError: {exc}')
+    sys.exit(0)
+if case == 'async':
+    client.wait_for_service(timeout_sec=5.0)
+    future = client.call_async(Service.Request())
+    try:
+        for _ in range(40):
+            ex.spin_once(timeout_sec=0.05)
+            if future.done():
+                break
+        print(f'async: answered: {future.done()}')
+    except TypeError as exc:
+        print('async: spin_once raised TypeError (the coroutine as the response)')
     sys.exit(0)
 def loop():
     if case == 'shutdown':
@@ -105,7 +128,7 @@ rclpy.try_shutdown(context=ctx)
 def main() -> None:
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     domain = 150 + os.getpid() % 50
-    for case in ('guard', 'info', 'shutdown', 'spin_once', 'spin_timeout', 'single'):
+    for case in ('guard', 'info', 'async', 'shutdown', 'spin_once', 'spin_timeout', 'single'):
         try:
             proc = subprocess.run([sys.executable, '-c', CHILD, case, str(domain)], env=env,
                                   capture_output=True, text=True, timeout=10)

@@ -137,3 +137,29 @@ def test_a_replay_whose_executor_dies_fails_at_once_naming_it(monkeypatch):
                        'executor broke'):
         replay(ROOT / 'bags' / 'stable', stall=60.0, executor='events')
     assert time.monotonic() - t0 < 30.0
+
+
+def test_an_async_service_falls_back_to_the_single_threaded_executor(ros_context):
+    """The EventsExecutor does not await a coroutine callback (the planner's service: its
+    response would be the coroutine, never sent): a cell with clamp_planner_node takes the
+    SingleThreadedExecutor, and its service answers."""
+    import rclpy
+
+    from fixture_msgs.srv import RecommendClamps
+
+    cell = Cell(str(CH3), ('clamp_planner',), context=ros_context, executor='events')
+    node = rclpy.create_node('recommend_probe', context=ros_context)
+    try:
+        assert cell.executor_kind == 'single'
+        cell.start()
+        client = node.create_client(RecommendClamps, '/cell/clamps/recommend')
+        assert client.wait_for_service(timeout_sec=10.0)
+        spinner = SingleThreadedExecutor(context=ros_context)
+        spinner.add_node(node)
+        future = client.call_async(RecommendClamps.Request())
+        spinner.spin_until_future_complete(future, timeout_sec=60.0)
+        response = future.result()
+        assert response is not None and (response.success or response.message)
+    finally:
+        node.destroy_node()
+        cell.stop()

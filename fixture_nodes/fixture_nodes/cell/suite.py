@@ -60,9 +60,7 @@ class Cell:
         # One thread: rclpy's multi-threaded executor costs tens of ms per callback under
         # load (GIL, wait-set rebuilds); the slow work (static re-solve, geometry schedule)
         # already runs in the nodes' own worker threads.
-        # The EventsExecutor takes no guard conditions. (``Node.guards`` is a generator,
-        # always true: the count is what tells.)
-        if executor == 'events' and any(any(True for _ in node.guards) for node in self.nodes):
+        if executor == 'events' and not all(events_ready(node) for node in self.nodes):
             executor = 'single'
         self.executor = make_executor(executor, self.context)
         self.executor_kind = executor
@@ -115,6 +113,20 @@ class Cell:
 
 
 EXECUTORS = ('single', 'events')
+
+
+def events_ready(node) -> bool:
+    """Whether rclpy's EventsExecutor (7.1.5) serves every callback of ``node``: it takes
+    no guard conditions (dynamics_node's FE completion at MRE5: the first spin_once raises)
+    and does not await a coroutine callback (clamp_planner_node's service: the response is
+    the coroutine itself, send_response raises TypeError and the request is never
+    answered); bench/events_executor_hang.py reproduces both."""
+    import inspect
+    if any(True for _ in node.guards):      # a generator, always true: the count tells
+        return False
+    entities = (*node.services, *node.subscriptions, *node.timers)
+    return not any(inspect.iscoroutinefunction(getattr(e, 'callback', None))
+                   for e in entities)
 
 
 def make_executor(kind: str, context: Context):
