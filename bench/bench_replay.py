@@ -212,6 +212,21 @@ class PidMarks(PlayStart):
             self.last = marks
 
 
+def suite_process(domain: int, tmp: pathlib.Path, executor: str):
+    """The monitoring suite as deployed, live: ``fixture-cell run`` of the ch3 config with
+    the default parameters in its own process on ``domain`` (this host only), its output
+    to ``tmp``/suite.log. Returns (environment, open log file, process)."""
+    import subprocess
+    import sys
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    log = open(tmp / 'suite.log', 'w+')     # noqa: SIM115 - the caller closes it
+    suite = subprocess.Popen([sys.executable, '-m', 'fixture_nodes.cli', 'run', str(CH3),
+                              '--nodes', ','.join(MONITORING), '--executor', executor],
+                             env=env, stdout=log, stderr=log)
+    return env, log, suite
+
+
 def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str, float]:
     """The deployed layout, live (rate 1.0): the monitoring suite in its own process
     (``fixture-cell run``, one executor, the default parameters, live: no exact mode), a
@@ -231,11 +246,7 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
     from fixture_nodes.ros.graph import private_domain
     cli = [sys.executable, '-m', 'fixture_nodes.cli']
     with private_domain() as domain, tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, ROS_DOMAIN_ID=str(domain),
-                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-        log = open(pathlib.Path(tmp) / 'suite.log', 'w+')     # noqa: SIM115 - closed below
-        suite = subprocess.Popen([*cli, 'run', str(CH3), '--nodes', ','.join(MONITORING),
-                                  '--executor', executor], env=env, stdout=log, stderr=log)
+        env, log, suite = suite_process(domain, pathlib.Path(tmp), executor)
         out = pathlib.Path(tmp) / 'out'
         recorder = subprocess.Popen([*cli, 'record', '--topics', *OUTPUTS, '-o', str(out),
                                      '--quiet'], env=env, stdout=log, stderr=log)

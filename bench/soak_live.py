@@ -33,14 +33,14 @@ from fixture_nodes.ros import LOSSLESS, seconds_to_stamp, stamp_to_seconds
 from fixture_nodes.ros.graph import private_domain
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from bench_replay import (  # noqa: E402,E501
+from bench_replay import (  # noqa: E402
     ACCEL_TOPIC,
     BATCH,
     batches,
     CH3,
-    MONITORING,  # noqa: E402
     pid_cpu,
     RATE,
+    suite_process,
     WRENCH_TOPIC,
 )
 
@@ -93,14 +93,8 @@ def main() -> None:
     total = int(args.minutes * 60 / period)
     print(f'load average {os.getloadavg()[0]:.2f}; {args.minutes:g} min live, '
           f'{args.executor} executor, {total} batches per stream', flush=True)
-    cli = [sys.executable, '-m', 'fixture_nodes.cli']
     with private_domain() as domain, tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, ROS_DOMAIN_ID=str(domain),
-                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-        log = open(pathlib.Path(tmp) / 'suite.log', 'w+')     # noqa: SIM115 - closed below
-        suite = subprocess.Popen([*cli, 'run', str(CH3), '--nodes', ','.join(MONITORING),
-                                  '--executor', args.executor], env=env, stdout=log,
-                                 stderr=log)
+        _, log, suite = suite_process(domain, pathlib.Path(tmp), args.executor)
         context = Context()
         rclpy.init(context=context, domain_id=domain)
         node = rclpy.create_node('soak_probe', context=context)
@@ -157,10 +151,16 @@ def main() -> None:
             node.destroy_node()
             rclpy.try_shutdown(context=context)
             suite.send_signal(signal.SIGINT)
+            sent = time.monotonic()
             try:
                 suite.wait(timeout=30)
+                print(f'suite stopped {time.monotonic() - sent:.1f} s after SIGINT')
             except subprocess.TimeoutExpired:
+                print('suite still running 30 s after SIGINT: killed')
+                if os.environ.get('SOAK_DUMP'):
+                    subprocess.run([os.environ['SOAK_DUMP'], 'dump', '--pid', str(suite.pid)])
                 suite.kill()
+                suite.wait()
             log.seek(0)
             tail = [ln for ln in log.read().splitlines() if 'WARN' in ln or 'ERROR' in ln]
             print(f'suite exit {suite.returncode}; {len(tail)} WARN/ERROR lines'

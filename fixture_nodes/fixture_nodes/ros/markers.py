@@ -165,6 +165,15 @@ def _tail(text: str, phase: int) -> bytes:
     return w.bytes()
 
 
+def _cached(cache: dict, write, content, phase: int) -> bytes:
+    """``write(content, phase)``, kept in ``cache`` by content and alignment phase."""
+    key = (content, phase)
+    run = cache.get(key)
+    if run is None:
+        run = cache[key] = write(content, phase)
+    return run
+
+
 def serialise_shapes(shapes: list[Shape], stamp: Time, cache: dict | None = None) -> bytes:
     """The MarkerArray of ``shapes`` at ``stamp`` as its CDR bytes; ``cache`` keeps the
     runs of each marker before and after its points (by content and alignment phase)
@@ -179,10 +188,7 @@ def serialise_shapes(shapes: list[Shape], stamp: Time, cache: dict | None = None
         pad = -offset % 4
         parts += (_PADDING[pad], stamp_bytes)           # header.stamp
         offset += pad + 8
-        key = (head, offset % 8)
-        run = cache.get(key)
-        if run is None:
-            run = cache[key] = _head(head, offset % 8)
+        run = _cached(cache, _head, head, offset % 8)
         parts.append(run)
         offset += len(run)
         pad = -offset % 4
@@ -193,10 +199,7 @@ def serialise_shapes(shapes: list[Shape], stamp: Time, cache: dict | None = None
             data = struct.pack(f'<{3 * len(points)}d', *[v for p in points for v in p])
             parts += (_PADDING[pad], data)
             offset += pad + len(data)
-        key = (text, offset % 8)
-        run = cache.get(key)
-        if run is None:
-            run = cache[key] = _tail(text, offset % 8)
+        run = _cached(cache, _tail, text, offset % 8)
         parts.append(run)
         offset += len(run)
     return b''.join(parts)
