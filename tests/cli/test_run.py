@@ -15,11 +15,14 @@ pytestmark = pytest.mark.ros
 
 
 @pytest.mark.parametrize('executor', ['single', 'events'])
-def test_run_in_one_process_with_either_executor(ros_context, executor):
+def test_run_in_one_process_with_either_executor(ros_context, executor, tmp_path):
+    # stderr to a file: a pipe nobody reads blocks the process once its log fills it
+    # (64 KiB), and a blocked process does not stop on SIGINT.
+    errors = open(tmp_path / 'stderr', 'w+')      # noqa: SIM115 - closed below
     proc = subprocess.Popen(
         [sys.executable, '-m', 'fixture_nodes.cli', 'run', str(CONFIG_DIR / 'deng2006_ch3.yaml'),
          '--nodes', 'stability,accel_monitor', '--executor', executor],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, stderr=errors, text=True)
     node = rclpy.create_node('run_probe', context=ros_context)
     seen = set()
     node.create_subscription(DiagnosticArray, '/diagnostics',
@@ -33,9 +36,17 @@ def test_run_in_one_process_with_either_executor(ros_context, executor):
                     {'stability_node', 'accel_monitor_node'} <= {n.split(':')[0] for n in seen},
                     30), seen
         proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=60) == 0      # 20 s was too short twice at load 6
-        assert 'Traceback' not in proc.stderr.read()
+        try:
+            code = proc.wait(timeout=60)      # 20 s was too short twice at load 6
+        except subprocess.TimeoutExpired:
+            errors.seek(0)
+            pytest.fail(f'no exit 60 s after SIGINT; its stderr ends: {errors.read()[-2000:]}')
+        errors.seek(0)
+        text = errors.read()
+        assert code == 0, text[-2000:]
+        assert 'Traceback' not in text
     finally:
         if proc.poll() is None:
             proc.kill()
+        errors.close()
         node.destroy_node()
