@@ -162,9 +162,16 @@ def main() -> None:
                 suite.kill()
                 suite.wait()
             log.seek(0)
-            tail = [ln for ln in log.read().splitlines() if 'WARN' in ln or 'ERROR' in ln]
-            print(f'suite exit {suite.returncode}; {len(tail)} WARN/ERROR lines'
-                  + (': ' + ' | '.join(tail[-5:]) if tail else ''))
+            text = log.read()
+            lines = [ln for ln in text.splitlines() if 'WARN' in ln or 'ERROR' in ln]
+            alarms = [ln for ln in lines if 'UNSTABLE' in ln]
+            other = [ln for ln in lines if 'UNSTABLE' not in ln]
+            print(f'suite exit {suite.returncode}; {len(alarms)} UNSTABLE lines (the stream '
+                  f'is unstable at times), {len(other)} other WARN/ERROR lines'
+                  + (':\n' + '\n'.join(other[:10]) if other else ''))
+            if other:
+                at = text.find(other[0])
+                print(text[at:at + 600])
             log.close()
 
 
