@@ -23,9 +23,9 @@ def test_run_in_one_process_with_either_executor(ros_context, executor, tmp_path
         [sys.executable, '-m', 'fixture_nodes.cli', 'run', str(CONFIG_DIR / 'deng2006_ch3.yaml'),
          '--nodes', 'stability,accel_monitor', '--executor', executor],
         stdout=subprocess.PIPE, stderr=errors, text=True,
-        # Started as from a terminal: a process that starts with SIGINT ignored keeps it so
-        # (Python, as POSIX shells' background jobs), and the test worker may have it
-        # ignored; the cell's own context installs no rclpy signal handlers.
+        # Started as from a terminal, SIGINT at its default whatever the test worker has
+        # (a process started with SIGINT ignored keeps it so, and the cell's own context
+        # installs no rclpy signal handlers), as test_faults and test_supervisor do.
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     node = rclpy.create_node('run_probe', context=ros_context)
     seen = set()
