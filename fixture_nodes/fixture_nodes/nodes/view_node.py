@@ -64,7 +64,6 @@ MOTION_KEPT = 4.0       # [s] of data time of drawn windows kept (redrawn with s
 # (no stability node) the oldest motion goes and its windows are drawn at rest.
 MOTION_AHEAD = 30.0
 POSITIONS_KEPT = 4.0    # [s] of tool positions kept
-MOTION_FIELDS = ('dx', 'dy', 'dz', 'rx', 'ry', 'rz')
 
 
 class ViewNode(CellNode):
@@ -120,7 +119,6 @@ class ViewNode(CellNode):
         # Draws what waits for its motion once the inputs stop: runs while windows wait or
         # are held, is cancelled when none do and restarted by the next input.
         self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
-        self._tick_cancelled = False
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state', log=False)
 
     # --- inputs ------------------------------------------------------------------------
@@ -154,20 +152,13 @@ class ViewNode(CellNode):
 
     def on_motion(self, msg: WorkpieceMotionBatch) -> None:
         self._input_seen()
-        columns = [getattr(msg, f) for f in MOTION_FIELDS]
-        n = len(columns[0])
-        if any(len(c) != n for c in columns):
-            self.diagnostics.set(WARN, 'motion batch with columns of different lengths '
-                                 'ignored')
+        try:
+            batch = inputs.motion_batch(msg)     # the stream nodes' reader, its checks
+        except inputs.InputError as exc:
+            self.diagnostics.set(WARN, f'motion batch ignored: {exc}')
             return
-        # (n, 6) from the float64 columns (rclpy's array.array('d')) in one copy.
-        q = np.frombuffer(b''.join(columns), dtype=float).reshape(6, n).T
-        if n == 0 or not np.isfinite(q).all() or not msg.sample_period > 0:
-            self.diagnostics.set(WARN, 'motion batch without finite samples ignored')
-            return
-        t0 = inputs.stamp_ns(msg.header.stamp)
-        period_ns = msg.sample_period * 1e9
-        t_end = t0 + int(round((n - 1) * period_ns))
+        q, t0, period_ns = batch.values, batch.stamp, batch.period * 1e9
+        t_end = t0 + int(round((len(q) - 1) * period_ns))
         self.motion.append((t0, t_end, period_ns, q))
         self._prune_motion()
         index = math.floor(t_end / (self.pose_period * 1e9))
@@ -260,14 +251,12 @@ class ViewNode(CellNode):
         # The tick is restarted only when it stopped (a reset per input cost ~1 % of the
         # executor thread in a fast replay).
         self._last_input = time.monotonic()
-        if self._tick_cancelled:
+        if self._tick.is_canceled():
             self._tick.reset()
-            self._tick_cancelled = False
 
     def on_tick(self) -> None:
         if not self.waiting and self._held is None:
             self._tick.cancel()         # until the next input
-            self._tick_cancelled = True
             return
         if time.monotonic() - self._last_input > self.input_patience:
             self._release()             # the inputs stopped: the windows held last too
