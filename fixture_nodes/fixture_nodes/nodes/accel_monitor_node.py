@@ -11,8 +11,6 @@ The comparison is :class:`fixture_nodes.analysis.accel_comparison.AccelComparato
 
 from __future__ import annotations
 
-import math
-
 from fixture_msgs.msg import AccelBatch, AccelComparison
 from fixture_nodes.analysis.accel_comparison import AccelComparator, ComparisonWindow
 from fixture_nodes.model.stream import inputs
@@ -26,6 +24,7 @@ from fixture_nodes.ros import (
     STREAM,
     WARN,
 )
+from fixture_nodes.ros.convert import seconds_parts
 
 AXES = 'xyz'
 
@@ -95,8 +94,7 @@ class AccelMonitorNode(CellNode):
         # are: cheaper than copying them into the message's).
         out = self._comparison_msg
         stamp = out.header.stamp
-        sec = math.floor(c.end)             # as seconds_to_stamp
-        stamp.sec, stamp.nanosec = int(sec), int(round((c.end - sec) * 1e9)) % 1_000_000_000
+        stamp.sec, stamp.nanosec = seconds_parts(c.end)
         out.window, out.samples = c.window, c.samples
         out.rms_measured, out.rms_predicted = c.rms_measured, c.rms_predicted
         out.rms_error, out.relative_error = c.rms_error, c.relative_error

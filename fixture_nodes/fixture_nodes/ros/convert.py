@@ -232,9 +232,16 @@ def stamp_to_seconds(stamp: Time) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def seconds_to_stamp(seconds: float) -> Time:
+def seconds_parts(seconds: float) -> tuple[int, int]:
+    """(sec, nanosec) of a builtin_interfaces/Time for ``seconds`` [s], for a message
+    whose stamp is written in place."""
     sec = math.floor(seconds)
-    return Time(sec=int(sec), nanosec=int(round((seconds - sec) * 1e9)) % 1_000_000_000)
+    return int(sec), int(round((seconds - sec) * 1e9)) % 1_000_000_000
+
+
+def seconds_to_stamp(seconds: float) -> Time:
+    sec, nanosec = seconds_parts(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def toolpath_from_msg(msg: ToolPathMsg) -> ToolPath:
