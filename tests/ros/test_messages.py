@@ -77,3 +77,14 @@ def test_set_stamp_writes_integer_nanoseconds():
     for ns in (0, 999_999_999, 1_000_000_000, 1_797_436_438_775_247_109):
         set_stamp(t, ns)
         assert (t.sec, t.nanosec) == (ns_to_stamp(ns).sec, ns_to_stamp(ns).nanosec)
+
+
+def test_seconds_to_stamp_carries_a_nanosecond_that_rounds_to_a_second():
+    """Within 0.5 ns below a whole second the nanoseconds round up to 1e9: the stamp is
+    the next second, not the same second's start (1 s early before)."""
+    from fixture_nodes.ros import seconds_to_stamp
+
+    for seconds, expected in ((2.9999999999, (3, 0)), (1.7e9 + 0.25, (1_700_000_000, 250_000_000)),
+                              (5.0, (5, 0)), (0.123456789, (0, 123456789))):
+        t = seconds_to_stamp(seconds)
+        assert (t.sec, t.nanosec) == expected, seconds

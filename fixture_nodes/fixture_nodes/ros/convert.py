@@ -236,7 +236,10 @@ def seconds_parts(seconds: float) -> tuple[int, int]:
     """(sec, nanosec) of a builtin_interfaces/Time for ``seconds`` [s], for a message
     whose stamp is written in place."""
     sec = math.floor(seconds)
-    return int(sec), int(round((seconds - sec) * 1e9)) % 1_000_000_000
+    nanosec = int(round((seconds - sec) * 1e9))
+    if nanosec == 1_000_000_000:        # within 0.5 ns below a whole second
+        return int(sec) + 1, 0
+    return int(sec), nanosec
 
 
 def seconds_to_stamp(seconds: float) -> Time:
