@@ -326,8 +326,8 @@ def live_profile(bag: pathlib.Path, executor: str = 'events') -> int:
     counts, cost = collections.Counter(), collections.Counter()
     plain = LeanNode.guarded
 
-    def guarded(node, callback, what):
-        inner, key = plain(node, callback, what), f'{node.get_name()}: {what}'
+    def guarded(node, callback, what, read=None):
+        inner, key = plain(node, callback, what, read), f'{node.get_name()}: {what}'
 
         @functools.wraps(callback)
         def call(*args):
@@ -364,10 +364,12 @@ def live_profile(bag: pathlib.Path, executor: str = 'events') -> int:
     return int(total / wall)
 
 
-def floor(rate: float, executor: str, seconds: float = 3.0) -> float:
+def floor(rate: float, executor: str, seconds: float = 3.0, raw: bool = False) -> float:
     """CPU [ms] per message of rclpy alone: ``rate`` [1/s] WrenchBatch messages of 120
     samples published from this thread to 12 subscriptions with empty callbacks, on one
-    executor in another thread (what is left above this in the suite is the nodes' work)."""
+    executor in another thread (what is left above this in the suite is the nodes' work);
+    ``raw``: the subscriptions take the bytes, as the stream nodes' inputs do
+    (``view=True``), instead of rclpy's message objects."""
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.experimental import EventsExecutor
     subs = 12
@@ -379,7 +381,7 @@ def floor(rate: float, executor: str, seconds: float = 3.0) -> float:
     def take(msg):
         got[0] += 1
     for _ in range(subs):
-        node.create_subscription(WrenchBatch, '/floor', take, LOSSLESS)
+        node.create_subscription(WrenchBatch, '/floor', take, LOSSLESS, raw=raw)
     pub = node.create_publisher(WrenchBatch, '/floor', LOSSLESS)
     ex = (SingleThreadedExecutor if executor == 'single' else EventsExecutor)(context=context)
     ex.add_node(node)
@@ -412,7 +414,8 @@ def floor(rate: float, executor: str, seconds: float = 3.0) -> float:
         node.destroy_node()
         rclpy.try_shutdown(context=context)
     per = 1e3 * cpu / max(got[0], 1)
-    print(f'  rclpy floor, {executor} executor: {got[0]} callbacks at {rate:.0f} /s (empty, '
+    print(f'  rclpy floor, {executor} executor, {"bytes" if raw else "messages"} taken: '
+          f'{got[0]} callbacks at {rate:.0f} /s (empty, '
           f'{subs} subscriptions of one publisher): {per:.3f} ms CPU per callback, '
           f'{100 * cpu / (time.perf_counter() - start):.1f} % of one core')
     return per
@@ -493,6 +496,7 @@ def main() -> None:
         cpu_new = live_cpu(bag, 'events')
         rate = live_profile(bag, 'events')
     floor_new, floor_base = floor(rate, 'events'), floor(rate, 'single')
+    floor_raw = floor(rate, 'events', raw=True)
     p99_base, _ = latency(config, 8.0, 'single')
     p99_new, _ = latency(config, 8.0, 'events')
     print()
@@ -517,7 +521,9 @@ def main() -> None:
           f'{cpu_base:.0f} %)')
     print(f"  (rclpy alone at the suite's {rate} callbacks/s: {rate * floor_new / 10:.0f} % "
           f'with the EventsExecutor, {rate * floor_base / 10:.0f} % with the '
-          f"SingleThreadedExecutor; the rest is the nodes' own work)")
+          f"SingleThreadedExecutor, {rate * floor_raw / 10:.0f} % with the EventsExecutor "
+          f"taking bytes, as the stream nodes' inputs are taken; the rest is the nodes' own "
+          f'work)')
     print('(the ratio is the claim: absolute rates follow the load of the shared cores)')
 
 

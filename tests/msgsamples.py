@@ -1,6 +1,7 @@
 """Populated sample messages of every contract type, and a library-neutral view of them."""
 
 import array
+from collections.abc import Sequence
 import dataclasses
 import importlib
 
@@ -86,7 +87,7 @@ def plain(value):
     if isinstance(value, (bytes, bytearray)):
         # rclpy gives a single 'byte' field as bytes of length 1; samples' sequences are longer
         return value[0] if len(value) == 1 else list(value)
-    if isinstance(value, (np.ndarray, array.array, list, tuple)):
+    if isinstance(value, (np.ndarray, array.array, Sequence)):     # str is above
         return [plain(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)]
     if isinstance(value, np.generic):
         return value.item()
@@ -95,6 +96,6 @@ def plain(value):
     if dataclasses.is_dataclass(value):                          # rosbags
         return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)
                 if f.name != '__msgtype__' and not f.name.isupper()}   # constants
-    if hasattr(value, '__slots__'):                              # mcap_ros2 dynamic
+    if hasattr(value, '__slots__'):                   # mcap_ros2 dynamic, ros.cdr views
         return {k: plain(getattr(value, k)) for k in value.__slots__}
     raise TypeError(type(value))

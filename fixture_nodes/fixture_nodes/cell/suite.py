@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import sys
 import threading
+import time
 
 import rclpy
 from rclpy.context import Context
@@ -163,10 +164,20 @@ def spin_events(executor, stopping: threading.Event, period: float = 0.05) -> in
     ``spin_once`` raise InvalidHandle; the event is dropped and the loop goes on, as
     rclpy's own executors do (seen once in a replay: the spinning thread died of it and
     the replay stopped making progress). Returns the number of such events."""
-    dropped = 0
-    while not stopping.is_set() and executor.context.ok():
+    dropped, context, checked = 0, executor.context, 0.0
+    spin_once, is_set, clock = executor.spin_once, stopping.is_set, time.monotonic
+    while not is_set():
+        # The context's state is checked once per period, not per event: ok() takes two
+        # locks, about as much as the loop's other work per message.
+        now = clock()
+        if now - checked >= period:
+            if not context.ok():
+                break
+            checked = now
         try:
-            executor.spin_once(timeout_sec=period)
+            spin_once(timeout_sec=period)
         except InvalidHandle:
             dropped += 1
+        except ExternalShutdownException:   # the context shut down since it was checked
+            break
     return dropped

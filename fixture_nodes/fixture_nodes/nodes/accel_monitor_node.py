@@ -48,11 +48,11 @@ class AccelMonitorNode(CellNode):
         self.create_subscription(AccelBatch, 'cell/accelerometer/accel_batch',
                                  lambda m: self.on_batch(m, self.comparator.add_measured,
                                                          'cell/accelerometer/accel_batch'),
-                                 input_qos(self.accel_qos))
+                                 input_qos(self.accel_qos), view=True)
         self.create_subscription(AccelBatch, 'cell/accelerometer/predicted_batch',
                                  lambda m: self.on_batch(m, self.comparator.add_predicted,
                                                          'cell/accelerometer/predicted_batch'),
-                                 LOSSLESS)
+                                 LOSSLESS, view=True)
         self._comparison_msg = AccelComparison()
         self._comparison_msg.header.frame_id = self.frame
         self._relative = None           # relative error of the latest comparison (3,)

@@ -138,9 +138,9 @@ class ClampPlannerNode(CellNode):
                                  self.on_mass_properties, LATCHED)
         self.create_subscription(PointStamped, 'cell/tool/position', self.on_position, STREAM)
         self.create_subscription(WrenchBatch, 'cell/dynamometer/wrench_batch', self.on_wrench,
-                                 STREAM)
+                                 STREAM, view=True)
         self.create_subscription(ContactMargins, 'cell/contacts/margins', self.on_margins,
-                                 STREAM)
+                                 STREAM, view=True)
         self._stable = True             # the last margins window was stable
         # Requests waiting for the service worker: (passes, lower, upper, future).
         self._requests: queue.Queue = queue.Queue(maxsize=self._p('queue_depth'))

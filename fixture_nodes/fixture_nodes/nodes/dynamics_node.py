@@ -146,7 +146,7 @@ class DynamicsNode(CellNode):
         if self.mre_level == 5:
             self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)
         self.create_subscription(WrenchBatch, 'cell/dynamometer/wrench_batch', self.on_batch,
-                                 input_qos(self.wrench_qos))
+                                 input_qos(self.wrench_qos), view=True)
         self.create_subscription(WrenchStamped, 'cell/dynamometer/wrench', self.on_single,
                                  input_qos(self.wrench_qos))
         # Only batches left waiting when the inputs stop need it: it runs from the last input
@@ -228,6 +228,13 @@ class DynamicsNode(CellNode):
         # (it cancels itself when nothing waits).
         if (wrench or self.exact) and self.core.pending:
             self._tick.reset()
+
+    def unreadable(self, topic: str, error) -> None:
+        """A message whose bytes are not its type: counted and reported as a rejection."""
+        topic = self.resolve_topic_name(topic)
+        self.received[topic] = self.received.get(topic, 0) + 1
+        self._reject(topic, f'{topic} message {self.received[topic]} rejected: its bytes are '
+                            f'not its type: {error}')
 
     def _reject(self, topic: str, text: str, samples: int = 0) -> None:
         self.rejected[topic] = self.rejected.get(topic, 0) + 1

@@ -77,7 +77,7 @@ class StabilityNode(CellNode):
         self._margins = MessageTemplate(margins, MARGIN_FIELDS)
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
-                                 self.on_motion, LOSSLESS)
+                                 self.on_motion, LOSSLESS, view=True)
         # Closes the last open window once the motion stops: runs from the last motion batch
         # on (each resets it) until nothing is open, then it is cancelled.
         self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)

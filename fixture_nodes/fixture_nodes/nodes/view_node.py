@@ -108,9 +108,9 @@ class ViewNode(CellNode):
         self.markers_pub = self.create_publisher(MarkerArray, 'cell/markers', STREAM)
         self.create_subscription(FixtureState, 'cell/fixture/state', self.on_state, STATE)
         self.create_subscription(WorkpieceMotionBatch, 'cell/workpiece/motion_batch',
-                                 self.on_motion, LOSSLESS)
+                                 self.on_motion, LOSSLESS, view=True)
         self.create_subscription(ContactMargins, 'cell/contacts/margins', self.on_margins,
-                                 LOSSLESS)
+                                 LOSSLESS, view=True)
         self.create_subscription(PointStamped, 'cell/tool/position', self.on_position,
                                  LOSSLESS)
         self.create_subscription(ToolPathMsg, 'cell/tool/path', self.on_path, LATCHED)

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 
+from fixture_nodes.ros import cdr
 from fixture_nodes.ros.diagnostics import Diagnostics, ERROR, WARN
 from fixture_nodes.ros.params import declare
 from fixture_nodes.ros.qos import describe, qos_compatible
@@ -45,13 +46,22 @@ class LeanNode(Node):
         return super().create_publisher(*args, event_callbacks=event_callbacks, **kwargs)
 
     def create_subscription(self, msg_type, topic, callback, qos_profile, *args,
-                            event_callbacks=None, **kwargs):
+                            event_callbacks=None, view: bool = False, **kwargs):
+        """rclpy's, with the guard and lean event handlers; ``view``: take each message as
+        its CDR bytes and give ``callback`` a :mod:`fixture_nodes.ros.cdr` view of it
+        (same field names, arrays over the bytes: no per-field construction), bytes that
+        are not a ``msg_type`` going to :meth:`unreadable`."""
+        read = None
+        if view:
+            read = cdr.reader(msg_type)
+            kwargs['raw'] = True
         if event_callbacks is None:
             def warn(event, topic=topic, ours=qos_profile):
                 self.incompatible_qos(topic, ours, event)
             event_callbacks = SubscriptionEventCallbacks(incompatible_qos=warn,
                                                          use_default_callbacks=False)
-        return super().create_subscription(msg_type, topic, self.guarded(callback, topic),
+        return super().create_subscription(msg_type, topic,
+                                           self.guarded(callback, topic, read),
                                            qos_profile, *args,
                                            event_callbacks=event_callbacks, **kwargs)
 
@@ -59,6 +69,17 @@ class LeanNode(Node):
         return super().create_timer(timer_period_sec,
                                     self.guarded(callback, f'timer {callback.__name__}'),
                                     *args, **kwargs)
+
+    def unreadable(self, topic: str, error: cdr.CdrError) -> None:
+        """A message on ``topic`` whose bytes are not its type: dropped, with a WARN (on
+        /diagnostics when the node has them, else the log) naming the topic, the field and
+        the reason. A node that counts its rejections counts it there."""
+        text = f'{topic}: message dropped, its bytes are not its type: {error}'
+        diagnostics = getattr(self, 'diagnostics', None)
+        if diagnostics is not None:
+            diagnostics.set(WARN, text)
+        else:
+            self.get_logger().warning(text)
 
     def incompatible_qos(self, topic: str, ours, event) -> None:
         """A publisher of ``topic`` offers a QoS that cannot serve this subscription: a WARN
@@ -78,11 +99,18 @@ class LeanNode(Node):
         else:
             self.get_logger().warning(text)
 
-    def guarded(self, callback, what: str):
+    def guarded(self, callback, what: str, read=None):
         """``callback`` that reports and drops an unexpected exception instead of raising
-        it into the executor (which would stop every node it serves)."""
+        it into the executor (which would stop every node it serves); with ``read``, its
+        message is first read from the bytes taken."""
         @functools.wraps(callback)      # rclpy reads the signature (message info or not)
         def call(*args):
+            if read is not None:
+                try:
+                    args = (read(args[0]), *args[1:])
+                except cdr.CdrError as exc:
+                    self.unreadable(what, exc)
+                    return None
             header = getattr(args[0], 'header', None) if args else None
             if header is not None:          # the data time of the latest input [ns]
                 try:
