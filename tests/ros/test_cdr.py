@@ -1,23 +1,18 @@
 """Messages read straight from CDR bytes (ros.cdr): every field as rclpy reads it, from
 the bytes of rclpy and of rosbags, in both byte orders; bytes that are not the message are
-a CdrError naming the field, never another exception; a node that takes them raw reports
-them and goes on."""
+a CdrError naming the field, never another exception (a node that takes them:
+test_guard.py)."""
 
 import copy
-import threading
 
-from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.serialization import deserialize_message, serialize_message
 
 from fixture_msgs.msg import ContactMargins, WrenchBatch
 from fixture_nodes.bag.io import fixture_typestore
-from fixture_nodes.ros import cdr, CellNode
+from fixture_nodes.ros import cdr
 
-from conftest import wait
 from msgsamples import CONTRACT_TYPES, message_class, plain, sample
 
 STORE = fixture_typestore()
@@ -106,42 +101,3 @@ def test_bytes_that_are_not_the_message_are_one_reason(bad, field, reason):
     with pytest.raises(cdr.CdrError) as error:
         cdr.reader(WrenchBatch)(bad(data))
     assert error.value.field == field and reason in error.value.reason, str(error.value)
-
-
-def test_a_node_that_takes_bytes_that_are_not_its_type_says_so_and_goes_on(ros_context):
-    class Taker(CellNode):
-        def __init__(self, **kwargs):
-            super().__init__('taker_node', 'taker', **kwargs)
-            self.taken = []
-            self.create_subscription(WrenchBatch, 'in', lambda m: self.taken.append(
-                m.force_x.tolist()), 10, view=True)
-
-    taker = Taker(context=ros_context)
-    probe = rclpy.create_node('cdr_probe', context=ros_context)
-    statuses = []
-    probe.create_subscription(DiagnosticArray, '/diagnostics',
-                              lambda m: statuses.extend(m.status), 100)
-    pub = probe.create_publisher(WrenchBatch, '/in', 10)
-    executor = SingleThreadedExecutor(context=ros_context)
-    for node in (taker, probe):
-        executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
-    try:
-        assert wait(lambda: pub.get_subscription_count() == 1)
-        good = WrenchBatch()
-        good.force_x = [1.0, 2.0]
-        data = serialize_message(good)
-        pub.publish(data)
-        pub.publish(data[:40])
-        pub.publish(data)
-        assert wait(lambda: len(taker.taken) == 2)
-        assert taker.taken == [[1.0, 2.0], [1.0, 2.0]] and thread.is_alive()
-        assert wait(lambda: any('bytes are not its type' in s.message for s in statuses))
-        text = next(s.message for s in statuses if 'bytes are not its type' in s.message)
-        assert text == ('in: message dropped, its bytes are not its type: WrenchBatch.force_x:'
-                        ' needs 16 bytes at offset 32, the message has 36'), text
-    finally:
-        executor.shutdown()
-        taker.destroy_node()
-        probe.destroy_node()
