@@ -52,6 +52,8 @@ CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
 RATE = 12_000.0
 BATCH = 120
 FAST_SECONDS = 20.0     # [s] of data in the fast replays (5 s in the live runs)
+# Live runs of the deployed layout per executor (the median is reported).
+LIVE_RUNS = 3
 WRENCH_TOPIC = '/cell/dynamometer/wrench_batch'
 ACCEL_TOPIC = '/cell/accelerometer/accel_batch'
 
@@ -174,6 +176,11 @@ def row(what: str, target: str, new: float, base: float, unit: str = 'x real tim
 
 def best(runs) -> Run:
     return max(runs, key=lambda r: r.speed)
+
+
+def median_run(runs: list[dict[str, float]]) -> dict[str, float]:
+    """The run of :func:`live_processes` whose suite share is the median of ``runs``."""
+    return sorted(runs, key=lambda r: r['suite'])[len(runs) // 2]
 
 
 def live_cpu(bag: pathlib.Path, executor: str) -> float:
@@ -490,8 +497,13 @@ def main() -> None:
         snew = [throughput(long_bag, MONITORING, DEFAULT_COALESCE, 'events')
                 for _ in range(2)]
         print('live, at real time:')
-        deployed_base = live_processes(bag, 'single', 5.0)
-        deployed_new = live_processes(bag, 'events', 5.0)
+        # The suite process's share swings by a third between runs on a shared machine:
+        # LIVE_RUNS runs of each, alternated, and the median run of each is the number.
+        deployed = {'single': [], 'events': []}
+        for _ in range(LIVE_RUNS):
+            for kind in deployed:
+                deployed[kind].append(live_processes(bag, kind, 5.0))
+        deployed_base, deployed_new = (median_run(deployed[k]) for k in ('single', 'events'))
         cpu_base = live_cpu(bag, 'single')
         cpu_new = live_cpu(bag, 'events')
         rate = live_profile(bag, 'events')
@@ -515,6 +527,9 @@ def main() -> None:
     row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
     row('live whole monitoring suite CPU (its own process)', '<= 20 % of one core',
         deployed_new['suite'], deployed_base['suite'], '%', higher=False)
+    print(f'  (the median of {LIVE_RUNS} runs each, alternated: events '
+          + ' / '.join(f"{r['suite']:.1f}" for r in deployed['events']) + ' %, single '
+          + ' / '.join(f"{r['suite']:.1f}" for r in deployed['single']) + ' %)')
     print(f'  (with the recorder and the player, each in its own process: '
           f'{sum(deployed_new.values()):.0f} % against {sum(deployed_base.values()):.0f} %; '
           f'all in one process with the player and recorder: {cpu_new:.0f} % against '
