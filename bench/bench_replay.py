@@ -230,8 +230,18 @@ def suite_process(domain: int, tmp: pathlib.Path, executor: str):
     log = open(tmp / 'suite.log', 'w+')     # noqa: SIM115 - the caller closes it
     suite = subprocess.Popen([sys.executable, '-m', 'fixture_nodes.cli', 'run', str(CH3),
                               '--nodes', ','.join(MONITORING), '--executor', executor],
-                             env=env, stdout=log, stderr=log)
+                             env=env, stdout=log, stderr=log, preexec_fn=default_sigint)
     return env, log, suite
+
+
+def default_sigint() -> None:
+    """In a child before it runs: SIGINT at its default, as a terminal starts a program.
+    A bench started as a background job of a non-interactive shell has SIGINT ignored, and
+    its children inherit that: ``fixture-cell run`` then ignored the SIGINT that ends it
+    (still spinning 10 s later; SigIgn in /proc) and each live run waited 20 s before it was
+    killed."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str, float]:
@@ -256,7 +266,8 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
         env, log, suite = suite_process(domain, pathlib.Path(tmp), executor)
         out = pathlib.Path(tmp) / 'out'
         recorder = subprocess.Popen([*cli, 'record', '--topics', *OUTPUTS, '-o', str(out),
-                                     '--quiet'], env=env, stdout=log, stderr=log)
+                                     '--quiet'], env=env, stdout=log, stderr=log,
+                                    preexec_fn=default_sigint)
         context = Context()
         rclpy.init(context=context, domain_id=domain)
         node = LeanNode('live_probe', context=context, start_parameter_services=False)
@@ -286,10 +297,11 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
             rclpy.try_shutdown(context=context)
             for proc in (recorder, suite):
                 proc.send_signal(signal.SIGINT)
-            for proc in (recorder, suite):
+            for name, proc in (('recorder', recorder), ('suite', suite)):
                 try:
                     proc.wait(timeout=20)
                 except subprocess.TimeoutExpired:
+                    print(f'  the {name} process did not stop within 20 s of SIGINT: killed')
                     proc.kill()
             log.close()
         with Reader(out) as reader:

@@ -285,11 +285,21 @@ def run(args: argparse.Namespace) -> int:
                 executor=args.executor)
     print(f'running {", ".join(n.get_name() for n in cell.nodes)} in one process '
           f'({cell.executor_kind} executor); Ctrl-C stops')
+
+    def stop(signum: int, frame) -> None:
+        raise KeyboardInterrupt
+    # SIGINT and SIGTERM stop the nodes cleanly, whatever this process inherited: started
+    # as a background job of a non-interactive shell it has SIGINT ignored (Python keeps
+    # that, and the SIGINT that should end the run did nothing), and SIGTERM (systemd,
+    # docker stop) killed it without destroying the nodes.
+    handlers = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         cell.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        for signum, previous in handlers.items():
+            signal.signal(signum, previous)
         cell.stop()
     return 0
 
