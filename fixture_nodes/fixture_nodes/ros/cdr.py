@@ -99,6 +99,8 @@ class StructSequence(Sequence):
         return (self._element(r) for r in self.records)
 
     def __eq__(self, other) -> bool:
+        if not isinstance(other, (Sequence, np.ndarray)):
+            return NotImplemented
         return list(self) == list(other)
 
     __hash__ = None
@@ -108,7 +110,10 @@ class StructSequence(Sequence):
 
 
 def _message_class(name: str):
-    """'std_msgs/Header' or 'std_msgs/msg/Header' as its rclpy class."""
+    """'std_msgs/Header' or 'std_msgs/msg/Header' as its rclpy class; a ValueError for a
+    name that is neither (a primitive this module does not read, e.g. char)."""
+    if '/' not in name:
+        raise ValueError(f'field type {name!r}')
     package, *_, base = name.split('/')
     return getattr(importlib.import_module(f'{package}.msg'), base)
 
