@@ -326,6 +326,69 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
     return share
 
 
+def live_suite_alone(bag: pathlib.Path, executor: str, seconds: float) -> float:
+    """:func:`live_processes` without the recorder: the suite process's share of one core
+    [%] when only a probe in the player's process takes its margins windows (what the
+    recorder's subscriptions of every output cost the suite is the difference). A run that
+    got fewer windows than the bag has batches is an error, not a measurement."""
+    import signal
+    import subprocess
+
+    from rclpy.executors import SingleThreadedExecutor
+
+    from fixture_nodes.bag.player import BagPlayer
+    from fixture_nodes.ros.graph import private_domain
+    with private_domain() as domain, tempfile.TemporaryDirectory() as tmp:
+        _, log, suite = suite_process(domain, pathlib.Path(tmp), executor)
+        context = Context()
+        rclpy.init(context=context, domain_id=domain)
+        node = LeanNode('live_probe', context=context, start_parameter_services=False)
+        windows = []
+        node.create_subscription(ContactMargins, '/cell/contacts/margins',
+                                 lambda m: windows.append(1), LOSSLESS, view=True)
+        spinner = SingleThreadedExecutor(context=context)
+        spinner.add_node(node)
+        thread = threading.Thread(target=spinner.spin, daemon=True)
+        thread.start()
+        marks = PidMarks({'suite': suite.pid})
+        try:
+            deadline = time.monotonic() + 60.0
+            while not (node.count_subscribers(WRENCH_TOPIC) >= 1
+                       and node.count_subscribers(ACCEL_TOPIC) >= 1
+                       and node.count_publishers('/cell/contacts/margins') >= 1):
+                if time.monotonic() > deadline or suite.poll() is not None:
+                    log.seek(0)
+                    raise RuntimeError(f'the suite did not start: {log.read()[-800:]}')
+                time.sleep(0.05)
+            time.sleep(1.0)                 # the probe matched to the margins publisher
+            player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0,
+                               clock=False, progress=marks, context=context)
+            try:
+                stats = player.play()
+            finally:
+                player.close()
+            time.sleep(0.5)
+        finally:
+            spinner.shutdown()
+            thread.join(timeout=5)
+            node.destroy_node()
+            rclpy.try_shutdown(context=context)
+            suite.send_signal(signal.SIGINT)
+            try:
+                suite.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                print('  the suite process did not stop within 20 s of SIGINT: killed')
+                suite.kill()
+            log.close()
+    batches = int(seconds * RATE) // BATCH
+    if len(windows) < batches:
+        raise RuntimeError(f'live run: {len(windows)} margins windows for {batches} batches')
+    share = 100 * (marks.last['suite'] - marks.first['suite']) / stats.bag_time
+    print(f'  live (rate 1.0), the suite alone (no recorder; a probe takes the margins), '
+          f'{executor} executor: the suite process {share:.0f} % of one core')
+    return share
+
+
 def thread_cpu() -> dict[int, tuple[str, float]]:
     """{thread id: (name, CPU time [s])} of this process (/proc/self/task/*/stat)."""
     out = {}
@@ -516,6 +579,7 @@ def main() -> None:
             for kind in deployed:
                 deployed[kind].append(live_processes(bag, kind, 5.0))
         deployed_base, deployed_new = (median_run(deployed[k]) for k in ('single', 'events'))
+        alone = sorted(live_suite_alone(bag, 'events', 5.0) for _ in range(LIVE_RUNS))
         cpu_base = live_cpu(bag, 'single')
         cpu_new = live_cpu(bag, 'events')
         rate = live_profile(bag, 'events')
@@ -539,6 +603,8 @@ def main() -> None:
     row('live latency batch -> margins p99', '<= 5 ms', p99_new, p99_base, 'ms', higher=False)
     row('live whole monitoring suite CPU (its own process)', '<= 20 % of one core',
         deployed_new['suite'], deployed_base['suite'], '%', higher=False)
+    print(f'  (the suite alone, no recorder process: {alone[len(alone) // 2]:.1f} %, the '
+          f'median of ' + ' / '.join(f'{a:.1f}' for a in alone) + ' %)')
     print(f'  (the median of {LIVE_RUNS} runs each, alternated: events '
           + ' / '.join(f"{r['suite']:.1f}" for r in deployed['events']) + ' %, single '
           + ' / '.join(f"{r['suite']:.1f}" for r in deployed['single']) + ' %)')
