@@ -244,6 +244,42 @@ def default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
+def _play_live(bag: pathlib.Path, context, marks, ready, suite, log, what: str,
+               settle: float = 0.0):
+    """Wait (60 s at most) until ``ready()`` says the processes are on the graph, ``settle``
+    [s] more, then play ``bag``'s streams at real time from this process; returns the
+    player's stats."""
+    from fixture_nodes.bag.player import BagPlayer
+    deadline = time.monotonic() + 60.0
+    while not ready():
+        if time.monotonic() > deadline or suite.poll() is not None:
+            log.seek(0)
+            raise RuntimeError(f'{what} did not start: {log.read()[-800:]}')
+        time.sleep(0.05)
+    time.sleep(settle)
+    player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0, clock=False,
+                       progress=marks, context=context)
+    try:
+        return player.play()
+    finally:
+        player.close()
+
+
+def _stop(processes: dict) -> None:
+    """SIGINT to each of ``processes`` ({name: Popen}), and a line for one that had to be
+    killed 20 s later."""
+    import signal
+    import subprocess
+    for proc in processes.values():
+        proc.send_signal(signal.SIGINT)
+    for name, proc in processes.items():
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            print(f'  the {name} process did not stop within 20 s of SIGINT: killed')
+            proc.kill()
+
+
 def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str, float]:
     """The deployed layout, live (rate 1.0): the monitoring suite in its own process
     (``fixture-cell run``, one executor, the default parameters, live: no exact mode), a
@@ -252,13 +288,11 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
     accelerometer drivers), on a private graph. Returns the share of one core [%] of each
     process over the playback (from /proc, first message to last). A run whose recorder
     got fewer margins windows than the bag has batches is an error, not a measurement."""
-    import signal
     import subprocess
     import sys
 
     from rosbags.rosbag2 import Reader
 
-    from fixture_nodes.bag.player import BagPlayer
     from fixture_nodes.cell.replay import OUTPUTS
     from fixture_nodes.ros.graph import private_domain
     cli = [sys.executable, '-m', 'fixture_nodes.cli']
@@ -275,34 +309,17 @@ def live_processes(bag: pathlib.Path, executor: str, seconds: float) -> dict[str
         try:
             # The suite is up when it takes the streams; the recorder when it takes the
             # outputs that only it subscribes.
-            deadline = time.monotonic() + 60.0
-            while not (node.count_subscribers(WRENCH_TOPIC) >= 1
-                       and node.count_subscribers(ACCEL_TOPIC) >= 1
-                       and node.count_subscribers('/cell/markers') >= 1
-                       and node.count_subscribers('/cell/accelerometer/comparison') >= 1):
-                if time.monotonic() > deadline or suite.poll() is not None:
-                    log.seek(0)
-                    raise RuntimeError(f'the suite and the recorder did not start: '
-                                       f'{log.read()[-800:]}')
-                time.sleep(0.05)
-            player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0,
-                               clock=False, progress=marks, context=context)
-            try:
-                stats = player.play()
-            finally:
-                player.close()
+            stats = _play_live(bag, context, marks, lambda: (
+                node.count_subscribers(WRENCH_TOPIC) >= 1
+                and node.count_subscribers(ACCEL_TOPIC) >= 1
+                and node.count_subscribers('/cell/markers') >= 1
+                and node.count_subscribers('/cell/accelerometer/comparison') >= 1),
+                suite, log, 'the suite and the recorder')
             time.sleep(0.5)                 # the last windows reach the recorder
         finally:
             node.destroy_node()
             rclpy.try_shutdown(context=context)
-            for proc in (recorder, suite):
-                proc.send_signal(signal.SIGINT)
-            for name, proc in (('recorder', recorder), ('suite', suite)):
-                try:
-                    proc.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    print(f'  the {name} process did not stop within 20 s of SIGINT: killed')
-                    proc.kill()
+            _stop({'recorder': recorder, 'suite': suite})
             log.close()
         with Reader(out) as reader:
             windows = sum(c.msgcount for c in reader.connections
@@ -331,12 +348,8 @@ def live_suite_alone(bag: pathlib.Path, executor: str, seconds: float) -> float:
     [%] when only a probe in the player's process takes its margins windows (what the
     recorder's subscriptions of every output cost the suite is the difference). A run that
     got fewer windows than the bag has batches is an error, not a measurement."""
-    import signal
-    import subprocess
-
     from rclpy.executors import SingleThreadedExecutor
 
-    from fixture_nodes.bag.player import BagPlayer
     from fixture_nodes.ros.graph import private_domain
     with private_domain() as domain, tempfile.TemporaryDirectory() as tmp:
         _, log, suite = suite_process(domain, pathlib.Path(tmp), executor)
@@ -352,33 +365,18 @@ def live_suite_alone(bag: pathlib.Path, executor: str, seconds: float) -> float:
         thread.start()
         marks = PidMarks({'suite': suite.pid})
         try:
-            deadline = time.monotonic() + 60.0
-            while not (node.count_subscribers(WRENCH_TOPIC) >= 1
-                       and node.count_subscribers(ACCEL_TOPIC) >= 1
-                       and node.count_publishers('/cell/contacts/margins') >= 1):
-                if time.monotonic() > deadline or suite.poll() is not None:
-                    log.seek(0)
-                    raise RuntimeError(f'the suite did not start: {log.read()[-800:]}')
-                time.sleep(0.05)
-            time.sleep(1.0)                 # the probe matched to the margins publisher
-            player = BagPlayer(bag, topics=[WRENCH_TOPIC, ACCEL_TOPIC], rate=1.0,
-                               clock=False, progress=marks, context=context)
-            try:
-                stats = player.play()
-            finally:
-                player.close()
+            stats = _play_live(bag, context, marks, lambda: (
+                node.count_subscribers(WRENCH_TOPIC) >= 1
+                and node.count_subscribers(ACCEL_TOPIC) >= 1
+                and node.count_publishers('/cell/contacts/margins') >= 1),
+                suite, log, 'the suite', settle=1.0)    # the probe matched to it
             time.sleep(0.5)
         finally:
             spinner.shutdown()
             thread.join(timeout=5)
             node.destroy_node()
             rclpy.try_shutdown(context=context)
-            suite.send_signal(signal.SIGINT)
-            try:
-                suite.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                print('  the suite process did not stop within 20 s of SIGINT: killed')
-                suite.kill()
+            _stop({'suite': suite})
             log.close()
     batches = int(seconds * RATE) // BATCH
     if len(windows) < batches:
