@@ -70,16 +70,23 @@ class LeanNode(Node):
                                     self.guarded(callback, f'timer {callback.__name__}'),
                                     *args, **kwargs)
 
+    def report(self, level: int, text: str, **values) -> None:
+        """``text`` at ``level`` (WARN, ERROR) on /diagnostics when the node has them (with
+        ``values``), else on its log."""
+        diagnostics = getattr(self, 'diagnostics', None)
+        if diagnostics is not None:
+            diagnostics.set(level, text, **values)
+        elif level == ERROR:
+            self.get_logger().error(text)
+        else:
+            self.get_logger().warning(text)
+
     def unreadable(self, topic: str, error: cdr.CdrError) -> None:
         """A message on ``topic`` whose bytes are not its type: dropped, with a WARN (on
         /diagnostics when the node has them, else the log) naming the topic, the field and
         the reason. A node that counts its rejections counts it there."""
         text = f'{topic}: message dropped, its bytes are not its type: {error}'
-        diagnostics = getattr(self, 'diagnostics', None)
-        if diagnostics is not None:
-            diagnostics.set(WARN, text)
-        else:
-            self.get_logger().warning(text)
+        self.report(WARN, text)
 
     def incompatible_qos(self, topic: str, ours, event) -> None:
         """A publisher of ``topic`` offers a QoS that cannot serve this subscription: a WARN
@@ -93,11 +100,7 @@ class LeanNode(Node):
                 f'this subscription is {describe(ours)}, the publisher offers '
                 f'{" / ".join(theirs) or "an incompatible profile"}; nothing is received '
                 f'from it (choose the input QoS parameter to match)')
-        diagnostics = getattr(self, 'diagnostics', None)
-        if diagnostics is not None:
-            diagnostics.set(WARN, text)
-        else:
-            self.get_logger().warning(text)
+        self.report(WARN, text)
 
     def guarded(self, callback, what: str, read=None):
         """``callback`` that reports and drops an unexpected exception instead of raising
@@ -126,11 +129,7 @@ class LeanNode(Node):
                 self.callback_errors = getattr(self, 'callback_errors', 0) + 1
                 text = (f'{what}: message dropped after an internal error '
                         f'{type(exc).__name__}: {exc}')
-                diagnostics = getattr(self, 'diagnostics', None)
-                if diagnostics is not None:
-                    diagnostics.set(ERROR, text, callback_errors=self.callback_errors)
-                else:
-                    self.get_logger().error(text)
+                self.report(ERROR, text, callback_errors=self.callback_errors)
                 return None
             finally:
                 self.in_callback -= 1
