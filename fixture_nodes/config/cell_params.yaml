@@ -92,6 +92,9 @@
     reorder_window: 0.05
     # [s] of wall time without input after which the last open window goes out
     input_patience: 0.25
+    # [s] of data time of stable windows after the last unstable one before the alarm
+    # clears (an off-delay: a cut flickering at the limit stays one alarm)
+    alarm_hold: 0.5
 
 /**/accel_monitor_node:
   ros__parameters:

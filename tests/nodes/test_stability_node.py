@@ -32,6 +32,47 @@ def test_instability_is_an_error_naming_contact_and_time(suite):
     del errors
 
 
+def test_the_alarm_clears_after_its_hold_of_stable_data(ros_context, tmp_path):
+    """The Ch. 3 cut for 60 ms, then no force, with 5 % modal damping (the vibration dies
+    out within a few windows): one alarm episode on /diagnostics (an ERROR when it is
+    raised and when a contact joins it, never raised twice), cleared by the first window
+    alarm_hold (0.5 s) of data time after the last unstable one."""
+    damped = tmp_path / 'ch3_damped.yaml'
+    damped.write_text(CH3.read_text().replace('damping_ratio: 0.0 ', 'damping_ratio: 0.05 '))
+    assert load_config(damped).model.damping_ratio == 0.05
+    cell = Cell(str(damped), ('dynamics', 'stability'), context=ros_context)
+    probe = Probe(ros_context)
+    cell.executor.add_node(probe.node)
+    cell.start()
+    try:
+        assert wait(lambda: probe.wrench.get_subscription_count() >= 1
+                    and cell.node('stability_node').pub.get_subscription_count() >= 1)
+        batches, _ = wrench_batches(load_config(damped), 80)
+        for msg in batches[6:]:
+            msg.force_x = msg.force_y = msg.force_z = [0.0] * len(msg.force_x)
+        for msg in batches:
+            probe.wrench.publish(msg)
+        assert wait(lambda: len(probe.margins) >= 79)
+        assert wait(lambda: any(m.startswith('stable again: ') for m in probe.messages()))
+    finally:
+        cell.stop()
+        probe.node.destroy_node()
+    ends = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in probe.margins]
+    unstable = [t for t, m in zip(ends, probe.margins, strict=True) if not m.stable]
+    assert unstable and ends[-1] >= unstable[-1] + 0.5
+    stab = [s for s in probe.diag if s.name.startswith('stability_node')]
+    errors = [s.message for s in stab if s.level == DiagnosticStatus.ERROR]
+    clear = next(s for s in stab if s.message.startswith('stable again: '))
+    assert errors and all(e.startswith('UNSTABLE: ') for e in errors)
+    assert len({e.split(' (since')[1] for e in errors}) == 1      # one episode
+    assert clear.message == (f'stable again: {len(unstable)} unstable windows from '
+                             f't = {errors[0].split("since t = ")[1][:-1]} to '
+                             f'{unstable[-1]:.4f} s')
+    assert clear.level == DiagnosticStatus.OK
+    assert stab.index(clear) > max(i for i, s in enumerate(stab)
+                                   if s.level == DiagnosticStatus.ERROR)
+
+
 def test_stability_windows_of_data_time_and_the_criterion_parameter(ros_context):
     """window = 30 ms: windows on a grid of 30 ms of data time, whatever the batches, the
     worst values over their samples; an unknown criterion is refused and not applied (the

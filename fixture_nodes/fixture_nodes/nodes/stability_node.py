@@ -4,10 +4,13 @@ A thin adapter around :class:`fixture_nodes.model.stream.StabilityStream`. Subsc
 ``/cell/workpiece/motion_batch`` and ``/cell/fixture/state``; publishes
 ``/cell/contacts/margins`` (fixture_msgs/ContactMargins) for every ``window`` [s] of data
 time (stamp: the window's last sample), each sample checked with the fixture state in force
-at its stamp, and an ERROR on ``/diagnostics`` naming the contact, the kind of instability
-and the time whenever a window is unstable (a changed set of unstable contacts at most
-every 0.1 s of wall time; the latest values are in the key-values). ``criterion``: thesis
-(eq. 3.1 as written) or force (actual contact forces); empty: the config's.
+at its stamp, and an alarm on ``/diagnostics``
+(:class:`~fixture_nodes.model.stream.alarm.StabilityAlarm`, in data time): an ERROR naming
+the contacts, the kinds of instability and the time, raised by the first unstable window,
+published and logged again when a contact or kind joins the episode, and cleared ("stable
+again") after ``alarm_hold`` [s] of stable windows; the latest unstable window's values are
+in the key-values. ``criterion``: thesis (eq. 3.1 as written) or force (actual contact
+forces); empty: the config's.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import numpy as np
 from fixture_msgs.msg import ContactMargins, FixtureState, WorkpieceMotionBatch
 from fixture_nodes.model.mechanics.stability import LIFTOFF, SLIP
 from fixture_nodes.model.stream import inputs, MarginWindow, StabilityStream
+from fixture_nodes.model.stream.alarm import StabilityAlarm
 from fixture_nodes.model.stream.stability import criteria_builder, FixtureStateData
 from fixture_nodes.ros import (
     CellNode,
@@ -37,7 +41,6 @@ from fixture_nodes.ros import (
 from fixture_nodes.ros.convert import MessageTemplate
 
 KIND = {LIFTOFF: 'lift-off', SLIP: 'macro-slip'}
-ERROR_INTERVAL = 0.1    # [s] shortest wall time between two different UNSTABLE messages
 # The fields of a ContactMargins written per window (the names and frame are constant).
 MARGIN_FIELDS = {'header.stamp': 'time', 'window_start': 'time', 'liftoff': 'float64',
                  'slip': 'float64', 'status': 'uint8', 'stable': 'bool',
@@ -53,9 +56,7 @@ class StabilityNode(CellNode):
         self.unstable_windows = 0
         self.published_windows = 0
         self.received_motion = 0        # motion batches taken (a replay waits for all)
-        self._last_unstable = ()
-        self._since = 0.0
-        self._last_error = -1e9         # monotonic time of the last UNSTABLE message
+        self.alarm = StabilityAlarm(self.alarm_hold)
         self._last_input = time.monotonic()
         self.config = self.load_fixture_config()
         if self.config is None:
@@ -81,6 +82,7 @@ class StabilityNode(CellNode):
         # Closes the last open window once the motion stops: runs from the last motion batch
         # on (each resets it) until nothing is open, then it is cancelled.
         self._tick = self.create_timer(max(0.01, self.input_patience / 2), self.on_tick)
+        self.diagnostics.refresh = self._values
         self.diagnostics.set(OK, 'waiting for /cell/fixture/state')
 
     # --- parameters --------------------------------------------------------------------
@@ -93,6 +95,8 @@ class StabilityNode(CellNode):
         sample evaluated."""
         if 'criterion' in names and self.core is not None:
             self.core.set_criteria(self._builder())
+        if 'alarm_hold' in names:
+            self.alarm.hold_ns = round(self.alarm_hold * 1e9)
 
     # --- inputs ------------------------------------------------------------------------
 
@@ -164,36 +168,36 @@ class StabilityNode(CellNode):
             self._report(w, stable)
 
     def _report(self, w: MarginWindow, stable: bool) -> None:
-        if stable:
-            if self.diagnostics.level == ERROR and self.unstable_windows:
-                self.diagnostics.set(OK, 'stable again', log=False)
-            self._last_unstable = ()
+        if not stable:
+            self.unstable_windows += 1
+        change = self.alarm.update(w)
+        if change is None:
             return
-        self.unstable_windows += 1
-        # The message names the unstable contacts, the kind and when this set of contacts
-        # became unstable, so it changes (and is published and logged) only when the set
-        # does; the values of that window are in the key-values (published at 1 Hz).
-        unstable = tuple((i, kind) for i, kind in enumerate(w.status.tolist()) if kind)
-        now = time.monotonic()
-        if self.diagnostics.level == ERROR and (unstable == self._last_unstable
-                                                or now - self._last_error < ERROR_INTERVAL):
-            if unstable != self._last_unstable:
-                self._last_unstable = ()
+        since = change.since * 1e-9
+        if change.kind == 'cleared':
+            for name in self.names:             # the last episode's values
+                self.diagnostics.values.pop(name, None)
+            self.diagnostics.set(OK, f'stable again: {change.windows} unstable windows from '
+                                 f't = {since:.4f} s to {change.last * 1e-9:.4f} s')
             return
-        self._last_error = now
-        values = {}
-        for i, kind in unstable:
-            t = (w.liftoff_time if kind == LIFTOFF else w.slip_time)[i] * 1e-9
-            values[self.names[i]] = (
-                f'{KIND[kind]} {w.liftoff[i] * 1e6:.2f} um' if kind == LIFTOFF
-                else f'{KIND[kind]} {w.slip[i]:.1f} N') + f' at t = {t:.4f} s'
-        if unstable != self._last_unstable:
-            self._last_unstable = unstable
-            self._since = min((w.liftoff_time if k == LIFTOFF else w.slip_time)[i]
-                              for i, k in unstable) * 1e-9
-        events = '; '.join(f'{KIND[k]} at {self.names[i]}' for i, k in unstable)
-        self.diagnostics.set(ERROR, f'UNSTABLE: {events} (since t = {self._since:.4f} s)',
-                             unstable_windows=self.unstable_windows, **values)
+        events = '; '.join(f'{KIND[k]} at {self.names[i]}' for i, k in change.unstable)
+        self.diagnostics.set(ERROR, f'UNSTABLE: {events} (since t = {since:.4f} s)')
+
+    def _values(self) -> dict[str, str]:
+        """The key-values, formatted when they are published: the unstable windows so far
+        and, while an episode lasts, the values of its latest unstable window."""
+        values = {'unstable_windows': str(self.unstable_windows)}
+        w = self.alarm.latest
+        if not self.alarm.active or w is None:
+            return values
+        for i, kind in enumerate(w.status.tolist()):
+            if kind == LIFTOFF:
+                values[self.names[i]] = (f'{KIND[kind]} {w.liftoff[i] * 1e6:.2f} um at '
+                                         f't = {w.liftoff_time[i] * 1e-9:.4f} s')
+            elif kind:
+                values[self.names[i]] = (f'{KIND[kind]} {w.slip[i]:.1f} N at '
+                                         f't = {w.slip_time[i] * 1e-9:.4f} s')
+        return values
 
 
 main = StabilityNode.main

@@ -32,3 +32,9 @@ stability_node:
     read_only: true
     validation:
       bounds<>: [0.01, 60.0]
+  alarm_hold:
+    type: double
+    default_value: 0.5
+    description: "[s] of data time of stable windows after the last unstable one before the alarm clears (an off-delay: a cut flickering at the limit stays one alarm)"
+    validation:
+      bounds<>: [0.0, 60.0]
