@@ -78,7 +78,7 @@ def test_each_published_comparison_is_that_of_its_batch(ros_context):
     serialised) carries the comparator's window of that batch, stamped with the last
     pair's time as seconds_to_stamp gives it, not a later batch's values."""
     from rclpy.parameter import Parameter
-    from rclpy.serialization import deserialize_message, serialize_message
+    from rclpy.serialization import deserialize_message
 
     from fixture_msgs.msg import AccelComparison
     from fixture_nodes.analysis.accel_comparison import AccelComparator
@@ -89,7 +89,7 @@ def test_each_published_comparison_is_that_of_its_batch(ros_context):
         Parameter('fixture_config', value=str(CH3)), Parameter('window', value=0.013)])
     try:
         sent = []
-        node.pub.publish = lambda msg: sent.append(serialize_message(msg))
+        node.pub.publish = sent.append        # the serialised message
         reference = AccelComparator(0.013)
         rng = np.random.default_rng(4)
         expected = []

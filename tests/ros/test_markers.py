@@ -111,6 +111,11 @@ def test_a_subscriber_receives_the_array(ros_node):
 
 
 def test_pose_message_kept_is_the_one_built():
+    import dataclasses
+
+    from builtin_interfaces.msg import Time
+    from tf2_msgs.msg import TFMessage
+
     from fixture_nodes.model.frames import workpiece_pose
     from fixture_nodes.ros.markers import tf_message, TransformMessage
 
@@ -118,6 +123,9 @@ def test_pose_message_kept_is_the_one_built():
     cg = np.array([0.01, -0.02, 0.03])
     for k, q in enumerate(np.random.default_rng(5).normal(0.0, 1e-6, (5, 6))):
         pose, stamp = workpiece_pose(q, cg, 1000.0), seconds_to_stamp(3.0 + 0.01 * k)
-        msg = kept(pose, stamp)
-        assert msg == tf_message([pose], stamp)
-        assert serialize_message(msg) == serialize_message(tf_message([pose], stamp))
+        data = kept(pose, 3_000_000_000 + 10_000_000 * k)
+        assert deserialize_message(data, TFMessage) == tf_message([pose], stamp)
+    # Other frames: another template.
+    other = dataclasses.replace(pose, parent='table', child='part')
+    assert deserialize_message(kept(other, 5), TFMessage) == tf_message(
+        [other], Time(nanosec=5))

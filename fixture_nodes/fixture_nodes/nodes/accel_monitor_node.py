@@ -24,7 +24,12 @@ from fixture_nodes.ros import (
     STREAM,
     WARN,
 )
-from fixture_nodes.ros.convert import seconds_parts
+from fixture_nodes.ros.convert import MessageTemplate, seconds_parts
+
+# The fields of an AccelComparison written per window (the frame is constant).
+COMPARISON_FIELDS = {'header.stamp': 'time', 'window': 'float64', 'samples': 'uint32',
+                     'rms_measured': 'float64', 'rms_predicted': 'float64',
+                     'rms_error': 'float64', 'relative_error': 'float64'}
 
 AXES = 'xyz'
 
@@ -53,8 +58,10 @@ class AccelMonitorNode(CellNode):
                                  lambda m: self.on_batch(m, self.comparator.add_predicted,
                                                          'cell/accelerometer/predicted_batch'),
                                  LOSSLESS, view=True)
-        self._comparison_msg = AccelComparison()
-        self._comparison_msg.header.frame_id = self.frame
+        # One message serialised once; each comparison's values are written into its bytes.
+        comparison = AccelComparison()
+        comparison.header.frame_id = self.frame
+        self._comparison = MessageTemplate(comparison, COMPARISON_FIELDS)
         self._relative = None           # relative error of the latest comparison (3,)
         self._unpaired = dict(self.comparator.unpaired)     # samples dropped, per stream
         self.diagnostics.refresh = self._values
@@ -89,16 +96,11 @@ class AccelMonitorNode(CellNode):
                                              for k, v in self._unpaired.items()})
 
     def _publish(self, c: ComparisonWindow) -> None:
-        # One message kept and filled again, its stamp in place (publish() serialises it
-        # before it returns; the window's arrays are its own, so they are taken as they
-        # are: cheaper than copying them into the message's).
-        out = self._comparison_msg
-        stamp = out.header.stamp
-        stamp.sec, stamp.nanosec = seconds_parts(c.end)
-        out.window, out.samples = c.window, c.samples
-        out.rms_measured, out.rms_predicted = c.rms_measured, c.rms_predicted
-        out.rms_error, out.relative_error = c.rms_error, c.relative_error
-        self.pub.publish(out)
+        sec, nanosec = seconds_parts(c.end)
+        self.pub.publish(self._comparison.fill(
+            header__stamp=sec * 1_000_000_000 + nanosec, window=c.window, samples=c.samples,
+            rms_measured=c.rms_measured, rms_predicted=c.rms_predicted,
+            rms_error=c.rms_error, relative_error=c.relative_error))
         rel = self._relative = c.relative_error
         worst = int(rel.argmax())
         if rel[worst] > self.warn_relative_error:

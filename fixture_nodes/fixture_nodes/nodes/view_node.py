@@ -168,7 +168,7 @@ class ViewNode(CellNode):
             if state is not None:
                 pose = frames.workpiece_pose(q[-1], state[1].center_of_mass,
                                              self.magnification)
-                self.tf_pub.publish(self.pose_msg(pose, ns_to_stamp(t_end)))
+                self.tf_pub.publish(self.pose_msg(pose, t_end))
                 self.published['tf'] += 1
         self._drain()
 

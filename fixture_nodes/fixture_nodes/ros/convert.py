@@ -45,8 +45,8 @@ _F8 = np.dtype('<f8')
 _TIME_PACK = struct.Struct('<iI').pack_into
 _F8_PACK = struct.Struct('<d').pack_into
 _PACK_TIME, _PACK_F8, _VIEW, _TIME_VIEW = range(4)
-_KINDS = {'float64': _F8, 'uint8': np.dtype('u1'), 'bool': np.dtype('u1'),
-          'time': _TIME}
+_KINDS = {'float64': _F8, 'uint8': np.dtype('u1'), 'uint32': np.dtype('<u4'),
+          'bool': np.dtype('u1'), 'time': _TIME}
 
 
 def _mark(kind: str, byte: int):
@@ -55,6 +55,8 @@ def _mark(kind: str, byte: int):
         return float(np.frombuffer(bytes([byte] * 7) + b'\x3f', '<f8')[0])
     if kind == 'time':
         return byte * 0x01010101 * 1_000_000_001    # sec and nanosec 0xbbbbbbbb
+    if kind == 'uint32':
+        return byte * 0x01010101
     return True if kind == 'bool' else byte
 
 
@@ -74,8 +76,9 @@ class MessageTemplate:
 
     ``msg`` has the constant parts (frame_id, names) and the sequences at their lengths;
     ``fields`` names the fields written per message (dotted paths, e.g. 'header.stamp')
-    with their kind: 'float64' (a float64 or float64[]), 'uint8' (uint8[]), 'bool', 'time'
-    (a builtin_interfaces/Time or Time[], given as integer nanoseconds).
+    with their kind: 'float64' (a float64 or float64[]), 'uint8' (uint8[]), 'uint32' (a
+    uint32), 'bool', 'time' (a builtin_interfaces/Time or Time[], given as integer
+    nanoseconds); an element of a sequence of messages by its index ('transforms.0.x').
     """
 
     def __init__(self, msg, fields: dict[str, str]):
@@ -135,6 +138,7 @@ class MessageTemplate:
             count = self._slots[path.replace('.', '__')][1]
             value = (rng.normal(size=count) if kind == 'float64' else
                      rng.integers(0, 3, size=count) if kind == 'uint8' else
+                     rng.integers(0, 2 ** 32, size=count) if kind == 'uint32' else
                      rng.integers(0, 2, size=count).astype(bool) if kind == 'bool' else
                      rng.integers(0, 2 ** 31 * 10 ** 9, size=count))
             values[path.replace('.', '__')] = value if count > 1 else value[0].item()
@@ -186,7 +190,7 @@ class MessageTemplate:
         value = _get(msg, path)
         if kind == 'time':
             return len(value) if isinstance(value, list) else 1
-        return 1 if isinstance(value, (bool, float)) else len(value)
+        return 1 if isinstance(value, (bool, float, int)) else len(value)
 
     @classmethod
     def _set(cls, msg, path: str, kind: str, value) -> None:
@@ -202,6 +206,8 @@ class MessageTemplate:
                 stamp.sec, stamp.nanosec = divmod(int(t), 1_000_000_000)
         elif kind == 'bool':
             setattr(owner, name, bool(v[0]))
+        elif kind == 'uint32':
+            setattr(owner, name, int(v[0]))
         elif kind == 'uint8':
             setattr(owner, name, bytes(v.astype(np.uint8)))
         elif isinstance(current, float):
@@ -212,7 +218,7 @@ class MessageTemplate:
 
 def _get(msg, path: str):
     for name in path.split('.'):
-        msg = getattr(msg, name)
+        msg = msg[int(name)] if name.isdigit() else getattr(msg, name)
     return msg
 
 

@@ -27,6 +27,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from fixture_nodes.analysis.scene import colour, ContactView, STATES
 from fixture_nodes.model.frames import FIXTURE, Transform
+from fixture_nodes.ros.convert import MessageTemplate
 
 TOOL_COLOUR = (0.55, 0.55, 0.60, 0.9)
 PATH_COLOUR = (0.20, 0.45, 0.95, 0.9)
@@ -48,22 +49,34 @@ def tf_message(transforms: list[Transform], stamp: Time) -> TFMessage:
     return msg
 
 
+# The fields of a one-transform TFMessage written per pose (the frame names are constant).
+POSE_FIELDS = {'transforms.0.header.stamp': 'time',
+               **{f'transforms.0.transform.translation.{a}': 'float64' for a in 'xyz'},
+               **{f'transforms.0.transform.rotation.{a}': 'float64' for a in 'xyzw'}}
+_POSE_KEYS = [path.replace('.', '__') for path in POSE_FIELDS]
+
+
 class TransformMessage:
-    """A TFMessage of one transform, kept and refilled for each pose: a new TFMessage costs
-    ~8 us (its sub-messages built one setter at a time), a refill ~1 us. The message it
-    returns is the same each time, valid until the next call (publish it before)."""
+    """A TFMessage of one transform, its CDR bytes kept and refilled for each pose
+    (:class:`~fixture_nodes.ros.convert.MessageTemplate`): rclpy's publish of the message
+    converted it field by field (~0.07 ms per pose live, beside the write itself). Returns
+    what ``Publisher.publish`` takes; a new pair of frames makes a new template."""
 
     def __init__(self) -> None:
-        self.msg = TFMessage(transforms=[TransformStamped()])
+        self._frames: tuple[str, str] | None = None
+        self._template: MessageTemplate | None = None
 
-    def __call__(self, transform: Transform, stamp: Time) -> TFMessage:
-        ts = self.msg.transforms[0]
-        ts.header.stamp, ts.header.frame_id = stamp, transform.parent
-        ts.child_frame_id = transform.child
-        t, r = ts.transform.translation, ts.transform.rotation
-        t.x, t.y, t.z = np.asarray(transform.translation, dtype=float).tolist()
-        r.x, r.y, r.z, r.w = np.asarray(transform.quaternion, dtype=float).tolist()
-        return self.msg
+    def __call__(self, transform: Transform, stamp: int) -> bytes:
+        """The serialised TFMessage of ``transform`` stamped ``stamp`` [ns]."""
+        template = self._template
+        if template is None or (transform.parent, transform.child) != self._frames:
+            self._frames = (transform.parent, transform.child)
+            msg = TFMessage(transforms=[TransformStamped(child_frame_id=transform.child)])
+            msg.transforms[0].header.frame_id = transform.parent
+            template = self._template = MessageTemplate(msg, POSE_FIELDS)
+        values = [stamp, *np.asarray(transform.translation, dtype=float).tolist(),
+                  *np.asarray(transform.quaternion, dtype=float).tolist()]
+        return template.fill(**dict(zip(_POSE_KEYS, values, strict=True)))
 
 
 def _rgba(rgba) -> tuple[float, float, float, float]:
