@@ -100,6 +100,10 @@
   ros__parameters:
     # [s] running RMS window (live)
     window: 0.5
+    # [s] of data time between published comparisons, on a grid fixed in absolute time (the
+    # first comparison in each period; 0: one per paired batch); each is the RMS over the
+    # last window
+    publish_period: 0.1
     # WARN above this relative RMS error of an axis (live)
     warn_relative_error: 0.5
     # QoS of /cell/accelerometer/accel_batch: reliable (keep all: replays, lossless) or

@@ -3,6 +3,7 @@
 from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 from numpy.testing import assert_allclose
+import pytest
 
 from fixture_msgs.msg import (
     AccelBatch,
@@ -14,8 +15,12 @@ from .probe import CH3, DT, T0, wait, wrench_batches
 
 
 def test_accel_monitor_pairs_by_stamp(suite):
+    from rclpy.parameter import Parameter
+
     cell, probe = suite
     config = load_config(CH3)
+    monitor = cell.node('accel_monitor_node')      # every comparison, to see the last
+    assert monitor.set_parameters([Parameter('publish_period', value=0.0)])[0].successful
     batches, _ = wrench_batches(config, 8)
     for msg in batches:
         probe.wrench.publish(msg)
@@ -86,7 +91,8 @@ def test_each_published_comparison_is_that_of_its_batch(ros_context):
     from fixture_nodes.nodes.accel_monitor_node import AccelMonitorNode
 
     node = AccelMonitorNode(context=ros_context, parameter_overrides=[
-        Parameter('fixture_config', value=str(CH3)), Parameter('window', value=0.013)])
+        Parameter('fixture_config', value=str(CH3)), Parameter('window', value=0.013),
+        Parameter('publish_period', value=0.0)])
     try:
         sent = []
         node.pub.publish = sent.append        # the serialised message
@@ -120,5 +126,57 @@ def test_each_published_comparison_is_that_of_its_batch(ros_context):
             for name in ('rms_measured', 'rms_predicted', 'rms_error', 'relative_error'):
                 assert np.array_equal(getattr(msg, name), getattr(window, name)), name
         assert len({bytes(d) for d in sent}) == 12
+    finally:
+        node.destroy_node()
+
+
+def test_comparisons_are_published_on_a_grid_of_data_time(ros_context):
+    """publish_period 0.03 s: of the comparisons of 12 batches of 10 ms (0.12 s), the first
+    in each 30 ms of data time goes out, with that batch's values; the relative-error WARN
+    sees every comparison (batch 6, predicted 3 x the measured signal, is not the first of
+    its period); a new period applies from the next comparison."""
+    from rclpy.parameter import Parameter
+    from rclpy.serialization import deserialize_message
+
+    from fixture_msgs.msg import AccelComparison
+    from fixture_nodes.nodes.accel_monitor_node import AccelMonitorNode
+
+    node = AccelMonitorNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3)), Parameter('publish_period', value=0.03),
+        Parameter('window', value=0.01)])
+    try:
+        sent, ends, levels = [], [], []
+        node.pub.publish = sent.append
+        publish, setter = node._publish, node.diagnostics.set
+        node._publish = lambda c: (ends.append(c.end), publish(c))
+        node.diagnostics.set = lambda level, *a, **k: (levels.append((len(ends), level)),
+                                                       setter(level, *a, **k))
+        rng = np.random.default_rng(7)
+
+        def batch(k):
+            a = rng.normal(size=(100, 3))
+            for topic, add, scale in (
+                    ('cell/accelerometer/accel_batch', node.comparator.add_measured, 1.0),
+                    ('cell/accelerometer/predicted_batch', node.comparator.add_predicted,
+                     3.0 if k == 6 else 1.0)):
+                m = AccelBatch(sample_period=DT)
+                m.header.frame_id = 'accelerometer'
+                m.header.stamp = seconds_to_stamp(T0 + 100 * k * DT)
+                m.accel_x, m.accel_y, m.accel_z = ((scale * a[:, j]).tolist() for j in range(3))
+                node.on_batch(m, add, topic)
+
+        for k in range(12):
+            batch(k)
+        assert len(ends) == 12
+        cells = [int(round(t * 1e9)) // 30_000_000 for t in ends]
+        firsts = [t for i, t in enumerate(ends) if i == 0 or cells[i] != cells[i - 1]]
+        stamps = [deserialize_message(d, AccelComparison).header.stamp for d in sent]
+        assert [s.sec + s.nanosec * 1e-9 for s in stamps] == pytest.approx(firsts, abs=1e-9)
+        assert len(sent) == len(set(cells)) < 12
+        assert 6 not in [ends.index(t) for t in firsts]
+        assert [n for n, level in levels if level == DiagnosticStatus.WARN] == [7]
+        assert node.set_parameters([Parameter('publish_period', value=0.0)])[0].successful
+        batch(12)
+        assert len(sent) == len(set(cells)) + 1
     finally:
         node.destroy_node()

@@ -3,9 +3,13 @@
 Subscribes ``/cell/accelerometer/accel_batch`` (measured) and
 ``/cell/accelerometer/predicted_batch`` (dynamics_node); pairs their samples by stamp
 (within half a sample period), keeps a running window of ``window`` seconds, and publishes
-``/cell/accelerometer/comparison`` (fixture_msgs/AccelComparison): RMS of each axis,
-measured and predicted, the RMS of the difference and the relative error. WARN on
-``/diagnostics`` when the relative error of an axis exceeds ``warn_relative_error``.
+``/cell/accelerometer/comparison`` (fixture_msgs/AccelComparison) every ``publish_period``
+of data time (the first comparison in each period of a grid fixed in absolute time, so a
+replay at any speed publishes the same ones; 0: every paired batch): RMS of each axis,
+measured and predicted, the RMS of the difference and the relative error over the window.
+A running RMS over 0.5 s changes little within 0.1 s: one per batch (100 Hz) was 50 per
+window. WARN on ``/diagnostics`` when the relative error of an axis exceeds
+``warn_relative_error`` (checked on every comparison, published or not).
 The comparison is :class:`fixture_nodes.analysis.accel_comparison.AccelComparator`.
 """
 
@@ -63,14 +67,18 @@ class AccelMonitorNode(CellNode):
         comparison.header.frame_id = self.frame
         self._comparison = MessageTemplate(comparison, COMPARISON_FIELDS)
         self._relative = None           # relative error of the latest comparison (3,)
+        self._period_index = -1         # publish_period grid cell of the last publication
         self._unpaired = dict(self.comparator.unpaired)     # samples dropped, per stream
         self.diagnostics.refresh = self._values
         self.diagnostics.set(OK, 'waiting for accelerometer batches')
 
     def on_parameters_changed(self, names: set[str]) -> None:
-        """Post-set (validated by the schema): a new window applies from the next batch."""
+        """Post-set (validated by the schema): a new window applies from the next batch, a
+        new publish_period from the next comparison (the first on its grid goes out)."""
         if 'window' in names and self.frame is not None:
             self.comparator.window = self.window
+        if 'publish_period' in names:
+            self._period_index = -1
 
     def on_batch(self, msg: AccelBatch, add, topic: str) -> None:
         """A batch checked completely (:func:`inputs.accel_batch`): a WARN naming the
@@ -97,10 +105,15 @@ class AccelMonitorNode(CellNode):
 
     def _publish(self, c: ComparisonWindow) -> None:
         sec, nanosec = seconds_parts(c.end)
-        self.pub.publish(self._comparison.fill(
-            header__stamp=sec * 1_000_000_000 + nanosec, window=c.window, samples=c.samples,
-            rms_measured=c.rms_measured, rms_predicted=c.rms_predicted,
-            rms_error=c.rms_error, relative_error=c.relative_error))
+        end = sec * 1_000_000_000 + nanosec
+        period = round(self.publish_period * 1e9)
+        index = end // period if period else end
+        if index > self._period_index:
+            self._period_index = index
+            self.pub.publish(self._comparison.fill(
+                header__stamp=end, window=c.window, samples=c.samples,
+                rms_measured=c.rms_measured, rms_predicted=c.rms_predicted,
+                rms_error=c.rms_error, relative_error=c.relative_error))
         rel = self._relative = c.relative_error
         worst = int(rel.argmax())
         if rel[worst] > self.warn_relative_error:

@@ -6,6 +6,12 @@ accel_monitor_node:
     description: "[s] running RMS window (live)"
     validation:
       bounds<>: [1.0e-3, 3600.0]
+  publish_period:
+    type: double
+    default_value: 0.1
+    description: "[s] of data time between published comparisons, on a grid fixed in absolute time (the first comparison in each period; 0: one per paired batch); each is the RMS over the last window"
+    validation:
+      bounds<>: [0.0, 3600.0]
   warn_relative_error:
     type: double
     default_value: 0.5
