@@ -52,8 +52,9 @@ CH3 = ROOT / 'fixture_nodes' / 'config' / 'deng2006_ch3.yaml'
 RATE = 12_000.0
 BATCH = 120
 FAST_SECONDS = 20.0     # [s] of data in the fast replays (5 s in the live runs)
-# Live runs of the deployed layout per executor (the median is reported).
-LIVE_RUNS = 3
+# Live runs of the deployed layout per executor (the median is reported): the same code
+# measured 17.6-23.0 % in six runs within minutes, so three left the median at the mercy of one.
+LIVE_RUNS = 5
 WRENCH_TOPIC = '/cell/dynamometer/wrench_batch'
 ACCEL_TOPIC = '/cell/accelerometer/accel_batch'
 
