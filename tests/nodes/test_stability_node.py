@@ -73,6 +73,45 @@ def test_the_alarm_clears_after_its_hold_of_stable_data(ros_context, tmp_path):
                                    if s.level == DiagnosticStatus.ERROR)
 
 
+def test_a_warning_never_hides_the_alarm(ros_context):
+    """A WARN that replaces the episode's ERROR (a late fixture state, say) gives way to
+    it again with the next unstable window; a stable window in the hold leaves the WARN."""
+    from rclpy.parameter import Parameter
+
+    from fixture_nodes.model.mechanics.stability import SLIP, STICK
+    from fixture_nodes.model.stream import MarginWindow
+    from fixture_nodes.nodes.stability_node import StabilityNode
+
+    node = StabilityNode(context=ros_context, parameter_overrides=[
+        Parameter('fixture_config', value=str(CH3))])
+    n = len(node.names)
+
+    def window(k, kind):
+        status = np.full(n, STICK, dtype=np.uint8)
+        status[1] = kind
+        end = k * 10_000_000
+        when = np.full(n, end - 1_000_000, dtype=np.int64)
+        return MarginWindow(end - 9_000_000, end, np.zeros(n), np.zeros(n), status, when,
+                            when, 100)
+
+    try:
+        for k, kind, warn in ((1, SLIP, False), (2, STICK, True), (3, SLIP, False),
+                              (4, STICK, True), (5, STICK, False)):
+            if warn:
+                node.diagnostics.set(DiagnosticStatus.WARN, 'something else')
+            w = window(k, kind)
+            node._report(w, w.stable)
+            level = node.diagnostics.level
+            assert level == (DiagnosticStatus.ERROR if kind else DiagnosticStatus.WARN), k
+        assert node.diagnostics.message == 'something else'
+        node.diagnostics.set(DiagnosticStatus.WARN, 'something else again')
+        node._report(window(6, SLIP), False)
+        assert node.diagnostics.message == (f'UNSTABLE: macro-slip at {node.names[1]} '
+                                            '(since t = 0.0090 s)')
+    finally:
+        node.destroy_node()
+
+
 def test_stability_windows_of_data_time_and_the_criterion_parameter(ros_context):
     """window = 30 ms: windows on a grid of 30 ms of data time, whatever the batches, the
     worst values over their samples; an unknown criterion is refused and not applied (the

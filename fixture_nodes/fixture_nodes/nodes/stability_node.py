@@ -57,6 +57,7 @@ class StabilityNode(CellNode):
         self.published_windows = 0
         self.received_motion = 0        # motion batches taken (a replay waits for all)
         self.alarm = StabilityAlarm(self.alarm_hold)
+        self._alarm_text = ''           # the ERROR of the current alarm episode
         self._last_input = time.monotonic()
         self.config = self.load_fixture_config()
         if self.config is None:
@@ -172,6 +173,10 @@ class StabilityNode(CellNode):
             self.unstable_windows += 1
         change = self.alarm.update(w)
         if change is None:
+            # An episode's ERROR that another status (a WARN) replaced comes back with its
+            # next unstable window: a warning never hides an instability.
+            if not stable and self.diagnostics.level != ERROR:
+                self.diagnostics.set(ERROR, self._alarm_text)
             return
         since = change.since * 1e-9
         if change.kind == 'cleared':
@@ -181,7 +186,8 @@ class StabilityNode(CellNode):
                                  f't = {since:.4f} s to {change.last * 1e-9:.4f} s')
             return
         events = '; '.join(f'{KIND[k]} at {self.names[i]}' for i, k in change.unstable)
-        self.diagnostics.set(ERROR, f'UNSTABLE: {events} (since t = {since:.4f} s)')
+        self._alarm_text = f'UNSTABLE: {events} (since t = {since:.4f} s)'
+        self.diagnostics.set(ERROR, self._alarm_text)
 
     def _values(self) -> dict[str, str]:
         """The key-values, formatted when they are published: the unstable windows so far
