@@ -9,7 +9,8 @@ a private graph; this process stands in for the dynamometer and accelerometer dr
 publishes 12 kHz wrench and accelerometer batches of 10 ms at real time, with stamps that
 go on for the whole run (a 10 s force pattern repeated), and a probe takes every margins
 window and comparison. Each minute: windows and comparisons received against batches sent
-(every window once, in stamp order), the suite's resident memory (/proc/<pid>/status
+(every window once, in stamp order; a comparison per 0.1 s of data, the accelerometer
+monitor's default ``publish_period``), the suite's resident memory (/proc/<pid>/status
 VmRSS) and its CPU over the minute (/proc/<pid>/stat).
 """
 
