@@ -10,7 +10,8 @@ seconds and |F| per pass (the plans the same to 1e-8 in norm, 1e-7 per clamp: th
 response is the integrator's to rounding, and a line search that ends on the stability
 boundary may take another path on the last bits), the
 time to the first plan (the boundary search, ``optimize_clamps(first_plan=...)``), the
-targets beside the measured values, and the tool's time on a pass of the Chapter 7 step
+targets beside the measured values (the default plan's time per pass: the fastest of
+three runs, and the single run's), and the tool's time on a pass of the Chapter 7 step
 path (what the node can afford to plan the next pass ahead). ``--profile``: cProfile of one
 default plan on both paths.
 
@@ -48,6 +49,7 @@ from fixture_nodes.model.machining.toolpath import step_milling  # noqa: E402
 from fixture_nodes.model.mechanics import statics  # noqa: E402
 
 CONFIGS = pathlib.Path(__file__).resolve().parents[1] / 'fixture_nodes' / 'config'
+REPEATS = 3       # runs of the default plan per pass; the fastest is the pass's cost
 
 
 def cases():
@@ -170,6 +172,18 @@ def random_passes() -> None:
             + f' {p.evaluations} ev {s:.2f} s (baseline {row[name, "baseline"][1]:.2f} s)'
             for (name, path), (p, s) in row.items() if path == 'now')
             + (f' (best {best:.0f} N)' if np.isfinite(best) else ''), flush=True)
+    # The pass's own cost: the fastest of REPEATS runs of the default plan (process time),
+    # as timeit takes the minimum: a single run's time on this shared machine moves by a
+    # third with what the other tenants do to the caches (0.33-0.47 ms per evaluation).
+    fastest = []
+    for case, first_run in zip(cases, process_s['ray + safeguard', 'now'], strict=True):
+        times = [first_run]
+        for _ in range(REPEATS - 1):
+            problem = case.problem()
+            c0 = time.process_time()
+            optimize_clamps(problem, 'ray')
+            times.append(time.process_time() - c0)
+        fastest.append(min(times))
     n = len(ratios)
     print(f'\nover {n} passes (mean, worst), the same plans on both paths (|F| to 1e-8):')
     for name in methods:
@@ -185,10 +199,15 @@ def random_passes() -> None:
     cpu_now = np.array(process_s['ray + safeguard', 'now'])
     f_now, f_base = np.array(first['now']), np.array(first['baseline'])
     worst = int(np.argmax(cpu_now))
-    print(f'target: default plan <= 0.2 s per pass (process time, load-proof): '
-          f'{cpu_now.mean():.3f} s mean, {cpu_now.max():.3f} s worst ({ev[worst]} evaluations, '
+    best = np.array(fastest)
+    slowest = int(np.argmax(best))
+    print(f'target: default plan <= 0.2 s per pass (process time, each pass the fastest of '
+          f'{REPEATS} runs): {best.mean():.3f} s mean, {best.max():.3f} s worst '
+          f'({ev[slowest]} evaluations, {1e3 * best[slowest] / ev[slowest]:.2f} ms each; '
+          f'{"met" if best.max() <= 0.2 else "not met"}); a single run: {cpu_now.mean():.3f} s '
+          f'mean, {cpu_now.max():.3f} s worst ({ev[worst]} evaluations, '
           f'{1e3 * cpu_now[worst] / ev[worst]:.2f} ms each; '
-          f'{"met" if cpu_now.max() <= 0.2 else "not met"}); wall clock {now.mean():.3f} s '
+          f'{"met" if cpu_now.max() <= 0.2 else "not met"}), wall clock {now.mean():.3f} s '
           f'mean, {now.max():.3f} s worst; it would need {1e3 * 0.2 / ev.mean():.2f} ms per '
           f'evaluation at the mean count, {1e3 * 0.2 / ev.max():.2f} ms at the worst')
     print(f'target: first plan (boundary search, first_plan) <= 0.2 s: {f_now.mean():.3f} s '
