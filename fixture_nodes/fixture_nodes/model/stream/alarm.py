@@ -73,11 +73,6 @@ class StabilityAlarm:
         self._unstable |= pairs
         return self._change('grown')
 
-    @property
-    def windows(self) -> int:
-        """Unstable windows in the current (or last) episode."""
-        return self._windows
-
     def _change(self, kind: str) -> AlarmChange:
         return AlarmChange(kind, tuple(sorted(self._unstable)), self._since, self._last,
                            self._windows)
